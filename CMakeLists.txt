@@ -44,11 +44,12 @@ endif()
 # One library per folder. A folder whose sources are not written yet becomes an INTERFACE target so
 # the tree still configures while it grows.
 function(cranebench_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;DEFINITIONS" ${ARGN})
+  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS;DEFINITIONS" ${ARGN})
   if(ARG_SOURCES)
     add_library(${name} STATIC ${ARG_SOURCES})
     target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
-    target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LIBS} PRIVATE cranebench_options)
+    target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LIBS}
+                          PRIVATE cranebench_options ${ARG_PRIVATE_LIBS})
     target_compile_definitions(${name} PUBLIC ${ARG_DEFINITIONS})
   else()
     add_library(${name} INTERFACE)

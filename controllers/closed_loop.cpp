@@ -72,7 +72,9 @@ RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
       fail(t, "state non-finite");
       break;
     }
-    const Plant::Snapshot snap = plant.Observe(t, y);
+    // The plant at the sample instant: for the one-step methods the last stage of the step that
+    // ended here, so observing costs no model evaluation.
+    const Plant::Snapshot snap = plant.Observe(integrator.evaluation());
     rec.ship = snap.ship;
     rec.payload_position = snap.model.payload_position;
     rec.payload_force = snap.payload_force;

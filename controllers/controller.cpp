@@ -141,7 +141,8 @@ ControlOutput ControllerStep(ControlLaw law, const ControllerGains& g, Controlle
   const DecoupledModel decoupled = Decouple(model);
   const SlidingTerms terms =
       ComputeSlidingTerms(decoupled, g.surface, m, ref, g.include_reference_acceleration);
-  const Eigen::PartialPivLU<Mat2> gamma(terms.gamma);
+  // Γ is 2×2: its closed-form inverse is exact to rounding and far cheaper than a pivoted LU.
+  const Mat2 gamma_inv = terms.gamma.inverse();
   out.sigma = terms.sigma;
   out.psi = terms.psi;
   out.psi_hat = terms.psi;
@@ -150,21 +151,21 @@ ControlOutput ControllerStep(ControlLaw law, const ControllerGains& g, Controlle
   switch (law) {
     case ControlLaw::kNgoHongSmc:
       // (38) with sgn → sat(σ/Φ), (39)
-      out.u_eq = -gamma.solve(terms.psi);
-      out.u_sw = -gamma.solve(
-          g.k_smc_N.cwiseProduct(Saturation(terms.sigma.cwiseQuotient(g.boundary_layer))));
+      out.u_eq = -gamma_inv * terms.psi;
+      out.u_sw = -gamma_inv *
+                 g.k_smc_N.cwiseProduct(Saturation(terms.sigma.cwiseQuotient(g.boundary_layer)));
       break;
     case ControlLaw::kZhuKhayatiAsmc:
       // (17), (18), (20)
       AdaptSwitchingGain(g, mem, sigma_norm, &out);
-      out.u_eq = -gamma.solve(terms.psi);
+      out.u_eq = -gamma_inv * terms.psi;
       out.u_sw = UnitVectorSwitching(terms.sigma, sigma_norm, out.k_N);
       break;
     case ControlLaw::kProposedAsmc: {
       // (21)–(22): Ψ̂ = Ψ + 2κ∫σ dt, with ∫σ up to the previous sample (explicit Euler).
       AdaptSwitchingGain(g, mem, sigma_norm, &out);
       out.psi_hat = terms.psi + 2.0 * g.kappa.cwiseProduct(mem->sigma_integral);
-      out.u_eq = -gamma.solve(out.psi_hat);
+      out.u_eq = -gamma_inv * out.psi_hat;
       out.u_sw = UnitVectorSwitching(terms.sigma, sigma_norm, out.k_N);
       const Vec2 u = out.u_eq + out.u_sw;
       const bool saturated = (u.cwiseAbs().array() > g.force_limit_N).any();

@@ -5,14 +5,16 @@
 namespace cranebench {
 
 DecoupledModel Decouple(const CraneModel& model) {
-  // 4×4 fixed-size inverse: Eigen uses the closed-form cofactor expansion, no allocation.
-  const Mat4 inv = model.mass.inverse();
-  const Vec4 eta = -inv * model.bias;
+  // The Schur complement of the trolley block (plant/crane_model.hpp, InvertByBlocks): the
+  // blocks of M⁻¹ that (5)–(10) need, b_u = M̄21 = −S⁻¹(A⁻¹B)ᵀ and b_a = M̄11 = A⁻¹ − A⁻¹B M̄21,
+  // and η = −M⁻¹n by the block solve; no 4×4 inverse.
+  const BlockInverse inv = InvertByBlocks(model.mass);
+  const Vec4 eta = -SolveByBlocks(inv, model.bias);
   DecoupledModel out;
   out.eta_a = eta.head<2>();
   out.eta_u = eta.tail<2>();
-  out.b_a = inv.block<2, 2>(0, 0);
-  out.b_u = inv.block<2, 2>(2, 0);
+  out.b_u = -inv.s.Solve(Mat2(inv.a_inv_b.transpose()));
+  out.b_a = inv.a.Solve(Mat2(Mat2::Identity())) - inv.a_inv_b * out.b_u;
   return out;
 }
 

@@ -23,9 +23,10 @@ struct DecoupledModel {
   Mat2 b_a, b_u;      // b_a = M̄11, b_u = M̄21
 };
 
-// From M⁻¹ directly (what the controllers use).
+// By the Schur complement of the trolley block (what the controllers use; a few dozen flops).
 DecoupledModel Decouple(const CraneModel& model);
-// From the block formulas (8)–(9) of the paper; for the equivalence test.
+// From the block formulas (8)–(9) of the paper as printed (four 2×2 inverses); for the
+// equivalence test.
 DecoupledModel DecoupleByBlocks(const CraneModel& model);
 
 struct SlidingSurface {

@@ -1,62 +1,86 @@
 #include "plant/crane_model.hpp"
 
-#include <Eigen/Cholesky>
 #include <cmath>
 
 namespace cranebench {
 namespace {
 
-// R_x(φ) and R_y(ψ) with their first and second derivatives with respect to the angle.
-struct AxisRotation {
-  Mat3 r, d, dd;
+// The ship rotation R = R_y(ψ) R_x(φ) of (2) and its angle derivatives, applied to vectors rather
+// than built as matrices: the model needs R, Ṙ, R̈ only applied to the trolley's crane-frame point
+// and velocity, and the first two columns of R. With c = cos, s = sin of the axis angle,
+//   R_x v = (v₀, c v₁ − s v₂, s v₁ + c v₂),   R_x' v = (0, −s v₁ − c v₂, c v₁ − s v₂),
+//   R_x'' v = (0, −c v₁ + s v₂, −s v₁ − c v₂),
+//   R_y v = (c v₀ + s v₂, v₁, −s v₀ + c v₂),  R_y' v = (−s v₀ + c v₂, 0, −c v₀ − s v₂),
+//   R_y'' v = (−c v₀ − s v₂, 0, s v₀ − c v₂),
+// where ' is d/dangle. A 3×3 product is 27 multiplications; each of these is at most 4.
+struct AxisTrig {
+  double c, s;
 };
 
-AxisRotation RotationX(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  AxisRotation out;
-  out.r << 1, 0, 0, 0, c, -s, 0, s, c;
-  out.d << 0, 0, 0, 0, -s, -c, 0, c, -s;
-  out.dd << 0, 0, 0, 0, -c, s, 0, -s, -c;
-  return out;
+Vec3 RotX(const AxisTrig& a, const Vec3& v) {
+  return {v[0], a.c * v[1] - a.s * v[2], a.s * v[1] + a.c * v[2]};
+}
+Vec3 RotXd(const AxisTrig& a, const Vec3& v) {
+  return {0.0, -a.s * v[1] - a.c * v[2], a.c * v[1] - a.s * v[2]};
+}
+Vec3 RotXdd(const AxisTrig& a, const Vec3& v) {
+  return {0.0, -a.c * v[1] + a.s * v[2], -a.s * v[1] - a.c * v[2]};
+}
+Vec3 RotY(const AxisTrig& a, const Vec3& v) {
+  return {a.c * v[0] + a.s * v[2], v[1], -a.s * v[0] + a.c * v[2]};
+}
+Vec3 RotYd(const AxisTrig& a, const Vec3& v) {
+  return {-a.s * v[0] + a.c * v[2], 0.0, -a.c * v[0] - a.s * v[2]};
+}
+Vec3 RotYdd(const AxisTrig& a, const Vec3& v) {
+  return {-a.c * v[0] - a.s * v[2], 0.0, a.s * v[0] - a.c * v[2]};
 }
 
-AxisRotation RotationY(double a) {
-  const double c = std::cos(a), s = std::sin(a);
-  AxisRotation out;
-  out.r << c, 0, s, 0, 1, 0, -s, 0, c;
-  out.d << -s, 0, c, 0, 0, 0, -c, 0, -s;
-  out.dd << -c, 0, -s, 0, 0, 0, s, 0, -c;
-  return out;
+AxisTrig Trig(double angle) {
+  return {std::cos(angle), std::sin(angle)};  // GCC fuses the pair into one sincos call
 }
 
 }  // namespace
 
 Mat3 ShipRotation(double roll, double pitch) {
-  return RotationY(pitch).r * RotationX(roll).r;
+  const AxisTrig rx = Trig(roll), ry = Trig(pitch);
+  Mat3 out;
+  for (int j = 0; j < 3; ++j) out.col(j) = RotY(ry, RotX(rx, Vec3::Unit(j)));
+  return out;
 }
 
 void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
                        const ShipState& ship, CraneModel* out) {
-  const AxisRotation rx = RotationX(ship.roll);
-  const AxisRotation ry = RotationY(ship.pitch);
+  const AxisTrig rx = Trig(ship.roll), ry = Trig(ship.pitch);
   const double roll_rate = ship.roll_rate, pitch_rate = ship.pitch_rate;
 
-  // R, Ṙ, R̈ of the ship frame, R = R_y(ψ) R_x(φ).
-  const Mat3 rot = ry.r * rx.r;
-  const Mat3 rot_d = ry.d * rx.r * pitch_rate + ry.r * rx.d * roll_rate;
-  const Mat3 rot_dd = ry.dd * rx.r * (pitch_rate * pitch_rate) + ry.d * rx.r * ship.pitch_acc +
-                      2.0 * ry.d * rx.d * (pitch_rate * roll_rate) +
-                      ry.r * rx.dd * (roll_rate * roll_rate) + ry.r * rx.d * ship.roll_acc;
-
-  const Vec3 crane_point(q[kX], q[kY], p.crane_height_m);  // trolley in the crane frame
+  // The trolley in the crane frame: c = [x, y, h], ċ = [ẋ, ẏ, 0].
+  const Vec3 crane_point(q[kX], q[kY], p.crane_height_m);
   const Vec3 crane_velocity(qd[kX], qd[kY], 0.0);
-  const Vec3 e_z = Vec3::UnitZ();
+
+  // R c, Ṙ c, R̈ c and Ṙ ċ with R = R_y(ψ) R_x(φ):
+  //   Ṙ = ψ̇ R_y' R_x + φ̇ R_y R_x',
+  //   R̈ = ψ̇² R_y'' R_x + ψ̈ R_y' R_x + 2ψ̇φ̇ R_y' R_x' + φ̇² R_y R_x'' + φ̈ R_y R_x'.
+  const Vec3 xc = RotX(rx, crane_point), xdc = RotXd(rx, crane_point);
+  const Vec3 rc = RotY(ry, xc);
+  const Vec3 rd_c = pitch_rate * RotYd(ry, xc) + roll_rate * RotY(ry, xdc);
+  const Vec3 rdd_c = (pitch_rate * pitch_rate) * RotYdd(ry, xc) + ship.pitch_acc * RotYd(ry, xc) +
+                     (2.0 * pitch_rate * roll_rate) * RotYd(ry, xdc) +
+                     (roll_rate * roll_rate) * RotY(ry, RotXdd(rx, crane_point)) +
+                     ship.roll_acc * RotY(ry, xdc);
+  const Vec3 xv = RotX(rx, crane_velocity);
+  const Vec3 rd_v = pitch_rate * RotYd(ry, xv) + roll_rate * RotY(ry, RotXd(rx, crane_velocity));
+  // The rails' directions R e_1, R e_2 (the first two columns of R).
+  const Vec3 rail_x(ry.c, 0.0, -ry.s);
+  const Vec3 rail_y(ry.s * rx.s, rx.c, ry.c * rx.s);
 
   // Trolley: p_t = R c + z e_Z, ṗ_t = R ċ + Ṙ c + ż e_Z, a_t⁰ = 2 Ṙ ċ + R̈ c + z̈ e_Z.
-  out->trolley_position = rot * crane_point + ship.heave * e_z;
-  out->trolley_velocity = rot * crane_velocity + rot_d * crane_point + ship.heave_rate * e_z;
-  const Vec3 trolley_acc0 =
-      2.0 * rot_d * crane_velocity + rot_dd * crane_point + ship.heave_acc * e_z;
+  out->trolley_position = rc;
+  out->trolley_position.z() += ship.heave;
+  out->trolley_velocity = qd[kX] * rail_x + qd[kY] * rail_y + rd_c;
+  out->trolley_velocity.z() += ship.heave_rate;
+  Vec3 trolley_acc0 = 2.0 * rd_v + rdd_c;
+  trolley_acc0.z() += ship.heave_acc;
 
   // Rope direction r(δ,θ) and its partial derivatives.
   const double sd = std::sin(q[kDelta]), cd = std::cos(q[kDelta]);
@@ -77,35 +101,99 @@ void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
 
   // Jacobians: J_t = [R e_1, R e_2, 0, 0], J_l = [R e_1, R e_2, l ∂r/∂δ, l ∂r/∂θ].
   Mat34& jl = out->payload_jacobian;
-  jl.col(kX) = rot.col(0);
-  jl.col(kY) = rot.col(1);
+  jl.col(kX) = rail_x;
+  jl.col(kY) = rail_y;
   jl.col(kDelta) = l * r_d;
   jl.col(kTheta) = l * r_t;
 
+  // M = m_t J_tᵀJ_t + m_p J_lᵀJ_l, written out with the structure of the Gram matrix: the rail
+  // directions are orthonormal (the upper-left block is (m_t + m_p) I), |∂r/∂δ|² = cos²θ,
+  // |∂r/∂θ|² = 1 and ∂r/∂δ · ∂r/∂θ = 0 (the lower-right block is m_p l² diag(cos²θ, 1)).
   const double mt = p.trolley_mass_kg, mp = p.payload_mass_kg, g = p.gravity_mps2;
+  const double mpl = mp * l;
   Mat4& m = out->mass;
-  m.noalias() = mp * (jl.transpose() * jl);
-  m(kX, kX) += mt;  // the trolley's rail directions R e_1, R e_2 are orthonormal
-  m(kY, kY) += mt;
+  m(kX, kX) = m(kY, kY) = mt + mp;
+  m(kX, kY) = m(kY, kX) = 0.0;
+  m(kX, kDelta) = m(kDelta, kX) = mpl * rail_x.dot(r_d);
+  m(kX, kTheta) = m(kTheta, kX) = mpl * rail_x.dot(r_t);
+  m(kY, kDelta) = m(kDelta, kY) = mpl * rail_y.dot(r_d);
+  m(kY, kTheta) = m(kTheta, kY) = mpl * rail_y.dot(r_t);
+  m(kDelta, kDelta) = mpl * l * (ct * ct);
+  m(kTheta, kTheta) = mpl * l;
+  m(kDelta, kTheta) = m(kTheta, kDelta) = 0.0;
 
+  // n = J_lᵀ m_p (a_l⁰ + g e_Z) + J_tᵀ m_t (a_t⁰ + g e_Z).
+  Vec3 payload_load = mp * payload_acc0;
+  payload_load.z() += mp * g;
+  Vec3 trolley_load = mt * trolley_acc0;
+  trolley_load.z() += mt * g;
+  const Vec3 rail_load = payload_load + trolley_load;
   Vec4& n = out->bias;
-  n.noalias() = mp * (jl.transpose() * (payload_acc0 + g * e_z));
-  const Vec3 trolley_load = mt * (trolley_acc0 + g * e_z);
-  n[kX] += rot.col(0).dot(trolley_load);
-  n[kY] += rot.col(1).dot(trolley_load);
+  n[kX] = rail_x.dot(rail_load);
+  n[kY] = rail_y.dot(rail_load);
+  n[kDelta] = l * r_d.dot(payload_load);
+  n[kTheta] = l * r_t.dot(payload_load);
 
-  // Rig effects (SPEC §2), zero by default: friction on the rails, viscous swing damping.
-  for (int axis : {kX, kY}) {
-    const double v = qd[axis];
-    n[axis] += p.trolley_viscous_friction_Nspm * v +
-               p.trolley_coulomb_friction_N * std::tanh(v / p.coulomb_smoothing_mps);
+  // Rig effects (docs: rig effects), zero by default: friction on the rails, viscous swing
+  // damping. Skipped when zero, which changes no bit (the terms would add ±0) and saves a tanh.
+  if (p.trolley_viscous_friction_Nspm != 0.0 || p.trolley_coulomb_friction_N != 0.0) {
+    for (int axis : {kX, kY}) {
+      const double v = qd[axis];
+      n[axis] += p.trolley_viscous_friction_Nspm * v +
+                 p.trolley_coulomb_friction_N * std::tanh(v / p.coulomb_smoothing_mps);
+    }
   }
-  n[kDelta] += p.swing_damping_Nmsprad * dd;
-  n[kTheta] += p.swing_damping_Nmsprad * dt;
+  if (p.swing_damping_Nmsprad != 0.0) {
+    n[kDelta] += p.swing_damping_Nmsprad * dd;
+    n[kTheta] += p.swing_damping_Nmsprad * dt;
+  }
+}
+
+Ldlt2 Ldlt2::Factor(const Mat2& m) {
+  Ldlt2 f;
+  f.d1 = m(0, 0);
+  f.l = m(1, 0) / f.d1;
+  f.d2 = m(1, 1) - f.l * m(1, 0);
+  return f;
+}
+
+Vec2 Ldlt2::Solve(const Vec2& v) const {
+  const double z2 = v[1] - l * v[0];
+  const double x2 = z2 / d2;
+  return {v[0] / d1 - l * x2, x2};
+}
+
+Mat2 Ldlt2::Solve(const Mat2& m) const {
+  Mat2 out;
+  out.col(0) = Solve(Vec2(m.col(0)));
+  out.col(1) = Solve(Vec2(m.col(1)));
+  return out;
+}
+
+BlockInverse InvertByBlocks(const Mat4& mass) {
+  // M = [A B; Bᵀ D] with A, D 2×2: S = D − Bᵀ A⁻¹ B (the Schur complement of A). For the crane
+  // A = (m_t + m_p) I, so this costs a few dozen flops against a 4×4 inverse.
+  const Mat2 a = mass.block<2, 2>(0, 0), b = mass.block<2, 2>(0, 2), d = mass.block<2, 2>(2, 2);
+  BlockInverse out;
+  out.a = Ldlt2::Factor(a);
+  out.a_inv_b = out.a.Solve(b);
+  out.s = Ldlt2::Factor(d - b.transpose() * out.a_inv_b);
+  return out;
+}
+
+Vec4 SolveByBlocks(const BlockInverse& inv, const Vec4& rhs) {
+  // Elimination of the trolley block, the 2×2 Schur system, back substitution:
+  //   x_u = S⁻¹ (f_u − (A⁻¹B)ᵀ f_a),  x_a = A⁻¹ f_a − A⁻¹B x_u.
+  const Vec2 fa = rhs.head<2>();
+  const Vec2 xu = inv.s.Solve(Vec2(rhs.tail<2>() - inv.a_inv_b.transpose() * fa));
+  Vec4 x;
+  x.head<2>() = inv.a.Solve(fa) - inv.a_inv_b * xu;
+  x.tail<2>() = xu;
+  return x;
 }
 
 Vec4 SolveAcceleration(const CraneModel& model, const Vec4& generalized_force) {
-  return model.mass.llt().solve(generalized_force - model.bias);
+  return SolveByBlocks(InvertByBlocks(model.mass), generalized_force - model.bias);
 }
 
 CraneEnergy ComputeEnergy(const CraneParameters& p, const CraneModel& model) {

@@ -33,7 +33,30 @@ struct CraneModel {
 void ComputeCraneModel(const CraneParameters& params, const Vec4& q, const Vec4& qd,
                        const ShipState& ship, CraneModel* out);
 
-// q̈ = M⁻¹ (Q − n) for generalized forces Q (input + disturbances).
+// A symmetric positive definite 2×2 matrix factored as L diag(d1, d2) Lᵀ, L = [1 0; l 1]. Its
+// solves never form a product of two entries of the matrix, so they stay exact to rounding where
+// the closed-form inverse's determinant would underflow (a 1e-300 kg payload: entries ~1e-301).
+struct Ldlt2 {
+  double d1 = 1.0, l = 0.0, d2 = 1.0;
+  static Ldlt2 Factor(const Mat2& m);
+  Vec2 Solve(const Vec2& v) const;
+  Mat2 Solve(const Mat2& m) const;  // column by column
+};
+
+// The inverse of a symmetric positive definite M = [A B; Bᵀ D] (2×2 blocks: trolley, swing) by
+// the Schur complement S = D − Bᵀ A⁻¹ B of A, the block formulas (8)–(9) of the paper:
+//   M⁻¹ = [A⁻¹ + A⁻¹B S⁻¹ BᵀA⁻¹, −A⁻¹B S⁻¹; −S⁻¹BᵀA⁻¹, S⁻¹],  S⁻¹ = M̄22 of (9).
+struct BlockInverse {
+  Ldlt2 a;       // A
+  Mat2 a_inv_b;  // A⁻¹ B
+  Ldlt2 s;       // S
+};
+BlockInverse InvertByBlocks(const Mat4& mass);
+// x = M⁻¹ rhs from the blocks: elimination of the trolley block, the 2×2 Schur system, back
+// substitution. No allocation.
+Vec4 SolveByBlocks(const BlockInverse& inverse, const Vec4& rhs);
+
+// q̈ = M⁻¹ (Q − n) for generalized forces Q (input + disturbances), by the block solve above.
 Vec4 SolveAcceleration(const CraneModel& model, const Vec4& generalized_force);
 
 // Kinetic energy T and potential energy V = g Σ m_i Z_i (ship frame origin at Z = 0).

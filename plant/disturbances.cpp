@@ -11,9 +11,12 @@
 namespace cranebench {
 
 template <int N>
-double Pulse<N>::Envelope(double t) const {
+double Pulse<N>::Envelope(double t, PulseSide side) const {
   const double tau = t - start_s;
-  if (tau < 0.0 || tau >= duration_s) return 0.0;
+  if (side == PulseSide::kRight ? (tau < 0.0 || tau >= duration_s)
+                                : (tau <= 0.0 || tau > duration_s)) {
+    return 0.0;
+  }
   if (shape == PulseShape::kRectangular) return 1.0;
   return std::sin(std::numbers::pi * tau / duration_s);
 }
@@ -21,15 +24,15 @@ double Pulse<N>::Envelope(double t) const {
 template struct Pulse<3>;
 template struct Pulse<4>;
 
-Vec4 Disturbances::Generalized(double t) const {
+Vec4 Disturbances::Generalized(double t, PulseSide side) const {
   Vec4 out = constant_generalized;
-  for (const GeneralizedPulse& p : generalized_pulses) out += p.Envelope(t) * p.peak;
+  for (const GeneralizedPulse& p : generalized_pulses) out += p.Envelope(t, side) * p.peak;
   return out;
 }
 
-Vec3 Disturbances::PayloadForce(double t) const {
+Vec3 Disturbances::PayloadForce(double t, PulseSide side) const {
   Vec3 out = constant_payload_force_N;
-  for (const PayloadForcePulse& p : payload_pulses) out += p.Envelope(t) * p.peak;
+  for (const PayloadForcePulse& p : payload_pulses) out += p.Envelope(t, side) * p.peak;
   return out;
 }
 

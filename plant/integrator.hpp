@@ -3,18 +3,36 @@
 // every disturbance breakpoint inside the interval, so a pulse that starts between two samples is
 // integrated from its true start time.
 //
-// Methods: SUNDIALS CVODE 6.x Adams–Moulton with the fixed-point nonlinear solver (default; the
-// crane is not stiff), CVODE BDF with Newton and a dense linear solver, or classical fixed-step RK4
-// with a number of sub-steps per sample (a cross-check and a speed baseline).
+// Methods (README "Integrator study" has the measured cost and accuracy of each):
+//   adams       SUNDIALS CVODE 6.x Adams–Moulton with the fixed-point nonlinear solver (the crane
+//   is
+//               not stiff). The reference and the default of the shipped paper scenarios.
+//   bdf         CVODE BDF with Newton and a dense linear solver.
+//   erk         the project's own embedded explicit Runge–Kutta pair (`tableau`:
+//               bogacki-shampine-3-2, the default, or dormand-prince-5-4), one step per sample
+//               interval when its error estimate passes, adaptive sub-steps when it does not. The
+//               fast path: a step restarts nothing (one-step method), the pair is FSAL, and the
+//               evaluation at the end of a step (ship sample, M, n, J_l) serves the next sample's
+//               observation and the next step's first stage, so a Bogacki–Shampine step costs
+//               three model evaluations per sample.
+//   arkode-erk  SUNDIALS ARKODE ERKStep with the same tableaux, ERKStepReset at every sample (so
+//   the
+//               input jump costs no history), for the study.
+//   rk4         classical fixed-step RK4 with `rk4_substeps` steps per sample (cross-check).
 //
-// CVodeReInit after every input change: optional (`reinit_on_input_change`, default off). With the
-// stop time set at each input change CVODE's local error test already sees the jump in ÿ; the
-// measured accuracy/cost of both choices is in README.md ("Integrator: the ReInit decision").
+// The local error estimate of erk and arkode-erk is the weighted RMS norm of the embedded
+// difference, ‖e‖ = sqrt(mean_i (e_i / (rtol |y_i| + atol))²), 1 = exactly at tolerance; its
+// maximum and mean over the accepted steps are in the solver statistics.
+//
+// CVODE: the ReInit after every input change is optional (`reinit_on_input_change`, default off;
+// `initial_step_s` skips the initial-step estimate at each restart), CVODE is always restarted at a
+// disturbance breakpoint, and `max_order` caps the method order (CVodeSetMaxOrd).
 //
 // Every SUNDIALS object is owned by RAII; one SUNContext per integrator, so runs on different
 // threads share nothing.
 #pragma once
 
+#include <limits>
 #include <memory>
 #include <string>
 
@@ -22,17 +40,28 @@
 
 namespace cranebench {
 
-enum class IntegrationMethod { kAdams, kBdf, kRk4 };
+enum class IntegrationMethod { kAdams, kBdf, kRk4, kErk, kArkodeErk };
+
+// Embedded explicit Runge–Kutta pairs of erk and arkode-erk: Bogacki–Shampine 3(2) (4 stages,
+// FSAL) and Dormand–Prince 5(4) (7 stages, FSAL); for ARKODE, ARKODE_BOGACKI_SHAMPINE_4_2_3 and
+// ARKODE_DORMAND_PRINCE_7_4_5.
+enum class ErkTableau { kBogackiShampine32, kDormandPrince54 };
+
+// "adams", "bdf", "rk4", "erk", "arkode-erk"; "bogacki-shampine-3-2", "dormand-prince-5-4".
+const char* IntegrationMethodName(IntegrationMethod method);
+const char* ErkTableauName(ErkTableau tableau);
 
 struct IntegratorSettings {
   IntegrationMethod method = IntegrationMethod::kAdams;
+  ErkTableau tableau = ErkTableau::kBogackiShampine32;  // erk, arkode-erk
   double relative_tolerance = 1e-8;
   double absolute_tolerance = 1e-10;
   int rk4_substeps = 10;                // RK4 steps per sample interval
   bool reinit_on_input_change = false;  // CVodeReInit at every AdvanceTo with a new input
-  long max_steps_per_interval = 20000;  // CVODE mxstep per AdvanceTo call
+  long max_steps_per_interval = 20000;  // steps (erk: attempted steps) per AdvanceTo call
   double max_step_s = 0.0;              // 0 = no limit
-  int max_order = 0;                    // CVODE method order cap; 0 = CVODE default (12 Adams, 5 BDF)
+  int max_order = 0;            // CVODE method order cap; 0 = CVODE default (12 Adams, 5 BDF)
+  double initial_step_s = 0.0;  // CVODE: first step at start and after a ReInit; 0 = estimate
 
   void Validate() const;  // throws ParameterError naming the field
 };
@@ -45,11 +74,19 @@ struct SolverStats {
   long nonlinear_convergence_failures = 0;
   long reinits = 0;           // CVodeReInit calls (breakpoints, input changes, recoveries)
   long recovery_reinits = 0;  // retries of an interval after a convergence/error-test failure
+  // Evaluations of the crane model (M, n, J_l) made by the integrator. For CVODE and ARKODE one
+  // per RHS evaluation; for erk and rk4 fewer than rhs_evaluations, since a stage at the end of a
+  // step is reused by the next step's first stage.
+  long model_evaluations = 0;
+  // erk, arkode-erk: the weighted RMS norm of the embedded error estimate (1 = at tolerance), max
+  // and mean over the accepted steps. NaN for the methods without an estimate (CVODE, rk4).
+  double local_error_max = std::numeric_limits<double>::quiet_NaN();
+  double local_error_mean = std::numeric_limits<double>::quiet_NaN();
 };
 
 struct IntegrationStatus {
   bool ok = true;
-  std::string reason;  // empty when ok
+  std::string reason;        // empty when ok
   bool recoverable = false;  // a CVODE convergence/error-test failure, worth one restart
 };
 
@@ -62,19 +99,28 @@ class PlantIntegrator {
   PlantIntegrator& operator=(const PlantIntegrator&) = delete;
 
   // Integrates from time() to t_next > time() with u held. On failure the state stays at the
-  // last good time and the status says why (CVODE flag name, non-finite state).
+  // last good time and the status says why (solver flag name, non-finite state).
   IntegrationStatus AdvanceTo(double t_next, const Vec2& u);
 
   double time() const { return t_; }
   const Vec8& state() const { return y_; }
+  // The plant evaluated at (time(), state()): kept from the last stage of the step that ended
+  // there (erk, rk4), else computed now. Valid until the next AdvanceTo.
+  const Plant::Evaluation& evaluation();
   SolverStats stats() const;
 
  private:
   struct Cvode;  // the SUNDIALS objects (pimpl keeps sundials headers out of this one)
+  struct Arkode;
 
-  IntegrationStatus AdvanceRk4(double t_next);
+  IntegrationStatus AdvanceOneStep(double t_next);  // erk, rk4
   IntegrationStatus AdvanceCvode(double t_next);
+  IntegrationStatus AdvanceArkode(double t_next);
   IntegrationStatus ReInit();
+  // One explicit Runge–Kutta step of size h from (t_, y_) with the tableau; writes the new state
+  // and, for a pair, the weighted error norm. The evaluation at the end is left in end_eval_ when
+  // the tableau is FSAL (its last stage is there), else computed on acceptance by the caller.
+  double TryStep(double h, bool end_at_breakpoint, Vec8* y_new);
   // The next stop inside (time(), t_next]: a disturbance breakpoint or t_next itself.
   struct Segment {
     double stop;
@@ -89,15 +135,25 @@ class PlantIntegrator {
   Vec2 u_ = Vec2::Zero();
   bool u_initialized_ = false;
   std::size_t next_breakpoint_ = 0;
-  long rk4_steps_ = 0;
-  long rk4_rhs_ = 0;
+  // The plant at (t_, y_) (valid when eval_valid_), and scratch for a step's end.
+  Plant::Evaluation eval_, end_eval_, stage_eval_;
+  bool eval_valid_ = false;
+  double h_next_ = 0.0;  // erk: the step to try next (0 = the whole interval)
+  // Counters of the one-step methods and of restarts.
+  long own_steps_ = 0;
+  long own_rhs_ = 0;
+  long own_rejected_ = 0;
+  long model_evaluations_ = 0;
   long reinits_ = 0;
   long recovery_reinits_ = 0;
+  double error_max_ = 0.0, error_sum_ = 0.0;
+  long error_count_ = 0;
   double interval_start_t_ = 0.0;  // start of the current AdvanceTo, for a restart
   Vec8 interval_start_y_ = Vec8::Zero();
   std::size_t interval_start_breakpoint_ = 0;
   SolverStats banked_;  // CVODE counters from before the last CVodeReInit
   std::unique_ptr<Cvode> cvode_;
+  std::unique_ptr<Arkode> arkode_;
 };
 
 }  // namespace cranebench

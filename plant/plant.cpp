@@ -11,27 +11,45 @@ Plant::Plant(CraneParameters params, ShipMotion ship, Disturbances disturbances)
   disturbances_.Validate();
 }
 
-Vec8 Plant::Derivative(double t, const Vec8& y, const Vec2& u) const {
-  const Vec4 q = y.head<4>();
-  const Vec4 qd = y.tail<4>();
-  CraneModel model;
-  ComputeCraneModel(params_, q, qd, ship_.Sample(t), &model);
-  Vec4 force = disturbances_.Total(t, model.payload_jacobian);
+void Plant::Evaluate(double t, const ShipState& ship, const Vec8& y, Evaluation* out) const {
+  out->t = t;
+  out->ship = ship;
+  ComputeCraneModel(params_, y.head<4>(), y.tail<4>(), ship, &out->model);
+}
+
+void Plant::Evaluate(double t, const Vec8& y, Evaluation* out) const {
+  Evaluate(t, ship_.Sample(t), y, out);
+}
+
+Vec8 Plant::Derivative(const Evaluation& e, const Vec8& y, const Vec2& u, PulseSide side) const {
+  Vec4 force = disturbances_.Total(e.t, e.model.payload_jacobian, side);
   force[kX] += u[0];
   force[kY] += u[1];
   Vec8 out;
-  out.head<4>() = qd;
-  out.tail<4>() = SolveAcceleration(model, force);
+  out.head<4>() = y.tail<4>();
+  out.tail<4>() = SolveAcceleration(e.model, force);
   return out;
 }
 
-Plant::Snapshot Plant::Observe(double t, const Vec8& y) const {
+Vec8 Plant::Derivative(double t, const Vec8& y, const Vec2& u) const {
+  Evaluation e;
+  Evaluate(t, y, &e);
+  return Derivative(e, y, u);
+}
+
+Plant::Snapshot Plant::Observe(const Evaluation& e) const {
   Snapshot s;
-  s.ship = ship_.Sample(t);
-  ComputeCraneModel(params_, y.head<4>(), y.tail<4>(), s.ship, &s.model);
-  s.payload_force = disturbances_.PayloadForce(t);
-  s.generalized = disturbances_.Total(t, s.model.payload_jacobian);
+  s.ship = e.ship;
+  s.model = e.model;
+  s.payload_force = disturbances_.PayloadForce(e.t);
+  s.generalized = disturbances_.Total(e.t, e.model.payload_jacobian);
   return s;
+}
+
+Plant::Snapshot Plant::Observe(double t, const Vec8& y) const {
+  Evaluation e;
+  Evaluate(t, y, &e);
+  return Observe(e);
 }
 
 }  // namespace cranebench

@@ -24,6 +24,22 @@ class Plant {
 
   Vec8 Derivative(double t, const Vec8& y, const Vec2& u) const;
 
+  // What the dynamics at (t, y) need besides the input and the disturbances: the ship sample and
+  // the model (M, n, J_l, kinematics). An integrator keeps the one at the end of its step, where
+  // the next sample observes the plant and the next step starts, so neither recomputes it.
+  struct Evaluation {
+    double t = 0.0;
+    ShipState ship;
+    CraneModel model;
+  };
+  void Evaluate(double t, const Vec8& y, Evaluation* out) const;
+  // The same with the ship already sampled at t (several stages at one time share a sample).
+  void Evaluate(double t, const ShipState& ship, const Vec8& y, Evaluation* out) const;
+  // ẏ = [q̇; M⁻¹(Q_d + [u; 0; 0] − n)] from an evaluation at (e.t, y): one block solve. `side`
+  // picks the pulse value exactly at a pulse edge (disturbances.hpp).
+  Vec8 Derivative(const Evaluation& e, const Vec8& y, const Vec2& u,
+                  PulseSide side = PulseSide::kRight) const;
+
   // Everything the recorder wants to know at (t, y): model, disturbance force, ship.
   struct Snapshot {
     ShipState ship;
@@ -32,6 +48,7 @@ class Plant {
     Vec4 generalized;    // Q_d(t) = Δ + J_lᵀ F
   };
   Snapshot Observe(double t, const Vec8& y) const;
+  Snapshot Observe(const Evaluation& e) const;  // from an evaluation at (e.t, y)
 
   const CraneParameters& params() const { return params_; }
   const ShipMotion& ship() const { return ship_; }

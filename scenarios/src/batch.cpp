@@ -97,6 +97,11 @@ long RunSamples(const Scenario& sc) {
   return std::lround(sc.simulation.duration_s / sc.sample_period_s) + 1;
 }
 
+nlohmann::json OptionalJson(const std::optional<double>& v) {
+  if (!v || !std::isfinite(*v)) return nullptr;
+  return *v;
+}
+
 nlohmann::json SolverJson(const SolverStats& s) {
   return {{"steps", s.steps},
           {"rhs_evaluations", s.rhs_evaluations},
@@ -104,12 +109,10 @@ nlohmann::json SolverJson(const SolverStats& s) {
           {"nonlinear_iterations", s.nonlinear_iterations},
           {"nonlinear_convergence_failures", s.nonlinear_convergence_failures},
           {"reinits", s.reinits},
-          {"recovery_reinits", s.recovery_reinits}};
-}
-
-nlohmann::json OptionalJson(const std::optional<double>& v) {
-  if (!v || !std::isfinite(*v)) return nullptr;
-  return *v;
+          {"recovery_reinits", s.recovery_reinits},
+          {"model_evaluations", s.model_evaluations},
+          {"local_error_max", OptionalJson(s.local_error_max)},
+          {"local_error_mean", OptionalJson(s.local_error_mean)}};
 }
 
 void WriteRun(H5File& file, const Task& task, const TaskResult& result) {

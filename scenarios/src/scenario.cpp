@@ -384,10 +384,17 @@ Vec8 ReadInitial(JsonReader r) {
 
 IntegratorSettings ReadIntegrator(JsonReader r) {
   IntegratorSettings s;
-  const std::string method = r.Enum("method", {"adams", "bdf", "rk4"}, "adams");
-  s.method = method == "adams"
-                 ? IntegrationMethod::kAdams
-                 : (method == "bdf" ? IntegrationMethod::kBdf : IntegrationMethod::kRk4);
+  const std::string method =
+      r.Enum("method", {"adams", "bdf", "rk4", "erk", "arkode-erk"}, "adams");
+  for (IntegrationMethod m :
+       {IntegrationMethod::kAdams, IntegrationMethod::kBdf, IntegrationMethod::kRk4,
+        IntegrationMethod::kErk, IntegrationMethod::kArkodeErk}) {
+    if (method == IntegrationMethodName(m)) s.method = m;
+  }
+  const std::string tableau =
+      r.Enum("tableau", {"bogacki-shampine-3-2", "dormand-prince-5-4"}, "bogacki-shampine-3-2");
+  s.tableau = tableau == "dormand-prince-5-4" ? ErkTableau::kDormandPrince54
+                                              : ErkTableau::kBogackiShampine32;
   s.relative_tolerance = r.Number("relative_tolerance", s.relative_tolerance);
   s.absolute_tolerance = r.Number("absolute_tolerance", s.absolute_tolerance);
   s.rk4_substeps = r.Integer<int>("rk4_substeps", s.rk4_substeps);
@@ -395,6 +402,7 @@ IntegratorSettings ReadIntegrator(JsonReader r) {
   s.max_steps_per_interval = r.Integer<long>("max_steps_per_interval", s.max_steps_per_interval);
   s.max_step_s = r.Number("max_step_s", s.max_step_s);
   s.max_order = r.Integer<int>("max_order", s.max_order);
+  s.initial_step_s = r.Number("initial_step_s", s.initial_step_s);
   try {
     s.Validate();
   } catch (const ParameterError& e) {

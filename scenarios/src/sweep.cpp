@@ -673,6 +673,9 @@ RunSummary RunSummaryFromJson(JsonReader run) {
   st.nonlinear_convergence_failures = solver.Integer<long>("nonlinear_convergence_failures");
   st.reinits = solver.Integer<long>("reinits");
   st.recovery_reinits = solver.Integer<long>("recovery_reinits");
+  st.model_evaluations = solver.Integer<long>("model_evaluations", 0L);
+  st.local_error_max = OptionalNumber(solver, "local_error_max").value_or(NAN);
+  st.local_error_mean = OptionalNumber(solver, "local_error_mean").value_or(NAN);
   s.metrics = MetricsFromJson(run.Object("metrics"));
   s.outcome.wall_time_s = run.Object("timing").Number("wall_time_s");
   return s;

@@ -43,6 +43,12 @@ TEST(Decoupling, BlockFormulasOfEq8And9EqualTheBlocksOfMInverse) {
     // equal the transpose of the upper-right block of M⁻¹.
     const Mat4 inv = model.mass.inverse();
     EXPECT_LE((b.b_u - inv.block<2, 2>(0, 2).transpose()).cwiseAbs().maxCoeff(), 1e-10);
+    // Both against the general 4×4 inverse (cofactor expansion), independent of the blocks.
+    const Vec4 eta = -inv * model.bias;
+    EXPECT_LE((a.b_a - inv.block<2, 2>(0, 0)).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LE((a.b_u - inv.block<2, 2>(2, 0)).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LE((a.eta_a - eta.head<2>()).cwiseAbs().maxCoeff(), 1e-10);
+    EXPECT_LE((a.eta_u - eta.tail<2>()).cwiseAbs().maxCoeff(), 1e-10);
     // And q̈ = η + b u solves the model for any input.
     const Vec2 u(13.0, -7.0);
     Vec4 force = Vec4::Zero();

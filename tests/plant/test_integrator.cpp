@@ -8,6 +8,7 @@
 
 #include "core/error.hpp"
 #include "plant/integrator.hpp"
+#include "support/disturbance_fixtures.hpp"
 
 namespace cranebench {
 namespace {
@@ -157,14 +158,10 @@ TEST(Integrator, ForcePulseBetweenSamplesIsIntegratedFromItsTrueStart) {
   // 1 ms samples. With the ship still and no other horizontal force, the X momentum of the system
   // must change by exactly the impulse 5 N × 3.7 ms. A pulse seen only at sample instants would
   // give 4 or 5 ms instead: an error of ≥ 8 %.
-  Disturbances d;
-  PayloadForcePulse pulse;
-  pulse.start_s = 0.0123;
-  pulse.duration_s = 0.0037;
-  pulse.shape = PulseShape::kRectangular;
-  pulse.peak = Vec3(5.0, 0.0, 0.0);
-  d.payload_pulses.push_back(pulse);
-  for (IntegrationMethod method : {IntegrationMethod::kAdams, IntegrationMethod::kRk4}) {
+  const Disturbances d =
+      test_support::OnePayloadPulse(0.0123, 0.0037, PulseShape::kRectangular, Vec3(5.0, 0.0, 0.0));
+  for (IntegrationMethod method : {IntegrationMethod::kAdams, IntegrationMethod::kRk4,
+                                   IntegrationMethod::kErk, IntegrationMethod::kArkodeErk}) {
     const Plant plant(CraneParameters{}, ShipMotion{}, d);
     IntegratorSettings s;
     s.method = method;
@@ -172,21 +169,18 @@ TEST(Integrator, ForcePulseBetweenSamplesIsIntegratedFromItsTrueStart) {
     Vec8 y_end;
     RunPassive(plant, s, y0, 0.03, [&](double, const Vec8& y) { y_end = y; });
     const double impulse = MomentumX(plant, 0.03, y_end) - MomentumX(plant, 0.0, y0);
-    // Momentum is a linear invariant: exact for RK4 up to rounding; CVODE at its default rtol
-    // 1e-8 measured 6e-9. 1e-6 is far below the ≥ 8 % error of a pulse clipped to samples.
+    // CVODE at its default rtol 1e-8 measured 6e-9, the Runge–Kutta methods ~1e-11 (the
+    // momentum depends on the angles, so it carries their truncation error). 1e-6 is far below
+    // the ≥ 8 % error of a pulse clipped to samples.
     EXPECT_NEAR(impulse / (5.0 * 0.0037), 1.0, 1e-6) << "method " << int(method);
   }
 }
 
 TEST(Integrator, HalfSinePulseImpulse) {
   // Half-sine: impulse = 2/π · peak · duration. The payload impact of scenario c4, between samples.
-  Disturbances d;
-  PayloadForcePulse pulse;
-  pulse.start_s = 0.0505;
-  pulse.duration_s = 0.1;
-  pulse.peak = Vec3(6.0, 0.0, 0.0);
-  d.payload_pulses.push_back(pulse);
-  const Plant plant(CraneParameters{}, ShipMotion{}, d);
+  const Plant plant(
+      CraneParameters{}, ShipMotion{},
+      test_support::OnePayloadPulse(0.0505, 0.1, PulseShape::kHalfSine, Vec3(6.0, 0.0, 0.0)));
   Vec8 y_end;
   RunPassive(plant, IntegratorSettings{}, InitialState(0.0, 0.0), 0.2,
              [&](double, const Vec8& y) { y_end = y; });
@@ -195,13 +189,9 @@ TEST(Integrator, HalfSinePulseImpulse) {
 }
 
 TEST(Integrator, ReportsSolverStatisticsAcrossReinit) {
-  Disturbances d;
-  PayloadForcePulse pulse;
-  pulse.start_s = 0.5;
-  pulse.duration_s = 0.1;
-  pulse.peak = Vec3(1.0, 0.0, 0.0);
-  d.payload_pulses.push_back(pulse);
-  const Plant plant(CraneParameters{}, ShipMotion::SeaState3(), d);
+  const Plant plant(
+      CraneParameters{}, ShipMotion::SeaState3(),
+      test_support::OnePayloadPulse(0.5, 0.1, PulseShape::kHalfSine, Vec3(1.0, 0.0, 0.0)));
   PlantIntegrator integ(plant, IntegratorSettings{}, 0.0, InitialState(0.1, 0.0));
   long last_steps = 0;
   for (int k = 1; k <= 1000; ++k) {

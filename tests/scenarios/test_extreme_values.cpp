@@ -81,7 +81,9 @@ std::vector<Case> Cases() {
       {"coulomb_1e6_N",
        {"/plant/trolley_coulomb_friction_N=1e6"},
        "",
-       "solver: CVODE failed at t = 4.6"},
+       // The failure time of this stiff case moves with rounding (4.6e-5 before the block solve
+       // of M, 4.7e-5 with it); the prefix pins both the solver's refusal and its moment.
+       "solver: CVODE failed at t = 4.7"},
       {"swing_damping_1e9",
        {"/plant/swing_damping_Nmsprad=1e9"},
        "",

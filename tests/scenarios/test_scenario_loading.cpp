@@ -311,7 +311,8 @@ TEST_F(ScenarioFiles, WrongType) {
   EXPECT_EQ(ScenarioError(R"({ "reference": { "kind": "square" } })"),
             p + ":/reference/kind: expected one of 'circle', 'constant', 'move', got 'square'");
   EXPECT_EQ(ScenarioError(R"({ "simulation": { "integrator": { "method": "adam" } } })"),
-            p + ":/simulation/integrator/method: expected one of 'adams', 'bdf', 'rk4', got "
+            p + ":/simulation/integrator/method: expected one of 'adams', 'bdf', 'rk4', 'erk', "
+                "'arkode-erk', got "
                 "'adam' (did you mean 'adams'?)");
   EXPECT_EQ(ScenarioError(R"({ "gain_overrides": [] })"),
             p + ":/gain_overrides: must be an object");
