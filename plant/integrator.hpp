@@ -54,13 +54,16 @@ const char* ErkTableauName(ErkTableau tableau);
 struct IntegratorSettings {
   IntegrationMethod method = IntegrationMethod::kAdams;
   ErkTableau tableau = ErkTableau::kBogackiShampine32;  // erk, arkode-erk
-  double relative_tolerance = 1e-8;
-  double absolute_tolerance = 1e-10;
+  // The CVODE default chosen by the integrator study (README): the cheapest setting whose swing
+  // metrics agree with rtol 1e-12 within 0.5 % for the SMC and the Zhu–Khayati ASMC on every
+  // shipped scenario.
+  double relative_tolerance = 1e-6;
+  double absolute_tolerance = 1e-8;
   int rk4_substeps = 10;                // RK4 steps per sample interval
   bool reinit_on_input_change = false;  // CVodeReInit at every AdvanceTo with a new input
   long max_steps_per_interval = 20000;  // steps (erk: attempted steps) per AdvanceTo call
   double max_step_s = 0.0;              // 0 = no limit
-  int max_order = 0;            // CVODE method order cap; 0 = CVODE default (12 Adams, 5 BDF)
+  int max_order = 2;            // CVODE method order cap; 0 = CVODE's own (12 Adams, 5 BDF)
   double initial_step_s = 0.0;  // CVODE: first step at start and after a ReInit; 0 = estimate
 
   void Validate() const;  // throws ParameterError naming the field

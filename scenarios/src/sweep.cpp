@@ -417,6 +417,16 @@ void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
 
 }  // namespace
 
+nlohmann::json SweepDefaultIntegrator() {
+  // The fast path chosen by the integrator study (README "Integrator study"): one Bogacki–Shampine
+  // step per sample, swing metrics within 0.01 % of CVODE at rtol 1e-12 for the SMC and the
+  // Zhu–Khayati ASMC on harsh, at 4 RHS evaluations per sample.
+  return {{"method", "erk"},
+          {"tableau", "bogacki-shampine-3-2"},
+          {"relative_tolerance", 1e-6},
+          {"absolute_tolerance", 1e-8}};
+}
+
 SweepDefinition LoadSweep(const fs::path& path) {
   const JsonDocument doc = LoadJsonDocument(path);
   JsonReader root(doc);
@@ -441,6 +451,27 @@ SweepDefinition LoadSweep(const fs::path& path) {
                (base.is_array() ? std::string("an empty array") : TypeName(base)));
   }
   if (root.Has("set")) s.set = root.Strings("set");
+  // The integrator of every point: a sweep is batch work, so by default it runs on the fast path
+  // (SweepDefaultIntegrator); "scenario" keeps each base's own, an object replaces it.
+  nlohmann::json integrator = SweepDefaultIntegrator();
+  s.integrator_note = "the sweep default (\"integrator\": \"scenario\" keeps each base's)";
+  if (root.Has("integrator")) {
+    const json& given = root.Raw("integrator");
+    if (given.is_string() && given.get<std::string>() == "scenario") {
+      integrator = nullptr;
+      s.integrator_note = "each base's own (\"integrator\": \"scenario\")";
+    } else if (given.is_object()) {
+      integrator = given;
+      s.integrator_note = "the sweep file's";
+    } else {
+      FailAt(doc, "/integrator",
+             "expected \"scenario\" (each base's own integrator) or an integrator object, got " +
+                 (given.is_string() ? "'" + given.get<std::string>() + "'" : TypeName(given)));
+    }
+  }
+  if (!integrator.is_null()) {
+    s.set.insert(s.set.begin(), std::string(kIntegratorPointer) + "=" + integrator.dump());
+  }
   std::vector<ControlLaw> controllers;
   if (root.Has("controllers")) {
     const std::vector<std::string> names = root.Strings("controllers");
@@ -489,8 +520,16 @@ SweepDefinition LoadSweep(const fs::path& path) {
       sc = LoadScenario(b.path, s.set);
     } catch (const InputError& e) {
       std::string where;
-      for (std::size_t k = 0; k < s.set.size(); ++k) {
-        if (s.set[k].rfind(e.pointer() + "=", 0) == 0) where = AppendPointer("/set", k);
+      const std::size_t first_set = integrator.is_null() ? 0 : 1;  // after the injected one
+      for (std::size_t k = first_set; k < s.set.size(); ++k) {
+        if (s.set[k].rfind(e.pointer() + "=", 0) == 0) {
+          where = AppendPointer("/set", k - first_set);
+        }
+      }
+      if (where.empty() && !integrator.is_null() && e.pointer().rfind(kIntegratorPointer, 0) == 0) {
+        // A bad key or value in the sweep's integrator object.
+        FailAt(doc, "/integrator" + e.pointer().substr(std::string(kIntegratorPointer).size()),
+               e.reason() + " (base '" + b.name + "')");
       }
       if (where.empty() && e.file() != "--set") throw;  // the base itself is at fault
       RethrowOverrideError(e, s.set, doc, where.empty() ? "/set" : where, "base '" + b.name + "'");

@@ -8,6 +8,8 @@
 //   { "description": "...",
 //     "base": "c1-waves" | "my.json" | [..],  // shipped name, or path relative to the sweep file
 //     "set": ["/simulation/duration_s=20"],   // fixed --set overrides of every point (optional)
+//     "integrator": {..} | "scenario",        // optional: default the fast path (erk, see
+//                                             // SweepDefaultIntegrator); "scenario": each base's
 //     "controllers": ["proposed-asmc", ..],   // optional: default each base's own list
 //     "gains": "retuned",                     // optional: default each base's own gain set
 //     "seed": 1, "mode": "grid" | "zip",      // optional: 1, "grid"
@@ -24,7 +26,8 @@
 //         random axes (all random axes must agree; 1 without random axes).
 //   zip:  every axis has the same length n (random: samples); point (b, i) takes the i-th value
 //         of each axis, p = b·n + i.
-// A point's overrides are the sweep's `set`, then "<pointer>=<value>" for each pointer of each
+// A point's overrides are "/simulation/integrator=<the sweep's integrator>" (unless "scenario"),
+// the sweep's `set`, then "<pointer>=<value>" for each pointer of each
 // axis (for "scale": the base's value times the axis value). Its name is "p" + index, zero-padded
 // to at least 4 digits ("p0007"); its runs are named "<base>.<point name>".
 //
@@ -118,7 +121,17 @@ struct SweepDefinition {
   std::vector<SweepAxis> axes;
   std::uint64_t seed = 1;
   SweepMode mode = SweepMode::kGrid;
+  // Which integrator the points run on, in words for the command's output ("the sweep default
+  // (...)", "the sweep file's", "each base's own"); the integrator itself is the first of `set`.
+  std::string integrator_note;
 };
+
+// Where a sweep's integrator goes in every point's scenario.
+inline constexpr const char* kIntegratorPointer = "/simulation/integrator";
+
+// The integrator a sweep runs on unless its file says "integrator": "scenario" or gives one: the
+// fast path (README "Integrator study").
+nlohmann::json SweepDefaultIntegrator();
 
 // Reads and validates a sweep file (every base loads with the `set` overrides, every axis pointer
 // resolves in every base, values of "scale" axes are numbers). Throws InputError.

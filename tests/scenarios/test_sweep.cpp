@@ -175,7 +175,8 @@ TEST_F(SweepFiles, GridIsTheCartesianProductWithTheLastAxisFastest) {
   EXPECT_EQ(points[1].values, (std::vector<json>{0.5, 0.3}));
   EXPECT_EQ(points[3].values, (std::vector<json>{2.0, 0.2}));
   EXPECT_EQ(points[4].overrides,
-            (std::vector<std::string>{"/simulation/duration_s=1", "/plant/payload_mass_kg=2.0",
+            (std::vector<std::string>{"/simulation/integrator=" + SweepDefaultIntegrator().dump(),
+                                      "/simulation/duration_s=1", "/plant/payload_mass_kg=2.0",
                                       "/plant/rope_length_m=0.3"}));
 }
 
@@ -202,6 +203,38 @@ TEST_F(SweepFiles, ATableRecordsBytesAreInTheBaseHash) {
   EXPECT_NE(LoadSweep(sweep).bases.at(0).scenario_hash, before);
 }
 
+TEST_F(SweepFiles, PointsRunOnTheFastPathUnlessTheFileSaysOtherwise) {
+  const std::string axes = R"("axes": [{"pointer": "/plant/payload_mass_kg", "values": [1]}])";
+  const auto load = [&](const std::string& integrator) {
+    return LoadSweep(Write("i.json", R"({"base": "c1-waves", )" + integrator + axes + "}"));
+  };
+  // Default: the fast path, first, so the file's `set` and the axes apply on top of it.
+  SweepDefinition s = load("");
+  ASSERT_FALSE(s.set.empty());
+  EXPECT_EQ(s.set.front(), "/simulation/integrator=" + SweepDefaultIntegrator().dump());
+  EXPECT_EQ(s.bases[0].resolved["simulation"]["integrator"], SweepDefaultIntegrator());
+  EXPECT_NE(s.integrator_note.find("sweep default"), std::string::npos);
+  // "scenario": each base's own (c1-waves: CVODE Adams).
+  s = load(R"("integrator": "scenario", )");
+  EXPECT_TRUE(s.set.empty());
+  EXPECT_EQ(s.bases[0].resolved["simulation"]["integrator"]["method"], "adams");
+  // An object replaces the base's integrator section.
+  s = load(R"("integrator": {"method": "rk4", "rk4_substeps": 2}, )");
+  EXPECT_EQ(s.bases[0].resolved["simulation"]["integrator"],
+            json({{"method", "rk4"}, {"rk4_substeps", 2}}));
+  // Errors name the sweep file and the pointer inside its integrator member.
+  const std::string file =
+      Write("i.json", R"({"base": "c1-waves", "integrator": "fast", )" + axes + "}");
+  EXPECT_EQ(ErrorOf([&] { (void)LoadSweep(file); }),
+            file + R"(:/integrator: expected "scenario" (each base's own integrator) or an )"
+                   "integrator object, got 'fast'");
+  Write("i.json", R"({"base": "c1-waves", "integrator": {"method": "euler"}, )" + axes + "}");
+  EXPECT_EQ(ErrorOf([&] { (void)LoadSweep(file); }),
+            file +
+                ":/integrator/method: expected one of 'adams', 'bdf', 'rk4', 'erk', "
+                "'arkode-erk', got 'euler' (base 'c1-waves')");
+}
+
 TEST_F(SweepFiles, LinspaceEndsExactlyAtStop) {
   const SweepDefinition s = LoadSweep(
       WriteSweep("l.json", R"([{"pointer": "/plant/rope_length_m", "linspace": [0.2, 0.5, 4]}])"));
@@ -218,8 +251,9 @@ TEST_F(SweepFiles, ScaleMultipliesTheBaseValueAtEveryPointer) {
   const std::vector<SweepPoint> points = ExpandSweep(s);
   ASSERT_EQ(points.size(), 2u);
   // c1-waves: roll harmonic 0 amplitude 2.0 deg, pitch harmonic 1 amplitude 0.4 deg.
-  EXPECT_EQ(points[1].overrides[1], "/ship/roll_deg/harmonics/0/amplitude=6.0");
-  EXPECT_EQ(points[1].overrides[2],
+  // overrides[0] is the sweep's integrator, [1] the file's `set`.
+  EXPECT_EQ(points[1].overrides[2], "/ship/roll_deg/harmonics/0/amplitude=6.0");
+  EXPECT_EQ(points[1].overrides[3],
             "/ship/pitch_deg/harmonics/1/amplitude=" + json(0.4 * 3).dump());
   EXPECT_EQ(points[1].values[0], json(3));
 }
