@@ -1,11 +1,17 @@
-# Google Benchmark kernels (control-law steps, plant RHS, model matrices).
+# What the benchmarks and the integrator study share: harsh.json and the gain sets loaded through
+# the io layer, and the integrator candidates as JSON (harsh_setup.hpp).
+add_library(cranebench_bench_support STATIC harsh_setup.cpp)
+target_link_libraries(cranebench_bench_support PUBLIC cranebench_io PRIVATE cranebench_options)
+
+# Google Benchmark kernels (control-law steps, plant RHS, model matrices, whole runs).
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
 if(BENCH_SOURCES)
   add_executable(cranebench_bench ${BENCH_SOURCES})
-  target_link_libraries(cranebench_bench PRIVATE cranebench_controllers benchmark::benchmark
+  target_link_libraries(cranebench_bench PRIVATE cranebench_bench_support benchmark::benchmark
                         benchmark::benchmark_main cranebench_options)
 endif()
 
-# Accuracy/cost study of the integrator choices (README "ReInit decision").
+# Accuracy/cost study of the integrator choices (README "ReInit decision", bench/README.md).
 add_executable(cranebench_integrator_study integrator_study.cpp)
-target_link_libraries(cranebench_integrator_study PRIVATE cranebench_controllers cranebench_options)
+target_link_libraries(cranebench_integrator_study PRIVATE cranebench_bench_support CLI11::CLI11
+                      cranebench_options)

@@ -1,14 +1,17 @@
 // Google Benchmark kernels of SPEC §11: the control-law step against the 1 ms sample period (goal
 // ≤ 1 µs per step on the 2-core target machine), the pieces it is made of, the plant right-hand
-// side, and one simulated second of the whole closed loop. bench/README.md lists what each one
-// measures and the numbers measured.
+// side, one simulated second of the whole closed loop, and whole 100 s runs per law, gain set and
+// integrator. bench/README.md lists what each one measures and the numbers measured.
 //
-// Inputs: a ring of kRingSize realistic states, recorded once per process from a real closed loop
-// on the harsh conditions of bench/integrator_study.cpp (true payload 1.4 kg, rope 0.2 m, Sea
-// State 3 ship, q0 = [x, y, δ, θ] = [0.3, 0, 0.25, −0.45], `paper-saturated` gains: u_max = 50 N,
-// K* ≥ 0; 10 s at T_s = 1 ms, default integrator). Every iteration takes the next entry of the
-// ring, so no input is constant and no work can be hoisted out of the timed loop; every output goes
-// through benchmark::DoNotOptimize.
+// Every configuration is scenarios/harsh.json (true payload 1.4 kg, rope 0.2 m, Sea State 3 ship,
+// large initial swing, impact at 50 s) with a shipped gain set, loaded through the project's own
+// loader (bench/harsh_setup.hpp), so nothing here restates the scenario's numbers.
+//
+// Inputs of the kernels: a ring of kRingSize realistic states, recorded once per process from a
+// real closed loop on harsh.json with `paper-saturated` gains (u_max = 50 N, K* ≥ 0), shortened to
+// 10 s, the scenario's integrator. Every iteration takes the next entry of the ring, so no input is
+// constant and no work can be hoisted out of the timed loop; every output goes through
+// benchmark::DoNotOptimize.
 //
 // Each law's ring is recorded under that law and carries the controller memory (K*, ∫σ) the law
 // held at that sample. The memory is rebuilt by replaying the law over the whole record, and the
@@ -19,7 +22,8 @@
 // Counters: time_per_step (per control step / plant evaluation / closed-loop sample; printed as
 // e.g. "325ns"), items/s (the same as a rate), allocs_per_step (C++ operator new calls per step
 // inside the timed loop: SPEC §11 wants none in the control kernel) and, for the closed loop,
-// allocs_per_run and rhs_per_step. malloc called from C code (CVODE) is not counted.
+// allocs_per_run and rhs_per_step (BM_ClosedLoopSecond) or rhs_per_sample and steps_per_sample
+// (BM_Run100s). malloc called from C code (CVODE) is not counted.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -29,9 +33,14 @@
 #include <cstdint>
 #include <cstdlib>
 #include <new>
+#include <optional>
 #include <string>
+#include <utility>
 #include <vector>
 
+#include <nlohmann/json.hpp>
+
+#include "bench/harsh_setup.hpp"
 #include "controllers/closed_loop.hpp"
 #include "controllers/controller.hpp"
 #include "controllers/reference.hpp"
@@ -98,39 +107,31 @@ class StoreSamples : public SampleSink {
   std::vector<SampleRecord> samples_;
 };
 
-CraneParameters HarshTruth() {
-  CraneParameters truth;
-  truth.payload_mass_kg = 1.4;
-  truth.rope_length_m = 0.2;
-  return truth;
-}
-
-// The impact of bench/integrator_study.cpp at 50 s: outside the recorded 10 s, but it keeps the
-// pulse bookkeeping of Plant::Derivative in the measured cost.
-Disturbances HarshDisturbances() {
-  Disturbances d;
-  PayloadForcePulse impact;
-  impact.start_s = 50.0;
-  impact.duration_s = 0.1;
-  impact.peak = Vec3(6.0, -6.0, 0.0);
-  d.payload_pulses.push_back(impact);
-  return d;
-}
-
-// `paper-saturated`: (37)/(39) with an actuator limit of 50 N and the floor K* ≥ 0 (SPEC §5).
-ControllerGains PaperSaturatedGains() {
-  ControllerGains g;
-  g.force_limit_N = 50.0;
-  g.k_star_min_N = 0.0;
-  g.Validate();
-  return g;
+// The fixture's scenario: scenarios/harsh.json with `paper-saturated` gains, shortened to the
+// record. Loaded through the project's loader, so the rings follow the shipped files.
+bench::HarshRequest RecordRequest() {
+  bench::HarshRequest request;
+  request.gains = "paper-saturated";
+  request.duration_s = kRecordDuration_s;
+  return request;
 }
 
 class Fixture {
  public:
-  Fixture()
-      : plant_(HarshTruth(), ShipMotion::SeaState3(), HarshDisturbances()),
-        gains_(PaperSaturatedGains()) {
+  Fixture() {
+    try {
+      setup_ = bench::LoadHarsh(RecordRequest());
+    } catch (const std::exception& e) {
+      // Every benchmark that needs the fixture skips with this message.
+      const std::string error = std::string("cannot load scenarios/harsh.json: ") + e.what();
+      for (ControllerRing& r : rings_) r.error = error;
+      return;
+    }
+    // The controller's gains as the closed loop holds them (nominal model and T_s from the
+    // scenario); they do not depend on the law.
+    const ClosedLoopProblem problem = setup_.Problem(ControlLaw::kPassive);
+    gains_ = problem.gains;
+    reference_ = problem.reference;
     for (std::size_t i = 0; i < kLaws.size(); ++i) rings_[i] = Record(kLaws[i]);
     // The model-level kernels run on the states of the proposed law (the paper's own).
     const ControllerRing& base = ring(ControlLaw::kProposedAsmc);
@@ -144,19 +145,8 @@ class Fixture {
     }
   }
 
-  ClosedLoopProblem Problem(ControlLaw law, double duration_s) const {
-    ClosedLoopProblem p;
-    p.plant = &plant_;
-    p.law = law;
-    p.gains = gains_;
-    p.reference = reference_;
-    p.simulation.duration_s = duration_s;
-    p.initial_state << 0.3, 0.0, 0.25, -0.45, 0.0, 0.0, 0.0, 0.0;
-    return p;
-  }
-
   const ControllerRing& ring(ControlLaw law) const { return rings_[static_cast<std::size_t>(law)]; }
-  const Plant& plant() const { return plant_; }
+  const Plant& plant() const { return *setup_.plant; }
   const ControllerGains& gains() const { return gains_; }
   const ReferenceSettings& reference() const { return reference_; }
   const std::vector<CraneModel>& models() const { return models_; }
@@ -166,7 +156,7 @@ class Fixture {
   ControllerRing Record(ControlLaw law) const {
     ControllerRing ring;
     const std::string name(ControlLawName(law));
-    const ClosedLoopProblem problem = Problem(law, kRecordDuration_s);
+    const ClosedLoopProblem problem = setup_.Problem(law);
     const std::size_t expected =
         static_cast<std::size_t>(std::lround(kRecordDuration_s / gains_.sample_period_s)) + 1;
     StoreSamples sink(expected);
@@ -209,9 +199,9 @@ class Fixture {
     return ring;
   }
 
-  Plant plant_;
+  bench::HarshSetup setup_;
   ControllerGains gains_;
-  ReferenceSettings reference_;  // the default circle (35)
+  ReferenceSettings reference_;  // harsh.json's circle (35)
   std::array<ControllerRing, kLaws.size()> rings_;
   std::vector<CraneModel> models_;  // nominal model at each state of the proposed-asmc ring
   std::vector<DecoupledModel> decoupled_;
@@ -374,34 +364,98 @@ void BM_ShipSample(benchmark::State& state) {
   ReportKernel(state, OperatorNewCalls() - new_calls);
 }
 
-// One simulated second (samples t = 0 … 1 s, the saturated transient) of the closed loop from the
-// harsh initial state: integrator set-up, plant observation, controller and integration, no sink.
-void BM_ClosedLoopSecond(benchmark::State& state, ControlLaw law, bool rk4) {
-  ClosedLoopProblem problem = GetFixture().Problem(law, 1.0);
-  if (rk4) {
-    problem.simulation.integrator.method = IntegrationMethod::kRk4;
-    problem.simulation.integrator.rk4_substeps = 1;
+// Whole closed-loop runs, loaded from harsh.json (outside the timed loop) with `request`'s gains,
+// duration and integrator. No sink: what is timed is the simulation itself (integrator set-up,
+// plant observation, controller, integration), not a recorder.
+struct WholeRunTotals {
+  long samples = 0;
+  long steps = 0;
+  long rhs_evaluations = 0;
+  long operator_new_calls = 0;
+  bool ok = false;  // false: the benchmark was skipped with an error
+};
+
+WholeRunTotals TimeWholeRuns(benchmark::State& state, const bench::HarshRequest& request,
+                             ControlLaw law) {
+  WholeRunTotals totals;
+  ClosedLoopProblem problem;
+  std::optional<bench::HarshSetup> setup;
+  try {
+    bench::HarshAttempt attempt = bench::TryLoadHarsh(request);
+    if (!attempt.setup) {
+      state.SkipWithError(("unavailable: " + attempt.unavailable).c_str());
+      return totals;
+    }
+    setup = std::move(attempt.setup);
+    problem = setup->Problem(law);
+  } catch (const std::exception& e) {
+    state.SkipWithError((std::string("set-up failed: ") + e.what()).c_str());
+    return totals;
   }
   const long new_calls = OperatorNewCalls();
-  long samples = 0;
-  long rhs_evaluations = 0;
   for (auto _ : state) {
     const RunOutcome outcome = RunClosedLoop(problem, nullptr);
     if (outcome.status != RunStatus::kOk) {
       state.SkipWithError(("closed loop failed: " + outcome.reason).c_str());
-      return;
+      return totals;
     }
-    samples += outcome.samples;
-    rhs_evaluations += outcome.solver.rhs_evaluations;
+    totals.samples += outcome.samples;
+    totals.steps += outcome.solver.steps;
+    totals.rhs_evaluations += outcome.solver.rhs_evaluations;
     benchmark::DoNotOptimize(outcome);
   }
-  const long run_new_calls = OperatorNewCalls() - new_calls;  // before the counters allocate
-  const double n = static_cast<double>(samples);
+  totals.operator_new_calls = OperatorNewCalls() - new_calls;  // before the counters allocate
+  totals.ok = true;
+  return totals;
+}
+
+// Set-up allocations of a run (delay line, integrator); none per sample.
+void ReportAllocsPerRun(benchmark::State& state, const WholeRunTotals& totals) {
+  state.counters["allocs_per_run"] = benchmark::Counter(
+      static_cast<double>(totals.operator_new_calls), benchmark::Counter::kAvgIterations);
+}
+
+// One simulated second (samples t = 0 … 1 s, the saturated transient) of the closed loop from the
+// harsh initial state, with the scenario's integrator (`adams`) or `integrator`.
+void BM_ClosedLoopSecond(benchmark::State& state, ControlLaw law, nlohmann::json integrator) {
+  bench::HarshRequest request = RecordRequest();
+  request.duration_s = 1.0;
+  request.integrator = std::move(integrator);
+  const WholeRunTotals totals = TimeWholeRuns(state, request, law);
+  if (!totals.ok) return;
+  const double n = static_cast<double>(totals.samples);
   ReportPerStep(state, n);
-  // Set-up allocations of a run (delay line, integrator); none per sample.
-  state.counters["allocs_per_run"] =
-      benchmark::Counter(static_cast<double>(run_new_calls), benchmark::Counter::kAvgIterations);
-  state.counters["rhs_per_step"] = benchmark::Counter(static_cast<double>(rhs_evaluations) / n);
+  ReportAllocsPerRun(state, totals);
+  state.counters["rhs_per_step"] = benchmark::Counter(static_cast<double>(totals.rhs_evaluations) / n);
+}
+
+// A whole 100 s harsh run (the SPEC §11 "100 s scenario" target): CPU time per run, and the
+// integrator's work per sample period (counts / (samples − 1)).
+void BM_Run100s(benchmark::State& state, ControlLaw law, bench::HarshRequest request) {
+  const WholeRunTotals totals = TimeWholeRuns(state, request, law);
+  if (!totals.ok) return;
+  ReportAllocsPerRun(state, totals);
+  // Every iteration is one identical run (deterministic), so the totals divide by the totals.
+  state.counters["steps_per_sample"] =
+      benchmark::Counter(bench::PerSamplePeriod(totals.steps, totals.samples));
+  state.counters["rhs_per_sample"] =
+      benchmark::Counter(bench::PerSamplePeriod(totals.rhs_evaluations, totals.samples));
+}
+
+// The methods of BM_Run100s: the scenario's own integrator (CVODE Adams, rtol 1e-8, atol 1e-10, no
+// ReInit), RK4 with one step per sample, and the two explicit embedded pairs at the study's rtol
+// 1e-6 (skipped as unavailable until the loader knows them).
+struct WholeRunMethod {
+  const char* name;
+  nlohmann::json integrator;  // null: the scenario's own
+};
+
+std::vector<WholeRunMethod> WholeRunMethods() {
+  return {{"adams", nullptr},
+          {"rk4x1", bench::Rk4Integrator(1)},
+          {"erk-bs32", bench::ExplicitRkIntegrator("erk", bench::kBogackiShampine32, 1e-6)},
+          {"arkode-erk-bs32",
+           bench::ExplicitRkIntegrator("arkode-erk", bench::kBogackiShampine32, 1e-6)}};
 }
 
 [[maybe_unused]] const bool kRegistered = [] {
@@ -420,12 +474,31 @@ void BM_ClosedLoopSecond(benchmark::State& state, ControlLaw law, bool rk4) {
   benchmark::RegisterBenchmark("BM_SlidingTerms", BM_SlidingTerms)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("BM_PlantRhs", BM_PlantRhs)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("BM_ShipSample", BM_ShipSample)->Unit(benchmark::kNanosecond);
-  for (bool rk4 : {false, true}) {
+  for (const WholeRunMethod& method : std::vector<WholeRunMethod>{
+           {"adams", nullptr}, {"rk4x1", bench::Rk4Integrator(1)}}) {
     for (ControlLaw law : kLaws) {
       const std::string name =
-          "BM_ClosedLoopSecond/" + std::string(ControlLawName(law)) + (rk4 ? "/rk4x1" : "/adams");
-      benchmark::RegisterBenchmark(name.c_str(), BM_ClosedLoopSecond, law, rk4)
+          "BM_ClosedLoopSecond/" + std::string(ControlLawName(law)) + "/" + method.name;
+      benchmark::RegisterBenchmark(name.c_str(), BM_ClosedLoopSecond, law, method.integrator)
           ->Unit(benchmark::kMillisecond);
+    }
+  }
+  // One iteration per repetition: a run takes 0.2–3 s of CPU, and every run is the same
+  // deterministic computation; --benchmark_repetitions gives the spread.
+  for (const char* gains : {"paper-saturated", "retuned"}) {
+    for (ControlLaw law : kLaws) {
+      if (law == ControlLaw::kPassive) continue;  // the three sliding-mode laws
+      for (const WholeRunMethod& method : WholeRunMethods()) {
+        bench::HarshRequest request;
+        request.gains = gains;
+        request.duration_s = 100.0;
+        request.integrator = method.integrator;
+        const std::string name = "BM_Run100s/" + std::string(ControlLawName(law)) + "/" + gains +
+                                 "/" + method.name;
+        benchmark::RegisterBenchmark(name.c_str(), BM_Run100s, law, request)
+            ->Unit(benchmark::kMillisecond)
+            ->Iterations(1);
+      }
     }
   }
   return true;
