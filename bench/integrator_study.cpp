@@ -1,106 +1,593 @@
-// Integrator study: accuracy and cost of the integration choices on the closed loop, for the
-// README's "ReInit decision". For each law on the harsh conditions (paper-saturated gains), each
-// setting is compared with a reference run at rtol 1e-12 (no ReInit, Adams): max |Δδ|, |Δθ| over
-// the run, wall time, steps and RHS evaluations per sample.
+// Integrator study: cost and accuracy of every integrator candidate on the closed loop, the data
+// that decides the default integrator (bench/README.md, "Integrator study"; README.md, "Integrator:
+// the ReInit decision").
 //
-//   cranebench_integrator_study [duration_s]
-#include <chrono>
+//   cranebench_integrator_study [--duration S] [--out results/integrator_study.csv] [--repeat N]
+//                               [--gains NAME]... [--filter TEXT]
+//
+// For each gain set (paper-saturated, retuned) and each law (the three sliding-mode laws, and
+// passive as a control), on scenarios/harsh.json loaded through the project's loader:
+//   - a reference run at CVODE Adams rtol 1e-12, atol 1e-14;
+//   - per candidate (a JSON object for /simulation/integrator, bench/harsh_setup.hpp), one recorded
+//     run for accuracy and --repeat unrecorded runs for cost;
+//   - cost: CPU seconds per 100 s run (median of the --repeat runs, CPU time of this thread, so
+//     other processes on the machine only disturb it through shared caches and frequency), steps
+//     and RHS evaluations per sample period;
+//   - accuracy against the reference: max |Δδ| and max |Δθ| over every 1 kHz sample, and the
+//     relative change of every swing metric of ListMetrics (the w<i>.* window metrics: peak and
+//     RMS swing, decay τ, every t_red); a metric that is null ("never") in one run and finite in
+//     the other is a mismatch, reported by name, and makes the maximum relative change infinite.
+// A candidate that today's loader refuses (a method or key of a branch not merged yet) is reported
+// as "unavailable (reason)" and skipped.
+#include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
-#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <exception>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <map>
+#include <optional>
+#include <set>
+#include <sstream>
 #include <string>
+#include <thread>
 #include <vector>
 
-#include "controllers/closed_loop.hpp"
+#include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
+#include <sys/utsname.h>
 
-using namespace cranebench;
+#include "bench/harsh_setup.hpp"
+#include "core/metrics.hpp"
+#include "scenarios/src/atomic_file.hpp"
+#include "scenarios/src/run_trace.hpp"
 
+namespace cranebench::bench {
 namespace {
 
-struct Recorder : SampleSink {
-  std::vector<double> delta, theta;
-  void OnSample(const SampleRecord& r) override {
-    delta.push_back(r.q[kDelta]);
-    theta.push_back(r.q[kTheta]);
-  }
-};
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
-struct Setting {
+struct Candidate {
   std::string name;
-  IntegratorSettings s;
+  std::string family;  // the plot's marker group
+  nlohmann::json integrator;
 };
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  const double duration = argc > 1 ? std::atof(argv[1]) : 100.0;
-  CraneParameters truth;
-  truth.payload_mass_kg = 1.4;
-  truth.rope_length_m = 0.2;
-  Disturbances d;
-  PayloadForcePulse impact;
-  impact.start_s = 50.0;
-  impact.duration_s = 0.1;
-  impact.peak = Vec3(6.0, -6.0, 0.0);
-  d.payload_pulses.push_back(impact);
-  const Plant plant(truth, ShipMotion::SeaState3(), d);
-
-  auto adams = [](double rtol, bool reinit, int max_order = 0) {
-    IntegratorSettings s;
-    s.relative_tolerance = rtol;
-    s.absolute_tolerance = rtol * 1e-2;
-    s.reinit_on_input_change = reinit;
-    s.max_order = max_order;
-    return s;
-  };
-  std::vector<Setting> settings = {
-      {"adams rtol1e-6", adams(1e-6, false)},
-      {"adams rtol1e-6 reinit", adams(1e-6, true)},
-      {"adams rtol1e-8", adams(1e-8, false)},
-      {"adams rtol1e-8 reinit", adams(1e-8, true)},
-      {"adams rtol1e-6 maxord2", adams(1e-6, false, 2)},
-      {"adams rtol1e-8 maxord2", adams(1e-8, false, 2)},
-  };
-  IntegratorSettings bdf = adams(1e-6, false);
-  bdf.method = IntegrationMethod::kBdf;
-  settings.push_back({"bdf rtol1e-6", bdf});
-  for (int sub : {1, 2}) {
-    IntegratorSettings rk4;
-    rk4.method = IntegrationMethod::kRk4;
-    rk4.rk4_substeps = sub;
-    settings.push_back({"rk4 x" + std::to_string(sub), rk4});
+// The candidates of the brief, in the order of the table. The ReInit variants run at the
+// scenario's rtol 1e-8; initial_step_s = 0 and max_order = 0 leave the key out (CVODE's own
+// estimate / order cap).
+std::vector<Candidate> Candidates() {
+  std::vector<Candidate> c;
+  const std::vector<std::pair<const char*, double>> adams_rtols = {
+      {"1e-5", 1e-5}, {"1e-6", 1e-6}, {"1e-7", 1e-7}, {"1e-8", 1e-8}, {"1e-10", 1e-10}};
+  for (const auto& [label, rtol] : adams_rtols) {
+    c.push_back({std::string("adams rtol=") + label, "adams", AdamsIntegrator(rtol)});
   }
-
-  std::printf("%-18s %-24s %10s %10s %9s %9s\n", "law", "setting", "max|dq_u|", "wall[s]",
-              "steps/smp", "rhs/smp");
-  for (ControlLaw law : {ControlLaw::kPassive, ControlLaw::kNgoHongSmc, ControlLaw::kZhuKhayatiAsmc,
-                         ControlLaw::kProposedAsmc}) {
-    ClosedLoopProblem p;
-    p.plant = &plant;
-    p.law = law;
-    p.gains.force_limit_N = 50.0;
-    p.gains.k_star_min_N = 0.0;
-    p.simulation.duration_s = duration;
-    p.initial_state << 0.3, 0.0, 0.25, -0.45, 0, 0, 0, 0;
-    p.simulation.integrator = adams(1e-12, false);
-    Recorder ref;
-    RunClosedLoop(p, &ref);
-    for (const Setting& s : settings) {
-      p.simulation.integrator = s.s;
-      Recorder rec;
-      const RunOutcome o = RunClosedLoop(p, &rec);
-      double err = 0.0;
-      for (std::size_t i = 0; i < std::min(rec.delta.size(), ref.delta.size()); ++i) {
-        err = std::max(
-            {err, std::abs(rec.delta[i] - ref.delta[i]), std::abs(rec.theta[i] - ref.theta[i])});
-      }
-      const double n = static_cast<double>(o.samples);
-      std::printf("%-18s %-24s %10.2e %10.3f %9.2f %9.2f%s\n",
-                  std::string(ControlLawName(law)).c_str(), s.name.c_str(), err, o.wall_time_s,
-                  static_cast<double>(o.solver.steps) / n,
-                  static_cast<double>(o.solver.rhs_evaluations) / n,
-                  o.status == RunStatus::kOk ? "" : "  FAILED");
+  c.push_back({"adams-reinit rtol=1e-6", "adams-reinit", AdamsReinitIntegrator(1e-6, 0.0, 0)});
+  const std::vector<std::pair<const char*, double>> initial_steps = {
+      {"", 0.0}, {" h0=1e-4", 1e-4}, {" h0=1e-3", 1e-3}};
+  for (const auto& [h0_label, h0] : initial_steps) {
+    for (int max_order : {0, 2, 3}) {
+      const std::string order_label =
+          max_order > 0 ? " maxord=" + std::to_string(max_order) : std::string();
+      c.push_back({"adams-reinit rtol=1e-8" + std::string(h0_label) + order_label, "adams-reinit",
+                   AdamsReinitIntegrator(1e-8, h0, max_order)});
     }
   }
+  c.push_back({"bdf rtol=1e-6", "bdf", BdfIntegrator(1e-6)});
+  c.push_back({"bdf rtol=1e-8", "bdf", BdfIntegrator(1e-8)});
+  const std::vector<std::pair<const char*, const char*>> tableaus = {{"bs32", kBogackiShampine32},
+                                                                     {"dp54", kDormandPrince54}};
+  for (const auto& [short_name, tableau] : tableaus) {
+    c.push_back({std::string("arkode-erk ") + short_name + " rtol=1e-6", "arkode-erk",
+                 ExplicitRkIntegrator("arkode-erk", tableau, 1e-6)});
+  }
+  for (const auto& [short_name, tableau] : tableaus) {
+    for (const auto& [label, rtol] : {std::pair{"1e-6", 1e-6}, std::pair{"1e-8", 1e-8}}) {
+      c.push_back({std::string("erk ") + short_name + " rtol=" + label, "erk",
+                   ExplicitRkIntegrator("erk", tableau, rtol)});
+    }
+  }
+  for (int substeps : {1, 2}) {
+    c.push_back({"rk4 x" + std::to_string(substeps), "rk4", Rk4Integrator(substeps)});
+  }
+  return c;
+}
+
+bool IsAdaptive(ControlLaw law) {
+  return law == ControlLaw::kZhuKhayatiAsmc || law == ControlLaw::kProposedAsmc;
+}
+
+// The project's metrics recorder (full rate, no trace) plus δ and θ of every sample, for max |Δδ|,
+// |Δθ|, and a hash of their bits, to tell when two candidates computed exactly the same run.
+class StudySink : public SampleSink {
+ public:
+  StudySink(long expected_samples, bool adaptive) : recorder_(0, expected_samples, adaptive) {
+    delta_.reserve(static_cast<std::size_t>(expected_samples));
+    theta_.reserve(static_cast<std::size_t>(expected_samples));
+  }
+  void OnSample(const SampleRecord& r) override {
+    recorder_.OnSample(r);
+    delta_.push_back(r.q[kDelta]);
+    theta_.push_back(r.q[kTheta]);
+    Mix(r.q[kDelta]);
+    Mix(r.q[kTheta]);
+  }
+  const RunRecorder& recorder() const { return recorder_; }
+  const std::vector<double>& delta() const { return delta_; }
+  const std::vector<double>& theta() const { return theta_; }
+  std::uint64_t hash() const { return hash_; }
+
+ private:
+  void Mix(double v) {  // FNV-1a over the bytes of the double
+    unsigned char bytes[sizeof v];
+    std::memcpy(bytes, &v, sizeof v);
+    for (unsigned char b : bytes) hash_ = (hash_ ^ b) * 1099511628211ULL;
+  }
+  RunRecorder recorder_;
+  std::vector<double> delta_, theta_;
+  std::uint64_t hash_ = 1469598103934665603ULL;
+};
+
+// One recorded run with its metrics.
+struct RecordedRun {
+  RunOutcome outcome;
+  std::unique_ptr<StudySink> sink;
+  std::vector<NamedMetric> metrics;
+};
+
+RecordedRun RecordRun(const HarshSetup& setup, ControlLaw law) {
+  RecordedRun run;
+  const ClosedLoopProblem problem = setup.Problem(law);
+  const long expected =
+      std::lround(setup.scenario.simulation.duration_s / setup.scenario.sample_period_s) + 1;
+  run.sink = std::make_unique<StudySink>(expected, IsAdaptive(law));
+  run.outcome = RunClosedLoop(problem, run.sink.get());
+  const double end = run.outcome.status == RunStatus::kOk ? setup.scenario.simulation.duration_s
+                                                          : run.outcome.failure_time_s;
+  run.metrics =
+      ListMetrics(run.sink->recorder().ComputeMetrics(setup.scenario.window_starts_s, end));
+  return run;
+}
+
+// The window metrics of ListMetrics ("w<i>.<metric>") are the swing metrics; their start and end
+// times are not results.
+bool IsSwingMetric(const std::string& name) {
+  if (name.empty() || name[0] != 'w') return false;
+  const std::size_t dot = name.find('.');
+  if (dot == std::string::npos) return false;
+  const std::string metric = name.substr(dot + 1);
+  return metric != "start_s" && metric != "end_s";
+}
+
+// |a − r| / |r|; equal values (including 0 = 0) are 0, any change from r = 0 is infinite. nullopt
+// when exactly one of the two is null or non-finite (a mismatch); both null: 0 (both "never").
+std::optional<double> RelativeChange(const std::optional<double>& a,
+                                     const std::optional<double>& r) {
+  const bool fa = a && std::isfinite(*a);
+  const bool fr = r && std::isfinite(*r);
+  if (!fa && !fr) return 0.0;
+  if (fa != fr) return std::nullopt;
+  if (*a == *r) return 0.0;
+  if (*r == 0.0) return kInf;
+  return std::abs(*a - *r) / std::abs(*r);
+}
+
+struct Row {
+  std::string law, gains, candidate, family, integrator_json;
+  std::string status;  // ok, failed, unavailable, reference-failed, nondeterministic
+  std::string reason;
+  double load_1min = 0.0;
+  int repeats = 0;
+  std::vector<double> cpu_s;  // per unrecorded run
+  std::vector<double> wall_s;
+  long samples = 0;
+  SolverStats solver;
+  std::optional<long> rejected_steps;  // when SolverStats has the field (a later branch)
+  double max_d_delta = 0.0, max_d_theta = 0.0;
+  std::map<std::string, std::optional<double>> rel_swing;  // nullopt: mismatch
+  std::vector<std::string> mismatches;
+  double max_rel_swing_comparable = 0.0;  // over the metrics both runs have
+  double max_rel_other = 0.0;             // the non-swing metrics (tracking, force, gains)
+  std::string identical_to;
+  double duration_s = 0.0;
+};
+
+// SolverStats::rejected_steps exists only once the explicit-RK branch is merged.
+template <typename Stats>
+std::optional<long> RejectedSteps(const Stats& s) {
+  if constexpr (requires { s.rejected_steps; }) {
+    return static_cast<long>(s.rejected_steps);
+  } else {
+    return std::nullopt;
+  }
+}
+
+double Median(std::vector<double> v) {
+  if (v.empty()) return std::nan("");
+  std::sort(v.begin(), v.end());
+  const std::size_t n = v.size();
+  return n % 2 == 1 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
+}
+
+double Max(const std::vector<double>& v) {
+  return v.empty() ? std::nan("") : *std::max_element(v.begin(), v.end());
+}
+double Min(const std::vector<double>& v) {
+  return v.empty() ? std::nan("") : *std::min_element(v.begin(), v.end());
+}
+
+double MaxRelSwing(const Row& r) {
+  return r.mismatches.empty() ? r.max_rel_swing_comparable : kInf;
+}
+
+double CpuPer100s(const Row& r) {
+  return Median(r.cpu_s) * 100.0 / r.duration_s;
+}
+
+// /proc/loadavg's 1-minute figure; NaN (and a note on stderr once) if it cannot be read.
+double LoadAverage1() {
+  std::ifstream f("/proc/loadavg");
+  double load = std::nan("");
+  if (!(f >> load)) {
+    static bool warned = false;
+    if (!warned) std::fprintf(stderr, "integrator_study: cannot read /proc/loadavg\n");
+    warned = true;
+  }
+  return load;
+}
+
+std::string LoadAverageLine() {
+  std::ifstream f("/proc/loadavg");
+  std::string line;
+  if (!std::getline(f, line)) return "unknown (cannot read /proc/loadavg)";
+  return line;
+}
+
+std::string Machine() {
+  std::string model = "unknown CPU";
+  std::ifstream f("/proc/cpuinfo");
+  for (std::string line; std::getline(f, line);) {
+    if (line.rfind("model name", 0) == 0) {
+      const std::size_t colon = line.find(':');
+      if (colon != std::string::npos) model = line.substr(colon + 2);
+      break;
+    }
+  }
+  utsname u{};
+  const std::string kernel =
+      uname(&u) == 0 ? std::string(u.sysname) + " " + u.release : std::string("unknown kernel");
+  return model + ", " + std::to_string(std::thread::hardware_concurrency()) + " CPUs, " + kernel;
+}
+
+// The source tree's revision (the tree this binary was configured from; a binary built from an
+// older commit of the same tree would be misnamed, so the study should be run right after a build).
+std::string SourceRevision() {
+  const std::string command =
+      std::string("git -C '") + CRANEBENCH_SOURCE_DIR + "' describe --always --dirty 2>/dev/null";
+  FILE* p = popen(command.c_str(), "r");
+  if (p == nullptr) return "unknown";
+  char buf[128] = {};
+  std::string out;
+  while (std::fgets(buf, sizeof buf, p) != nullptr) out += buf;
+  const int status = pclose(p);
+  while (!out.empty() && (out.back() == '\n' || out.back() == '\r')) out.pop_back();
+  return status == 0 && !out.empty() ? out : "unknown (not a git checkout)";
+}
+
+std::string UtcNow() {
+  const std::time_t now = std::time(nullptr);
+  std::tm tm{};
+  char buf[32] = "unknown";
+  if (gmtime_r(&now, &tm) != nullptr) std::strftime(buf, sizeof buf, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+std::string Num(double v, const char* format = "%.6g") {
+  if (std::isnan(v)) return "";
+  if (std::isinf(v)) return v > 0 ? "inf" : "-inf";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, format, v);
+  return buf;
+}
+
+// RFC 4180 quoting, as the io layer's metrics.csv writer does (its helper is private to batch.cpp).
+std::string CsvField(const std::string& s) {
+  if (s.find_first_of(",\"\n") == std::string::npos) return s;
+  std::string out = "\"";
+  for (char ch : s) {
+    if (ch == '"') out += '"';
+    out += ch;
+  }
+  return out + "\"";
+}
+
+struct Options {
+  double duration_s = 100.0;
+  std::string out;
+  int repeat = 3;
+  std::vector<std::string> gains = {"paper-saturated", "retuned"};
+  std::string filter;
+};
+
+// Fills the accuracy fields of `row` from the recorded run and the reference.
+void CompareWithReference(const RecordedRun& run, const RecordedRun& ref, Row* row) {
+  const std::vector<double>& d = run.sink->delta();
+  const std::vector<double>& t = run.sink->theta();
+  const std::size_t n = std::min(d.size(), ref.sink->delta().size());
+  for (std::size_t i = 0; i < n; ++i) {
+    row->max_d_delta = std::max(row->max_d_delta, std::abs(d[i] - ref.sink->delta()[i]));
+    row->max_d_theta = std::max(row->max_d_theta, std::abs(t[i] - ref.sink->theta()[i]));
+  }
+  std::map<std::string, std::optional<double>> ref_values;
+  for (const NamedMetric& m : ref.metrics) ref_values[m.name] = m.value;
+  std::set<std::string> seen;
+  for (const NamedMetric& m : run.metrics) {
+    seen.insert(m.name);
+    const auto it = ref_values.find(m.name);
+    // A window the reference has not (it failed earlier) is a mismatch of each of its metrics.
+    const std::optional<double> r = it == ref_values.end() ? std::nullopt : it->second;
+    const std::optional<double> change = RelativeChange(m.value, r);
+    if (IsSwingMetric(m.name)) {
+      row->rel_swing[m.name] = change;
+      if (!change) {
+        row->mismatches.push_back(m.name);
+      } else {
+        row->max_rel_swing_comparable = std::max(row->max_rel_swing_comparable, *change);
+      }
+    } else if (m.name.rfind("w", 0) != 0) {
+      row->max_rel_other = std::max(row->max_rel_other, change.value_or(kInf));
+    }
+  }
+  for (const auto& [name, value] : ref_values) {
+    if (seen.count(name) == 0 && IsSwingMetric(name)) {
+      row->rel_swing[name] = std::nullopt;
+      row->mismatches.push_back(name);
+    }
+  }
+}
+
+void PrintHeader() {
+  std::printf("%-16s %-15s %-40s %9s %9s %9s %10s %10s %10s  %s\n", "law", "gains", "candidate",
+              "cpu_s/100s", "steps/smp", "rhs/smp", "max|dδ|", "max|dθ|", "max_rel_sw", "notes");
+}
+
+void PrintRow(const Row& r) {
+  std::string notes;
+  if (r.status != "ok") notes = r.status + (r.reason.empty() ? "" : " (" + r.reason + ")");
+  if (!r.mismatches.empty()) {
+    notes += (notes.empty() ? "" : "; ") + std::string("mismatch (null vs finite):");
+    for (const std::string& m : r.mismatches) notes += " " + m;
+  }
+  if (!r.identical_to.empty()) {
+    notes += std::string(notes.empty() ? "" : "; ") + "identical to " + r.identical_to;
+  }
+  if (r.status == "unavailable" || r.status == "reference-failed") {
+    std::printf("%-16s %-15s %-40s %9s %9s %9s %10s %10s %10s  %s\n", r.law.c_str(),
+                r.gains.c_str(), r.candidate.c_str(), "-", "-", "-", "-", "-", "-", notes.c_str());
+  } else {
+    const bool accuracy = r.status == "ok";
+    std::printf("%-16s %-15s %-40s %9.3f %9.2f %9.2f %10s %10s %10s  %s\n", r.law.c_str(),
+                r.gains.c_str(), r.candidate.c_str(), CpuPer100s(r),
+                PerSamplePeriod(r.solver.steps, r.samples),
+                PerSamplePeriod(r.solver.rhs_evaluations, r.samples),
+                accuracy ? Num(r.max_d_delta, "%.2e").c_str() : "-",
+                accuracy ? Num(r.max_d_theta, "%.2e").c_str() : "-",
+                accuracy ? Num(MaxRelSwing(r), "%.2e").c_str() : "-", notes.c_str());
+  }
+  std::fflush(stdout);
+}
+
+std::string Csv(const std::vector<Row>& rows, const std::vector<std::string>& header_lines) {
+  std::set<std::string> swing_names;
+  for (const Row& r : rows) {
+    for (const auto& [name, value] : r.rel_swing) swing_names.insert(name);
+  }
+  std::ostringstream out;
+  for (const std::string& line : header_lines) out << "# " << line << "\n";
+  out << "law,gains,candidate,family,status,reason,integrator,load_1min,repeats,"
+         "cpu_s_per_100s_median,cpu_s_per_100s_min,cpu_s_per_100s_max,wall_s_per_100s_median,"
+         "samples,steps_per_sample,rhs_per_sample,steps,rhs_evaluations,error_test_failures,"
+         "nonlinear_convergence_failures,reinits,recovery_reinits,rejected_steps,"
+         "max_abs_d_delta_rad,max_abs_d_theta_rad,max_rel_swing_change,"
+         "max_rel_swing_change_comparable,swing_mismatches,max_rel_other_metric_change,"
+         "identical_to";
+  for (const std::string& name : swing_names) out << ",rel_" << name;
+  out << "\n";
+  for (const Row& r : rows) {
+    const bool ran = r.status == "ok" || r.status == "failed" || r.status == "nondeterministic";
+    const bool accuracy = r.status == "ok";
+    const double scale = 100.0 / r.duration_s;
+    std::string mismatches;
+    for (const std::string& m : r.mismatches) mismatches += (mismatches.empty() ? "" : ";") + m;
+    out << CsvField(r.law) << ',' << CsvField(r.gains) << ',' << CsvField(r.candidate) << ','
+        << CsvField(r.family) << ',' << r.status << ',' << CsvField(r.reason) << ','
+        << CsvField(r.integrator_json) << ',' << Num(r.load_1min, "%.2f") << ',' << r.repeats;
+    if (ran) {
+      out << ',' << Num(Median(r.cpu_s) * scale) << ',' << Num(Min(r.cpu_s) * scale) << ','
+          << Num(Max(r.cpu_s) * scale) << ',' << Num(Median(r.wall_s) * scale) << ','
+          << r.samples << ',' << Num(PerSamplePeriod(r.solver.steps, r.samples)) << ','
+          << Num(PerSamplePeriod(r.solver.rhs_evaluations, r.samples)) << ',' << r.solver.steps
+          << ',' << r.solver.rhs_evaluations << ',' << r.solver.error_test_failures << ','
+          << r.solver.nonlinear_convergence_failures << ',' << r.solver.reinits << ','
+          << r.solver.recovery_reinits << ','
+          << (r.rejected_steps ? std::to_string(*r.rejected_steps) : "");
+    } else {
+      out << std::string(14, ',');
+    }
+    if (accuracy) {
+      out << ',' << Num(r.max_d_delta) << ',' << Num(r.max_d_theta) << ',' << Num(MaxRelSwing(r))
+          << ',' << Num(r.max_rel_swing_comparable) << ',' << CsvField(mismatches) << ','
+          << Num(r.max_rel_other) << ',' << CsvField(r.identical_to);
+      for (const std::string& name : swing_names) {
+        const auto it = r.rel_swing.find(name);
+        out << ',' << (it == r.rel_swing.end() ? "" : it->second ? Num(*it->second) : "mismatch");
+      }
+    } else {
+      out << std::string(7 + swing_names.size(), ',');
+    }
+    out << "\n";
+  }
+  return out.str();
+}
+
+// Cost runs: unrecorded (no sink, as BM_Run100s), timed with the thread's CPU clock. Each must
+// reproduce the recorded run's solver statistics exactly (the simulation is deterministic); a
+// difference marks the row "nondeterministic".
+void TimeRuns(const HarshSetup& setup, ControlLaw law, int repeat, Row* row) {
+  const ClosedLoopProblem problem = setup.Problem(law);
+  for (int i = 0; i < repeat; ++i) {
+    const double cpu0 = ThreadCpuSeconds();
+    const RunOutcome o = RunClosedLoop(problem, nullptr);
+    const double cpu1 = ThreadCpuSeconds();
+    row->cpu_s.push_back(cpu1 - cpu0);
+    row->wall_s.push_back(o.wall_time_s);
+    if (o.status != RunStatus::kOk || o.solver.steps != row->solver.steps ||
+        o.solver.rhs_evaluations != row->solver.rhs_evaluations) {
+      row->status = "nondeterministic";
+      row->reason = "an unrecorded repeat differs from the recorded run (steps " +
+                    std::to_string(o.solver.steps) + " vs " + std::to_string(row->solver.steps) +
+                    ")";
+    }
+  }
+  row->repeats = repeat;
+}
+
+int Run(const Options& options) {
+  const std::vector<ControlLaw> laws = {ControlLaw::kNgoHongSmc, ControlLaw::kZhuKhayatiAsmc,
+                                        ControlLaw::kProposedAsmc, ControlLaw::kPassive};
+  std::vector<Candidate> candidates;
+  for (const Candidate& c : Candidates()) {
+    if (options.filter.empty() || c.name.find(options.filter) != std::string::npos) {
+      candidates.push_back(c);
+    }
+  }
+  std::vector<std::string> header = {
+      "cranebench_integrator_study --duration " + Num(options.duration_s) + " --repeat " +
+          std::to_string(options.repeat) +
+          (options.filter.empty() ? "" : " --filter '" + options.filter + "'"),
+      "source: " + SourceRevision() + ", started " + UtcNow(),
+      "machine: " + Machine(),
+      "load average at start: " + LoadAverageLine(),
+      "scenario: scenarios/harsh.json (" + ShippedDataDir().string() +
+          "); reference: CVODE Adams rtol 1e-12 atol 1e-14, no ReInit",
+      "cost: CPU time of the study's thread per unrecorded run (no sink), median of the repeats, "
+      "scaled to a 100 s run; steps and RHS evaluations per sample period (samples - 1)",
+      "accuracy: max |d delta|, |d theta| over every sample; relative change |a-r|/|r| of each "
+      "swing metric (w<i>.*); null vs finite = mismatch (max_rel_swing_change = inf)"};
+  for (const std::string& line : header) std::printf("# %s\n", line.c_str());
+  PrintHeader();
+
+  std::vector<Row> rows;
+  for (const std::string& gains : options.gains) {
+    HarshRequest base;
+    base.gains = gains;
+    base.duration_s = options.duration_s;
+    // Load every candidate once per gain set (outside any timing): the law does not change it.
+    std::vector<HarshAttempt> loaded;
+    for (const Candidate& c : candidates) {
+      HarshRequest request = base;
+      request.integrator = c.integrator;
+      loaded.push_back(TryLoadHarsh(request));
+    }
+    HarshRequest reference_request = base;
+    reference_request.integrator = {
+        {"method", "adams"}, {"relative_tolerance", 1e-12}, {"absolute_tolerance", 1e-14}};
+    const HarshSetup reference_setup = LoadHarsh(reference_request);
+    for (ControlLaw law : laws) {
+      const std::string law_name(ControlLawName(law));
+      const RecordedRun ref = RecordRun(reference_setup, law);
+      const bool ref_ok = ref.outcome.status == RunStatus::kOk;
+      if (!ref_ok) {
+        std::fprintf(stderr, "integrator_study: reference run of %s/%s failed: %s\n",
+                     law_name.c_str(), gains.c_str(), ref.outcome.reason.c_str());
+      }
+      std::vector<std::pair<std::uint64_t, std::string>> signatures;  // for identical_to
+      for (std::size_t i = 0; i < candidates.size(); ++i) {
+        const Candidate& c = candidates[i];
+        Row row;
+        row.law = law_name;
+        row.gains = gains;
+        row.candidate = c.name;
+        row.family = c.family;
+        row.integrator_json = c.integrator.dump();
+        row.duration_s = options.duration_s;
+        row.load_1min = LoadAverage1();
+        if (!loaded[i].setup) {
+          row.status = "unavailable";
+          row.reason = loaded[i].unavailable;
+        } else if (!ref_ok) {
+          row.status = "reference-failed";
+          row.reason = ref.outcome.reason;
+        } else {
+          const RecordedRun run = RecordRun(*loaded[i].setup, law);
+          row.samples = run.outcome.samples;
+          row.solver = run.outcome.solver;
+          row.rejected_steps = RejectedSteps(run.outcome.solver);
+          row.status = run.outcome.status == RunStatus::kOk ? "ok" : "failed";
+          row.reason = run.outcome.reason;
+          if (row.status == "ok") {
+            CompareWithReference(run, ref, &row);
+            const std::uint64_t signature = run.sink->hash() ^
+                                            static_cast<std::uint64_t>(row.solver.steps) * 31 ^
+                                            static_cast<std::uint64_t>(row.solver.rhs_evaluations);
+            for (const auto& [s, name] : signatures) {
+              if (s == signature) {
+                row.identical_to = name;
+                break;
+              }
+            }
+            signatures.emplace_back(signature, c.name);
+          }
+          TimeRuns(*loaded[i].setup, law, options.repeat, &row);
+        }
+        PrintRow(row);
+        rows.push_back(std::move(row));
+      }
+    }
+  }
+  header.push_back("load average at end: " + LoadAverageLine() + ", finished " + UtcNow());
+  std::printf("# %s\n", header.back().c_str());
+  if (!options.out.empty()) {
+    WriteFileAtomically(options.out, Csv(rows, header));
+    std::printf("# wrote %s (%zu rows)\n", options.out.c_str(), rows.size());
+  }
   return 0;
+}
+
+}  // namespace
+}  // namespace cranebench::bench
+
+int main(int argc, char** argv) {
+  cranebench::bench::Options options;
+  CLI::App app{"Integrator study: cost and accuracy of each integrator candidate on harsh.json"};
+  app.add_option("--duration", options.duration_s, "Simulated seconds per run")
+      ->check(CLI::PositiveNumber);
+  app.add_option("--out", options.out, "CSV file (one row per law x gains x candidate)");
+  app.add_option("--repeat", options.repeat, "Unrecorded runs per candidate for the CPU median")
+      ->check(CLI::Range(1, 1000));
+  app.add_option("--gains", options.gains, "Shipped gain sets (default: paper-saturated retuned)");
+  app.add_option("--filter", options.filter, "Only the candidates whose name contains this text");
+  CLI11_PARSE(app, argc, argv);
+  try {
+    if (!options.out.empty()) {
+      // Fail before hours of runs, not after: the directory must exist or be creatable.
+      const std::filesystem::path parent = std::filesystem::path(options.out).parent_path();
+      std::error_code ec;
+      if (!parent.empty()) std::filesystem::create_directories(parent, ec);
+      if (ec) {
+        std::fprintf(stderr, "integrator_study: cannot create '%s': %s\n", parent.c_str(),
+                     ec.message().c_str());
+        return 2;
+      }
+    }
+    return cranebench::bench::Run(options);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "integrator_study: error: %s\n", e.what());
+    return 2;
+  }
 }
