@@ -7,9 +7,11 @@ packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libsundials-dev libcli11-dev nlohmann-json3-dev
   libhdf5-dev hdf5-tools
-  libbenchmark-dev libgtest-dev libgmock-dev
+  libbenchmark-dev libbenchmark-tools libgtest-dev libgmock-dev
   clang clang-format libclang-rt-14-dev
   python3 python3-numpy python3-matplotlib python3-h5py
+  # scripts/bench_compare.sh: compare.py (libbenchmark-tools) runs its Mann-Whitney U test with scipy
+  python3-scipy
 )
 
 missing=()
