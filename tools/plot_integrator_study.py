@@ -25,18 +25,6 @@ import math
 import os
 import sys
 
-try:
-    import matplotlib
-
-    matplotlib.use("Agg")
-    import matplotlib.pyplot as plt
-    from matplotlib.lines import Line2D
-    from matplotlib.ticker import FuncFormatter, LogLocator
-except ImportError as e:  # pragma: no cover - environment problem, not a plotting problem
-    sys.stderr.write(f"plot_integrator_study.py: {e}; run it with Debian's /usr/bin/python3 "
-                     "(python3-matplotlib, python3-numpy)\n")
-    sys.exit(2)
-
 FAMILIES = {  # marker, colour
     "adams": ("o", "tab:blue"),
     "adams-reinit": ("s", "tab:cyan"),
@@ -79,6 +67,21 @@ def number(text):
         return None
 
 
+def pyplot():
+    """matplotlib with the headless Agg backend, imported only once the input has been read, so a bad
+    CSV or --help does not wait for (or need) matplotlib."""
+    try:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        from matplotlib.lines import Line2D
+        from matplotlib.ticker import FuncFormatter, LogLocator
+    except ImportError as e:  # an environment problem, not a plotting problem
+        fail(f"{e}; run it with Debian's /usr/bin/python3 (python3-matplotlib, python3-numpy)")
+    return plt, Line2D, FuncFormatter, LogLocator
+
+
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     parser.add_argument("csv", help="CSV written by cranebench_integrator_study --out")
@@ -88,6 +91,7 @@ def main():
                         help="accuracy line: relative swing-metric change (default 0.005 = 0.5 %%)")
     args = parser.parse_args()
     header, rows = read_study(args.csv)
+    plt, Line2D, FuncFormatter, LogLocator = pyplot()
 
     gains_list = list(dict.fromkeys(r["gains"] for r in rows))
     laws = [law for law in LAW_ORDER if any(r["law"] == law for r in rows)]
