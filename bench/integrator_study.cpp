@@ -371,8 +371,9 @@ void PrintRow(const Row& r) {
                 r.gains.c_str(), r.candidate.c_str(), "-", "-", "-", "-", "-", "-", notes.c_str());
   } else {
     const bool accuracy = r.status == "ok";
-    std::printf("%-16s %-15s %-40s %9.3f %9.2f %9.2f %10s %10s %10s  %s\n", r.law.c_str(),
-                r.gains.c_str(), r.candidate.c_str(), CpuPer100s(r),
+    const std::string cpu = r.cpu_s.empty() ? "-" : Num(CpuPer100s(r), "%.3f");
+    std::printf("%-16s %-15s %-40s %9s %9.2f %9.2f %10s %10s %10s  %s\n", r.law.c_str(),
+                r.gains.c_str(), r.candidate.c_str(), cpu.c_str(),
                 PerSamplePeriod(r.solver.steps, r.samples),
                 PerSamplePeriod(r.solver.rhs_evaluations, r.samples),
                 accuracy ? Num(r.max_d_delta, "%.2e").c_str() : "-",
@@ -543,7 +544,8 @@ int Run(const Options& options) {
             }
             signatures.emplace_back(signature, c.name);
           }
-          TimeRuns(*loaded[i].setup, law, options.repeat, &row);
+          // A failed run has no cost per 100 s (it stopped early); only complete runs are timed.
+          if (row.status == "ok") TimeRuns(*loaded[i].setup, law, options.repeat, &row);
         }
         PrintRow(row);
         rows.push_back(std::move(row));
