@@ -13,12 +13,14 @@
 #   --benchmark_repetitions=$BENCH_REPETITIONS --benchmark_out=<dir>/<A|B>.json
 #   --benchmark_out_format=json  [benchmark args...]
 # (arguments given later win, so --benchmark_repetitions in the arguments overrides the default),
-# and compare.py prints the table for the two JSON files. `uptime` is printed before each run: the
-# machine is shared, and a change of load between the two runs shows up as a change of time.
+# and compare.py prints the table for the two JSON files (by default only the aggregates and the U
+# test, `-a`; every repetition is still used for the test). `uptime` is printed before each run:
+# the machine is shared, and a change of load between the two runs shows up as a change of time.
 #
 # Environment: BENCH_COMPARE_DIR (default ${TMPDIR:-/tmp}/cranebench-bench-compare),
 # BENCH_REPETITIONS (default 10: compare.py's U test wants at least 9), BENCH_COMPARE_JOBS (build
-# jobs, default nproc). Exit status: 0 compared, 1 a build or a run failed, 2 bad usage or a
+# jobs, default nproc), BENCH_COMPARE_PY_ARGS (compare.py options, default "-a"; "" shows every
+# repetition; --no-color is added when stdout is not a terminal). Exit status: 0 compared, 1 a build or a run failed, 2 bad usage or a
 # missing tool.
 set -euo pipefail
 
@@ -108,4 +110,6 @@ run_rev B "$bin_b" "$sha_b" "$@"
 echo "bench_compare: done: $(uptime)" >&2
 
 echo "A = $rev_a (${sha_a:0:12}), B = $rev_b (${sha_b:0:12}), $reps repetitions; outputs in $out"
-"$python" "$compare_py" benchmarks "$out/A.json" "$out/B.json"
+read -r -a compare_args <<<"${BENCH_COMPARE_PY_ARGS--a}"
+[ -t 1 ] || compare_args+=(--no-color)
+"$python" "$compare_py" "${compare_args[@]}" benchmarks "$out/A.json" "$out/B.json"
