@@ -28,8 +28,9 @@ usage() {
   sed -n '2,8p' "$0" | sed 's/^# \{0,1\}//' >&2
   exit 2
 }
+# die MESSAGE [EXIT_STATUS]: 2 (bad usage, missing tool) unless told otherwise.
 die() {
-  echo "bench_compare: error: $*" >&2
+  echo "bench_compare: error: $1" >&2
   exit "${2:-2}"
 }
 
