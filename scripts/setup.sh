@@ -6,7 +6,7 @@ set -euo pipefail
 packages=(
   build-essential cmake ninja-build pkg-config
   libeigen3-dev libsundials-dev libcli11-dev nlohmann-json3-dev
-  libhdf5-dev hdf5-tools
+  libhdf5-dev hdf5-tools libdeflate-dev
   libbenchmark-dev libgtest-dev libgmock-dev
   clang clang-format libclang-rt-14-dev
   python3 python3-numpy python3-matplotlib python3-h5py

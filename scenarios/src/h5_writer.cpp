@@ -1,13 +1,16 @@
 #include "scenarios/src/h5_writer.hpp"
 
 #include <fcntl.h>
+#include <libdeflate.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
 #include <algorithm>
+#include <bit>
 #include <cerrno>
 #include <cstring>
 #include <limits>
+#include <mutex>
 #include <new>
 #include <stdexcept>
 #include <system_error>
@@ -57,6 +60,15 @@ struct IoGuard {
 namespace {
 
 using h5_detail::IoGuard;
+
+// The serial libhdf5 is not thread-safe: every HDF5 call made here holds this lock, so H5File
+// objects on different threads (sweep points writing their own trace files) never call HDF5 at
+// the same time. Recursive: public members call each other.
+std::recursive_mutex& Hdf5Mutex() {
+  static std::recursive_mutex mutex;
+  return mutex;
+}
+using Hdf5Lock = std::lock_guard<std::recursive_mutex>;
 
 // ---- The guarded driver: sec2 semantics (reads past the end give zeros, truncate sets the size to
 // the end of allocation) on a duplicate of the TemporaryOutputFile descriptor. It never returns a
@@ -277,7 +289,9 @@ hid_t GuardedDriverId() {
 
 constexpr std::size_t kMaxChunkRows = 4096;
 constexpr std::size_t kMaxChunkBytes = 512 * 1024;
-constexpr unsigned kDeflateLevel = 4;
+// libdeflate level 1 on shuffled traces: the size of zlib level 4 at about a third of its time
+// (measured: README "Output cost and parallel scaling").
+constexpr int kDeflateLevel = 1;
 
 struct ErrorEntry {
   std::string function;
@@ -340,6 +354,25 @@ Result Check(Result result, const Where& where, std::string_view function) {
 }
 
 // ---- Names and paths
+
+void RequireColumns(std::string_view name, std::size_t cols,
+                    const std::vector<std::string>& columns) {
+  if (columns.size() != cols) {
+    throw std::invalid_argument("dataset '" + std::string(name) +
+                                "': " + std::to_string(columns.size()) + " column names for " +
+                                std::to_string(cols) + " columns");
+  }
+}
+
+// EncodedDataset's caller mistakes, named after the dataset.
+template <typename Encode>
+EncodedDataset EncodeNamed(std::string_view name, const Encode& encode) {
+  try {
+    return encode();
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument("dataset '" + std::string(name) + "': " + error.what());
+  }
+}
 
 void RequireName(std::string_view name, std::string_view what) {
   if (name.empty() || name == "." || name == ".." || name.find('/') != std::string_view::npos) {
@@ -439,19 +472,106 @@ void RequireFilter(const std::filesystem::path& file, H5Z_filter_t filter, std::
 
 // Runs before the temporary exists, so that a missing filter leaves nothing behind.
 std::filesystem::path PrepareHdf5(std::filesystem::path final_path) {
+  const Hdf5Lock lock(Hdf5Mutex());
   DisableHdf5ErrorPrinting();
   RequireFilter(final_path, H5Z_FILTER_SHUFFLE, "shuffle");
   RequireFilter(final_path, H5Z_FILTER_DEFLATE, "deflate");
   return final_path;
 }
 
+// ---- Encoding chunks (no HDF5 calls: any thread)
+
+// H5Dwrite_chunk stores bytes as they are, without HDF5's conversion from the memory type: the
+// chunks hold native doubles, which must be the file's IEEE little-endian ones.
+static_assert(std::endian::native == std::endian::little,
+              "EncodedDataset stores native doubles as H5T_IEEE_F64LE");
+
+struct CompressorDeleter {
+  void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
+};
+using Compressor = std::unique_ptr<libdeflate_compressor, CompressorDeleter>;
+
+// HDF5's shuffle filter for 8-byte elements: byte b of element e goes to b·n + e, so that the
+// slowly varying sign/exponent bytes of neighbouring values sit side by side for deflate.
+void Shuffle(const unsigned char* in, std::size_t elements, unsigned char* out) {
+  constexpr std::size_t kSize = sizeof(double);
+  for (std::size_t b = 0; b < kSize; ++b) {
+    unsigned char* plane = out + b * elements;
+    for (std::size_t e = 0; e < elements; ++e) plane[e] = in[e * kSize + b];
+  }
+}
+
+// The layout's chunk rows (see the header): the fewest chunks of ≤ 4096 rows and ≤ 512 KiB, rows
+// spread evenly over them so the zero-padded tail of the last chunk is under one row per chunk.
+std::size_t RowsPerChunk(std::size_t rows, std::size_t cols) {
+  if (rows == 0) return 1;
+  const std::size_t limit =
+      std::min(kMaxChunkRows, std::max<std::size_t>(1, kMaxChunkBytes / (sizeof(double) * cols)));
+  const std::size_t chunks = (rows + limit - 1) / limit;
+  return (rows + chunks - 1) / chunks;
+}
+
 }  // namespace
 
+EncodedDataset EncodedDataset::Matrix(const double* data, std::size_t rows, std::size_t cols) {
+  return EncodedDataset(data, rows, cols, /*as_vector=*/false);
+}
+
+EncodedDataset EncodedDataset::Vector(const double* data, std::size_t length) {
+  return EncodedDataset(data, length, 1, /*as_vector=*/true);
+}
+
+EncodedDataset::EncodedDataset(const double* data, std::size_t rows, std::size_t cols,
+                               bool as_vector)
+    : rows_(rows), cols_(cols), as_vector_(as_vector) {
+  if (cols == 0) throw std::invalid_argument("cols must be >= 1");
+  if (data == nullptr && rows > 0) {
+    throw std::invalid_argument("null data for " + std::to_string(rows) + " rows");
+  }
+  if (rows > std::numeric_limits<std::size_t>::max() / sizeof(double) / cols) {
+    throw std::invalid_argument("rows * cols overflows");
+  }
+  rows_per_chunk_ = RowsPerChunk(rows, cols);
+  if (rows == 0) return;
+  const Compressor compressor(libdeflate_alloc_compressor(kDeflateLevel));
+  if (!compressor) throw std::bad_alloc();
+  const std::size_t chunk_values = rows_per_chunk_ * cols;
+  const std::size_t chunk_bytes = chunk_values * sizeof(double);
+  std::vector<double> padded(chunk_values, 0.0);  // the edge chunk, zero-padded like HDF5's
+  std::vector<unsigned char> shuffled(chunk_bytes);
+  const std::size_t bound = libdeflate_zlib_compress_bound(compressor.get(), chunk_bytes);
+  for (std::size_t first = 0; first < rows; first += rows_per_chunk_) {
+    const std::size_t n = std::min(rows_per_chunk_, rows - first) * cols;
+    const double* values = data + first * cols;
+    if (n < chunk_values) {
+      std::copy(values, values + n, padded.begin());
+      values = padded.data();
+    }
+    Shuffle(reinterpret_cast<const unsigned char*>(values), chunk_values, shuffled.data());
+    std::vector<unsigned char> out(bound);
+    // 0 means the output did not fit, which the bound rules out; checked all the same.
+    const std::size_t size = libdeflate_zlib_compress(compressor.get(), shuffled.data(),
+                                                      chunk_bytes, out.data(), out.size());
+    if (size == 0) throw std::runtime_error("libdeflate_zlib_compress: output exceeds its bound");
+    out.resize(size);
+    out.shrink_to_fit();  // the runs in flight hold these until written
+    chunks_.push_back(std::move(out));
+  }
+}
+
+std::size_t EncodedDataset::stored_bytes() const {
+  std::size_t total = 0;
+  for (const std::vector<unsigned char>& c : chunks_) total += c.size();
+  return total;
+}
+
 void DisableHdf5ErrorPrinting() {
+  const Hdf5Lock lock(Hdf5Mutex());
   (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
 }
 
 std::string TakeHdf5ErrorStack() {
+  const Hdf5Lock lock(Hdf5Mutex());
   // Taking a copy clears the default stack.
   const hid_t stack = H5Eget_current_stack();
   if (stack < 0) return "(HDF5 error stack unavailable)";
@@ -468,6 +588,17 @@ std::string TakeHdf5ErrorStack() {
 
 H5File::H5File(std::filesystem::path final_path)
     : temp_(PrepareHdf5(std::move(final_path))), guard_(std::make_unique<IoGuard>()) {
+  const Hdf5Lock lock(Hdf5Mutex());
+  try {
+    Open();
+  } catch (...) {
+    // Closed here, under the lock, rather than by the members' destructors after it.
+    Discard();
+    throw;
+  }
+}
+
+void H5File::Open() {
   const std::string temp = temp_.temp_path().string();
   const Where where{temp_.final_path(), guard_.get(), "creating", temp};
 
@@ -510,6 +641,7 @@ H5File& H5File::operator=(H5File&& other) noexcept {
 }
 
 void H5File::Discard() noexcept {
+  const Hdf5Lock lock(Hdf5Mutex());
   group_create_ = H5PropertyListId();
   link_create_ = H5PropertyListId();
   if (!file_.valid()) return;
@@ -579,6 +711,7 @@ H5ObjectId H5File::OpenOrCreateObject(std::string_view object_path) {
 }
 
 void H5File::CreateGroup(std::string_view group_path) {
+  const Hdf5Lock lock(Hdf5Mutex());
   H5GroupId group = OpenOrCreateGroup(group_path);
   Check(group.Close(), {final_path(), guard_.get(), "creating group", group_path}, "H5Gclose");
   RequireNoIoFailure("creating group", group_path);
@@ -587,32 +720,28 @@ void H5File::CreateGroup(std::string_view group_path) {
 void H5File::WriteMatrix(std::string_view group_path, std::string_view name, const double* data,
                          std::size_t rows, std::size_t cols, std::string_view units,
                          const std::vector<std::string>& columns) {
-  WriteDataset(group_path, name, data, rows, cols, /*as_vector=*/false, units, columns);
+  RequireName(name, "dataset");
+  RequireColumns(name, cols, columns);
+  WriteEncoded(group_path, name,
+               EncodeNamed(name, [&] { return EncodedDataset::Matrix(data, rows, cols); }), units,
+               columns);
 }
 
 void H5File::WriteVector(std::string_view group_path, std::string_view name, const double* data,
                          std::size_t length, std::string_view units, std::string_view column) {
-  WriteDataset(group_path, name, data, length, 1, /*as_vector=*/true, units, {std::string(column)});
+  RequireName(name, "dataset");
+  WriteEncoded(group_path, name,
+               EncodeNamed(name, [&] { return EncodedDataset::Vector(data, length); }), units,
+               {std::string(column)});
 }
 
-void H5File::WriteDataset(std::string_view group_path, std::string_view name, const double* data,
-                          std::size_t rows, std::size_t cols, bool as_vector,
-                          std::string_view units, const std::vector<std::string>& columns) {
+void H5File::WriteEncoded(std::string_view group_path, std::string_view name,
+                          const EncodedDataset& encoded, std::string_view units,
+                          const std::vector<std::string>& columns) {
+  const Hdf5Lock lock(Hdf5Mutex());
   RequireName(name, "dataset");
   const std::string dataset_name(name);
-  if (cols == 0) throw std::invalid_argument("dataset '" + dataset_name + "': cols must be >= 1");
-  if (columns.size() != cols) {
-    throw std::invalid_argument("dataset '" + dataset_name +
-                                "': " + std::to_string(columns.size()) + " column names for " +
-                                std::to_string(cols) + " columns");
-  }
-  if (data == nullptr && rows > 0) {
-    throw std::invalid_argument("dataset '" + dataset_name + "': null data for " +
-                                std::to_string(rows) + " rows");
-  }
-  if (rows > std::numeric_limits<std::size_t>::max() / sizeof(double) / cols) {
-    throw std::invalid_argument("dataset '" + dataset_name + "': rows * cols overflows");
-  }
+  RequireColumns(name, encoded.cols(), columns);
   RequireUsable("writing dataset");
 
   std::vector<std::string> parts = SplitPath(group_path);
@@ -621,20 +750,16 @@ void H5File::WriteDataset(std::string_view group_path, std::string_view name, co
   const Where where{final_path(), guard_.get(), "writing dataset", path};
   const H5GroupId group = OpenOrCreateGroup(group_path);
 
-  // Zero-sized chunks are invalid and a chunk may not exceed a fixed dimension, so an empty
-  // dataset gets an unlimited row dimension and one-row chunks.
-  const std::size_t rows_per_chunk =
-      rows == 0 ? 1
-                : std::min({rows, kMaxChunkRows,
-                            std::max<std::size_t>(1, kMaxChunkBytes / (sizeof(double) * cols))});
-  const int rank = as_vector ? 1 : 2;
-  const hsize_t dims[2] = {rows, cols};
-  const hsize_t max_dims[2] = {rows == 0 ? H5S_UNLIMITED : rows, cols};
-  const hsize_t chunk[2] = {rows_per_chunk, cols};
+  const std::size_t rows = encoded.rows();
+  const int rank = encoded.as_vector() ? 1 : 2;
+  const hsize_t dims[2] = {rows, encoded.cols()};
+  const hsize_t max_dims[2] = {rows == 0 ? H5S_UNLIMITED : rows, encoded.cols()};
+  const hsize_t chunk[2] = {encoded.rows_per_chunk(), encoded.cols()};
 
   H5DataspaceId space(Check(H5Screate_simple(rank, dims, max_dims), where, "H5Screate_simple"));
   H5PropertyListId dataset_create(Check(H5Pcreate(H5P_DATASET_CREATE), where, "H5Pcreate"));
   const hid_t dcpl = dataset_create.get();
+  // The filter pipeline readers apply; the chunks were encoded with exactly these filters.
   Check(H5Pset_chunk(dcpl, rank, chunk), where, "H5Pset_chunk");
   Check(H5Pset_shuffle(dcpl), where, "H5Pset_shuffle");
   Check(H5Pset_deflate(dcpl, kDeflateLevel), where, "H5Pset_deflate");
@@ -643,19 +768,22 @@ void H5File::WriteDataset(std::string_view group_path, std::string_view name, co
   H5DatasetId dataset(Check(H5Dcreate2(group.get(), dataset_name.c_str(), H5T_IEEE_F64LE,
                                        space.get(), link_create_.get(), dcpl, H5P_DEFAULT),
                             where, "H5Dcreate2"));
-  if (rows > 0) {
-    Check(H5Dwrite(dataset.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data), where,
-          "H5Dwrite");
+  for (std::size_t k = 0; k < encoded.chunks().size(); ++k) {
+    const std::vector<unsigned char>& bytes = encoded.chunks()[k];
+    const hsize_t offset[2] = {k * encoded.rows_per_chunk(), 0};
+    // Filter mask 0: every filter of the pipeline was applied to this chunk.
+    Check(H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, offset, bytes.size(), bytes.data()),
+          where, "H5Dwrite_chunk");
   }
   WriteStringAttribute(dataset.get(), where, "units", units);
   WriteStringArrayAttribute(dataset.get(), where, "columns", columns);
-  // Closing flushes the dataset's chunk cache.
   Check(dataset.Close(), where, "H5Dclose");
   RequireNoIoFailure("writing dataset", path);
 }
 
 template <typename Write>
 void H5File::SetAttribute(std::string_view object_path, std::string_view name, const Write& write) {
+  const Hdf5Lock lock(Hdf5Mutex());
   RequireName(name, "attribute");
   const H5ObjectId object = OpenOrCreateObject(object_path);
   const std::string action = "writing attribute '" + std::string(name) + "' of";
@@ -693,6 +821,7 @@ void H5File::SetInt64Attribute(std::string_view object_path, std::string_view na
 }
 
 void H5File::Commit() {
+  const Hdf5Lock lock(Hdf5Mutex());
   const hid_t file_id = RequireUsable("committing");
   const Where where{final_path(), guard_.get(), "committing", ""};
   try {

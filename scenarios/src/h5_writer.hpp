@@ -6,10 +6,15 @@
 //   - datasets are IEEE little-endian doubles, row-major. WriteMatrix gives a 2-D rows×cols
 //     dataset (also when cols == 1), WriteVector a 1-D one (time vectors such as `t`): the caller
 //     chooses the shape, it is never inferred from the data;
-//   - chunks of min(rows, 4096) rows × all columns (fewer rows for wide data, so that a chunk
-//     stays ≤ 512 KiB and fits HDF5's default 1 MiB chunk cache); filters shuffle, then deflate
-//     level 4. An empty dataset (rows == 0) gets one-row chunks and an unlimited row dimension,
-//     since HDF5 rejects zero-sized chunks;
+//   - chunks of at most 4096 rows × all columns (fewer rows for wide data, so that a chunk stays
+//     ≤ 512 KiB and fits HDF5's default 1 MiB chunk cache), the rows split evenly over the fewest
+//     such chunks (10001 rows: 3 chunks of 3334, not 4096 + 4096 + 1809 padded to 4096); filters
+//     shuffle, then deflate level 1. An empty dataset (rows == 0) gets one-row chunks and an
+//     unlimited row dimension, since HDF5 rejects zero-sized chunks;
+//   - the chunks are encoded outside HDF5 (EncodedDataset: the same byte shuffle as HDF5's filter,
+//     then a zlib-format deflate stream from libdeflate, which HDF5's deflate filter and every
+//     other zlib inflater decode) and stored with H5Dwrite_chunk, so that the costly part runs on
+//     any thread and the serialized HDF5 work per dataset is a few small metadata writes;
 //   - every string (attribute values, `columns` elements) is a variable-length UTF-8 string, which
 //     h5py reads as `str` (a string array as a list of `str`), of any length (the resolved scenario
 //     JSON). A string is stored up to its first NUL byte;
@@ -41,9 +46,11 @@
 // use after Commit or a move throws std::logic_error.
 //
 // THREAD SAFETY: the Debian libhdf5 is the serial build, NOT thread-safe. No two HDF5 calls may run
-// concurrently anywhere in the process, not even on different H5File objects or through the raw C
-// API. A parallel runner must serialize every use of this header (one writer thread, or one mutex
-// around all HDF5 use).
+// concurrently anywhere in the process. Every HDF5 call of this header (H5File's members,
+// DisableHdf5ErrorPrinting, TakeHdf5ErrorStack) holds one process-wide lock, so different H5File
+// objects may be used on different threads (one H5File by one thread at a time); HDF5 called
+// directly through the C API must not run concurrently with them. EncodedDataset calls no HDF5
+// function: encode on any number of threads, then write on one.
 #pragma once
 
 #include <hdf5.h>
@@ -149,6 +156,35 @@ namespace h5_detail {
 struct IoGuard;  // the private driver's record of I/O failures, owned by H5File
 }
 
+// A dataset's values as they are stored: its chunks (see the layout above) shuffled and deflated,
+// each a complete zlib stream of a full chunk (the last one zero-padded, as HDF5 pads an edge
+// chunk). Making one calls no HDF5 function, so it is safe on any thread, concurrently with the
+// writer: RunBatch encodes each run's traces on the worker that simulated it.
+class EncodedDataset {
+ public:
+  // Row-major rows×cols doubles (cols ≥ 1; data may be null iff rows == 0), stored as a 2-D
+  // dataset, or with Vector as a 1-D one of `length` values. Throws std::invalid_argument for the
+  // same caller mistakes as H5File::WriteMatrix, std::bad_alloc when memory runs out.
+  static EncodedDataset Matrix(const double* data, std::size_t rows, std::size_t cols);
+  static EncodedDataset Vector(const double* data, std::size_t length);
+
+  std::size_t rows() const { return rows_; }
+  std::size_t cols() const { return cols_; }
+  bool as_vector() const { return as_vector_; }
+  std::size_t rows_per_chunk() const { return rows_per_chunk_; }
+  // In row order; chunk k holds rows [k·rows_per_chunk(), (k+1)·rows_per_chunk()).
+  const std::vector<std::vector<unsigned char>>& chunks() const { return chunks_; }
+  std::size_t stored_bytes() const;
+
+ private:
+  EncodedDataset(const double* data, std::size_t rows, std::size_t cols, bool as_vector);
+
+  std::size_t rows_ = 0, cols_ = 0;
+  bool as_vector_ = false;
+  std::size_t rows_per_chunk_ = 1;
+  std::vector<std::vector<unsigned char>> chunks_;
+};
+
 // One HDF5 output file under construction. Group and object paths are absolute or relative to
 // the root ("/runs/harsh/proposed-asmc" == "runs/harsh/proposed-asmc"); "/" is the root group.
 // Groups are created on demand, with all missing parents. Move-only.
@@ -186,6 +222,14 @@ class H5File {
   void WriteVector(std::string_view group_path, std::string_view name, const double* data,
                    std::size_t length, std::string_view units, std::string_view column);
 
+  // The same dataset from values encoded beforehand (WriteMatrix and WriteVector encode, then
+  // call this): creates it with the layout's chunking and filters and stores every chunk as it is
+  // (H5Dwrite_chunk), then the `units` and `columns` attributes. columns.size() must equal
+  // encoded.cols().
+  void WriteEncoded(std::string_view group_path, std::string_view name,
+                    const EncodedDataset& encoded, std::string_view units,
+                    const std::vector<std::string>& columns);
+
   // Attributes on the object at `object_path`: an existing group or dataset, or else a group that
   // is created. An existing attribute of the same name is replaced.
   void SetStringAttribute(std::string_view object_path, std::string_view name,
@@ -200,9 +244,6 @@ class H5File {
   void Commit();
 
  private:
-  void WriteDataset(std::string_view group_path, std::string_view name, const double* data,
-                    std::size_t rows, std::size_t cols, bool as_vector, std::string_view units,
-                    const std::vector<std::string>& columns);
   H5GroupId OpenOrCreateGroup(std::string_view group_path);
   H5ObjectId OpenOrCreateObject(std::string_view object_path);
   // Opens or creates the object, then calls write(object id, error context) for attribute `name`.
@@ -212,6 +253,8 @@ class H5File {
   hid_t RequireUsable(std::string_view action) const;
   // Throws OutputError if the driver recorded an I/O failure during `action` on `object`.
   void RequireNoIoFailure(std::string_view action, std::string_view object) const;
+  // Creates the temporary HDF5 file and the property lists (the constructor's work).
+  void Open();
   // Closes the HDF5 file with all further writes kept in memory, so nothing more reaches the
   // temporary (which the destructor removes).
   void Discard() noexcept;

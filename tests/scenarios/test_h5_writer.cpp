@@ -6,14 +6,17 @@
 #include <sys/wait.h>
 #include <unistd.h>
 
+#include <bit>
 #include <chrono>
 #include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
+#include <limits>
 #include <optional>
 #include <random>
 #include <set>
@@ -180,7 +183,7 @@ Filters ReadFilters(hid_t dataset) {
   return out;
 }
 
-// q-like trace: 4 columns, a row count that is not a multiple of the 4096-row chunk.
+// q-like trace: 4 columns, more rows than one 4096-row chunk holds: two chunks of 2500 rows.
 constexpr std::size_t kRows = 5000;
 constexpr std::size_t kCols = 4;
 
@@ -252,8 +255,8 @@ TEST(H5WriterTest, WritesGroupsDatasetsAndAttributesReadableByTheCApi) {
   EXPECT_EQ(ReadStringArrayAttribute(q.get(), "columns"), kQColumns);
   const Filters q_filters = ReadFilters(q.get());
   EXPECT_EQ(q_filters.ids, (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE}));
-  EXPECT_EQ(q_filters.deflate_level, 4u);
-  EXPECT_EQ(q_filters.chunk, (std::vector<hsize_t>{4096, kCols}));
+  EXPECT_EQ(q_filters.deflate_level, 1u);
+  EXPECT_EQ(q_filters.chunk, (std::vector<hsize_t>{2500, kCols}));
   {
     H5DatatypeId type(H5Dget_type(q.get()));
     EXPECT_GT(H5Tequal(type.get(), H5T_IEEE_F64LE), 0);
@@ -267,7 +270,7 @@ TEST(H5WriterTest, WritesGroupsDatasetsAndAttributesReadableByTheCApi) {
   EXPECT_EQ(ReadStringArrayAttribute(t.get(), "columns"), std::vector<std::string>{"t"});
   EXPECT_EQ(ReadFilters(t.get()).ids,
             (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE}));
-  EXPECT_EQ(ReadFilters(t.get()).chunk, (std::vector<hsize_t>{4096}));
+  EXPECT_EQ(ReadFilters(t.get()).chunk, (std::vector<hsize_t>{2500}));
 }
 
 TEST(H5WriterTest, CommitLeavesOnlyTheFinalFile) {
@@ -537,6 +540,120 @@ TEST(H5WriterTest, SingleColumnMatrixStaysTwoDimensional) {
   EXPECT_EQ(ReadFilters(dataset.get()).chunk, (std::vector<hsize_t>{10, 1}));
 }
 
+// Values with every bit pattern class a trace can hold: noise, signed zeros, infinities, NaNs with
+// payloads, subnormals, the extremes.
+std::vector<double> AwkwardValues(std::size_t count, unsigned seed) {
+  std::vector<double> values = MakeTrace(count, 1, seed);
+  const double specials[] = {0.0,
+                             -0.0,
+                             std::numeric_limits<double>::infinity(),
+                             -std::numeric_limits<double>::infinity(),
+                             std::bit_cast<double>(std::uint64_t{0x7ff8000000000123}),
+                             std::bit_cast<double>(std::uint64_t{0xfff0000000000001}),
+                             std::numeric_limits<double>::denorm_min(),
+                             std::numeric_limits<double>::max(),
+                             std::numeric_limits<double>::lowest()};
+  for (std::size_t i = 0; i < count; i += 37) values[i] = specials[(i / 37) % std::size(specials)];
+  return values;
+}
+
+bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+// Chunks encoded outside HDF5 (here on another thread, as the batch's workers do) and stored with
+// H5Dwrite_chunk read back bit for bit through the normal H5Dread path, i.e. HDF5's own shuffle
+// and deflate decoders, for one chunk, an exact multiple, a padded last chunk and wide data, and
+// the file holds exactly the chunks that were encoded.
+TEST(H5WriterTest, EncodedChunksReadBackBitExactlyThroughHdf5sFilters) {
+  struct Shape2 {
+    std::size_t rows, cols;
+    bool vector;
+    std::size_t rows_per_chunk, chunks;  // the layout's rule (h5_writer.hpp)
+  };
+  const std::vector<Shape2> shapes = {
+      {1, 1, true, 1, 1},          {1, 4, false, 1, 1},         {4096, 1, true, 4096, 1},
+      {4097, 4, false, 2049, 2},   {8192, 2, false, 4096, 2},   {10001, 9, false, 3334, 3},
+      {10001, 1, true, 3334, 3},   {3000, 100, false, 600, 5},  // 655 rows = 512 KiB / 800 B
+  };
+  std::vector<std::vector<double>> values;
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    values.push_back(AwkwardValues(shapes[k].rows * shapes[k].cols, static_cast<unsigned>(k)));
+  }
+  std::vector<EncodedDataset> encoded;
+  std::thread encoder([&] {
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+      const Shape2& sh = shapes[k];
+      encoded.push_back(sh.vector ? EncodedDataset::Vector(values[k].data(), sh.rows)
+                                  : EncodedDataset::Matrix(values[k].data(), sh.rows, sh.cols));
+    }
+  });
+  encoder.join();
+
+  ScratchDir dir;
+  const fs::path path = dir.path() / "encoded.h5";
+  {
+    H5File file(path);
+    for (std::size_t k = 0; k < shapes.size(); ++k) {
+      const EncodedDataset& e = encoded[k];
+      EXPECT_EQ(e.rows_per_chunk(), shapes[k].rows_per_chunk) << k;
+      EXPECT_EQ(e.chunks().size(), shapes[k].chunks) << k;
+      EXPECT_GT(e.stored_bytes(), 0u);
+      std::vector<std::string> columns;
+      for (std::size_t c = 0; c < shapes[k].cols; ++c) columns.push_back("c" + std::to_string(c));
+      file.WriteEncoded("/r", "d" + std::to_string(k), e, "m", columns);
+    }
+    EXPECT_THROW(file.WriteEncoded("/r", "bad", encoded[1], "m", {"too", "few"}),
+                 std::invalid_argument);
+    file.Commit();
+  }
+  const H5FileId file = OpenForReading(path);
+  for (std::size_t k = 0; k < shapes.size(); ++k) {
+    const Shape2& sh = shapes[k];
+    H5DatasetId d(H5Dopen2(file.get(), ("/r/d" + std::to_string(k)).c_str(), H5P_DEFAULT));
+    ASSERT_TRUE(d.valid()) << k;
+    const std::vector<hsize_t> shape =
+        sh.vector ? std::vector<hsize_t>{sh.rows} : std::vector<hsize_t>{sh.rows, sh.cols};
+    EXPECT_EQ(Shape(d.get()), shape) << k;
+    EXPECT_TRUE(SameBits(ReadDoubles(d.get()), values[k])) << "dataset " << k;
+    const Filters f = ReadFilters(d.get());
+    EXPECT_EQ(f.ids, (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE})) << k;
+    EXPECT_EQ(f.chunk.front(), sh.rows_per_chunk) << k;
+    H5DataspaceId space(H5Dget_space(d.get()));
+    hsize_t stored_chunks = 0;
+    ASSERT_GE(H5Dget_num_chunks(d.get(), space.get(), &stored_chunks), 0);
+    EXPECT_EQ(stored_chunks, sh.chunks) << k;
+    {
+      H5DatatypeId type(H5Dget_type(d.get()));
+      EXPECT_GT(H5Tequal(type.get(), H5T_IEEE_F64LE), 0) << k;
+    }
+    // A partial read (a hyperslab across a chunk boundary) decodes too.
+    if (sh.chunks > 1 && !sh.vector) {
+      const hsize_t start[2] = {sh.rows_per_chunk - 1, 0}, count[2] = {2, sh.cols};
+      H5DataspaceId file_space(H5Dget_space(d.get()));
+      ASSERT_GE(H5Sselect_hyperslab(file_space.get(), H5S_SELECT_SET, start, nullptr, count,
+                                    nullptr),
+                0);
+      H5DataspaceId memory(H5Screate_simple(2, count, nullptr));
+      std::vector<double> two_rows(2 * sh.cols);
+      ASSERT_GE(H5Dread(d.get(), H5T_NATIVE_DOUBLE, memory.get(), file_space.get(), H5P_DEFAULT,
+                        two_rows.data()),
+                0);
+      const auto first = values[k].begin() + static_cast<std::ptrdiff_t>(start[0] * sh.cols);
+      EXPECT_TRUE(SameBits(two_rows, std::vector<double>(first, first + 2 * sh.cols))) << k;
+    }
+  }
+}
+
+// Encoding is deterministic: the same values give the same chunk bytes on any thread.
+TEST(H5WriterTest, EncodingIsDeterministicAcrossThreads) {
+  const std::vector<double> v = AwkwardValues(10001 * 4, 7);
+  const EncodedDataset here = EncodedDataset::Matrix(v.data(), 10001, 4);
+  std::vector<std::vector<unsigned char>> there;
+  std::thread([&] { there = EncodedDataset::Matrix(v.data(), 10001, 4).chunks(); }).join();
+  EXPECT_EQ(here.chunks(), there);
+}
+
 // Written one second apart so that any recorded timestamp would differ.
 TEST(H5WriterTest, RepeatedWritesAreByteIdentical) {
   ScratchDir dir;
@@ -640,7 +757,7 @@ TEST(H5WriterTest, H5dumpReadsTheLayout) {
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
   for (const char* expected : {"GROUP \"proposed-asmc\"", "DATASET \"q\"", "H5T_IEEE_F64LE",
                                "DATASPACE  SIMPLE { ( 5000, 4 ) / ( 5000, 4 ) }",
-                               "CHUNKED ( 4096, 4 )", "SHUFFLE", "COMPRESSION DEFLATE { LEVEL 4 }",
+                               "CHUNKED ( 2500, 4 )", "SHUFFLE", "COMPRESSION DEFLATE { LEVEL 1 }",
                                "ATTRIBUTE \"columns\"", "H5T_CSET_UTF8", "H5T_VARIABLE"}) {
     EXPECT_NE(output.find(expected), std::string::npos) << "missing " << expected << "\n" << output;
   }
