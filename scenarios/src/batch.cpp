@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
-#include <condition_variable>
 #include <cstdio>
+#include <cstdlib>
+#include <ctime>
 #include <exception>
 #include <map>
 #include <memory>
-#include <mutex>
 #include <optional>
 #include <set>
 #include <sstream>
@@ -52,8 +52,39 @@ struct Task {
 
 struct TaskResult {
   RunSummary summary;
-  std::unique_ptr<RunRecorder> recorder;
+  // The run's traces, encoded for the file by the worker that simulated it (TraceDatasets()
+  // order); empty when no trace file is written or the run was cancelled.
+  std::vector<EncodedDataset> traces;
+  std::string encode_error;  // why encoding failed (then the writer reports an OutputError)
+  double encode_cpu_s = 0.0;
 };
+
+// CPU time of the calling thread: what encoding costs, whatever else the machine runs.
+double ThreadCpuSeconds() {
+  timespec ts{};
+  if (::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Encodes the recorder's traces and frees them dataset by dataset (a run in flight holds at most
+// its raw trace plus what is already encoded, within EstimatedRunBytes), after releasing the
+// full-rate metric channels, which are no longer needed once the metrics are computed.
+void EncodeTraces(std::unique_ptr<RunRecorder> recorder, TaskResult& r) {
+  const double start = ThreadCpuSeconds();
+  std::vector<TraceDataset> trace = recorder->TakeTrace();
+  recorder.reset();
+  r.traces.reserve(trace.size());
+  for (TraceDataset& d : trace) {
+    const std::size_t rows = d.rows();
+    if (d.spec->name == "t") {
+      r.traces.push_back(EncodedDataset::Vector(d.data.data(), rows));
+    } else {
+      r.traces.push_back(EncodedDataset::Matrix(d.data.data(), rows, d.spec->columns.size()));
+    }
+    d.data = std::vector<double>();
+  }
+  r.encode_cpu_s = ThreadCpuSeconds() - start;
+}
 
 bool IsAdaptive(ControlLaw law) {
   return law == ControlLaw::kZhuKhayatiAsmc || law == ControlLaw::kProposedAsmc;
@@ -114,19 +145,24 @@ nlohmann::json OptionalJson(const std::optional<double>& v) {
 
 void WriteRun(H5File& file, const Task& task, const TaskResult& result) {
   // HDF5's automatic error printing is a per-thread setting in Debian's build, and this runs on
-  // whichever worker completed the task: switch it off here too.
+  // RunOrdered's completion thread: switch it off here too.
   DisableHdf5ErrorPrinting();
   const std::string group =
       "/runs/" + task.scenario->name + "/" + std::string(ControlLawName(task.law));
+  if (!result.encode_error.empty()) {
+    throw OutputError("cannot write output file '" + file.final_path().string() +
+                      "': encoding the traces of '" + group + "': " + result.encode_error);
+  }
   file.CreateGroup(group);
-  for (const TraceDataset& d : result.recorder->datasets()) {
-    std::vector<std::string> columns(d.spec->columns.begin(), d.spec->columns.end());
-    if (d.spec->name == "t") {
-      file.WriteVector(group, d.spec->name, d.data.data(), d.data.size(), d.spec->units, "t");
-    } else {
-      file.WriteMatrix(group, d.spec->name, d.data.data(), d.rows(), columns.size(), d.spec->units,
-                       columns);
-    }
+  // No traces at all when the run kept none (trace_every 0, or a failure before any sample).
+  const std::vector<TraceDatasetSpec>& specs = TraceDatasets();
+  if (!result.traces.empty() && result.traces.size() != specs.size()) {
+    throw std::logic_error("WriteRun: " + std::to_string(result.traces.size()) +
+                           " encoded traces for " + std::to_string(specs.size()) + " datasets");
+  }
+  for (std::size_t k = 0; k < result.traces.size(); ++k) {
+    const std::vector<std::string> columns(specs[k].columns.begin(), specs[k].columns.end());
+    file.WriteEncoded(group, specs[k].name, result.traces[k], specs[k].units, columns);
   }
   const RunOutcome& o = result.summary.outcome;
   file.SetStringAttribute(group, "status", StatusName(o.status));
@@ -151,6 +187,18 @@ void WriteRun(H5File& file, const Task& task, const TaskResult& result) {
 }
 
 }  // namespace
+
+std::string OutputTimingLine(const BatchResult& result) {
+  const BatchOutputTiming& o = result.output;
+  const double runs = static_cast<double>(std::max<std::size_t>(result.runs.size(), 1));
+  char line[320];
+  std::snprintf(line, sizeof line,
+                "cranebench: output timing: %zu run(s) in %.3f s; encoding %.1f ms CPU per run "
+                "(on the workers), writer %.1f ms per run, commit %.3f s, traces.h5 %.1f MB\n",
+                result.runs.size(), o.batch_s, 1e3 * o.encode_cpu_s / runs, 1e3 * o.write_s / runs,
+                o.commit_s, static_cast<double>(o.trace_file_bytes) / 1e6);
+  return line;
+}
 
 std::size_t EstimatedRunBytes(long samples, int trace_every, bool adaptive) {
   const auto n = static_cast<std::size_t>(std::max(samples, 0L));
@@ -240,13 +288,12 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
   std::vector<TaskResult> results(tasks.size());
   std::size_t done = 0;
   bool cancelled = false;
-  // The in-flight window: task i starts its run only once fewer than `in_flight` earlier tasks
-  // are unwritten. The task at the head of the window never waits, so the window always moves.
-  std::mutex window_mutex;
-  std::condition_variable window_moved;
-  std::size_t written = 0;    // tasks whose completion callback has run (guarded by the mutex)
-  bool write_failed = false;  // a completion callback threw: nobody waits for the window anymore
-  const auto stop = [&] { return settings.cancel != nullptr && settings.cancel->load(); };
+  OrderedRunOptions schedule;
+  // The in-flight window (see batch.hpp): RunOrdered starts task i only while fewer than
+  // `in_flight` earlier tasks are unwritten, and within it the run with the most samples first.
+  schedule.max_in_flight = in_flight;
+  for (const Task& t : tasks) schedule.cost.push_back(static_cast<double>(RunSamples(*t.scenario)));
+  schedule.stop = [&] { return settings.cancel != nullptr && settings.cancel->load(); };
   RunOrdered(
       tasks.size(), settings.jobs,
       [&](std::size_t i) {
@@ -255,18 +302,6 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
         r.summary.scenario = t.scenario->name;
         r.summary.controller = std::string(ControlLawName(t.law));
         r.summary.gains = t.gains->name;
-        {
-          std::unique_lock<std::mutex> lock(window_mutex);
-          // Polled, not notified, for the cancel flag: a signal handler cannot notify.
-          while (i >= written + in_flight && !write_failed && !stop()) {
-            window_moved.wait_for(lock, std::chrono::milliseconds(50));
-          }
-          if (write_failed || (i >= written + in_flight && stop())) {
-            r.summary.outcome.status = RunStatus::kCancelled;
-            r.summary.outcome.reason = "cancelled";
-            return;
-          }
-        }
         const bool adaptive = IsAdaptive(t.law);
         std::unique_ptr<RunRecorder> recorder;
         SampleCount count;
@@ -297,44 +332,48 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
             recorder = std::make_unique<RunRecorder>(0, 0, adaptive);  // nothing kept
           }
         }
-        r.recorder = std::move(recorder);
+        // A cancelled run is never written (see the completion below): nothing to encode.
+        if (!h5 || r.summary.outcome.status == RunStatus::kCancelled) return;
+        try {
+          // The costly part of the output, here on the worker, in parallel with other runs; the
+          // serialized writer only stores the encoded chunks.
+          EncodeTraces(std::move(recorder), r);
+        } catch (const std::exception& e) {
+          r.traces.clear();
+          r.encode_error = e.what();
+        }
       },
       [&](std::size_t i) {
         // Runs in task order, one at a time: the only place HDF5 is touched. A cancelled run and
         // everything after it is not written, so the outputs hold a prefix of complete runs.
-        try {
-          if (cancelled || results[i].summary.outcome.status == RunStatus::kCancelled) {
-            cancelled = true;
-            results[i].recorder.reset();
-          } else {
-            if (h5) WriteRun(*h5, tasks[i], results[i]);
-            results[i].recorder.reset();
-            ++done;
-            if (progress) {
-              progress({done, tasks.size(),
-                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                            .count()});
-            }
-          }
-        } catch (...) {
-          std::lock_guard<std::mutex> lock(window_mutex);
-          write_failed = true;
-          window_moved.notify_all();
-          throw;
+        if (cancelled || results[i].summary.outcome.status == RunStatus::kCancelled) {
+          cancelled = true;
+          results[i].traces.clear();
+          return;
         }
-        std::lock_guard<std::mutex> lock(window_mutex);
-        ++written;
-        window_moved.notify_all();
+        const auto write_start = std::chrono::steady_clock::now();
+        if (h5) WriteRun(*h5, tasks[i], results[i]);
+        results[i].traces = std::vector<EncodedDataset>();
+        result.output.write_s +=
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
+        result.output.encode_cpu_s += results[i].encode_cpu_s;
+        ++done;
+        if (progress) {
+          progress({done, tasks.size(),
+                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
+                        .count()});
+        }
       },
-      stop);
+      schedule);
 
-  // Completed runs form a prefix of the task list (tasks start in order and every started task
-  // finishes), so an interrupted batch keeps exactly runs 0..done−1.
+  // RunOrdered completes a prefix of the task list (a run finished after an unfinished one is
+  // dropped), so an interrupted batch keeps exactly runs 0..done−1.
   result.interrupted = done < tasks.size();
   for (std::size_t i = 0; i < done; ++i) result.runs.push_back(std::move(results[i].summary));
   // Commit order: the small text files first, the trace file last. A failure on the way leaves
   // the uncommitted trace file to be discarded, so traces.h5 never appears without the metrics of
   // the same invocation; a failing trace commit removes the metrics files written just before.
+  const auto commit_start = std::chrono::steady_clock::now();
   WriteFileAtomically(result.metrics_json, MetricsJson(result.runs));
   WriteFileAtomically(result.metrics_csv, MetricsCsv(result.runs));
   if (h5) {
@@ -346,6 +385,14 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
       std::filesystem::remove(result.metrics_csv, ec);
       throw;
     }
+    result.output.trace_file_bytes = std::filesystem::file_size(result.traces_file, ec);
+    if (ec) result.output.trace_file_bytes = 0;
+  }
+  const auto end = std::chrono::steady_clock::now();
+  result.output.commit_s = std::chrono::duration<double>(end - commit_start).count();
+  result.output.batch_s = std::chrono::duration<double>(end - start).count();
+  if (const char* env = std::getenv("CRANEBENCH_OUTPUT_TIMING"); env != nullptr && *env != '\0') {
+    std::fputs(OutputTimingLine(result).c_str(), stderr);
   }
   return result;
 }

@@ -7,7 +7,13 @@
 // every output; the other runs go on. So is a run that throws (an unexpected exception inside the
 // run: reason "internal error: ..."); only bad input and output failures end a batch.
 //
-// Memory: a run holds its full-rate metric channels and its decimated trace until it is written.
+// Scheduling: runs start by decreasing sample count (the cost known before a run; ties in task
+// order) within the in-flight window below; each worker encodes its run's traces for the file
+// (EncodedDataset) and RunOrdered's completion thread writes them in task order, so a worker never
+// waits for the writer while the window has room.
+//
+// Memory: a run holds its full-rate metric channels and its decimated trace until it is encoded,
+// then the encoded trace until it is written.
 // At most 2 × jobs runs are in flight (running, or finished and waiting for their turn to be
 // written in task order), so the peak does not grow with the number of runs; a batch whose
 // in-flight runs would need more than BatchSettings::memory_limit_bytes is refused before any
@@ -16,6 +22,7 @@
 
 #include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -58,12 +65,27 @@ struct BatchProgress {
   double elapsed_s = 0.0;
 };
 
+// Where a batch's output time goes (wall-clock and CPU figures, so never part of any output file).
+// With CRANEBENCH_OUTPUT_TIMING set to a non-empty value RunBatch prints OutputTimingLine to
+// stderr; scripts/time_matrix.sh uses it.
+struct BatchOutputTiming {
+  double encode_cpu_s = 0.0;  // thread CPU time the workers spent encoding the written runs' traces
+  double write_s = 0.0;       // wall time of the serialized HDF5 writes of the written runs
+  double commit_s = 0.0;      // metrics files, then the trace file's flush, close, fsync, rename
+  double batch_s = 0.0;       // from the first run's start to the end of the commit
+  std::uintmax_t trace_file_bytes = 0;
+};
+
 struct BatchResult {
   std::vector<RunSummary> runs;  // in task order: scenarios as given, controllers as listed
   std::filesystem::path traces_file, metrics_json, metrics_csv;
   bool interrupted = false;  // stopped early: runs holds the finished ones only
+  BatchOutputTiming output;
   bool all_ok() const;
 };
+
+// One line: runs, batch time, encoding CPU and writer time per written run, commit time, file size.
+std::string OutputTimingLine(const BatchResult& result);
 
 // Loads every gain set first (bad input throws InputError before any run), then runs the batch.
 // Output failures throw OutputError; nothing is left under the final names.

@@ -1,6 +1,7 @@
 #include "scenarios/src/run_trace.hpp"
 
 #include <algorithm>
+#include <utility>
 
 namespace cranebench {
 
@@ -115,11 +116,9 @@ RunMetrics RunRecorder::ComputeMetrics(const std::vector<double>& window_starts_
   return ComputeRunMetrics(in);
 }
 
-void RunRecorder::ReleaseTrace() {
-  for (TraceDataset& d : datasets_) {
-    d.data.clear();
-    d.data.shrink_to_fit();
-  }
+std::vector<TraceDataset> RunRecorder::TakeTrace() {
+  trace_every_ = 0;  // later samples, if any, are not traced: there is nothing to append them to
+  return std::exchange(datasets_, {});
 }
 
 }  // namespace cranebench

@@ -41,8 +41,9 @@ class RunRecorder : public SampleSink {
 
   const std::vector<TraceDataset>& datasets() const { return datasets_; }
   RunMetrics ComputeMetrics(const std::vector<double>& window_starts_s, double end_time_s) const;
-  // Releases the trace memory once written.
-  void ReleaseTrace();
+  // Hands the trace over (the recorder keeps none afterwards), e.g. to encode and free it dataset
+  // by dataset.
+  std::vector<TraceDataset> TakeTrace();
 
  private:
   int trace_every_;

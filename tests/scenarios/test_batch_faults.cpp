@@ -10,6 +10,7 @@
 #include <atomic>
 #include <chrono>
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <mutex>
 #include <stdexcept>
@@ -21,6 +22,8 @@
 
 #include "core/error.hpp"
 #include "scenarios/src/batch.hpp"
+#include "scenarios/src/h5_writer.hpp"
+#include "scenarios/src/run_trace.hpp"
 #include "support/output_files.hpp"
 
 namespace cranebench {
@@ -200,6 +203,89 @@ TEST_F(BatchFaults, AtMostTwiceJobsRunsAreInFlight) {
         static_cast<std::size_t>(std::find(order.begin(), order.end(), run) - order.begin());
     EXPECT_LT(index, written_before + 4)
         << run << " started with " << written_before << " runs written";
+  }
+}
+
+// The values of every trace dataset of one run, read with the plain HDF5 C API.
+std::vector<std::vector<double>> ReadRunTraces(const fs::path& file, const std::string& group) {
+  DisableHdf5ErrorPrinting();
+  H5FileId f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  EXPECT_TRUE(f.valid()) << file;
+  std::vector<std::vector<double>> out;
+  if (!f.valid()) return out;
+  for (const TraceDatasetSpec& spec : TraceDatasets()) {
+    H5DatasetId d(H5Dopen2(f.get(), (group + "/" + std::string(spec.name)).c_str(), H5P_DEFAULT));
+    EXPECT_TRUE(d.valid()) << group << "/" << spec.name;
+    if (!d.valid()) return out;
+    H5DataspaceId space(H5Dget_space(d.get()));
+    std::vector<double> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get())));
+    if (!values.empty()) {
+      EXPECT_GE(H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
+                0);
+    }
+    out.push_back(std::move(values));
+  }
+  return out;
+}
+
+// Runs of different lengths: within the in-flight window the run with the most samples starts
+// first (one job makes the start order exact: window {0, 1}, then {2, 3}, then {4}), yet every
+// output lists and holds the runs in task order, the same for 1 and 2 jobs.
+TEST_F(BatchFaults, LongestRunsStartFirstAndOutputsStayInTaskOrder) {
+  const std::vector<std::string> durations = {"0.2", "1", "0.5", "2", "0.3"};
+  std::vector<Scenario> scenarios;
+  for (std::size_t i = 0; i < durations.size(); ++i) {
+    scenarios.push_back(Shipped("c1-waves", "d" + std::to_string(i),
+                                {"/simulation/duration_s=" + durations[i]}));
+  }
+  std::mutex mutex;
+  std::vector<std::string> starts;
+  BatchSettings s;
+  s.controllers = {ControlLaw::kNgoHongSmc};
+  s.trace_every = 10;
+  s.sample_hook_for_tests = [&](const std::string& scenario, ControlLaw, double t) {
+    if (t != 0.0) return;
+    std::lock_guard<std::mutex> lock(mutex);
+    starts.push_back(scenario);
+  };
+  std::vector<BatchResult> results;
+  for (unsigned jobs : {1u, 2u}) {
+    s.jobs = jobs;
+    s.out_dir = dir_ / ("jobs" + std::to_string(jobs));
+    std::vector<std::size_t> progress;
+    results.push_back(RunBatch(scenarios, s, [&](const BatchProgress& p) {
+      progress.push_back(p.done);
+    }));
+    const BatchResult& r = results.back();
+    ASSERT_EQ(r.runs.size(), durations.size());
+    for (std::size_t i = 0; i < durations.size(); ++i) {
+      EXPECT_EQ(r.runs[i].scenario, "d" + std::to_string(i)) << "jobs " << jobs;
+      EXPECT_EQ(progress[i], i + 1) << "jobs " << jobs;
+    }
+    const json metrics = json::parse(test_support::ReadText(r.metrics_json));
+    for (std::size_t i = 0; i < durations.size(); ++i) {
+      EXPECT_EQ(metrics["runs"][i]["scenario"], "d" + std::to_string(i)) << "jobs " << jobs;
+    }
+    if (jobs == 1) {
+      EXPECT_EQ(starts, (std::vector<std::string>{"d1", "d0", "d3", "d2", "d4"}));
+    }
+    starts.clear();
+  }
+  EXPECT_EQ(WithoutTiming(json::parse(test_support::ReadText(results[0].metrics_json))),
+            WithoutTiming(json::parse(test_support::ReadText(results[1].metrics_json))));
+  EXPECT_EQ(test_support::ReadText(results[0].metrics_csv),
+            test_support::ReadText(results[1].metrics_csv));
+  for (std::size_t i = 0; i < durations.size(); ++i) {
+    const std::string group = "/runs/d" + std::to_string(i) + "/ngo-hong-smc";
+    const auto one = ReadRunTraces(results[0].traces_file, group);
+    const auto two = ReadRunTraces(results[1].traces_file, group);
+    ASSERT_EQ(one.size(), TraceDatasets().size()) << group;
+    EXPECT_EQ(one.front().size(), results[0].runs[i].outcome.samples / 10 + 1) << group;
+    for (std::size_t k = 0; k < one.size(); ++k) {
+      ASSERT_EQ(one[k].size(), two[k].size()) << group << " " << TraceDatasets()[k].name;
+      EXPECT_EQ(std::memcmp(one[k].data(), two[k].data(), one[k].size() * sizeof(double)), 0)
+          << group << " " << TraceDatasets()[k].name;
+    }
   }
 }
 
