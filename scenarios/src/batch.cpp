@@ -194,9 +194,11 @@ std::string OutputTimingLine(const BatchResult& result) {
   char line[320];
   std::snprintf(line, sizeof line,
                 "cranebench: output timing: %zu run(s) in %.3f s; encoding %.1f ms CPU per run "
-                "(on the workers), writer %.1f ms per run, commit %.3f s, traces.h5 %.1f MB\n",
+                "(on the workers), writer %.1f ms per run (%.1f ms CPU), commit %.3f s, traces.h5 "
+                "%.1f MB\n",
                 result.runs.size(), o.batch_s, 1e3 * o.encode_cpu_s / runs, 1e3 * o.write_s / runs,
-                o.commit_s, static_cast<double>(o.trace_file_bytes) / 1e6);
+                1e3 * o.write_cpu_s / runs, o.commit_s,
+                static_cast<double>(o.trace_file_bytes) / 1e6);
   return line;
 }
 
@@ -352,8 +354,10 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
           return;
         }
         const auto write_start = std::chrono::steady_clock::now();
+        const double write_cpu_start = ThreadCpuSeconds();
         if (h5) WriteRun(*h5, tasks[i], results[i]);
         results[i].traces = std::vector<EncodedDataset>();
+        result.output.write_cpu_s += ThreadCpuSeconds() - write_cpu_start;
         result.output.write_s +=
             std::chrono::duration<double>(std::chrono::steady_clock::now() - write_start).count();
         result.output.encode_cpu_s += results[i].encode_cpu_s;

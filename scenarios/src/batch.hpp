@@ -71,6 +71,7 @@ struct BatchProgress {
 struct BatchOutputTiming {
   double encode_cpu_s = 0.0;  // thread CPU time the workers spent encoding the written runs' traces
   double write_s = 0.0;       // wall time of the serialized HDF5 writes of the written runs
+  double write_cpu_s = 0.0;   // their thread CPU time (what they cost, whatever else runs)
   double commit_s = 0.0;      // metrics files, then the trace file's flush, close, fsync, rename
   double batch_s = 0.0;       // from the first run's start to the end of the commit
   std::uintmax_t trace_file_bytes = 0;
