@@ -25,8 +25,8 @@ HarshSetup LoadHarsh(const HarshRequest& request) {
   HarshSetup setup;
   setup.scenario = LoadScenario(ShippedDataDir() / "harsh.json", overrides);
   setup.gains = LoadGainSet(setup.scenario, request.gains);
-  setup.plant =
-      std::make_unique<Plant>(setup.scenario.plant, setup.scenario.ship, setup.scenario.disturbances);
+  setup.plant = std::make_unique<Plant>(setup.scenario.plant, setup.scenario.ship,
+                                        setup.scenario.disturbances);
   return setup;
 }
 
@@ -40,27 +40,30 @@ HarshAttempt TryLoadHarsh(const HarshRequest& request) {
   return attempt;
 }
 
-nlohmann::json AdamsIntegrator(double rtol) {
-  return {{"method", "adams"}, {"relative_tolerance", rtol}, {"absolute_tolerance", rtol * 1e-2}};
+nlohmann::json AdamsIntegrator(double rtol, int max_order) {
+  // max_order is always written: its default (2) is itself a study result.
+  return {{"method", "adams"},
+          {"relative_tolerance", rtol},
+          {"absolute_tolerance", rtol * 1e-2},
+          {"max_order", max_order}};
 }
 
 nlohmann::json AdamsReinitIntegrator(double rtol, double initial_step_s, int max_order) {
-  nlohmann::json j = AdamsIntegrator(rtol);
+  nlohmann::json j = AdamsIntegrator(rtol, max_order);
   j["reinit_on_input_change"] = true;
   if (initial_step_s > 0.0) j["initial_step_s"] = initial_step_s;
-  if (max_order > 0) j["max_order"] = max_order;
   return j;
 }
 
 nlohmann::json BdfIntegrator(double rtol) {
-  nlohmann::json j = AdamsIntegrator(rtol);
+  nlohmann::json j = AdamsIntegrator(rtol, 0);
   j["method"] = "bdf";
   return j;
 }
 
 nlohmann::json ExplicitRkIntegrator(const std::string& method, const std::string& tableau,
                                     double rtol) {
-  nlohmann::json j = AdamsIntegrator(rtol);
+  nlohmann::json j = {{"relative_tolerance", rtol}, {"absolute_tolerance", rtol * 1e-2}};
   j["method"] = method;
   j["tableau"] = tableau;
   return j;

@@ -47,7 +47,7 @@ struct HarshAttempt {
 HarshAttempt TryLoadHarsh(const HarshRequest& request);
 
 // Integrator objects for /simulation/integrator. atol = rtol · 1e-2 throughout, as the scenarios.
-nlohmann::json AdamsIntegrator(double rtol);
+nlohmann::json AdamsIntegrator(double rtol, int max_order);  // max_order 0: CVODE's own
 // CVODE Adams with CVodeReInit at every input change; initial_step_s > 0 sets CVodeSetInitStep
 // (after every ReInit), max_order > 0 caps the order. Zero values are left out of the object, so
 // such a candidate loads on a tree that does not know the key.

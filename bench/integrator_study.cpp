@@ -37,9 +37,9 @@
 #include <thread>
 #include <vector>
 
+#include <sys/utsname.h>
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
-#include <sys/utsname.h>
 
 #include "bench/harsh_setup.hpp"
 #include "core/metrics.hpp"
@@ -57,25 +57,31 @@ struct Candidate {
   nlohmann::json integrator;
 };
 
-// The candidates of the brief, in the order of the table. The ReInit variants run at the
-// scenario's rtol 1e-8; initial_step_s = 0 and max_order = 0 leave the key out (CVODE's own
-// estimate / order cap).
+// The candidates of the brief, in the order of the table. max_order 0 is CVODE's own order
+// selection (up to 12); initial_step_s = 0 leaves the key out (CVODE's own estimate).
 std::vector<Candidate> Candidates() {
   std::vector<Candidate> c;
   const std::vector<std::pair<const char*, double>> adams_rtols = {
       {"1e-5", 1e-5}, {"1e-6", 1e-6}, {"1e-7", 1e-7}, {"1e-8", 1e-8}, {"1e-10", 1e-10}};
   for (const auto& [label, rtol] : adams_rtols) {
-    c.push_back({std::string("adams rtol=") + label, "adams", AdamsIntegrator(rtol)});
-  }
-  c.push_back({"adams-reinit rtol=1e-6", "adams-reinit", AdamsReinitIntegrator(1e-6, 0.0, 0)});
-  const std::vector<std::pair<const char*, double>> initial_steps = {
-      {"", 0.0}, {" h0=1e-4", 1e-4}, {" h0=1e-3", 1e-3}};
-  for (const auto& [h0_label, h0] : initial_steps) {
     for (int max_order : {0, 2, 3}) {
+      if (rtol < 1e-8 && max_order != 0) continue;
       const std::string order_label =
           max_order > 0 ? " maxord=" + std::to_string(max_order) : std::string();
-      c.push_back({"adams-reinit rtol=1e-8" + std::string(h0_label) + order_label, "adams-reinit",
-                   AdamsReinitIntegrator(1e-8, h0, max_order)});
+      c.push_back({std::string("adams rtol=") + label + order_label, "adams",
+                   AdamsIntegrator(rtol, max_order)});
+    }
+  }
+  const std::vector<std::pair<const char*, double>> initial_steps = {
+      {"", 0.0}, {" h0=1e-4", 1e-4}, {" h0=1e-3", 1e-3}};
+  for (const auto& [rtol_label, rtol] : {std::pair{"1e-6", 1e-6}, std::pair{"1e-8", 1e-8}}) {
+    for (const auto& [h0_label, h0] : initial_steps) {
+      for (int max_order : {0, 2}) {
+        const std::string order_label =
+            max_order > 0 ? " maxord=" + std::to_string(max_order) : std::string();
+        c.push_back({std::string("adams-reinit rtol=") + rtol_label + h0_label + order_label,
+                     "adams-reinit", AdamsReinitIntegrator(rtol, h0, max_order)});
+      }
     }
   }
   c.push_back({"bdf rtol=1e-6", "bdf", BdfIntegrator(1e-6)});
@@ -410,8 +416,8 @@ std::string Csv(const std::vector<Row>& rows, const std::vector<std::string>& he
         << CsvField(r.integrator_json) << ',' << Num(r.load_1min, "%.2f") << ',' << r.repeats;
     if (ran) {
       out << ',' << Num(Median(r.cpu_s) * scale) << ',' << Num(Min(r.cpu_s) * scale) << ','
-          << Num(Max(r.cpu_s) * scale) << ',' << Num(Median(r.wall_s) * scale) << ','
-          << r.samples << ',' << Num(PerSamplePeriod(r.solver.steps, r.samples)) << ','
+          << Num(Max(r.cpu_s) * scale) << ',' << Num(Median(r.wall_s) * scale) << ',' << r.samples
+          << ',' << Num(PerSamplePeriod(r.solver.steps, r.samples)) << ','
           << Num(PerSamplePeriod(r.solver.rhs_evaluations, r.samples)) << ',' << r.solver.steps
           << ',' << r.solver.rhs_evaluations << ',' << r.solver.error_test_failures << ','
           << r.solver.nonlinear_convergence_failures << ',' << r.solver.reinits << ','
@@ -496,8 +502,10 @@ int Run(const Options& options) {
       loaded.push_back(TryLoadHarsh(request));
     }
     HarshRequest reference_request = base;
-    reference_request.integrator = {
-        {"method", "adams"}, {"relative_tolerance", 1e-12}, {"absolute_tolerance", 1e-14}};
+    reference_request.integrator = {{"method", "adams"},
+                                    {"relative_tolerance", 1e-12},
+                                    {"absolute_tolerance", 1e-14},
+                                    {"max_order", 0}};
     const HarshSetup reference_setup = LoadHarsh(reference_request);
     for (ControlLaw law : laws) {
       const std::string law_name(ControlLawName(law));

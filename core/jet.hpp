@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "core/sincos.hpp"
+
 namespace cranebench {
 
 struct Jet {
@@ -32,11 +34,11 @@ constexpr Jet operator/(Jet a, Jet b) {
   return {h, hd, (a.dd - 2.0 * hd * b.d - h * b.dd) / b.v};
 }
 inline Jet sin(Jet a) {
-  const double s = std::sin(a.v), c = std::cos(a.v);
+  const auto [s, c] = SinCos(a.v);
   return {s, c * a.d, c * a.dd - s * a.d * a.d};
 }
 inline Jet cos(Jet a) {
-  const double s = std::sin(a.v), c = std::cos(a.v);
+  const auto [s, c] = SinCos(a.v);
   return {c, -s * a.d, -s * a.dd - c * a.d * a.d};
 }
 

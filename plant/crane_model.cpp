@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "core/sincos.hpp"
+
 namespace cranebench {
 namespace {
 
@@ -37,7 +39,8 @@ Vec3 RotYdd(const AxisTrig& a, const Vec3& v) {
 }
 
 AxisTrig Trig(double angle) {
-  return {std::cos(angle), std::sin(angle)};  // GCC fuses the pair into one sincos call
+  const SinCosPair p = SinCos(angle);
+  return {p.cos, p.sin};
 }
 
 }  // namespace
@@ -83,8 +86,9 @@ void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
   trolley_acc0.z() += ship.heave_acc;
 
   // Rope direction r(δ,θ) and its partial derivatives.
-  const double sd = std::sin(q[kDelta]), cd = std::cos(q[kDelta]);
-  const double st = std::sin(q[kTheta]), ct = std::cos(q[kTheta]);
+  const AxisTrig delta = Trig(q[kDelta]), theta = Trig(q[kTheta]);
+  const double sd = delta.s, cd = delta.c;
+  const double st = theta.s, ct = theta.c;
   const Vec3 r(-ct * sd, st, -ct * cd);
   const Vec3 r_d(-ct * cd, 0.0, ct * sd);   // ∂r/∂δ
   const Vec3 r_t(st * sd, ct, st * cd);     // ∂r/∂θ
@@ -151,16 +155,15 @@ void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
 
 Ldlt2 Ldlt2::Factor(const Mat2& m) {
   Ldlt2 f;
-  f.d1 = m(0, 0);
-  f.l = m(1, 0) / f.d1;
-  f.d2 = m(1, 1) - f.l * m(1, 0);
+  f.inv_d1 = 1.0 / m(0, 0);
+  f.l = m(1, 0) * f.inv_d1;
+  f.inv_d2 = 1.0 / (m(1, 1) - f.l * m(1, 0));
   return f;
 }
 
 Vec2 Ldlt2::Solve(const Vec2& v) const {
-  const double z2 = v[1] - l * v[0];
-  const double x2 = z2 / d2;
-  return {v[0] / d1 - l * x2, x2};
+  const double x2 = (v[1] - l * v[0]) * inv_d2;
+  return {v[0] * inv_d1 - l * x2, x2};
 }
 
 Mat2 Ldlt2::Solve(const Mat2& m) const {

@@ -33,11 +33,12 @@ struct CraneModel {
 void ComputeCraneModel(const CraneParameters& params, const Vec4& q, const Vec4& qd,
                        const ShipState& ship, CraneModel* out);
 
-// A symmetric positive definite 2×2 matrix factored as L diag(d1, d2) Lᵀ, L = [1 0; l 1]. Its
+// A symmetric positive definite 2×2 matrix factored as L diag(d1, d2) Lᵀ, L = [1 0; l 1], kept
+// as l and the reciprocals 1/d1, 1/d2 (two divisions per factorization, none per solve). Its
 // solves never form a product of two entries of the matrix, so they stay exact to rounding where
 // the closed-form inverse's determinant would underflow (a 1e-300 kg payload: entries ~1e-301).
 struct Ldlt2 {
-  double d1 = 1.0, l = 0.0, d2 = 1.0;
+  double inv_d1 = 1.0, l = 0.0, inv_d2 = 1.0;
   static Ldlt2 Factor(const Mat2& m);
   Vec2 Solve(const Vec2& v) const;
   Mat2 Solve(const Mat2& m) const;  // column by column

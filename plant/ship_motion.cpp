@@ -3,6 +3,7 @@
 #include <cmath>
 #include <numbers>
 
+#include "core/sincos.hpp"
 #include "plant/ship_table.hpp"
 
 namespace cranebench {
@@ -17,7 +18,7 @@ ChannelSample Evaluate(const MotionChannel& channel, double t) {
   for (const Harmonic& h : channel.harmonics) {
     const double w = 2.0 * std::numbers::pi * h.frequency_hz;
     const double arg = w * t + h.phase_rad;
-    const double s = std::sin(arg), c = std::cos(arg);
+    const auto [s, c] = SinCos(arg);
     out.value += h.amplitude * s;
     out.rate += h.amplitude * w * c;
     out.acc -= h.amplitude * w * w * s;
@@ -91,7 +92,7 @@ ShipState ShipMotion::Sample(double t) const {
     double value[3] = {roll_.offset, pitch_.offset, heave_.offset};
     double rate[3] = {0.0, 0.0, 0.0}, acc[3] = {0.0, 0.0, 0.0};
     for (const SharedFrequency& f : shared_) {
-      const double s = std::sin(f.omega * t), c = std::cos(f.omega * t);
+      const auto [s, c] = SinCos(f.omega * t);
       for (int k = 0; k < 3; ++k) {
         const double v = f.p[k] * s + f.q[k] * c;
         value[k] += v;

@@ -26,6 +26,7 @@ IntegratorSettings Tight() {
   IntegratorSettings s;
   s.relative_tolerance = 1e-11;
   s.absolute_tolerance = 1e-13;
+  s.max_order = 0;  // CVODE's own order selection (up to 12): the reference grade
   return s;
 }
 

@@ -43,6 +43,7 @@ TEST(Integrator, EnergyIsConservedWithShipStillPassiveUndamped) {
   IntegratorSettings tight;
   tight.relative_tolerance = 1e-12;
   tight.absolute_tolerance = 1e-14;
+  tight.max_order = 0;  // CVODE's own order selection: the reference grade
   const Vec8 y0 = InitialState(0.5, 0.0);
   const double e0 = Energy(plant, 0.0, y0);
   // Normalise by the swing energy E0 − V(hanging), not by E0 itself: E0 is dominated by the
@@ -66,6 +67,7 @@ TEST(Integrator, EnergyCheckDetectsDissipation) {
   IntegratorSettings tight;
   tight.relative_tolerance = 1e-12;
   tight.absolute_tolerance = 1e-14;
+  tight.max_order = 0;  // CVODE's own order selection: the reference grade
   const Vec8 y0 = InitialState(0.5, 0.0);
   const double e0 = Energy(plant, 0.0, y0);
   double e_end = e0;
@@ -78,6 +80,7 @@ double MeasuredFrequency(const Plant& plant, double delta0, double duration) {
   IntegratorSettings tight;
   tight.relative_tolerance = 1e-11;
   tight.absolute_tolerance = 1e-13;
+  tight.max_order = 0;
   std::vector<double> crossings;
   double prev_t = 0.0, prev_d = delta0;
   RunPassive(plant, tight, InitialState(delta0, 0.0), duration, [&](double t, const Vec8& y) {
@@ -117,6 +120,7 @@ TEST(Integrator, CvodeAndFineRk4AgreeOnShipExcitedSwing) {
   IntegratorSettings cvode;
   cvode.relative_tolerance = 1e-10;
   cvode.absolute_tolerance = 1e-12;
+  cvode.max_order = 0;
   IntegratorSettings rk4;
   rk4.method = IntegrationMethod::kRk4;
   rk4.rk4_substeps = 4;  // h = 0.25 ms: RK4 error ~ (h ω)^4 ≪ 1e-9 at ω ≈ 6 rad/s
@@ -139,6 +143,7 @@ TEST(Integrator, BdfAgreesWithAdams) {
   IntegratorSettings adams, bdf;
   adams.relative_tolerance = bdf.relative_tolerance = 1e-10;
   adams.absolute_tolerance = bdf.absolute_tolerance = 1e-12;
+  adams.max_order = bdf.max_order = 0;
   bdf.method = IntegrationMethod::kBdf;
   Vec8 ya, yb;
   RunPassive(plant, adams, InitialState(0.2, 0.1), 5.0, [&](double, const Vec8& y) { ya = y; });
@@ -165,6 +170,9 @@ TEST(Integrator, ForcePulseBetweenSamplesIsIntegratedFromItsTrueStart) {
     const Plant plant(CraneParameters{}, ShipMotion{}, d);
     IntegratorSettings s;
     s.method = method;
+    s.relative_tolerance = 1e-8;  // the tolerance the figures below were measured at
+    s.absolute_tolerance = 1e-10;
+    s.max_order = 0;
     const Vec8 y0 = InitialState(0.0, 0.0);
     Vec8 y_end;
     RunPassive(plant, s, y0, 0.03, [&](double, const Vec8& y) { y_end = y; });
@@ -182,7 +190,11 @@ TEST(Integrator, HalfSinePulseImpulse) {
       CraneParameters{}, ShipMotion{},
       test_support::OnePayloadPulse(0.0505, 0.1, PulseShape::kHalfSine, Vec3(6.0, 0.0, 0.0)));
   Vec8 y_end;
-  RunPassive(plant, IntegratorSettings{}, InitialState(0.0, 0.0), 0.2,
+  IntegratorSettings s;
+  s.relative_tolerance = 1e-8;
+  s.absolute_tolerance = 1e-10;
+  s.max_order = 0;
+  RunPassive(plant, s, InitialState(0.0, 0.0), 0.2,
              [&](double, const Vec8& y) { y_end = y; });
   const double impulse = MomentumX(plant, 0.2, y_end) - MomentumX(plant, 0.0, InitialState(0, 0));
   EXPECT_NEAR(impulse / (2.0 / std::numbers::pi * 6.0 * 0.1), 1.0, 1e-6);

@@ -46,6 +46,7 @@ Vec8 Reference(const Plant& plant, const Vec8& y0, double period, double duratio
   IntegratorSettings tight;
   tight.relative_tolerance = 1e-13;
   tight.absolute_tolerance = 1e-15;
+  tight.max_order = 0;  // CVODE's own order selection (up to 12): the reference grade
   return RunTo(plant, tight, y0, period, duration);
 }
 
@@ -216,6 +217,7 @@ TEST(CvodeOptions, MaxOrderAndInitialStepReachCvode) {
   IntegratorSettings base;
   base.relative_tolerance = 1e-8;
   base.absolute_tolerance = 1e-10;
+  base.max_order = 0;  // CVODE's own (up to 12)
   SolverStats free_order, order1, order2;
   RunTo(plant, base, y0, 1e-3, 1.0, Vec2(2.0, -1.0), &free_order);
   IntegratorSettings capped = base;
