@@ -34,8 +34,9 @@ void InertialTarget(const ReferenceSettings& s, double t, Jet* X, Jet* Y) {
   switch (s.kind) {
     case ReferenceKind::kCircle: {
       const Jet wt(s.angular_rate_radps * t, s.angular_rate_radps, 0.0);
-      *X = Jet(s.center_m[0]) + Jet(s.radius_m) * sin(wt);
-      *Y = Jet(s.center_m[1]) + Jet(s.radius_m) * cos(wt);
+      const SinCosPair sc = SinCos(wt.v);
+      *X = Jet(s.center_m[0]) + Jet(s.radius_m) * Sin(wt, sc);
+      *Y = Jet(s.center_m[1]) + Jet(s.radius_m) * Cos(wt, sc);
       return;
     }
     case ReferenceKind::kConstant:
@@ -69,9 +70,13 @@ ReferenceSample EvaluateReference(const ReferenceSettings& s, double h, double t
   InertialTarget(s, t, &X, &Y);
   const Jet phi(ship.roll, ship.roll_rate, ship.roll_acc);
   const Jet psi(ship.pitch, ship.pitch_rate, ship.pitch_acc);
-  const Jet y = (Y + Jet(h) * sin(phi)) / cos(phi);
+  // Each angle's sine and cosine once (the same values the per-call sin/cos would give).
+  const SinCosPair sc_phi = SinCos(phi.v), sc_psi = SinCos(psi.v);
+  const Jet sin_phi = Sin(phi, sc_phi), cos_phi = Cos(phi, sc_phi);
+  const Jet sin_psi = Sin(psi, sc_psi), cos_psi = Cos(psi, sc_psi);
+  const Jet y = (Y + Jet(h) * sin_phi) / cos_phi;
   const Jet y_in_x = s.mapping == ReferenceMapping::kExact ? y : Y;
-  const Jet x = (X - y_in_x * sin(psi) * sin(phi) - Jet(h) * sin(psi) * cos(phi)) / cos(psi);
+  const Jet x = (X - y_in_x * sin_psi * sin_phi - Jet(h) * sin_psi * cos_phi) / cos_psi;
   ReferenceSample out;
   out.inertial = Vec2(X.v, Y.v);
   out.position = Vec2(x.v, y.v);

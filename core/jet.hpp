@@ -33,13 +33,18 @@ constexpr Jet operator/(Jet a, Jet b) {
   const double hd = (a.d - h * b.d) / b.v;
   return {h, hd, (a.dd - 2.0 * hd * b.d - h * b.dd) / b.v};
 }
+// sin and cos of a jet from sin and cos of its value (one SinCos serves both).
+constexpr Jet Sin(Jet a, SinCosPair sc) {
+  return {sc.sin, sc.cos * a.d, sc.cos * a.dd - sc.sin * a.d * a.d};
+}
+constexpr Jet Cos(Jet a, SinCosPair sc) {
+  return {sc.cos, -sc.sin * a.d, -sc.sin * a.dd - sc.cos * a.d * a.d};
+}
 inline Jet sin(Jet a) {
-  const auto [s, c] = SinCos(a.v);
-  return {s, c * a.d, c * a.dd - s * a.d * a.d};
+  return Sin(a, SinCos(a.v));
 }
 inline Jet cos(Jet a) {
-  const auto [s, c] = SinCos(a.v);
-  return {c, -s * a.d, -s * a.dd - c * a.d * a.d};
+  return Cos(a, SinCos(a.v));
 }
 
 }  // namespace cranebench

@@ -351,21 +351,27 @@ class Interrupt : public Faults, public ::testing::WithParamInterface<int> {};
 
 TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
   const int signal = GetParam();
-  // 4 scenarios × 2 laws of 20 s on one job: the first run ends long before the last.
-  const std::vector<std::string> args = {kBinary,
-                                         "run",
-                                         "c1-waves",
-                                         "c2-uncertainty",
-                                         "c3-initial-swing",
-                                         "c4-impact",
-                                         "--controllers",
-                                         "ngo-hong-smc,zhu-khayati-asmc",
-                                         "--set",
-                                         "/simulation/duration_s=20",
-                                         "--jobs",
-                                         "1",
-                                         "--out",
-                                         (root_ / "out").string()};
+  // 4 scenarios × 2 laws of 20 s on one job: the first run ends long before the last. The
+  // integrator is pinned to a deliberately costly fixed-step one (RK4, 20 steps per sample:
+  // 80 RHS evaluations, ~0.3 s per run), so the margin does not shrink when the defaults get
+  // faster.
+  const std::vector<std::string> args = {
+      kBinary,
+      "run",
+      "c1-waves",
+      "c2-uncertainty",
+      "c3-initial-swing",
+      "c4-impact",
+      "--controllers",
+      "ngo-hong-smc,zhu-khayati-asmc",
+      "--set",
+      "/simulation/duration_s=20",
+      "--set",
+      R"(/simulation/integrator={"method":"rk4","rk4_substeps":20})",
+      "--jobs",
+      "1",
+      "--out",
+      (root_ / "out").string()};
   constexpr std::size_t kTotal = 8;
   // stderr on a pseudo terminal: the progress line "runs k/8" shows when run k is written.
   const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
@@ -434,18 +440,21 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
   // The first run's metrics are those of the same run done alone.
   const Result alone =
       Run("run c1-waves --controllers ngo-hong-smc --set /simulation/duration_s=20 "
+          R"(--set '/simulation/integrator={"method":"rk4","rk4_substeps":20}' )"
           "-q --trace-every 0 --out alone");
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
   EXPECT_EQ(WithoutTiming(json::parse(ReadText(root_ / "alone" / "metrics.json")))["runs"][0],
             WithoutTiming(metrics)["runs"][0]);
 }
 
-// SIGTERM (a batch scheduler's cancel) in the middle of a sweep, once the first point file exists:
+// SIGTERM (a batch scheduler's cancel) in the middle of a sweep, once the first point file exists
+// (points pinned to RK4 with 50 steps per sample, so each takes ~0.1 s whatever the defaults):
 // exit 130, the finished points kept and complete, the unfinished ones absent (no file, no
 // traces), and the same command completes the sweep.
 TEST_F(Faults, SigtermMidSweepKeepsFinishedPointsAndExits130) {
   std::ofstream(root_ / "long.json") << R"({
     "base": "c1-waves", "gains": "retuned", "set": ["/simulation/duration_s=3"],
+    "integrator": {"method": "rk4", "rk4_substeps": 50},
     "controllers": ["ngo-hong-smc"],
     "axes": [{"pointer": "/plant/payload_mass_kg", "linspace": [0.5, 2.0, 16]}]})";
   const fs::path out = root_ / "out";

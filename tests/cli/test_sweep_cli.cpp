@@ -130,9 +130,11 @@ TEST_F(SweepCli, ThreeShardProcessesMergeIntoTheUnshardedSweepBitForBit) {
 TEST_F(SweepCli, CtrlCKeepsFinishedPointsExits130AndTheSameCommandResumes) {
   // 16 points of 20 s on one job (each ~0.3 s of CPU, several times that under the sanitizers): the
   // signal goes out once the first point file exists, and the 15 points still to run leave seconds
-  // of margin even on a loaded machine, so the sweep cannot finish before it.
+  // of margin even on a loaded machine, so the sweep cannot finish before it. The integrator is
+  // pinned (RK4, 20 steps per sample) so that the margin does not shrink with faster defaults.
   const std::string sweep = Write("long.json", R"({
     "base": "c1-waves", "gains": "retuned", "set": ["/simulation/duration_s=20"],
+    "integrator": {"method": "rk4", "rk4_substeps": 20},
     "controllers": ["ngo-hong-smc"],
     "axes": [{"pointer": "/plant/payload_mass_kg", "linspace": [0.5, 2.0, 16]}]})");
   const std::string out = Dir("out");
