@@ -1,4 +1,4 @@
-// Google Benchmark kernels of SPEC §11: the control-law step against the 1 ms sample period (goal
+// Google Benchmark kernels of docs/design.md#performance-goals: the control-law step against the 1 ms sample period (goal
 // ≤ 1 µs per step on the 2-core target machine), the pieces it is made of, the plant right-hand
 // side, one simulated second of the whole closed loop, and whole 100 s runs per law, gain set and
 // integrator. bench/README.md lists what each one measures and the numbers measured.
@@ -21,7 +21,7 @@
 //
 // Counters: time_per_step (per control step / plant evaluation / closed-loop sample; printed as
 // e.g. "325ns"), items/s (the same as a rate), allocs_per_step (C++ operator new calls per step
-// inside the timed loop: SPEC §11 wants none in the control kernel) and, for the closed loop,
+// inside the timed loop: docs/design.md#performance-goals wants none in the control kernel) and, for the closed loop,
 // allocs_per_run and rhs_per_step (BM_ClosedLoopSecond) or rhs_per_sample and steps_per_sample
 // (BM_Run100s). malloc called from C code (CVODE) is not counted.
 #include <benchmark/benchmark.h>
@@ -429,7 +429,7 @@ void BM_ClosedLoopSecond(benchmark::State& state, ControlLaw law, nlohmann::json
   state.counters["rhs_per_step"] = benchmark::Counter(static_cast<double>(totals.rhs_evaluations) / n);
 }
 
-// A whole 100 s harsh run (the SPEC §11 "100 s scenario" target): CPU time per run, and the
+// A whole 100 s harsh run (the docs/design.md#performance-goals "100 s scenario" target): CPU time per run, and the
 // integrator's work per sample period (counts / (samples − 1)).
 void BM_Run100s(benchmark::State& state, ControlLaw law, bench::HarshRequest request) {
   const WholeRunTotals totals = TimeWholeRuns(state, request, law);

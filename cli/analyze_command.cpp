@@ -191,7 +191,7 @@ std::string PlacedDescription(const PolePlacement& target, double rope_length_m,
          Short(-target.real_pole_radps) + " 1/s (wn = " + FormatNumber(wn) +
          " rad/s, zeta = " + FormatNumber(zeta) + ", real pole at -" +
          FormatNumber(target.real_pole_radps) + ") for l = " + FormatNumber(rope_length_m) +
-         " m, g = " + FormatNumber(g) + " m/s^2 (SPEC §5). Every other gain from " + kPlacedParent +
+         " m, g = " + FormatNumber(g) + " m/s^2 (docs/design.md#controllers). Every other gain from " + kPlacedParent +
          " (50 N limit, K* >= 0).";
 }
 
@@ -209,7 +209,7 @@ int RunAnalyze(const AnalyzeOptions& o, const std::string& command) {
   report["gravity_mps2"] = g;
   std::ostringstream text;
   text << "Sliding dynamics on sigma = 0 (13), linearised about the hanging equilibrium (ship "
-          "still,\nconstant target; SPEC §5), g = "
+          "still,\nconstant target; docs/design.md#controllers), g = "
        << FormatNumber(g)
        << " m/s^2:\n"
           "  x-delta: (l + lambda21) s^3 + (l lambda11 + lambda31) s^2 + g s + g lambda11 = 0\n"

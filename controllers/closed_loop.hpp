@@ -1,4 +1,4 @@
-// Sampled-data closed loop (SPEC §5–6): at each sample instant t_k = k T_s the sensors measure the
+// Sampled-data closed loop (docs/design.md#controllers and #simulation): at each sample instant t_k = k T_s the sensors measure the
 // plant (controllers/sensors.hpp: exact by default), the controller computes u_cmd; the actuator
 // limits it per axis, limits its rate, and delays it by whole samples; the plant integrates with
 // that force held over [t_k, t_{k+1}).

@@ -1,4 +1,4 @@
-// The control laws of the paper and the passive baseline (SPEC §5), sampled at T_s with a
+// The control laws of the paper and the passive baseline (docs/design.md#controllers), sampled at T_s with a
 // zero-order hold. A controller is immutable validated gains (ControllerGains) plus a small per-run
 // memory (ControllerMemory); ControllerStep is a pure function of (gains, memory, measurement,
 // reference): no heap allocation, no I/O, no virtual calls, safe on any thread.
@@ -15,7 +15,7 @@
 //                             (37): K*(0) = 0.1, α = 3, β = 5, c_ε = 4.
 //   passive:                  u = 0.
 //
-// Options (SPEC §5), literal paper by default where the paper is explicit:
+// Options (docs/design.md#controllers), literal paper by default where the paper is explicit:
 //   k_star_min:       floor on K* (Plestan's μ); −∞ = unbounded (paper), 0 in `paper-saturated`
 //   exp_sigma_cap:    cap on the ‖σ‖ inside e^{‖σ‖}; +∞ = literal
 //   include_reference_acceleration: −q̈_a,d in Ψ (default on; the paper's (11) drops it)
@@ -47,7 +47,7 @@ struct ControllerGains {
 
   // Ngo–Hong SMC (38)–(39)
   Vec2 k_smc_N = Vec2(80.0, 150.0);
-  Vec2 boundary_layer = Vec2(0.5, 0.5);  // Φ: not given in the paper (SPEC §5 default)
+  Vec2 boundary_layer = Vec2(0.5, 0.5);  // Φ: not given in the paper (docs/design.md#controllers default)
 
   // Adaptive switching gain (18), (37)
   double k_star_initial_N = 0.1;

@@ -1,4 +1,4 @@
-// Reference trajectory (SPEC §4). The target is given in the inertial frame and mapped to the
+// Reference trajectory (docs/design.md#reference). The target is given in the inertial frame and mapped to the
 // crane frame through the ship attitude, with velocities and accelerations by the chain rule.
 //
 //   circle (35):  X_d = c_X + r sin(ω t),  Y_d = c_Y + r cos(ω t)  (paper: 0.3, 0.3, 0.12, 0.07)

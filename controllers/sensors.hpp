@@ -1,4 +1,4 @@
-// Rig sensors (SPEC §2): what a controller measures instead of the true state. All effects are off
+// Rig sensors (docs/design.md#plant): what a controller measures instead of the true state. All effects are off
 // by default, and then the measurement is the true state, bit for bit.
 //
 // Per axis i of q = [x, y, δ, θ], at each sample k (T_s apart):

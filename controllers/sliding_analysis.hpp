@@ -1,4 +1,4 @@
-// Analysis of the sliding dynamics (SPEC §5): the motion the surface (13) leaves to the crane once
+// Analysis of the sliding dynamics (docs/design.md#controllers): the motion the surface (13) leaves to the crane once
 // σ = 0 holds, linearised about the hanging equilibrium with the ship still and a constant target,
 // and the inverse problem — the λ's that put those poles where the designer wants them.
 //
@@ -19,7 +19,7 @@
 // Eliminating E:
 //   (l s² + g)(s + λ1) + s_c s² (λ2 s + λ3) = 0
 //   (l + s_c λ2) s³ + (l λ1 + s_c λ3) s² + g s + g λ1 = 0                        (*)
-// x–δ: (l + λ21) s³ + (l λ11 + λ31) s² + g s + g λ11 = 0 — SPEC §5's expression, reproduced;
+// x–δ: (l + λ21) s³ + (l λ11 + λ31) s² + g s + g λ11 = 0 — docs/design.md#controllers's expression, reproduced;
 // y–θ: the same with λ22 → −λ22, λ32 → −λ32, the sign flip coming from the rope direction.
 // The masses cancel: on σ = 0 the trolley acceleration is dictated by the surface, the input is
 // eliminated. Each channel keeps 3 of its 4 states (σ = 0 removes one); the other two closed-loop
@@ -42,7 +42,7 @@
 // 1/λ1, hence every r_i > λ1 and c1 > 3 λ1² — impossible unless a3 < g/(3 λ1²). With a pair
 // −ρ ± iω and a real pole −r: c0 = r ωn², c1 = ωn² + 2ρ r, so ρ = (c1 r − c0)/(2 r²), at most
 // c1²/(8 c0) = g/(8 a3 λ1), reached at r = 2λ1. For (37), x–δ: ρ ≤ 0.0174 1/s, τ ≥ 57 s (it
-// has 81 s); y–θ: τ ≥ 39 s (52 s). SPEC §5's "no faster than g/(2 l λ11), τ ≥ ~14 s" is the
+// has 81 s); y–θ: τ ≥ 39 s (52 s). docs/design.md#controllers's "no faster than g/(2 l λ11), τ ≥ ~14 s" is the
 // looser bound ρ < ωn²/(2λ1) < c1/(2λ1) (from c1/c0 = 2ρ/ωn² + 1/r = 1/λ1), valid but 4× slack.
 //
 // Pole placement (--place): the monic (*) is s³ + c2 s² + c1 s + c0 with, dividing by l + s_c λ2,

@@ -1,5 +1,5 @@
 // The sliding-mode core shared by the three laws, evaluated with the controller's NOMINAL
-// parameters and the measured ship motion (SPEC §5).
+// parameters and the measured ship motion (docs/design.md#controllers).
 //
 // Decoupled model (5)–(10): with M q̈ + n = [u_a; 0] the accelerations are
 //   q̈ = −M⁻¹ n + M⁻¹[:, 0:2] u_a  =  [η_a; η_u] + [b_a; b_u] u_a,

@@ -1,4 +1,4 @@
-// Per-run metrics of SPEC §8: pure functions over the full-rate sampled signals of one run. No I/O,
+// Per-run metrics of docs/design.md#metrics: pure functions over the full-rate sampled signals of one run. No I/O,
 // no state; the io layer writes the list of ListMetrics() to JSON (null for std::nullopt) and CSV.
 //
 // Definitions (samples t_k strictly increasing; all windows and the run use the samples themselves,
@@ -58,7 +58,7 @@ inline constexpr double kPeakFractionThreshold = 0.10;
 // Tracking-error metrics "after 5 s" skip the samples with t − t_0 < this [s].
 inline constexpr double kTrackingErrorSkipS = 5.0;
 
-// One run's samples at the full rate (SPEC §9: metrics always at the full rate, never decimated).
+// One run's samples at the full rate (docs/design.md#outputs: metrics always at the full rate, never decimated).
 // Every span except k_star_N and k_N must have time_s.size() elements; k_star_N and k_N are empty
 // for controllers without adaptation.
 struct MetricsInput {

@@ -14,7 +14,7 @@ using Mat3 = Eigen::Matrix3d;
 using Mat4 = Eigen::Matrix4d;
 using Mat34 = Eigen::Matrix<double, 3, 4>;
 
-// Generalized coordinates q = [x, y, δ, θ] (SPEC §1): trolley x, y in the crane frame [m], swing
+// Generalized coordinates q = [x, y, δ, θ] (docs/design.md#coordinates): trolley x, y in the crane frame [m], swing
 // angles δ about X_o and θ about Y_o in the inertial frame [rad].
 enum Coordinate : int { kX = 0, kY = 1, kDelta = 2, kTheta = 3 };
 

@@ -4,7 +4,7 @@
 //   p_l = p_t + l r(δ,θ),               r = [−cosθ sinδ, sinθ, −cosθ cosδ]ᵀ                 (3)
 //
 // With J_i = ∂p_i/∂q and a_i⁰ the acceleration of mass i at q̈ = 0 (ship motion included),
-// Lagrange's equations for T = ½ Σ m_i |ṗ_i|², V = g Σ m_i Z_i become (SPEC §2)
+// Lagrange's equations for T = ½ Σ m_i |ṗ_i|², V = g Σ m_i Z_i become (docs/design.md#plant)
 //
 //   M(q,t) q̈ + n(q,q̇,t) = [u_x, u_y, 0, 0]ᵀ + Q_d,
 //   M = Σ m_i J_iᵀ J_i,   n = Σ m_i J_iᵀ (a_i⁰ + g e_Z) + friction + swing damping.

@@ -1,5 +1,5 @@
 // Physical parameters of the offshore container crane of the paper (Sec. IV: m_t = 3 kg,
-// m_p = 0.73 kg, l = 0.32 m, h = 0.9 m) plus the optional rig effects of SPEC §2. The plant uses
+// m_p = 0.73 kg, l = 0.32 m, h = 0.9 m) plus the optional rig effects of docs/design.md#plant. The plant uses
 // the true values; every controller holds its own nominal copy.
 #pragma once
 

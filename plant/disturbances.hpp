@@ -1,4 +1,4 @@
-// External disturbances of SPEC §2: Q_d = Δ(t) + J_lᵀ F(t).
+// External disturbances of docs/design.md#plant: Q_d = Δ(t) + J_lᵀ F(t).
 //   Δ(t): generalized disturbance [N, N, N·m, N·m], matched on x, y and unmatched on δ, θ: a
 //         constant plus pulses.
 //   F(t): force on the payload in the inertial frame [N] (impact, wind): a constant plus pulses,

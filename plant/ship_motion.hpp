@@ -1,4 +1,4 @@
-// Prescribed ship motion (SPEC §3): roll φ(t), pitch ψ(t), heave z(t) with analytic first and
+// Prescribed ship motion (docs/design.md#ship-motion): roll φ(t), pitch ψ(t), heave z(t) with analytic first and
 // second derivatives.
 //
 //   `harmonics`: c(t) = offset + Σ_k A_k sin(2π f_k t + φ0_k)

@@ -1,4 +1,4 @@
-// Irregular seas (SPEC §3, ship model `spectrum`): a wave spectrum synthesised into a finite sum of
+// Irregular seas (docs/design.md#ship-motion, ship model `spectrum`): a wave spectrum synthesised into a finite sum of
 // sinusoids, then each of roll, pitch and heave shaped by a second-order response. The result is a
 // ShipMotion in the harmonics representation, so rates and accelerations are analytic.
 //

@@ -1,4 +1,4 @@
-// A measured ship-motion record (SPEC §3, ship model `table`): rows (t_i, φ_i, ψ_i[, z_i]) from a
+// A measured ship-motion record (docs/design.md#ship-motion, ship model `table`): rows (t_i, φ_i, ψ_i[, z_i]) from a
 // CSV file, interpolated per channel by a C² cubic spline with not-a-knot ends.
 //
 // On [t_i, t_{i+1}], h = t_{i+1} − t_i, a = (t_{i+1} − t)/h, b = 1 − a, with M_i = s''(t_i):

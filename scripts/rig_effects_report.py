@@ -247,7 +247,7 @@ variant below through `cranebench run … --trace-every 0` and writes this file 
 `scripts/rig_effects_report.py`). The headline run alone is
 `cranebench run scenarios/rig-harsh.json --out /tmp/rig`. Gains `paper-saturated` ((37)/(39),
 {limit_n:g} N force limit, K* ≥ 0) unless a row says otherwise; {HARSH["simulation"]["duration_s"]:g} s, {1e-3 / HARSH["simulation"]["sample_period_s"]:g} kHz, CVODE {HARSH["simulation"]["integrator"]["method"].capitalize()} rtol {f'{HARSH["simulation"]["integrator"]["relative_tolerance"]:g}'.replace("e-0", "e-")}; windows
-start at 0 and at the 50 s impact; t_red(A) is the time until √(δ²+θ²) stays below A (SPEC §8).
+start at 0 and at the 50 s impact; t_red(A) is the time until √(δ²+θ²) stays below A (docs/design.md#metrics).
 
 **The rig** (`scenarios/rig-harsh.json` = `harsh` + the values below). None of them is measured on
 the paper's rig (an INTECO 3-D crane on a Stewart platform); each is an assumption of a plausible
@@ -286,7 +286,7 @@ are unknown disturbances to every law):
               ("rig-harsh + 5 kN/s slew limit", "rig-rate-5000"),
               ("rig-harsh + 20 kN/s slew limit", "rig-rate-20000")])}
 
-### The retuned surface (SPEC §5) on the rigid model and on the rig
+### The retuned surface (docs/design.md#controllers) on the rigid model and on the rig
 
 {table(out, [("harsh (rigid), retuned", "rigid-retuned"), ("rig-harsh, retuned", "rig-retuned")])}
 
@@ -325,7 +325,7 @@ are unknown disturbances to every law):
   x, y): trolley encoders {group_rms["sensors-trolley"]}, angle encoders {group_rms["sensors-angles"]},
   IMU roll/pitch noise {group_rms["sensors-ship"]} N. The IMU term is the largest: the controllers map
   the inertial target into the crane frame through the measured attitude
-  (y_d = (Y_d + h sinφ)/cosφ, SPEC §4), so n_φ = {n_phi:g} rad moves y_d by h n_φ ≈
+  (y_d = (Y_d + h sinφ)/cosφ, docs/design.md#reference), so n_φ = {n_phi:g} rad moves y_d by h n_φ ≈
   {H * n_phi * 1000:.2f} mm (h = {H:g} m), which
   λ1 = ({GAINS["lambda1"][0]:g}, {GAINS["lambda1"][1]:g}) 1/s puts into σ and the SMC's K/Φ = ({GAINS["k_smc_N"][0] / GAINS["boundary_layer"][0]:g}, {GAINS["k_smc_N"][1] / GAINS["boundary_layer"][1]:g}) into the force. A rig that
   filters its attitude, or maps the target with the platform's commanded attitude, avoids it.

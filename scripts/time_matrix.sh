@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Times the shipped matrix (5 scenarios x 3 controllers, 100 s each) with --jobs 1 and --jobs 2 and
-# prints wall time, mean per-run time, speedup and peak memory (SPEC §11 goals: <= 0.25 s per run
+# prints wall time, mean per-run time, speedup and peak memory (docs/design.md#performance-goals goals: <= 0.25 s per run
 # on one core, <= 3 s for the matrix on 2 jobs, speedup >= 1.8), and where the output time goes
 # (CRANEBENCH_OUTPUT_TIMING: trace encoding CPU per run on the workers, the serialized writer's time
 # per run, the commit, the trace file's size). The load average is printed with every timing: on a

@@ -259,7 +259,7 @@ def main():
              "terms do, so the slowest time constant of the surface bounds the swing reduction. "
              "With λ11 and λ21 fixed, the decay rate on σ = 0 is at most g/(8(l + λ21)λ11) for any "
              "λ31 (a test in `tests/controllers/test_sliding_analysis.cpp`): for λ11 = 220 and "
-             "l = 0.32 m, τ ≥ 57 s. SPEC §5 quotes the looser bound g/(2 l λ11), τ ≥ ~14 s.\n")
+             "l = 0.32 m, τ ≥ 57 s. docs/design.md#controllers quotes the looser bound g/(2 l λ11), τ ≥ ~14 s.\n")
 
     if rig_text is not None:
         w.append(rig_text + "\n")
@@ -285,7 +285,7 @@ def main():
     w.append(
         "- **Sea-state record**: the paper's Fig. 4 data is not available. The shipped record is "
         "roll 2.0°@0.125 Hz + 0.5°@0.25 Hz (phase 0.7 rad), pitch 1.5°@0.10 Hz (0.3 rad) + "
-        "0.4°@0.20 Hz (1.1 rad), no heave (SPEC §3).\n"
+        "0.4°@0.20 Hz (1.1 rad), no heave (docs/design.md#ship-motion).\n"
         "- **Force limit**: none in the paper; `paper` has none, `paper-saturated` and `retuned` use "
         "50 N per axis, applied to the plant input for every law.\n"
         "- **K\\* floor**: (18) lets K* fall without bound; with the force limit alone it goes far "

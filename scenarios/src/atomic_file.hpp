@@ -1,4 +1,4 @@
-// Atomic file output (SPEC §9): a reader of an output path sees either the previous complete file
+// Atomic file output (docs/design.md#outputs): a reader of an output path sees either the previous complete file
 // or the new complete file, never a partial one.
 //
 // The protocol is the usual POSIX one:

@@ -1,4 +1,4 @@
-// HDF5 trace output (SPEC §9): one file per invocation, /runs/<scenario>/<controller>/ groups
+// HDF5 trace output (docs/design.md#outputs): one file per invocation, /runs/<scenario>/<controller>/ groups
 // holding chunked, shuffle + deflate compressed double datasets with `units` and `columns`
 // attributes, and run attributes (status, resolved scenario JSON, solver statistics, ...).
 //

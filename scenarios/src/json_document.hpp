@@ -6,7 +6,7 @@
 // Every failure is an InputError(file, JSON pointer, reason); pointers follow RFC 6901
 // ("~" is written "~0", "/" is written "~1").
 //
-// extends (SPEC §7): a top-level "extends": "parent.json" (or a list, applied in order) names files
+// extends (docs/design.md#scenarios): a top-level "extends": "parent.json" (or a list, applied in order) names files
 // relative to the extending file's directory. Resolution is RFC 7386 JSON merge patch:
 //   resolved(F) = MergePatch(MergePatch(MergePatch({}, resolved(P1)), resolved(P2)) ..., F)
 // where MergePatch(T, P) = P if P is not an object; otherwise, for each (k, v) in P: v null →

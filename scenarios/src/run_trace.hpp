@@ -1,4 +1,4 @@
-// Recording one closed-loop run: a SampleSink that keeps the traced datasets of SPEC §9 (every
+// Recording one closed-loop run: a SampleSink that keeps the traced datasets of docs/design.md#outputs (every
 // `trace_every`-th sample, row-major) and, always at the full rate, the channels the metrics need.
 // The dataset table below is the single definition of the HDF5 layout (names, units, columns);
 // README.md "HDF5 layout" documents it.

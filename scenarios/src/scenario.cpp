@@ -160,7 +160,7 @@ ShipMotion ReadSpectrumShip(JsonReader& r) {
   if (auto c = r.OptionalObject("pitch")) pitch = response(*c, kDeg * c->Number("gain_deg_per_m"));
   if (auto c = r.OptionalObject("heave")) heave = response(*c, c->Number("gain_m_per_m"));
   ShipMotion ship = ShipMotionFromSpectrum(s, roll, pitch, heave);
-  // Σ|A| bounds |φ| for all t: the reference mapping divides by cos φ, cos ψ (SPEC §4).
+  // Σ|A| bounds |φ| for all t: the reference mapping divides by cos φ, cos ψ (docs/design.md#reference).
   auto bound = [](const MotionChannel& ch) {
     double b = 0.0;
     for (const Harmonic& h : ch.harmonics) b += std::abs(h.amplitude);
@@ -304,7 +304,7 @@ ShipMotion ReadShip(JsonReader r, TableSource* table_source) {
   if (auto c = r.OptionalObject("roll_deg")) roll = ReadChannel(*c, kDeg);
   if (auto c = r.OptionalObject("pitch_deg")) pitch = ReadChannel(*c, kDeg);
   if (auto c = r.OptionalObject("heave_m")) heave = ReadChannel(*c, 1.0);
-  // cos φ, cos ψ appear as divisors in the reference mapping (SPEC §4).
+  // cos φ, cos ψ appear as divisors in the reference mapping (docs/design.md#reference).
   auto bound = [](const MotionChannel& ch) {
     double b = std::abs(ch.offset);
     for (const Harmonic& h : ch.harmonics) b += std::abs(h.amplitude);

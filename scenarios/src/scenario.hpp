@@ -1,4 +1,4 @@
-// Scenario files and gain sets (SPEC §7): JSON documents, resolved through `extends` (RFC 7386
+// Scenario files and gain sets (docs/design.md#scenarios): JSON documents, resolved through `extends` (RFC 7386
 // merge patch) and read strictly: every key known, every value typed and range-checked, every
 // error an InputError naming the file, the JSON pointer and the reason. scenarios/README.md lists
 // every key with its unit and default; scenarios/scenario.schema.json is the JSON Schema.

@@ -484,7 +484,7 @@ TEST_F(Cli, TraceEveryControlsTheRowsAndZeroWritesNoTraceFile) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Determinism: same inputs, bit-identical outputs, whatever the number of jobs (SPEC §6).
+// Determinism: same inputs, bit-identical outputs, whatever the number of jobs (docs/design.md#simulation).
 
 // The text with every `"wall_time_s": <number>` value replaced by 0.
 std::string WithoutWallTimes(std::string text) {
@@ -551,7 +551,7 @@ TEST_F(Cli, OutputsDoNotDependOnTheNumberOfJobs) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// A failing run is data: literal paper gains on harsh (SPEC §5).
+// A failing run is data: literal paper gains on harsh (docs/design.md#controllers).
 
 TEST_F(Cli, FailingRunsAreReportedAndTheOthersGoOn) {
   const CliResult r = Run("run harsh --gains paper --set /simulation/duration_s=2 --out out");

@@ -147,7 +147,7 @@ TEST(ClosedLoop, ForceLimitAndDelayShapeTheAppliedForce) {
 }
 
 TEST(ClosedLoop, LiteralPaperGainsBlowUpBothAsmcsAtTheFirstSample) {
-  // SPEC §5: ‖σ(0)‖ ≈ 150 × 0.42 = 63, so K = β(e^63 − 1) ≈ 1e28 N. A fact of the paper's gains.
+  // docs/design.md#controllers: ‖σ(0)‖ ≈ 150 × 0.42 = 63, so K = β(e^63 − 1) ≈ 1e28 N. A fact of the paper's gains.
   const Plant plant(CraneParameters{}, ShipMotion::SeaState3(), Disturbances{});
   for (ControlLaw law : {ControlLaw::kZhuKhayatiAsmc, ControlLaw::kProposedAsmc}) {
     ClosedLoopProblem p;

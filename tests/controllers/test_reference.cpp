@@ -1,4 +1,4 @@
-// The reference trajectory of SPEC §4: the exact mapping inverts (2), and the chain-rule
+// The reference trajectory of docs/design.md#reference: the exact mapping inverts (2), and the chain-rule
 // derivatives agree with finite differences along the moving ship.
 #include <gtest/gtest.h>
 

@@ -1,4 +1,4 @@
-// Rig effects (SPEC §2): trolley friction and swing damping in the plant (energy balance, the
+// Rig effects (docs/design.md#plant): trolley friction and swing damping in the plant (energy balance, the
 // Coulomb deceleration, viscous decay rates), the sensors (quantization, seeded noise, filtered
 // velocity estimates) and the actuator rate limit, and that the noisy closed loop is
 // deterministic whatever runs beside it.

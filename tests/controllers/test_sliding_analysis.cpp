@@ -1,5 +1,5 @@
 // The sliding-dynamics analysis (controllers/sliding_analysis.hpp) against the full nonlinear
-// closed loop, the pole placement against its own analysis, and the (37) numbers of SPEC §5.
+// closed loop, the pole placement against its own analysis, and the (37) numbers of docs/design.md#controllers.
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
@@ -245,7 +245,7 @@ TEST(SlidingAnalysis, RetunedSurfaceValues) {
   EXPECT_NO_THROW(g.Validate());  // (14) holds for this target
 }
 
-// (c) SPEC §5: for (37) the oscillatory pair is barely damped.
+// (c) docs/design.md#controllers: for (37) the oscillatory pair is barely damped.
 TEST(SlidingAnalysis, PaperGainsLeaveTheSwingNearlyUndamped) {
   const SlidingSurface paper = PaperSurface();
   for (double l : {0.32, 0.2}) {
@@ -261,10 +261,10 @@ TEST(SlidingAnalysis, PaperGainsLeaveTheSwingNearlyUndamped) {
       // Routh: λ31 > λ11 λ21 (21 > 0.022) and −λ32 > −λ12 λ22 (16 > 0.015): Hurwitz.
       EXPECT_TRUE(a.hurwitz);
       EXPECT_GT(a.damping_ratio, 0.0);
-      // SPEC: ζ ≈ 0.003. Measured ζ = 0.00253 (x–δ), 0.00399 (y–θ) at l = 0.32 and 0.00423,
+      // docs/design.md#controllers: ζ ≈ 0.003. Measured ζ = 0.00253 (x–δ), 0.00399 (y–θ) at l = 0.32 and 0.00423,
       // 0.00655 at l = 0.2; slowest τ = 81, 52, 41, 27 s.
       EXPECT_LT(a.damping_ratio, 0.01);
-      EXPECT_GT(a.slowest_time_constant_s, 25.0);  // the slow swing decay SPEC §5 reports
+      EXPECT_GT(a.slowest_time_constant_s, 25.0);  // the slow swing decay docs/design.md#controllers reports
       EXPECT_EQ(a.slowest_time_constant_s, a.time_constants_s[0]);  // sorted slowest first
     }
   }
@@ -293,7 +293,7 @@ TEST(SlidingAnalysis, SwingDecayRateIsBoundedForFixedLambda1) {
       const ChannelAnalysis a = AnalyzeChannel(s, SwingChannel::kXDelta, l, kG);
       const double rate = -a.poles[0].real();  // the slowest pole's decay rate
       EXPECT_LE(rate, bound * (1.0 + 1e-9)) << "lambda2 = " << lambda2 << ", lambda3 = " << lambda3;
-      // SPEC §5's looser statement, for the record.
+      // docs/design.md#controllers's looser statement, for the record.
       EXPECT_LT(rate, kG / (2.0 * l * lambda1));
     }
   }

@@ -1,4 +1,4 @@
-// The sliding-mode core and the control laws against their equations (SPEC §5).
+// The sliding-mode core and the control laws against their equations (docs/design.md#controllers).
 #include <gtest/gtest.h>
 
 #include <Eigen/Dense>

@@ -1,4 +1,4 @@
-// Physics checks of the derived crane model (SPEC §2): M symmetric positive definite, an
+// Physics checks of the derived crane model (docs/design.md#plant): M symmetric positive definite, an
 // independent Newton–Euler computation of q̈, and the printed entries of (4) that are right, with
 // the errata documented where the printed model is wrong.
 #include <gtest/gtest.h>
@@ -147,7 +147,7 @@ TEST(CraneModel, NewtonEulerGivesTheSameAccelerations) {
   EXPECT_LE(worst, 1e-10);
 }
 
-// Entries of the printed M of (4) that SPEC §2 lists as right, and m13 in its corrected form.
+// Entries of the printed M of (4) that docs/design.md#plant lists as right, and m13 in its corrected form.
 TEST(CraneModel, PrintedMassEntriesThatAreRightAgree) {
   std::mt19937_64 rng(3);
   const CraneParameters p = PaperParameters();

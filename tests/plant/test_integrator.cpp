@@ -56,7 +56,7 @@ TEST(Integrator, EnergyIsConservedWithShipStillPassiveUndamped) {
   const double relative = drift / (e0 - e_hanging);
   std::printf("energy drift over 20 s: %.3e relative to the swing energy %.4f J\n", relative,
               e0 - e_hanging);
-  EXPECT_LE(relative, 1e-8);  // SPEC §2
+  EXPECT_LE(relative, 1e-8);  // docs/design.md#plant
 }
 
 TEST(Integrator, EnergyCheckDetectsDissipation) {
@@ -102,7 +102,7 @@ TEST(Integrator, SmallAnglePendulumFrequency) {
   pinned.trolley_mass_kg = 1e7;
   const double w = MeasuredFrequency(Plant(pinned, ShipMotion{}, Disturbances{}), 1e-3, 10.0);
   const double expected = std::sqrt(pinned.gravity_mps2 / pinned.rope_length_m);
-  EXPECT_NEAR(w / expected, 1.0, 1e-3);  // SPEC: within 0.1 %
+  EXPECT_NEAR(w / expected, 1.0, 1e-3);  // docs/design.md#plant: within 0.1 %
 
   // A free trolley recoils: ω = √(g (m_t + m_p) / (m_t l)), 11 % above √(g/l) for the paper rig,
   // so the same test tells the two apart.

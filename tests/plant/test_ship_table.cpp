@@ -17,7 +17,7 @@ namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
 
-// The shipped Sea State 3 record (SPEC §3) plus a heave harmonic, written as CSV in degrees and
+// The shipped Sea State 3 record (docs/design.md#ship-motion) plus a heave harmonic, written as CSV in degrees and
 // metres at `rate_hz` over [0, duration] with 17 significant digits (rounding adds ~1e-17).
 std::string HarmonicCsv(const ShipMotion& ship, double rate_hz, double duration_s,
                         bool header = true) {

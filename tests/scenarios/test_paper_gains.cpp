@@ -1,4 +1,4 @@
-// The behaviour the paper's printed gains really show (SPEC §5), on the shipped `harsh` scenario
+// The behaviour the paper's printed gains really show (docs/design.md#controllers), on the shipped `harsh` scenario
 // with the shipped gain sets. These are facts of the gains, not bugs to tune away.
 #include <gtest/gtest.h>
 
@@ -58,7 +58,7 @@ TEST(PaperGains, SaturatedGainsStayBoundedFor100sOnTheHarshConditions) {
 }
 
 TEST(PaperGains, SaturatedSwingDecaysSlowly) {
-  // SPEC §5: on σ = 0 the swing is nearly undamped for (37); with the force limit the swing decays
+  // docs/design.md#controllers: on σ = 0 the swing is nearly undamped for (37); with the force limit the swing decays
   // with a time constant of ~30–50 s. Checked on the proposed law over the first window.
   const Scenario sc = LoadScenario(ShippedDataDir() / "c3-initial-swing.json");
   const GainSet sat = LoadGainSet("paper-saturated");

@@ -92,8 +92,8 @@ TEST(ShippedScenarios, EveryShippedScenarioAndGainSetLoads) {
     const Scenario s = LoadScenario(ShippedDataDir() / (name + ".json"));
     EXPECT_EQ(s.name, name);
     EXPECT_FALSE(s.description.empty());
-    EXPECT_EQ(s.simulation.duration_s, 100.0);  // SPEC §7: 100 s each
-    EXPECT_EQ(s.sample_period_s, 1e-3);         // SPEC §5: T_s = 1 ms
+    EXPECT_EQ(s.simulation.duration_s, 100.0);  // docs/design.md#scenarios: 100 s each
+    EXPECT_EQ(s.sample_period_s, 1e-3);         // docs/design.md#controllers: T_s = 1 ms
     EXPECT_FALSE(s.ship.still());               // every condition has the Sea State 3 motion
     EXPECT_EQ(s.ship.roll().harmonics.size(), 2u);
     EXPECT_EQ(s.ship.pitch().harmonics.size(), 2u);
