@@ -42,6 +42,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/harsh_setup.hpp"
+#include "core/format.hpp"
 #include "core/metrics.hpp"
 #include "scenarios/src/atomic_file.hpp"
 #include "scenarios/src/run_trace.hpp"
@@ -299,17 +300,6 @@ std::string Num(double v, const char* format = "%.6g") {
   char buf[64];
   std::snprintf(buf, sizeof buf, format, v);
   return buf;
-}
-
-// RFC 4180 quoting, as the io layer's metrics.csv writer does (its helper is private to batch.cpp).
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char ch : s) {
-    if (ch == '"') out += '"';
-    out += ch;
-  }
-  return out + "\"";
 }
 
 struct Options {

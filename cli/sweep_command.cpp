@@ -101,10 +101,6 @@ int WithErrorsMapped(const std::function<int()>& command) {
 
 int RunSweepCommand(const SweepOptions& o) {
   const SweepDefinition sweep = LoadSweep(o.file);
-  const std::string integrator =
-      sweep.set.empty() || sweep.set.front().rfind(kIntegratorPointer, 0) != 0
-          ? std::string()
-          : sweep.set.front().substr(std::string(kIntegratorPointer).size() + 1);
   SweepSettings settings;
   settings.jobs = o.jobs;
   settings.out_dir = o.out;
@@ -128,7 +124,8 @@ int RunSweepCommand(const SweepOptions& o) {
   }
   std::printf("; %zu point%s resumed from %s/points\n", r.points_resumed,
               r.points_resumed == 1 ? "" : "s", o.out.c_str());
-  std::printf("integrator: %s, %s\n", integrator.empty() ? "of each base" : integrator.c_str(),
+  std::printf("integrator: %s, %s\n",
+              sweep.integrator.is_null() ? "of each base" : sweep.integrator.dump().c_str(),
               sweep.integrator_note.c_str());
   std::fflush(stdout);
   if (r.interrupted) {

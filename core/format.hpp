@@ -1,4 +1,4 @@
-// Shortest round-trip formatting of doubles for messages and text outputs.
+// Text formatting shared by every output: shortest round-trip doubles, CSV fields.
 #pragma once
 
 #include <string>
@@ -7,5 +7,9 @@ namespace cranebench {
 
 // "1.4", "-1", "1e-09", "nan", "inf": the shortest text that parses back to the same double.
 std::string FormatNumber(double value);
+
+// One CSV field (RFC 4180): as is, or in double quotes with inner quotes doubled when it holds a
+// comma, a quote or a newline.
+std::string CsvField(const std::string& text);
 
 }  // namespace cranebench

@@ -366,9 +366,9 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
         result.output.encode_cpu_s += results[i].encode_cpu_s;
         ++done;
         if (progress) {
-          progress({done, tasks.size(),
-                    std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-                        .count()});
+          progress(
+              {done, tasks.size(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
         }
       },
       schedule);
@@ -438,19 +438,7 @@ std::string MetricsJson(const std::vector<RunSummary>& runs) {
   return doc.dump(2) + "\n";
 }
 
-namespace {
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::string MetricsCsv(const std::vector<RunSummary>& runs) {
   // Columns: the union of metric names in order of first appearance (a scenario with an impact

@@ -472,6 +472,7 @@ SweepDefinition LoadSweep(const fs::path& path) {
   if (!integrator.is_null()) {
     s.set.insert(s.set.begin(), std::string(kIntegratorPointer) + "=" + integrator.dump());
   }
+  s.integrator = integrator;
   std::vector<ControlLaw> controllers;
   if (root.Has("controllers")) {
     const std::vector<std::string> names = root.Strings("controllers");
@@ -935,16 +936,6 @@ void WriteOrCheckPlan(const fs::path& out, const std::string& plan_text, const s
 
 // ---------------------------------------------------------------------------------------------
 // Outputs
-
-std::string CsvField(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) {
-    if (c == '"') out += '"';
-    out += c;
-  }
-  return out + "\"";
-}
 
 // Splits CSV text into records (a newline inside quotes belongs to the field).
 std::vector<std::string> CsvRecords(const std::string& text) {

@@ -121,8 +121,10 @@ struct SweepDefinition {
   std::vector<SweepAxis> axes;
   std::uint64_t seed = 1;
   SweepMode mode = SweepMode::kGrid;
-  // Which integrator the points run on, in words for the command's output ("the sweep default
-  // (...)", "the sweep file's", "each base's own"); the integrator itself is the first of `set`.
+  // The integrator section every point runs on (null: each base's own), also the first of `set`,
+  // and where it came from, in words for the command's output ("the sweep default (...)", "the
+  // sweep file's", "each base's own").
+  nlohmann::json integrator;
   std::string integrator_note;
 };
 
