@@ -59,11 +59,14 @@ function(cranebench_library name)
   endif()
 endfunction()
 
-# The folders are the architecture: core <- plant <- controllers <- scenarios (io) <- cli.
+# The folders are the architecture (ARCHITECTURE.md), each layer linking only those below it:
+#   core <- plant <- controllers <- sim <- scenarios <- results <- cli
 add_subdirectory(core)
 add_subdirectory(plant)
 add_subdirectory(controllers)
+add_subdirectory(sim)
 add_subdirectory(scenarios)
+add_subdirectory(results)
 add_subdirectory(cli)
 
 if(CRANEBENCH_BUILD_BENCH)

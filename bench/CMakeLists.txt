@@ -1,7 +1,7 @@
 # What the benchmarks and the integrator study share: harsh.json and the gain sets loaded through
 # the io layer, and the integrator candidates as JSON (harsh_setup.hpp).
 add_library(cranebench_bench_support STATIC harsh_setup.cpp)
-target_link_libraries(cranebench_bench_support PUBLIC cranebench_io PRIVATE cranebench_options)
+target_link_libraries(cranebench_bench_support PUBLIC cranebench_scenarios PRIVATE cranebench_options)
 
 # Google Benchmark kernels (control-law steps, plant RHS, model matrices, whole runs).
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)
@@ -13,5 +13,5 @@ endif()
 
 # Accuracy/cost study of the integrator choices (README "ReInit decision", bench/README.md).
 add_executable(cranebench_integrator_study integrator_study.cpp)
-target_link_libraries(cranebench_integrator_study PRIVATE cranebench_bench_support CLI11::CLI11
+target_link_libraries(cranebench_integrator_study PRIVATE cranebench_bench_support cranebench_output CLI11::CLI11
                       cranebench_options)

@@ -1,7 +1,8 @@
-// Google Benchmark kernels of docs/design.md#performance-goals: the control-law step against the 1 ms sample period (goal
-// ≤ 1 µs per step on the 2-core target machine), the pieces it is made of, the plant right-hand
-// side, one simulated second of the whole closed loop, and whole 100 s runs per law, gain set and
-// integrator. bench/README.md lists what each one measures and the numbers measured.
+// Google Benchmark kernels of docs/design.md#performance-goals: the control-law step against the 1
+// ms sample period (goal ≤ 1 µs per step on the 2-core target machine), the pieces it is made of,
+// the plant right-hand side, one simulated second of the whole closed loop, and whole 100 s runs
+// per law, gain set and integrator. bench/README.md lists what each one measures and the numbers
+// measured.
 //
 // Every configuration is scenarios/harsh.json (true payload 1.4 kg, rope 0.2 m, Sea State 3 ship,
 // large initial swing, impact at 50 s) with a shipped gain set, loaded through the project's own
@@ -21,9 +22,9 @@
 //
 // Counters: time_per_step (per control step / plant evaluation / closed-loop sample; printed as
 // e.g. "325ns"), items/s (the same as a rate), allocs_per_step (C++ operator new calls per step
-// inside the timed loop: docs/design.md#performance-goals wants none in the control kernel) and, for the closed loop,
-// allocs_per_run and rhs_per_step (BM_ClosedLoopSecond) or rhs_per_sample and steps_per_sample
-// (BM_Run100s). malloc called from C code (CVODE) is not counted.
+// inside the timed loop: docs/design.md#performance-goals wants none in the control kernel) and,
+// for the closed loop, allocs_per_run and rhs_per_step (BM_ClosedLoopSecond) or rhs_per_sample and
+// steps_per_sample (BM_Run100s). malloc called from C code (CVODE) is not counted.
 #include <benchmark/benchmark.h>
 
 #include <array>
@@ -41,13 +42,13 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/harsh_setup.hpp"
-#include "controllers/closed_loop.hpp"
 #include "controllers/controller.hpp"
 #include "controllers/reference.hpp"
 #include "controllers/sliding_mode.hpp"
 #include "plant/crane_model.hpp"
 #include "plant/plant.hpp"
 #include "plant/ship_motion.hpp"
+#include "sim/closed_loop.hpp"
 
 // Counting replacement of the global operator new (the array and nothrow forms of libstdc++
 // forward to it), so a benchmark can show that its timed loop does not allocate.
@@ -426,11 +427,12 @@ void BM_ClosedLoopSecond(benchmark::State& state, ControlLaw law, nlohmann::json
   const double n = static_cast<double>(totals.samples);
   ReportPerStep(state, n);
   ReportAllocsPerRun(state, totals);
-  state.counters["rhs_per_step"] = benchmark::Counter(static_cast<double>(totals.rhs_evaluations) / n);
+  state.counters["rhs_per_step"] =
+      benchmark::Counter(static_cast<double>(totals.rhs_evaluations) / n);
 }
 
-// A whole 100 s harsh run (the docs/design.md#performance-goals "100 s scenario" target): CPU time per run, and the
-// integrator's work per sample period (counts / (samples − 1)).
+// A whole 100 s harsh run (the docs/design.md#performance-goals "100 s scenario" target): CPU time
+// per run, and the integrator's work per sample period (counts / (samples − 1)).
 void BM_Run100s(benchmark::State& state, ControlLaw law, bench::HarshRequest request) {
   const WholeRunTotals totals = TimeWholeRuns(state, request, law);
   if (!totals.ok) return;
@@ -474,8 +476,8 @@ std::vector<WholeRunMethod> WholeRunMethods() {
   benchmark::RegisterBenchmark("BM_SlidingTerms", BM_SlidingTerms)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("BM_PlantRhs", BM_PlantRhs)->Unit(benchmark::kNanosecond);
   benchmark::RegisterBenchmark("BM_ShipSample", BM_ShipSample)->Unit(benchmark::kNanosecond);
-  for (const WholeRunMethod& method : std::vector<WholeRunMethod>{
-           {"adams", nullptr}, {"rk4x1", bench::Rk4Integrator(1)}}) {
+  for (const WholeRunMethod& method :
+       std::vector<WholeRunMethod>{{"adams", nullptr}, {"rk4x1", bench::Rk4Integrator(1)}}) {
     for (ControlLaw law : kLaws) {
       const std::string name =
           "BM_ClosedLoopSecond/" + std::string(ControlLawName(law)) + "/" + method.name;
@@ -493,8 +495,8 @@ std::vector<WholeRunMethod> WholeRunMethods() {
         request.gains = gains;
         request.duration_s = 100.0;
         request.integrator = method.integrator;
-        const std::string name = "BM_Run100s/" + std::string(ControlLawName(law)) + "/" + gains +
-                                 "/" + method.name;
+        const std::string name =
+            "BM_Run100s/" + std::string(ControlLawName(law)) + "/" + gains + "/" + method.name;
         benchmark::RegisterBenchmark(name.c_str(), BM_Run100s, law, request)
             ->Unit(benchmark::kMillisecond)
             ->Iterations(1);

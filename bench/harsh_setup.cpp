@@ -6,7 +6,8 @@
 #include <stdexcept>
 
 #include "core/error.hpp"
-#include "scenarios/src/json_document.hpp"
+#include "core/format.hpp"
+#include "scenarios/reader/json_document.hpp"
 
 namespace cranebench::bench {
 
@@ -18,7 +19,8 @@ HarshSetup LoadHarsh(const HarshRequest& request) {
   // The same `--set` overrides `cranebench run --set` takes, so a candidate goes through every
   // check of the loader (known keys, types, ranges, IntegratorSettings::Validate).
   std::vector<std::string> overrides;
-  if (request.duration_s) overrides.push_back("/simulation/duration_s=" + Fmt(*request.duration_s));
+  if (request.duration_s)
+    overrides.push_back("/simulation/duration_s=" + FormatNumber(*request.duration_s));
   if (!request.integrator.is_null()) {
     overrides.push_back("/simulation/integrator=" + request.integrator.dump());
   }

@@ -2,8 +2,9 @@
 // gain sets loaded through the project's own loader (LoadScenario, LoadGainSet, MakeProblem), so
 // the benchmarks and the study run exactly what scenarios/harsh.json and scenarios/gains/ say and
 // cannot drift from them; and the integrator candidates, written as JSON objects for
-// /simulation/integrator, so a method that the loader learns later (erk, arkode-erk, initial_step_s)
-// works as soon as it is merged, and one that today's loader refuses is reported, not crashed on.
+// /simulation/integrator, so a method that the loader learns later (erk, arkode-erk,
+// initial_step_s) works as soon as it is merged, and one that today's loader refuses is reported,
+// not crashed on.
 #pragma once
 
 #include <memory>
@@ -13,8 +14,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "controllers/closed_loop.hpp"
-#include "scenarios/src/scenario.hpp"
+#include "scenarios/reader/scenario.hpp"
+#include "sim/closed_loop.hpp"
 
 namespace cranebench::bench {
 

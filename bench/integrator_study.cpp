@@ -44,8 +44,8 @@
 #include "bench/harsh_setup.hpp"
 #include "core/format.hpp"
 #include "core/metrics.hpp"
-#include "scenarios/src/atomic_file.hpp"
-#include "scenarios/src/run_trace.hpp"
+#include "results/output/atomic_file.hpp"
+#include "sim/run_recorder.hpp"
 
 namespace cranebench::bench {
 namespace {

@@ -1,5 +1,3 @@
-#include "cli/analyze_command.hpp"
-
 #include <cmath>
 #include <complex>
 #include <cstdio>
@@ -13,19 +11,17 @@
 
 #include <nlohmann/json.hpp>
 
+#include "cli/commands.hpp"
 #include "controllers/sliding_analysis.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "scenarios/src/atomic_file.hpp"
-#include "scenarios/src/scenario.hpp"
+#include "results/output/atomic_file.hpp"
+#include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {
 namespace {
 
 using OrderedJson = nlohmann::ordered_json;
-
-constexpr int kExitOk = 0;
-constexpr int kExitBadInput = 2;
 
 // The parent of a written gain set: the paper's gains under the reading where all three laws run.
 constexpr const char* kPlacedParent = "paper-saturated";
@@ -191,7 +187,8 @@ std::string PlacedDescription(const PolePlacement& target, double rope_length_m,
          Short(-target.real_pole_radps) + " 1/s (wn = " + FormatNumber(wn) +
          " rad/s, zeta = " + FormatNumber(zeta) + ", real pole at -" +
          FormatNumber(target.real_pole_radps) + ") for l = " + FormatNumber(rope_length_m) +
-         " m, g = " + FormatNumber(g) + " m/s^2 (docs/design.md#controllers). Every other gain from " + kPlacedParent +
+         " m, g = " + FormatNumber(g) +
+         " m/s^2 (docs/design.md#controllers). Every other gain from " + kPlacedParent +
          " (50 N limit, K* >= 0).";
 }
 
@@ -293,7 +290,7 @@ int RunAnalyze(const AnalyzeOptions& o, const std::string& command) {
 
 }  // namespace
 
-CLI::App* AddAnalyzeCommand(CLI::App& app, int* exit_code) {
+Command AddAnalyzeCommand(CLI::App& app) {
   auto options = std::make_shared<AnalyzeOptions>();
   CLI::App* command = app.add_subcommand(
       "analyze",
@@ -319,21 +316,14 @@ CLI::App* AddAnalyzeCommand(CLI::App& app, int* exit_code) {
       ->needs(place);
   command->add_flag("--json", options->json, "Machine-readable output on stdout");
 
-  command->callback([command, options, exit_code] {
-    try {
-      *exit_code = RunAnalyze(*options, CommandLine(*command));
-    } catch (const InputError& e) {
-      std::cerr << "cranebench: error: " << e.what() << "\n";
-      *exit_code = kExitBadInput;
-    } catch (const OutputError& e) {
-      std::cerr << "cranebench: error: " << e.what() << "\n";
-      *exit_code = kExitBadInput;
-    } catch (const std::exception& e) {
-      std::cerr << "cranebench: internal error: " << e.what() << "\n";
-      *exit_code = kExitBadInput;
-    }
-  });
-  return command;
+  command->footer(
+      "Examples:\n"
+      "  cranebench analyze --gains retuned\n"
+      "  cranebench analyze --gains paper --rope-length 0.32 --rope-length 0.2 --json\n"
+      "  cranebench analyze --place wn=4,zeta=0.7,pole=3 --write-gains my-gains.json");
+  return {command, [command, options](const CommandContext&) {
+            return RunAnalyze(*options, CommandLine(*command));
+          }};
 }
 
 }  // namespace cranebench

@@ -1,13 +1,12 @@
-#include "cli/check_command.hpp"
-
 #include <filesystem>
 #include <iostream>
 #include <memory>
 
+#include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "scenarios/src/atomic_file.hpp"
-#include "scenarios/src/json_document.hpp"
-#include "scenarios/src/regression_check.hpp"
+#include "results/check/regression_check.hpp"
+#include "results/output/atomic_file.hpp"
+#include "scenarios/reader/json_document.hpp"
 
 namespace cranebench {
 namespace {
@@ -21,42 +20,34 @@ struct CheckOptions {
 };
 
 int RunCheck(const CheckOptions& o) {
-  try {
-    const nlohmann::json metrics = LoadJsonFile(o.metrics);
-    if (o.update) {
-      // Keep the tolerances of an existing baseline; defaults otherwise.
-      nlohmann::json tolerances = {{"default", {{"abs", 1e-9}, {"rel", 1e-3}}},
-                                   {"rules", nlohmann::json::array()}};
-      std::string description = o.description, command = o.command;
-      if (std::filesystem::exists(o.baseline)) {
-        const nlohmann::json old = LoadJsonFile(o.baseline);
-        if (old.contains("tolerances")) tolerances = old.at("tolerances");
-        if (old.contains("description") && o.description == "cranebench regression baseline") {
-          description = old.at("description").get<std::string>();
-        }
-        if (old.contains("command") && command.empty())
-          command = old.at("command").get<std::string>();
+  const nlohmann::json metrics = LoadJsonFile(o.metrics);
+  if (o.update) {
+    // Keep the tolerances of an existing baseline; defaults otherwise.
+    nlohmann::json tolerances = {{"default", {{"abs", 1e-9}, {"rel", 1e-3}}},
+                                 {"rules", nlohmann::json::array()}};
+    std::string description = o.description, command = o.command;
+    if (std::filesystem::exists(o.baseline)) {
+      const nlohmann::json old = LoadJsonFile(o.baseline);
+      if (old.contains("tolerances")) tolerances = old.at("tolerances");
+      if (old.contains("description") && o.description == "cranebench regression baseline") {
+        description = old.at("description").get<std::string>();
       }
-      WriteFileAtomically(o.baseline, MakeBaseline(metrics, tolerances, description, command));
-      std::cout << "wrote baseline " << o.baseline << "\n";
-      return 0;
+      if (old.contains("command") && command.empty())
+        command = old.at("command").get<std::string>();
     }
-    const nlohmann::json baseline = LoadJsonFile(o.baseline);
-    const CheckReport report = CheckAgainstBaseline(metrics, o.metrics, baseline, o.baseline);
-    std::cout << FormatCheckReport(report);
-    return report.regressions == 0 ? 0 : 1;
-  } catch (const InputError& e) {
-    std::cerr << "cranebench: error: " << e.what() << "\n";
-    return 2;
-  } catch (const OutputError& e) {
-    std::cerr << "cranebench: error: " << e.what() << "\n";
-    return 2;
+    WriteFileAtomically(o.baseline, MakeBaseline(metrics, tolerances, description, command));
+    std::cout << "wrote baseline " << o.baseline << "\n";
+    return 0;
   }
+  const nlohmann::json baseline = LoadJsonFile(o.baseline);
+  const CheckReport report = CheckAgainstBaseline(metrics, o.metrics, baseline, o.baseline);
+  std::cout << FormatCheckReport(report);
+  return report.regressions == 0 ? 0 : 1;
 }
 
 }  // namespace
 
-CLI::App* AddCheckCommand(CLI::App& app, int* exit_code) {
+Command AddCheckCommand(CLI::App& app) {
   auto options = std::make_shared<CheckOptions>();
   CLI::App* check = app.add_subcommand(
       "check", "Compare a metrics.json with a baseline (exit 1 on regression, 2 on bad input)");
@@ -67,8 +58,13 @@ CLI::App* AddCheckCommand(CLI::App& app, int* exit_code) {
                   "Write the baseline from METRICS instead (keeps its tolerances)");
   check->add_option("--description", options->description, "Baseline description (--update)");
   check->add_option("--command", options->command, "Command that made the baseline (--update)");
-  check->final_callback([options, exit_code] { *exit_code = RunCheck(*options); });
-  return check;
+  check->footer(
+      "Examples:\n"
+      "  cranebench check out/metrics.json --baseline results/baseline.json\n"
+      "  cranebench check out/metrics.json --baseline results/baseline.json --update \\\n"
+      "      --command 'bash scripts/update_baseline.sh'\n"
+      "Exit codes: 0 pass, 1 regression, 2 bad input.");
+  return {check, [options](const CommandContext&) { return RunCheck(*options); }};
 }
 
 }  // namespace cranebench

@@ -1,24 +1,18 @@
-#include "cli/sweep_command.hpp"
-
 #include <unistd.h>
 
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <filesystem>
-#include <functional>
 #include <iostream>
 #include <memory>
 #include <string>
 #include <vector>
 
+#include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "scenarios/src/sweep.hpp"
+#include "results/batch/sweep.hpp"
 
 namespace cranebench {
 namespace {
-
-constexpr int kExitInterrupted = 130;
 
 struct SweepOptions {
   std::string file;
@@ -33,35 +27,6 @@ struct MergeOptions {
   std::vector<std::string> inputs;
   std::string out;
   bool allow_incomplete = false;
-};
-
-// The sweep runs inside CLI11's callback, before main() installs its handlers, so it installs its
-// own for the duration: SIGINT/SIGTERM only raise the flag, no new point starts, running points
-// stop within ~1000 samples and are discarded.
-std::atomic<bool> g_sweep_interrupted{false};
-extern "C" void OnSweepSignal(int) {
-  g_sweep_interrupted.store(true);
-}
-
-class ScopedSignalHandlers {
- public:
-  ScopedSignalHandlers() {
-    struct sigaction action {};
-    action.sa_handler = OnSweepSignal;
-    sigemptyset(&action.sa_mask);
-    sigaction(SIGINT, &action, &old_int_);
-    sigaction(SIGTERM, &action, &old_term_);
-  }
-  ~ScopedSignalHandlers() {
-    sigaction(SIGINT, &old_int_, nullptr);
-    sigaction(SIGTERM, &old_term_, nullptr);
-  }
-  ScopedSignalHandlers(const ScopedSignalHandlers&) = delete;
-  ScopedSignalHandlers& operator=(const ScopedSignalHandlers&) = delete;
-
- private:
-  struct sigaction old_int_ {};
-  struct sigaction old_term_ {};
 };
 
 void PrintProgress(const SweepProgress& p) {
@@ -84,36 +49,16 @@ void PrintFiles(const SweepOutputs& o) {
             << o.aggregate_json.string() << "\n";
 }
 
-// Bad input and unwritable outputs are exit 2 with the message, as in main(); the callback runs
-// inside CLI11's parse, where nothing would catch them.
-int WithErrorsMapped(const std::function<int()>& command) {
-  try {
-    return command();
-  } catch (const InputError& e) {
-    std::cerr << "cranebench: error: " << e.what() << "\n";
-  } catch (const OutputError& e) {
-    std::cerr << "cranebench: error: " << e.what() << "\n";
-  } catch (const std::exception& e) {
-    std::cerr << "cranebench: internal error: " << e.what() << "\n";
-  }
-  return 2;
-}
-
-int RunSweepCommand(const SweepOptions& o) {
+int RunSweepCommand(const SweepOptions& o, const CommandContext& context) {
   const SweepDefinition sweep = LoadSweep(o.file);
   SweepSettings settings;
   settings.jobs = o.jobs;
   settings.out_dir = o.out;
   settings.shard = ParseShard(o.shard);
   settings.trace_every = o.trace_every;
-  settings.cancel = &g_sweep_interrupted;
-  g_sweep_interrupted.store(false);
+  settings.cancel = context.interrupted;
   const bool tty = isatty(STDERR_FILENO) == 1 && !o.quiet;
-  SweepResult r;
-  {
-    ScopedSignalHandlers handlers;
-    r = RunSweep(sweep, settings, tty ? PrintProgress : nullptr);
-  }
+  const SweepResult r = RunSweep(sweep, settings, tty ? PrintProgress : nullptr);
   std::cout << r.outputs.table;
   PrintFiles(r.outputs);
   if (r.runs_run > 0) {
@@ -134,7 +79,7 @@ int RunSweepCommand(const SweepOptions& o) {
               << "/points; the same command resumes\n";
     return kExitInterrupted;
   }
-  return r.outputs.failed_runs == 0 ? 0 : 1;
+  return r.outputs.failed_runs == 0 ? kExitOk : kExitRunFailed;
 }
 
 int RunMergeCommand(const MergeOptions& o) {
@@ -145,12 +90,12 @@ int RunMergeCommand(const MergeOptions& o) {
   std::cout << "merged " << out.points_finished << " of " << out.points_expected << " points from "
             << inputs.size() << " director" << (inputs.size() == 1 ? "y" : "ies") << " into "
             << o.out << "\n";
-  return out.failed_runs == 0 ? 0 : 1;
+  return out.failed_runs == 0 ? kExitOk : kExitRunFailed;
 }
 
 }  // namespace
 
-CLI::App* AddSweepCommand(CLI::App& app, int* exit_code) {
+Command AddSweepCommand(CLI::App& app) {
   auto o = std::make_shared<SweepOptions>();
   CLI::App* sweep = app.add_subcommand(
       "sweep",
@@ -174,12 +119,10 @@ CLI::App* AddSweepCommand(CLI::App& app, int* exit_code) {
       "  cranebench sweep scenarios/sweeps/payload-rope.json --jobs 2 --out out/payload-rope\n"
       "  cranebench sweep scenarios/sweeps/payload-rope.json --shard 1/3 --out out/shard-1\n"
       "See scenarios/sweeps/README.md for the file format and cluster recipes.");
-  sweep->final_callback(
-      [o, exit_code] { *exit_code = WithErrorsMapped([&] { return RunSweepCommand(*o); }); });
-  return sweep;
+  return {sweep, [o](const CommandContext& context) { return RunSweepCommand(*o, context); }};
 }
 
-CLI::App* AddMergeCommand(CLI::App& app, int* exit_code) {
+Command AddMergeCommand(CLI::App& app) {
   auto o = std::make_shared<MergeOptions>();
   CLI::App* merge = app.add_subcommand(
       "merge", "Combine the output directories of sweep shards into the unsharded sweep's outputs");
@@ -187,9 +130,11 @@ CLI::App* AddMergeCommand(CLI::App& app, int* exit_code) {
   merge->add_option("--out,-o", o->out, "Output directory (may be one of the inputs)")->required();
   merge->add_flag("--allow-incomplete", o->allow_incomplete,
                   "Write the outputs even when points are missing (marked incomplete)");
-  merge->final_callback(
-      [o, exit_code] { *exit_code = WithErrorsMapped([&] { return RunMergeCommand(*o); }); });
-  return merge;
+  merge->footer(
+      "Examples:\n"
+      "  cranebench merge out/shard-0 out/shard-1 out/shard-2 --out out/payload-rope\n"
+      "  cranebench merge out/shard-0 out/shard-1 --out out/partial --allow-incomplete");
+  return {merge, [o](const CommandContext&) { return RunMergeCommand(*o); }};
 }
 
 }  // namespace cranebench

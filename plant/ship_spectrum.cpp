@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "core/random.hpp"
 
 namespace cranebench {
 namespace {

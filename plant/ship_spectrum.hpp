@@ -1,6 +1,7 @@
-// Irregular seas (docs/design.md#ship-motion, ship model `spectrum`): a wave spectrum synthesised into a finite sum of
-// sinusoids, then each of roll, pitch and heave shaped by a second-order response. The result is a
-// ShipMotion in the harmonics representation, so rates and accelerations are analytic.
+// Irregular seas (docs/design.md#ship-motion, ship model `spectrum`): a wave spectrum synthesised
+// into a finite sum of sinusoids, then each of roll, pitch and heave shaped by a second-order
+// response. The result is a ShipMotion in the harmonics representation, so rates and accelerations
+// are analytic.
 //
 // Spectra, one-sided, ω in rad/s, S in m²·s/rad, ωp = 2π/Tp:
 //   modified Pierson–Moskowitz (ITTC two-parameter / Bretschneider form, written with Tp):
@@ -95,11 +96,5 @@ ShipMotion ShipMotionFromSpectrum(const WaveSpectrumSettings& settings,
                                   const std::optional<SecondOrderResponse>& roll,
                                   const std::optional<SecondOrderResponse>& pitch,
                                   const std::optional<SecondOrderResponse>& heave);
-
-// Uniform double in [0, 1) from one raw mt19937_64 output: the top 53 bits times 2⁻⁵³. Portable,
-// unlike std::uniform_real_distribution. Also used by the sensor noise.
-inline double UniformFromRaw(std::uint64_t raw) {
-  return static_cast<double>(raw >> 11) * 0x1.0p-53;
-}
 
 }  // namespace cranebench

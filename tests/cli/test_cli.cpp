@@ -22,9 +22,9 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scenarios/src/h5_writer.hpp"
-#include "scenarios/src/run_trace.hpp"
-#include "scenarios/src/scenario.hpp"
+#include "results/output/h5_writer.hpp"
+#include "scenarios/reader/scenario.hpp"
+#include "sim/run_recorder.hpp"
 
 namespace cranebench {
 namespace {
@@ -484,7 +484,8 @@ TEST_F(Cli, TraceEveryControlsTheRowsAndZeroWritesNoTraceFile) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Determinism: same inputs, bit-identical outputs, whatever the number of jobs (docs/design.md#simulation).
+// Determinism: same inputs, bit-identical outputs, whatever the number of jobs
+// (docs/design.md#simulation).
 
 // The text with every `"wall_time_s": <number>` value replaced by 0.
 std::string WithoutWallTimes(std::string text) {
@@ -724,7 +725,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Found by these tests and fixed in scenarios/src/batch.cpp:
+// Found by these tests and fixed in results/batch/batch.cpp:
 //
 // A controller listed twice (--controllers passive,passive, or twice in a scenario's
 // "controllers") used to be accepted; the second HDF5 group write then failed after all the work,

@@ -5,10 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "controllers/closed_loop.hpp"
 #include "controllers/controller.hpp"
 #include "core/error.hpp"
 #include "plant/ship_motion.hpp"
+#include "sim/closed_loop.hpp"
 
 namespace cranebench {
 namespace {

@@ -12,7 +12,7 @@ target_compile_options(cranebench_options INTERFACE -fsanitize=fuzzer-no-link,ad
 target_link_options(cranebench_options INTERFACE -fsanitize=address,undefined)
 
 add_library(cranebench_fuzz_support STATIC fuzz_support.cpp)
-target_link_libraries(cranebench_fuzz_support PUBLIC cranebench_io PRIVATE cranebench_options)
+target_link_libraries(cranebench_fuzz_support PUBLIC cranebench_batch PRIVATE cranebench_options)
 
 foreach(target scenario gain_set sweep ship_table set_override)
   add_executable(fuzz_${target} fuzz_${target}.cpp)

@@ -4,7 +4,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "scenarios/src/scenario.hpp"
+#include "scenarios/reader/scenario.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

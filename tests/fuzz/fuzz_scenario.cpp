@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "plant/plant.hpp"
-#include "scenarios/src/scenario.hpp"
+#include "scenarios/reader/scenario.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

@@ -8,7 +8,7 @@
 #include <stdexcept>
 #include <system_error>
 
-#include "scenarios/src/scenario.hpp"
+#include "scenarios/reader/scenario.hpp"
 
 namespace cranebench::fuzz {
 

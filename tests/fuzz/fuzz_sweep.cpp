@@ -5,7 +5,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "scenarios/src/sweep.hpp"
+#include "scenarios/reader/sweep_file.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 namespace {

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/random.hpp"
 #include "plant/ship_spectrum.hpp"
 
 namespace cranebench {

@@ -12,9 +12,9 @@
 #include <typeinfo>
 
 #include "core/error.hpp"
-#include "scenarios/src/json_document.hpp"
-#include "scenarios/src/scenario.hpp"
-#include "scenarios/src/sweep.hpp"
+#include "scenarios/reader/json_document.hpp"
+#include "scenarios/reader/scenario.hpp"
+#include "scenarios/reader/sweep_file.hpp"
 
 namespace cranebench {
 namespace {

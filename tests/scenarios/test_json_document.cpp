@@ -1,6 +1,7 @@
 // The JSON input layer: every error path is checked by its full message, since the message (file,
 // pointer, reason) is the product a user sees.
-#include "scenarios/src/json_document.hpp"
+#include "core/format.hpp"
+#include "scenarios/reader/json_reader.hpp"
 
 #include <gtest/gtest.h>
 
@@ -60,13 +61,13 @@ class JsonFiles : public ::testing::Test {
 // Helpers
 
 TEST(JsonHelpers, FmtIsShortestRoundTrip) {
-  EXPECT_EQ(Fmt(0.1), "0.1");
-  EXPECT_EQ(Fmt(-1.0), "-1");
-  EXPECT_EQ(Fmt(0.73), "0.73");
-  EXPECT_EQ(Fmt(1e300), "1e+300");
-  EXPECT_EQ(Fmt(1.0 / 3.0), "0.3333333333333333");
-  EXPECT_EQ(Fmt(42), "42");
-  EXPECT_EQ(Fmt(std::int64_t{-7}), "-7");
+  EXPECT_EQ(FormatNumber(0.1), "0.1");
+  EXPECT_EQ(FormatNumber(-1.0), "-1");
+  EXPECT_EQ(FormatNumber(0.73), "0.73");
+  EXPECT_EQ(FormatNumber(1e300), "1e+300");
+  EXPECT_EQ(FormatNumber(1.0 / 3.0), "0.3333333333333333");
+  EXPECT_EQ(FormatNumber(42), "42");
+  EXPECT_EQ(FormatNumber(std::int64_t{-7}), "-7");
 }
 
 TEST(JsonHelpers, PointerEscapingFollowsRfc6901) {
@@ -824,7 +825,9 @@ TEST(JsonReader, RangeMessages) {
   EXPECT_EQ(ErrorOf([&] { plant.Positive("absent", 0.0); }),
             "harsh.json:/plant/absent: must be > 0, got 0");
   const double m = -1;
-  EXPECT_EQ(ErrorOf([&] { plant.Require(m > 0, "payload_mass_kg", "must be > 0, got " + Fmt(m)); }),
+  EXPECT_EQ(ErrorOf([&] {
+              plant.Require(m > 0, "payload_mass_kg", "must be > 0, got " + FormatNumber(m));
+            }),
             "harsh.json:/plant/payload_mass_kg: must be > 0, got -1");
   EXPECT_EQ(ErrorOf([&] { plant.Fail(ParameterError("ratio", "must not exceed 1")); }),
             "harsh.json:/plant/ratio: must not exceed 1");

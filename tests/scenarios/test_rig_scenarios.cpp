@@ -14,7 +14,7 @@
 
 #include "core/error.hpp"
 #include "plant/ship_table.hpp"
-#include "scenarios/src/scenario.hpp"
+#include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {
 namespace {

@@ -12,7 +12,7 @@
 #include <vector>
 
 #include "core/error.hpp"
-#include "scenarios/src/scenario.hpp"
+#include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {
 namespace {

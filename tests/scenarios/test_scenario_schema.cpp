@@ -1,5 +1,5 @@
 // The JSON Schemas scenarios/scenario.schema.json and scenarios/gain-set.schema.json against the
-// loader (scenarios/src/scenario.cpp) and the shipped files. No JSON Schema validator is
+// loader (scenarios/reader/scenario.cpp) and the shipped files. No JSON Schema validator is
 // installed offline (python3-jsonschema is absent), so this file carries a small validator for the
 // keywords the two schemas use and refuses any other keyword, so the schemas cannot silently rely
 // on one it ignores.
@@ -29,8 +29,8 @@
 #include <utility>
 #include <vector>
 
-#include "scenarios/src/json_document.hpp"
-#include "scenarios/src/scenario.hpp"
+#include "scenarios/reader/json_reader.hpp"
+#include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {
 namespace {
@@ -599,7 +599,7 @@ TEST_F(ScenarioSchema, LoaderRejectsAKeyNotInTheSchemaInEveryObject) {
 // The keys scenario.cpp reads, found in its source: scenario sections before LoadGainSet, gain-set
 // keys after it. A change of reading style that hides the keys from this scan fails the count.
 TEST_F(ScenarioSchema, EveryKeyTheLoaderReadsIsInTheSchemaAndViceVersa) {
-  const std::string source = ReadText(kScenarioDir / "src" / "scenario.cpp");
+  const std::string source = ReadText(kScenarioDir / "reader" / "scenario.cpp");
   const std::size_t split = source.find("GainSet LoadGainSet(");
   ASSERT_NE(split, std::string::npos);
   std::set<std::string> scenario_keys, gain_keys;

@@ -1,0 +1,39 @@
+// The one command pattern of the command line. Each subcommand registers its options on the
+// application and returns the function that runs it once the whole command line has parsed; that
+// function returns the exit code. main() parses, installs the signal handlers once, runs the chosen
+// command, and maps every error to its exit code in one place:
+//   0 every run ok, 1 a run failed (or a regression, for `check`), 2 bad input, usage or output
+//   error (InputError, OutputError, and any unexpected exception, with its message), 130
+//   interrupted (SIGINT or SIGTERM: no new run starts, finished runs are kept).
+#pragma once
+
+#include <CLI/CLI.hpp>
+#include <atomic>
+#include <functional>
+
+namespace cranebench {
+
+inline constexpr int kExitOk = 0;
+inline constexpr int kExitRunFailed = 1;
+inline constexpr int kExitBadInput = 2;
+inline constexpr int kExitInterrupted = 130;
+
+// What every command may use: the flag the signal handlers raise.
+struct CommandContext {
+  const std::atomic<bool>* interrupted = nullptr;
+};
+
+struct Command {
+  CLI::App* app = nullptr;  // the subcommand; parsed when *app is true
+  std::function<int(const CommandContext&)> run;
+};
+
+Command AddRunCommand(CLI::App& app);       // cli/run_command.cpp
+Command AddValidateCommand(CLI::App& app);  // cli/run_command.cpp
+Command AddListCommand(CLI::App& app);      // cli/run_command.cpp
+Command AddSweepCommand(CLI::App& app);     // cli/sweep_command.cpp
+Command AddMergeCommand(CLI::App& app);     // cli/sweep_command.cpp
+Command AddCheckCommand(CLI::App& app);     // cli/check_command.cpp
+Command AddAnalyzeCommand(CLI::App& app);   // cli/analyze_command.cpp
+
+}  // namespace cranebench

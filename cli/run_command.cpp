@@ -1,0 +1,241 @@
+// `cranebench run`, `validate` and `list`.
+#include <unistd.h>
+
+#include <algorithm>
+#include <cstdio>
+#include <filesystem>
+#include <iostream>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "cli/commands.hpp"
+#include "core/error.hpp"
+#include "results/batch/batch.hpp"
+#include "scenarios/reader/json_document.hpp"
+#include "scenarios/reader/shipped_data.hpp"
+
+namespace cranebench {
+namespace {
+
+namespace fs = std::filesystem;
+
+// Scenario arguments: files, or directories meaning every *.json directly inside them (sorted).
+// No argument: the shipped paper set.
+std::vector<fs::path> ExpandScenarioArgs(const std::vector<std::string>& args) {
+  std::vector<fs::path> out;
+  if (args.empty()) {
+    for (const std::string& name : ShippedScenarioNames()) {
+      out.push_back(ShippedDataDir() / (name + ".json"));
+    }
+    return out;
+  }
+  for (const std::string& a : args) {
+    std::error_code ec;
+    if (fs::is_directory(a, ec)) {
+      std::vector<fs::path> files;
+      for (const auto& e : fs::directory_iterator(a, ec)) {
+        if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+      }
+      std::sort(files.begin(), files.end());
+      if (files.empty()) throw InputError(a, "", "directory holds no *.json scenario file");
+      out.insert(out.end(), files.begin(), files.end());
+    } else if (IsShippedName(a)) {
+      const auto shipped = FindShipped(a, ShippedKind::kScenario);
+      if (!shipped) {
+        throw InputError(
+            a, "",
+            "unknown shipped scenario (shipped: " + ShippedNameList(ShippedKind::kScenario) +
+                "; a file needs a '/' or a .json suffix)");
+      }
+      out.push_back(*shipped);
+    } else {
+      out.emplace_back(a);  // LoadScenario names the file if it cannot be opened
+    }
+  }
+  return out;
+}
+
+std::vector<ControlLaw> ParseControllers(const std::string& list) {
+  std::vector<ControlLaw> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = list.find(',', start);
+    const std::string name =
+        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    ControlLaw law;
+    if (!ParseControlLaw(name, &law)) {
+      throw InputError("--controllers", "",
+                       "unknown controller '" + name +
+                           "' (known: proposed-asmc, zhu-khayati-asmc, "
+                           "ngo-hong-smc, passive)");
+    }
+    out.push_back(law);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
+void PrintProgress(const BatchProgress& p) {
+  const double per_run = p.done > 0 ? p.elapsed_s / static_cast<double>(p.done) : 0.0;
+  const double eta = per_run * static_cast<double>(p.total - p.done);
+  std::fprintf(stderr, "\r  runs %zu/%zu  elapsed %.1f s  ETA %.1f s   ", p.done, p.total,
+               p.elapsed_s, eta);
+  if (p.done == p.total) std::fprintf(stderr, "\n");
+  std::fflush(stderr);
+}
+
+struct RunOptions {
+  std::vector<std::string> scenarios, sets;
+  std::string controllers, gains, out_dir = "out";
+  unsigned jobs = 0;
+  int trace_every = 10;
+  bool quiet = false;
+};
+
+int CommandRun(const RunOptions& o, const CommandContext& context) {
+  std::vector<Scenario> scenarios;
+  for (const fs::path& p : ExpandScenarioArgs(o.scenarios))
+    scenarios.push_back(LoadScenario(p, o.sets));
+  BatchSettings settings;
+  if (!o.controllers.empty()) settings.controllers = ParseControllers(o.controllers);
+  settings.gains = o.gains;
+  settings.jobs = o.jobs;
+  settings.out_dir = o.out_dir;
+  settings.trace_every = o.trace_every;
+  settings.write_traces_file = o.trace_every > 0;
+  settings.cancel = context.interrupted;
+  const bool tty = isatty(STDERR_FILENO) == 1 && !o.quiet;
+  const BatchResult result = RunBatch(scenarios, settings, tty ? PrintProgress : nullptr);
+  std::cout << MetricsTable(result.runs);
+  std::cout << "\nwrote " << result.metrics_json.string() << ", " << result.metrics_csv.string();
+  if (settings.write_traces_file) std::cout << ", " << result.traces_file.string();
+  std::cout << "\n";
+  if (result.interrupted) {
+    std::cerr << "cranebench: interrupted: " << result.runs.size() << " finished run(s) kept\n";
+    return kExitInterrupted;
+  }
+  return result.all_ok() ? kExitOk : kExitRunFailed;
+}
+
+bool LooksLikeGainSet(const fs::path& p) {
+  return p.parent_path().filename() == "gains";
+}
+
+struct ValidateOptions {
+  std::vector<std::string> files, sets;
+  bool print_resolved = false;
+};
+
+// With --print-resolved, one JSON document per line and file (JSON Lines), for scripts:
+//   {"file": ..., "kind": "scenario", "name": ..., "scenario": <resolved>, "gains": <resolved>}
+//   {"file": ..., "kind": "gain-set", "name": ..., "gains": <resolved>}
+int CommandValidate(const ValidateOptions& o) {
+  for (const std::string& f : o.files) {
+    // A shipped name is a file too ("harsh"), as for `run`.
+    const fs::path path = IsShippedName(f)
+                              ? FindShipped(f, ShippedKind::kScenario).value_or(fs::path(f))
+                              : fs::path(f);
+    nlohmann::ordered_json line;
+    line["file"] = path.string();
+    if (LooksLikeGainSet(path)) {
+      const GainSet g = LoadGainSet(path.string());
+      if (!o.print_resolved) std::cout << f << ": ok (gain set '" << g.name << "')\n";
+      line["kind"] = "gain-set";
+      line["name"] = g.name;
+      line["gains"] = g.resolved;
+    } else {
+      const Scenario s = LoadScenario(path, o.sets);
+      const GainSet g = LoadGainSet(s);
+      if (!o.print_resolved) {
+        std::cout << f << ": ok (scenario '" << s.name << "', " << s.simulation.duration_s
+                  << " s, gains '" << g.name << "')\n";
+      }
+      line["kind"] = "scenario";
+      line["name"] = s.name;
+      line["scenario"] = s.resolved;
+      line["gains"] = g.resolved;
+    }
+    if (o.print_resolved) std::cout << line.dump() << "\n";
+  }
+  return kExitOk;
+}
+
+int CommandList() {
+  std::cout << "scenarios (" << ShippedDataDir().string() << "):\n";
+  for (const std::string& name : ShippedScenarioNames()) {
+    const Scenario s = LoadScenario(ShippedDataDir() / (name + ".json"));
+    std::cout << "  " << name << "\n      " << s.description << "\n";
+  }
+  std::cout << "controllers:\n";
+  for (ControlLaw law : {ControlLaw::kProposedAsmc, ControlLaw::kZhuKhayatiAsmc,
+                         ControlLaw::kNgoHongSmc, ControlLaw::kPassive}) {
+    std::cout << "  " << ControlLawName(law) << "\n";
+  }
+  std::cout << "gain sets (" << (ShippedDataDir() / "gains").string() << "):\n";
+  for (const std::string& name : ShippedGainSetNames()) {
+    const GainSet g = LoadGainSet(name);
+    std::cout << "  " << name << "\n      " << g.resolved.value("description", "") << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddRunCommand(CLI::App& app) {
+  auto o = std::make_shared<RunOptions>();
+  CLI::App* run =
+      app.add_subcommand("run", "Run scenarios x controllers; write traces and metrics");
+  run->add_option("scenarios", o->scenarios,
+                  "Scenario files, directories of them, or shipped names (default: the paper set)");
+  run->add_option("--controllers", o->controllers,
+                  "Comma-separated: proposed-asmc,zhu-khayati-asmc,ngo-hong-smc,passive "
+                  "(default: each scenario's list)");
+  run->add_option("--gains", o->gains,
+                  "Gain set: shipped name (paper, paper-saturated) or JSON file");
+  run->add_option("--jobs,-j", o->jobs, "Parallel runs (default: hardware threads)");
+  run->add_option("--out,-o", o->out_dir, "Output directory (default: out)");
+  run->add_option("--trace-every", o->trace_every,
+                  "Trace every N-th sample (1 = full 1 kHz, 0 = no HDF5 file; default 10). "
+                  "Metrics always use every sample")
+      ->check(CLI::Range(0, 1000000));
+  run->add_option("--set", o->sets, "Override a scenario value: /json/pointer=value (repeatable)");
+  run->add_flag("--quiet,-q", o->quiet, "No progress line");
+
+  run->footer(
+      "Examples:\n"
+      "  cranebench run                               # the paper set: 5 scenarios x 3 "
+      "controllers\n"
+      "  cranebench run harsh --controllers proposed-asmc --gains paper\n"
+      "  cranebench run scenarios/ --jobs 2 --out out/ --trace-every 1\n"
+      "  cranebench run c2-uncertainty --set /plant/payload_mass_kg=2.0\n"
+      "  cranebench run harsh --set '/simulation/integrator={\"method\":\"erk\"}'  # the fast "
+      "path");
+  return {run, [o](const CommandContext& context) { return CommandRun(*o, context); }};
+}
+
+Command AddValidateCommand(CLI::App& app) {
+  auto v = std::make_shared<ValidateOptions>();
+  CLI::App* validate = app.add_subcommand("validate", "Check scenario or gain-set files");
+  validate->add_option("files", v->files, "Files to check")->required();
+  validate->add_option("--set", v->sets, "Override a scenario value: /json/pointer=value");
+  validate->add_flag("--print-resolved", v->print_resolved,
+                     "Print each file as the run would see it (extends and --set applied, with its "
+                     "gain set), one JSON document per line");
+
+  validate->footer(
+      "Examples:\n"
+      "  cranebench validate my-scenario.json\n"
+      "  cranebench validate scenarios/gains/retuned.json\n"
+      "  cranebench validate harsh --set /plant/payload_mass_kg=2\n"
+      "  cranebench validate rig-harsh --print-resolved   # the resolved scenario as JSON");
+  return {validate, [v](const CommandContext&) { return CommandValidate(*v); }};
+}
+
+Command AddListCommand(CLI::App& app) {
+  CLI::App* list = app.add_subcommand("list", "List shipped scenarios, controllers and gain sets");
+  return {list, [](const CommandContext&) { return CommandList(); }};
+}
+
+}  // namespace cranebench

@@ -1,0 +1,291 @@
+#include "results/batch/sweep.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <chrono>
+#include <cstdio>
+#include <memory>
+#include <optional>
+#include <system_error>
+#include <utility>
+
+#include "core/error.hpp"
+#include "core/parallel.hpp"
+#include "results/batch/runner.hpp"
+#include "results/output/atomic_file.hpp"
+#include "scenarios/reader/json_document.hpp"
+
+namespace cranebench {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings,
+                     const std::function<void(const SweepProgress&)>& progress) {
+  const std::vector<SweepPoint> points = ExpandSweep(sweep);
+  const std::string plan_text = MakePlan(sweep, points).dump(2) + "\n";
+  const json plan = json::parse(plan_text);
+  const std::vector<PlannedPoint> planned = PlannedPoints(plan);
+  const fs::path& out = settings.out_dir;
+  CreateDirectory(out / "points");
+  WriteOrCheckPlan(out, plan_text, "'" + sweep.file + "'");
+
+  // The shard's points: finished ones are read back (and checked), the others run.
+  SweepResult result;
+  std::vector<std::optional<PointRecord>> records(points.size());
+  std::vector<std::size_t> pending;
+  std::size_t expected = 0;
+  for (const SweepPoint& p : points) {
+    if (!settings.shard.Contains(p.index)) continue;
+    ++expected;
+    const fs::path file = PointFile(out, p.name);
+    std::error_code ec;
+    if (fs::exists(file, ec)) {
+      records[p.index] = ParsePointRecord(ReadSmallFile(file), file.string(), planned[p.index]);
+      ++result.points_resumed;
+    } else {
+      pending.push_back(p.index);
+    }
+  }
+  // Every pending point's scenario loads before any run starts. The tasks load them again rather
+  // than holding every point's scenario for the whole sweep (loading costs ~1 ms, a run ~100×).
+  std::vector<TaskMemory> memory;
+  for (std::size_t i : pending) {
+    const SweepPoint& p = points[i];
+    const SweepBase& base = sweep.bases[p.base];
+    try {
+      const Scenario sc = LoadPointScenario(sweep, base, p.overrides);
+      TaskMemory m{0, 0, sc.file};
+      for (ControlLaw law : base.controllers) {
+        const TaskMemory run = RunMemory(sc, law, settings.trace_every);
+        m.bytes += run.bytes;
+        m.samples = std::max(m.samples, run.samples);
+      }
+      memory.push_back(m);
+    } catch (const InputError& e) {
+      std::string values;
+      for (std::size_t a = 0; a < sweep.axes.size(); ++a) {
+        values += (a ? ", " : "") + sweep.axes[a].name + " = " + p.values[a].dump();
+      }
+      throw InputError(sweep.file, "/axes",
+                       "point " + p.name + " (base '" + base.name + "', " + values +
+                           "): " + OverrideErrorText(e, p.overrides));
+    }
+  }
+  OrderedRunOptions schedule;
+  schedule.max_in_flight = InFlightWindow(settings.jobs, pending.size());
+  CheckInFlightMemory(std::move(memory), schedule.max_in_flight, settings.trace_every,
+                      settings.memory_limit_bytes);
+  schedule.stop = [&] { return settings.cancel != nullptr && settings.cancel->load(); };
+  if (settings.trace_every > 0) CreateDirectory(out / "traces");
+
+  // A point in flight: its scenario, gain set and plant (the runs point into them) and its runs.
+  struct PointRuns {
+    std::unique_ptr<Scenario> scenario;
+    std::unique_ptr<GainSet> gains;
+    std::unique_ptr<Plant> plant;
+    std::vector<RunSpec> specs;
+    std::vector<FinishedRun> runs;
+  };
+  RunnerSettings runner;
+  runner.trace_every = settings.trace_every;
+  runner.cancel = settings.cancel;
+  const auto start = std::chrono::steady_clock::now();
+  std::vector<PointRuns> in_flight(pending.size());
+  bool cancelled = false;
+  RunOrdered(
+      pending.size(), settings.jobs,
+      [&](std::size_t i) {
+        const SweepPoint& p = points[pending[i]];
+        const SweepBase& base = sweep.bases[p.base];
+        PointRuns& pr = in_flight[i];
+        pr.scenario = std::make_unique<Scenario>(LoadScenario(base.path, p.overrides));
+        pr.scenario->name = base.name + "." + p.name;
+        pr.gains = std::make_unique<GainSet>(LoadGainSet(*pr.scenario, sweep.gains));
+        pr.plant = std::make_unique<Plant>(pr.scenario->plant, pr.scenario->ship,
+                                           pr.scenario->disturbances);
+        for (ControlLaw law : base.controllers) {
+          pr.specs.push_back({pr.scenario.get(), pr.gains.get(), pr.plant.get(), law});
+          pr.runs.push_back(SimulateRun(pr.specs.back(), runner));
+        }
+      },
+      [&](std::size_t i) {
+        // In point order, one at a time. An unfinished point (a run cancelled) is absent, as if it
+        // never started, and so is every point after it: the outputs hold a prefix.
+        PointRuns pr = std::move(in_flight[i]);
+        for (const FinishedRun& f : pr.runs) {
+          cancelled = cancelled || f.summary.outcome.status == RunStatus::kCancelled;
+        }
+        if (cancelled) return;
+        const SweepPoint& p = points[pending[i]];
+        std::vector<RunSummary> summaries;
+        for (const FinishedRun& f : pr.runs) summaries.push_back(f.summary);
+        if (settings.trace_every > 0) {
+          // The point's traces first, then the point file that says the point is there.
+          RunOutputWriter writer(out / "traces" / p.name, true);
+          for (std::size_t k = 0; k < pr.runs.size(); ++k) {
+            writer.Write(*pr.scenario, *pr.gains, pr.specs[k].law, pr.runs[k].summary,
+                         pr.runs[k].trace);
+          }
+          writer.Commit(summaries);
+        }
+        const std::string text = PointFileText(p, sweep.bases[p.base].name, summaries);
+        const fs::path file = PointFile(out, p.name);
+        records[p.index] = ParsePointRecord(text, file.string(), planned[p.index]);
+        WriteFileAtomically(file, text);
+        ++result.points_run;
+        result.runs_run += summaries.size();
+        if (progress) {
+          progress(
+              {result.points_run, pending.size(),
+               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
+        }
+      },
+      schedule);
+  result.run_wall_s =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.jobs = settings.jobs == 0 ? DefaultJobs() : settings.jobs;
+  result.interrupted = result.points_run < pending.size();
+
+  std::vector<const PointRecord*> present;
+  for (const auto& r : records) {
+    if (r) present.push_back(&*r);
+  }
+  result.outputs = WriteOutputs(out, plan, settings.shard, expected, present);
+  return result;
+}
+
+namespace {
+
+// Copies the regular files below `from` into `to` (created), each through a temporary sibling
+// renamed when complete (atomic_file.hpp), so an earlier file is replaced whole or not at all.
+void CopyTreeAtomically(const fs::path& from, const fs::path& to) {
+  std::error_code ec;
+  for (fs::recursive_directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec)) {
+    const fs::path target = to / fs::relative(it->path(), from);
+    if (it->is_directory()) {
+      CreateDirectory(target);
+      continue;
+    }
+    if (!it->is_regular_file()) continue;
+    CreateDirectory(target.parent_path());
+    std::FILE* f = std::fopen(it->path().c_str(), "rb");
+    if (f == nullptr) {
+      throw OutputError("cannot copy '" + it->path().string() +
+                        "': " + std::generic_category().message(errno));
+    }
+    try {
+      TemporaryOutputFile out(target);
+      char buffer[1 << 16];
+      std::size_t n;
+      while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) out.Write({buffer, n});
+      if (std::ferror(f)) {
+        throw OutputError("cannot copy '" + it->path().string() + "': read error");
+      }
+      out.Commit();
+    } catch (...) {
+      std::fclose(f);
+      throw;
+    }
+    std::fclose(f);
+  }
+  if (ec) throw OutputError("cannot copy '" + from.string() + "': " + ec.message());
+}
+
+}  // namespace
+
+SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& out_dir,
+                         bool allow_incomplete) {
+  if (inputs.empty()) throw InputError("merge", "", "no input directory given");
+  std::vector<std::string> plan_texts;
+  for (const fs::path& in : inputs) {
+    const fs::path file = in / "sweep.json";
+    std::error_code ec;
+    if (!fs::exists(file, ec)) {
+      throw InputError(file.string(), "",
+                       "not a sweep output directory (no sweep.json; was it written by "
+                       "`cranebench sweep --out`?)");
+    }
+    plan_texts.push_back(ReadSmallFile(file));
+  }
+  const json plan = ParseJson(plan_texts[0], (inputs[0] / "sweep.json").string());
+  for (std::size_t i = 1; i < inputs.size(); ++i) {
+    const std::string file = (inputs[i] / "sweep.json").string();
+    const json other = ParseJson(plan_texts[i], file);
+    if (other != plan) {
+      throw InputError(file, FirstDifference(other, plan),
+                       "a different sweep than '" + inputs[0].string() +
+                           "' (it differs here): only shards of one sweep merge");
+    }
+  }
+  std::vector<PlannedPoint> planned;
+  try {
+    planned = PlannedPoints(plan);
+    for (const char* key : {"cranebench_version", "description", "axes"}) (void)plan.at(key);
+    for (const json& axis : plan.at("axes")) (void)axis.at("name").get<std::string>();
+  } catch (const json::exception& e) {
+    throw InputError((inputs[0] / "sweep.json").string(), "",
+                     std::string("not a sweep plan written by cranebench: ") + e.what());
+  } catch (const PlanError& e) {
+    throw InputError((inputs[0] / "sweep.json").string(), e.pointer,
+                     "not a sweep plan written by cranebench: " + e.reason);
+  }
+  std::vector<std::optional<PointRecord>> records(planned.size());
+  std::vector<std::size_t> source(planned.size(), 0);
+  for (std::size_t i = 0; i < inputs.size(); ++i) {
+    for (const PlannedPoint& p : planned) {
+      const fs::path file = PointFile(inputs[i], p.name);
+      std::error_code ec;
+      if (!fs::exists(file, ec)) continue;
+      PointRecord rec = ParsePointRecord(ReadSmallFile(file), file.string(), p);
+      if (records[p.index]) {
+        if (RunsWithoutTiming(*records[p.index]) != RunsWithoutTiming(rec)) {
+          throw InputError(file.string(), "/runs",
+                           "point " + p.name + " differs from the one in '" +
+                               inputs[source[p.index]].string() +
+                               "' (other than wall time): the shards are not of one build");
+        }
+        continue;
+      }
+      records[p.index] = std::move(rec);
+      source[p.index] = i;
+    }
+  }
+  std::vector<std::string> missing;
+  for (const PlannedPoint& p : planned) {
+    if (!records[p.index]) missing.push_back(p.name);
+  }
+  if (!missing.empty() && !allow_incomplete) {
+    std::string list;
+    for (std::size_t k = 0; k < std::min<std::size_t>(missing.size(), 10); ++k) {
+      list += (k ? ", " : "") + missing[k];
+    }
+    if (missing.size() > 10) list += ", ...";
+    throw InputError(inputs[0].string(), "",
+                     std::to_string(missing.size()) + " of " + std::to_string(planned.size()) +
+                         " points are missing from the inputs (" + list +
+                         "): run their shards, or merge with --allow-incomplete");
+  }
+
+  CreateDirectory(out_dir / "points");
+  WriteOrCheckPlan(out_dir, plan_texts[0], "'" + inputs[0].string() + "'");
+  std::error_code ec;
+  const fs::path out_canonical = fs::weakly_canonical(out_dir, ec);
+  std::vector<const PointRecord*> present;
+  for (const PlannedPoint& p : planned) {
+    if (!records[p.index]) continue;
+    const PointRecord& rec = *records[p.index];
+    present.push_back(&rec);
+    const fs::path& in = inputs[source[p.index]];
+    if (fs::weakly_canonical(in, ec) == out_canonical) continue;
+    // The traces first, each file atomically, then the point file that says the point is there:
+    // a failure (disk full) leaves no partial file under a final name and no point without its
+    // traces.
+    const fs::path traces = in / "traces" / p.name;
+    if (fs::is_directory(traces, ec)) CopyTreeAtomically(traces, out_dir / "traces" / p.name);
+    WriteFileAtomically(PointFile(out_dir, p.name), ReadSmallFile(PointFile(in, p.name)));
+  }
+  return WriteOutputs(out_dir, plan, Shard{}, planned.size(), present);
+}
+
+}  // namespace cranebench

@@ -1,0 +1,191 @@
+#include "results/check/regression_check.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/format.hpp"
+
+namespace cranebench {
+namespace {
+
+struct Tolerance {
+  double abs = 0.0, rel = 0.0;
+};
+
+struct Rule {
+  std::string match;
+  Tolerance tol;
+};
+
+Tolerance ReadTolerance(const nlohmann::json& j, const std::string& file, const std::string& ptr) {
+  if (!j.is_object()) throw InputError(file, ptr, "expected an object {\"abs\": …, \"rel\": …}");
+  Tolerance t;
+  for (const auto& [key, value] : j.items()) {
+    if (key == "match") continue;
+    if (key != "abs" && key != "rel") {
+      throw InputError(file, ptr + "/" + key, "unknown key '" + key + "' (known: abs, rel)");
+    }
+    if (!value.is_number() || !std::isfinite(value.get<double>()) || value.get<double>() < 0) {
+      throw InputError(file, ptr + "/" + key, "must be a number >= 0");
+    }
+    (key == "abs" ? t.abs : t.rel) = value.get<double>();
+  }
+  return t;
+}
+
+const nlohmann::json& RequireMember(const nlohmann::json& j, const char* key,
+                                    const std::string& file, const std::string& ptr) {
+  if (!j.is_object() || !j.contains(key)) {
+    throw InputError(file, ptr, std::string("missing required key '") + key + "'");
+  }
+  return j.at(key);
+}
+
+std::string RunKey(const nlohmann::json& run, const std::string& file, const std::string& ptr) {
+  std::string key;
+  for (const char* k : {"scenario", "controller", "gains"}) {
+    const nlohmann::json& v = RequireMember(run, k, file, ptr);
+    if (!v.is_string()) throw InputError(file, ptr + "/" + k, "expected a string");
+    key += (key.empty() ? "" : "/") + v.get<std::string>();
+  }
+  return key;
+}
+
+std::string Show(const nlohmann::json& v) {
+  if (v.is_null()) return "never";
+  if (v.is_number()) {
+    char buf[32];
+    std::snprintf(buf, sizeof buf, "%.7g", v.get<double>());
+    return buf;
+  }
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+}  // namespace
+
+CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::string& cfile,
+                                 const nlohmann::json& baseline, const std::string& bfile) {
+  Tolerance def{1e-9, 0.01};
+  std::vector<Rule> rules;
+  if (baseline.is_object() && baseline.contains("tolerances")) {
+    const nlohmann::json& t = baseline.at("tolerances");
+    if (!t.is_object()) throw InputError(bfile, "/tolerances", "expected an object");
+    if (t.contains("default")) def = ReadTolerance(t.at("default"), bfile, "/tolerances/default");
+    if (t.contains("rules")) {
+      const nlohmann::json& r = t.at("rules");
+      if (!r.is_array()) throw InputError(bfile, "/tolerances/rules", "expected an array");
+      for (std::size_t i = 0; i < r.size(); ++i) {
+        const std::string ptr = "/tolerances/rules/" + std::to_string(i);
+        const nlohmann::json& m = RequireMember(r[i], "match", bfile, ptr);
+        if (!m.is_string()) throw InputError(bfile, ptr + "/match", "expected a string");
+        rules.push_back({m.get<std::string>(), ReadTolerance(r[i], bfile, ptr)});
+      }
+    }
+  }
+  const nlohmann::json& bruns = RequireMember(baseline, "runs", bfile, "");
+  const nlohmann::json& cruns = RequireMember(candidate, "runs", cfile, "");
+  if (!bruns.is_array()) throw InputError(bfile, "/runs", "expected an array");
+  if (!cruns.is_array()) throw InputError(cfile, "/runs", "expected an array");
+  std::map<std::string, const nlohmann::json*> by_key;
+  for (std::size_t i = 0; i < cruns.size(); ++i) {
+    by_key[RunKey(cruns[i], cfile, "/runs/" + std::to_string(i))] = &cruns[i];
+  }
+
+  CheckReport report;
+  for (std::size_t i = 0; i < bruns.size(); ++i) {
+    const std::string ptr = "/runs/" + std::to_string(i);
+    const std::string key = RunKey(bruns[i], bfile, ptr);
+    ++report.runs_checked;
+    auto it = by_key.find(key);
+    if (it == by_key.end()) {
+      report.diffs.push_back({key, "presence", "present", "missing", 0.0, true});
+      ++report.regressions;
+      continue;
+    }
+    const nlohmann::json& c = *it->second;
+    const nlohmann::json& bstatus = RequireMember(bruns[i], "status", bfile, ptr);
+    const nlohmann::json& cstatus = RequireMember(c, "status", cfile, "/runs");
+    if (bstatus != cstatus) {
+      report.diffs.push_back({key, "status", Show(bstatus), Show(cstatus), 0.0, true});
+      ++report.regressions;
+    }
+    const nlohmann::json& bm = RequireMember(bruns[i], "metrics", bfile, ptr);
+    const nlohmann::json& cm = RequireMember(c, "metrics", cfile, "/runs");
+    if (!bm.is_object()) throw InputError(bfile, ptr + "/metrics", "expected an object");
+    MetricDiff worst;
+    double worst_ratio = -1.0;
+    for (const auto& [name, bv] : bm.items()) {
+      ++report.metrics_checked;
+      if (!bv.is_null() && !bv.is_number()) {
+        throw InputError(bfile, ptr + "/metrics/" + name, "expected a number or null");
+      }
+      const nlohmann::json cv = cm.contains(name) ? cm.at(name) : nlohmann::json(nullptr);
+      Tolerance tol = def;
+      const std::string qualified = key + ":" + name;
+      for (const Rule& r : rules) {
+        if (qualified.find(r.match) != std::string::npos) {
+          tol = r.tol;
+          break;
+        }
+      }
+      MetricDiff d{key, name, Show(bv), Show(cv), 0.0, false};
+      double ratio = 0.0;
+      if (bv.is_null() != cv.is_null() || (!cv.is_null() && !cv.is_number())) {
+        d.regression = true;
+      } else if (!bv.is_null()) {
+        const double b = bv.get<double>(), a = cv.get<double>();
+        d.allowed = tol.abs + tol.rel * std::abs(b);
+        const double diff = std::abs(a - b);
+        d.regression = !(diff <= d.allowed);
+        ratio = d.allowed > 0 ? diff / d.allowed : (diff > 0 ? INFINITY : 0.0);
+      }
+      if (d.regression) {
+        report.diffs.push_back(d);
+        ++report.regressions;
+      } else if (ratio > worst_ratio) {
+        worst_ratio = ratio;
+        worst = d;
+      }
+    }
+    if (worst_ratio > 0.0) report.diffs.push_back(worst);
+  }
+  return report;
+}
+
+std::string FormatCheckReport(const CheckReport& r) {
+  std::ostringstream out;
+  char line[512];
+  std::snprintf(line, sizeof line, "%-48s %-30s %14s %14s %12s  %s\n", "run", "metric", "baseline",
+                "candidate", "allowed", "verdict");
+  out << line;
+  for (const MetricDiff& d : r.diffs) {
+    std::snprintf(line, sizeof line, "%-48s %-30s %14s %14s %12s  %s\n", d.run.c_str(),
+                  d.metric.c_str(), d.baseline.c_str(), d.candidate.c_str(),
+                  Show(nlohmann::json(d.allowed)).c_str(),
+                  d.regression ? "REGRESSION" : "ok (worst)");
+    out << line;
+  }
+  out << r.runs_checked << " runs, " << r.metrics_checked << " metrics checked: " << r.regressions
+      << (r.regressions == 1 ? " regression\n" : " regressions\n");
+  return out.str();
+}
+
+std::string MakeBaseline(const nlohmann::json& metrics, const nlohmann::json& tolerances,
+                         const std::string& description, const std::string& command) {
+  nlohmann::ordered_json out;
+  out["description"] = description;
+  out["command"] = command;
+  out["tolerances"] = tolerances;
+  out["runs"] = nlohmann::ordered_json::array();
+  for (const auto& run : metrics.at("runs")) {
+    nlohmann::ordered_json r;
+    for (const char* k : {"scenario", "controller", "gains", "status", "metrics"}) r[k] = run.at(k);
+    out["runs"].push_back(r);
+  }
+  return out.dump(2) + "\n";
+}
+
+}  // namespace cranebench

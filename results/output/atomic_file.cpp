@@ -1,0 +1,143 @@
+#include "results/output/atomic_file.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <stdexcept>
+#include <string>
+#include <system_error>
+#include <utility>
+
+#include "core/error.hpp"
+
+namespace cranebench {
+namespace {
+
+std::string ErrnoMessage(int error_number) {
+  return std::generic_category().message(error_number);
+}
+
+// "<final>.tmp.<pid>.<n>": the pid separates concurrent processes, n separates objects of one
+// process aimed at the same final path.
+std::filesystem::path TemporarySiblingOf(const std::filesystem::path& final_path) {
+  static std::atomic<unsigned long> counter{0};
+  std::string name = final_path.string();
+  name += ".tmp.";
+  name += std::to_string(static_cast<long>(::getpid()));
+  name += '.';
+  name += std::to_string(counter.fetch_add(1, std::memory_order_relaxed));
+  return std::filesystem::path(std::move(name));
+}
+
+std::filesystem::path DirectoryOf(const std::filesystem::path& path) {
+  std::filesystem::path parent = path.parent_path();
+  return parent.empty() ? std::filesystem::path(".") : parent;
+}
+
+// Makes the rename durable. File systems that cannot fsync a directory report EINVAL; the rename
+// itself has already happened, so that case is not an error.
+int FsyncDirectory(const std::filesystem::path& directory) {
+  const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return errno;
+  int result = 0;
+  if (::fsync(fd) != 0 && errno != EINVAL) result = errno;
+  ::close(fd);
+  return result;
+}
+
+}  // namespace
+
+TemporaryOutputFile::TemporaryOutputFile(std::filesystem::path final_path)
+    : final_path_(std::move(final_path)), temp_path_(TemporarySiblingOf(final_path_)) {
+  do {
+    fd_ = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+  } while (fd_ < 0 && errno == EINTR);
+  if (fd_ < 0) {
+    const int error_number = errno;
+    temp_path_.clear();  // nothing was created, nothing to remove
+    throw OutputError("cannot create output file '" + final_path_.string() +
+                      "': " + ErrnoMessage(error_number));
+  }
+}
+
+TemporaryOutputFile::~TemporaryOutputFile() {
+  Discard();
+}
+
+TemporaryOutputFile::TemporaryOutputFile(TemporaryOutputFile&& other) noexcept
+    : final_path_(std::move(other.final_path_)),
+      temp_path_(std::exchange(other.temp_path_, {})),
+      fd_(std::exchange(other.fd_, -1)),
+      committed_(std::exchange(other.committed_, false)) {}
+
+TemporaryOutputFile& TemporaryOutputFile::operator=(TemporaryOutputFile&& other) noexcept {
+  if (this != &other) {
+    Discard();
+    final_path_ = std::move(other.final_path_);
+    temp_path_ = std::exchange(other.temp_path_, {});
+    fd_ = std::exchange(other.fd_, -1);
+    committed_ = std::exchange(other.committed_, false);
+  }
+  return *this;
+}
+
+void TemporaryOutputFile::Discard() noexcept {
+  if (fd_ >= 0) {
+    ::close(fd_);
+    fd_ = -1;
+  }
+  if (!committed_ && !temp_path_.empty()) {
+    ::unlink(temp_path_.c_str());
+  }
+  temp_path_.clear();
+}
+
+void TemporaryOutputFile::ThrowWriteError(std::string_view step, int error_number) const {
+  std::string message = "cannot write output file '" + final_path_.string() + "': ";
+  message += step;
+  message += ": ";
+  message += ErrnoMessage(error_number);
+  throw OutputError(message);
+}
+
+void TemporaryOutputFile::Write(std::string_view bytes) {
+  if (fd_ < 0) throw std::logic_error("TemporaryOutputFile::Write after Commit or move");
+  const char* cursor = bytes.data();
+  std::size_t remaining = bytes.size();
+  while (remaining > 0) {
+    const ssize_t written = ::write(fd_, cursor, remaining);
+    if (written < 0) {
+      if (errno == EINTR) continue;
+      ThrowWriteError("write", errno);
+    }
+    cursor += written;
+    remaining -= static_cast<std::size_t>(written);
+  }
+}
+
+void TemporaryOutputFile::Commit() {
+  if (committed_ || fd_ < 0) {
+    throw std::logic_error("TemporaryOutputFile::Commit on a committed or moved-from object");
+  }
+  if (::fsync(fd_) != 0) ThrowWriteError("fsync", errno);
+  // close() can report a deferred write error (NFS); the descriptor is gone either way.
+  const int close_result = ::close(std::exchange(fd_, -1));
+  if (close_result != 0 && errno != EINTR) ThrowWriteError("close", errno);
+  if (::rename(temp_path_.c_str(), final_path_.c_str()) != 0) ThrowWriteError("rename", errno);
+  committed_ = true;
+  temp_path_.clear();
+  if (const int error_number = FsyncDirectory(DirectoryOf(final_path_)); error_number != 0) {
+    ThrowWriteError("fsync of the directory", error_number);
+  }
+}
+
+void WriteFileAtomically(const std::filesystem::path& path, std::string_view content) {
+  TemporaryOutputFile file(path);
+  file.Write(content);
+  file.Commit();
+}
+
+}  // namespace cranebench

@@ -1,0 +1,637 @@
+#include "scenarios/reader/scenario.hpp"
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstdlib>
+#include <cstring>
+#include <fstream>
+#include <memory>
+#include <numbers>
+#include <sstream>
+
+#include "core/error.hpp"
+#include "core/format.hpp"
+#include "plant/ship_spectrum.hpp"
+#include "plant/ship_table.hpp"
+#include "scenarios/reader/json_reader.hpp"
+
+namespace cranebench {
+
+namespace {
+
+constexpr double kDeg = std::numbers::pi / 180.0;
+
+// A ParameterError field "a/b/0" below `reader` as an InputError at the matching pointer, in the
+// file that set that value.
+[[noreturn]] void FailField(const JsonReader& reader, const ParameterError& e) {
+  reader.Fail(e);
+}
+
+Vec2 ReadVec2(JsonReader& r, std::string_view key, const Vec2& fallback) {
+  if (!r.Has(key)) {
+    r.Skip(key);
+    return fallback;
+  }
+  const auto v = r.NumberArray<2>(key);
+  return Vec2(v[0], v[1]);
+}
+
+template <int N>
+Eigen::Matrix<double, N, 1> ReadVector(JsonReader& r, std::string_view key) {
+  Eigen::Matrix<double, N, 1> out = Eigen::Matrix<double, N, 1>::Zero();
+  if (!r.Has(key)) {
+    r.Skip(key);
+    return out;
+  }
+  const auto v = r.NumberArray<static_cast<std::size_t>(N)>(key);
+  for (int i = 0; i < N; ++i) out[i] = v[static_cast<std::size_t>(i)];
+  return out;
+}
+
+CraneParameters ReadCrane(JsonReader r, const CraneParameters& defaults) {
+  CraneParameters p = defaults;
+  p.trolley_mass_kg = r.Number("trolley_mass_kg", p.trolley_mass_kg);
+  p.payload_mass_kg = r.Number("payload_mass_kg", p.payload_mass_kg);
+  p.rope_length_m = r.Number("rope_length_m", p.rope_length_m);
+  p.crane_height_m = r.Number("crane_height_m", p.crane_height_m);
+  p.gravity_mps2 = r.Number("gravity_mps2", p.gravity_mps2);
+  p.trolley_viscous_friction_Nspm =
+      r.Number("trolley_viscous_friction_Nspm", p.trolley_viscous_friction_Nspm);
+  p.trolley_coulomb_friction_N =
+      r.Number("trolley_coulomb_friction_N", p.trolley_coulomb_friction_N);
+  p.coulomb_smoothing_mps = r.Number("coulomb_smoothing_mps", p.coulomb_smoothing_mps);
+  p.swing_damping_Nmsprad = r.Number("swing_damping_Nmsprad", p.swing_damping_Nmsprad);
+  try {
+    p.Validate();
+  } catch (const ParameterError& e) {
+    FailField(r, e);
+  }
+  return p;
+}
+
+// A ship-motion channel in degrees (roll, pitch) or metres (heave): offset + harmonics.
+MotionChannel ReadChannel(JsonReader r, double unit) {
+  MotionChannel c;
+  c.offset = unit * r.Number("offset", 0.0);
+  if (!r.Has("harmonics")) {
+    r.Skip("harmonics");
+    return c;
+  }
+  // Each component costs a sine per sample: bounded like a spectrum's components, before a
+  // reader is made for each of a hostile million.
+  const nlohmann::json& list = r.value()["harmonics"];
+  r.Require(!list.is_array() || list.size() <= 10000, "harmonics",
+            "at most 10000 components, got " + std::to_string(list.size()));
+  for (JsonReader h : r.Objects("harmonics")) {
+    Harmonic harmonic;
+    harmonic.amplitude = unit * h.Number("amplitude");
+    harmonic.frequency_hz = h.NonNegative("frequency_hz", h.Number("frequency_hz"));
+    harmonic.phase_rad = h.Number("phase_rad", 0.0);
+    h.Require(harmonic.frequency_hz <= 1e3, "frequency_hz",
+              "must be <= 1000 Hz (the controller samples at 1 kHz), got " +
+                  FormatNumber(harmonic.frequency_hz));
+    c.harmonics.push_back(harmonic);
+  }
+  return c;
+}
+
+// Ship model "spectrum" (plant/ship_spectrum.hpp): the spectrum, then one second-order response
+// per channel; an absent response leaves its channel still. Gains in deg/m (roll, pitch), m/m
+// (heave).
+ShipMotion ReadSpectrumShip(JsonReader& r) {
+  WaveSpectrumSettings s;
+  if (auto o = r.OptionalObject("spectrum")) {
+    JsonReader x = *o;
+    s.kind = x.Enum("type", {"jonswap", "pierson-moskowitz"}, "jonswap") == "jonswap"
+                 ? WaveSpectrumKind::kJonswap
+                 : WaveSpectrumKind::kPiersonMoskowitz;
+    s.significant_height_m = x.Number("hs_m", s.significant_height_m);
+    s.peak_period_s = x.Number("tp_s", s.peak_period_s);
+    x.Require(s.kind == WaveSpectrumKind::kJonswap || !x.Has("gamma"), "gamma",
+              "applies to the jonswap spectrum only");
+    s.peak_enhancement = x.Number("gamma", s.peak_enhancement);
+    if (s.kind == WaveSpectrumKind::kPiersonMoskowitz) s.peak_enhancement = 1.0;
+    s.components = x.Integer<int>("components", s.components);
+    s.min_frequency_hz = x.Number("min_frequency_hz", s.min_frequency_hz);  // absent: 0.5 f_p
+    s.max_frequency_hz = x.Number("max_frequency_hz", s.max_frequency_hz);  // absent: 5 f_p
+    s.seed = x.Integer<std::uint64_t>("seed", s.seed);
+    try {
+      s.Validate();
+    } catch (const ParameterError& e) {
+      FailField(x, e);
+    }
+  }
+  auto response = [](JsonReader x, double gain) {
+    SecondOrderResponse out;
+    out.natural_period_s = x.Number("natural_period_s");
+    out.damping_ratio = x.Number("damping_ratio");
+    out.gain = gain;
+    try {
+      out.Validate();
+    } catch (const ParameterError& e) {
+      FailField(x, e);
+    }
+    return out;
+  };
+  std::optional<SecondOrderResponse> roll, pitch, heave;
+  if (auto c = r.OptionalObject("roll")) roll = response(*c, kDeg * c->Number("gain_deg_per_m"));
+  if (auto c = r.OptionalObject("pitch")) pitch = response(*c, kDeg * c->Number("gain_deg_per_m"));
+  if (auto c = r.OptionalObject("heave")) heave = response(*c, c->Number("gain_m_per_m"));
+  ShipMotion ship = ShipMotionFromSpectrum(s, roll, pitch, heave);
+  // Σ|A| bounds |φ| for all t: the reference mapping divides by cos φ, cos ψ
+  // (docs/design.md#reference).
+  auto bound = [](const MotionChannel& ch) {
+    double b = 0.0;
+    for (const Harmonic& h : ch.harmonics) b += std::abs(h.amplitude);
+    return b;
+  };
+  r.Require(bound(ship.roll()) < 60.0 * kDeg, "roll",
+            "roll amplitude bound (sum of the component amplitudes) " +
+                FormatNumber(bound(ship.roll()) / kDeg) + " deg must stay below 60 deg");
+  r.Require(bound(ship.pitch()) < 60.0 * kDeg, "pitch",
+            "pitch amplitude bound (sum of the component amplitudes) " +
+                FormatNumber(bound(ship.pitch()) / kDeg) + " deg must stay below 60 deg");
+  return ship;
+}
+
+// Ship model "table" (plant/ship_table.hpp): a CSV file relative to the file that names it (or to
+// the working directory for a --set value). Whether it covers the run is checked once the duration
+// is known (CheckShipTableCoverage).
+struct TableSource {
+  std::string csv;      // the CSV path as opened
+  std::string file;     // the scenario file that named it
+  std::string pointer;  // of the "file" member
+};
+
+ShipMotion ReadTableShip(JsonReader& r, TableSource* source_out) {
+  JsonReader x = r.Object("table");
+  const std::string file = x.String("file");
+  x.Require(!file.empty(), "file", "must name a CSV file");
+  ShipTableOptions options;
+  options.units =
+      x.Enum("units", {"deg", "rad"}) == "deg" ? AngleUnit::kDegrees : AngleUnit::kRadians;
+  options.max_gap_s = x.Positive("max_gap_s", x.Number("max_gap_s", options.max_gap_s));
+  const std::string source = x.Error("file", "").file();
+  const std::filesystem::path base =
+      source == "--set" ? std::filesystem::path() : std::filesystem::path(source).parent_path();
+  const std::filesystem::path path = std::filesystem::path(file).is_absolute() || base.empty()
+                                         ? std::filesystem::path(file)
+                                         : base / file;
+  *source_out = TableSource{path.string(), x.Error("file", "").file(), x.PointerTo("file")};
+  std::ifstream in(path, std::ios::binary);
+  if (!in) x.Fail("file", "cannot open '" + path.string() + "': " + std::strerror(errno));
+  std::ostringstream text;
+  text << in.rdbuf();
+  x.Require(text.str().size() <= (std::size_t{64} << 20), "file",
+            "'" + path.string() + "' is larger than 64 MiB");
+  std::shared_ptr<const ShipTable> table;
+  try {
+    table = std::make_shared<const ShipTable>(ShipTable::FromCsv(text.str(), options));
+  } catch (const ShipTableError& e) {
+    x.Fail("file", "'" + path.string() + "' " + e.what());
+  }
+  x.Require(table->max_abs_roll() < 60.0 * kDeg, "file",
+            "'" + path.string() + "': |roll| reaches " +
+                FormatNumber(table->max_abs_roll() / kDeg) + " deg, must stay below 60 deg");
+  x.Require(table->max_abs_pitch() < 60.0 * kDeg, "file",
+            "'" + path.string() + "': |pitch| reaches " +
+                FormatNumber(table->max_abs_pitch() / kDeg) + " deg, must stay below 60 deg");
+  return ShipMotion(std::move(table));
+}
+
+// The record must cover [0, duration]: the spline is not extrapolated into the run.
+void CheckShipTableCoverage(const TableSource& source, const Scenario& sc) {
+  const ShipTable* table = sc.ship.table();
+  if (table == nullptr) return;
+  if (table->start_time() > 0.0) {
+    throw InputError(source.file, source.pointer,
+                     "'" + source.csv + "' starts at t = " + FormatNumber(table->start_time()) +
+                         " s (line " + std::to_string(table->line_of_row(0)) +
+                         "), after the start of the run (t = 0)");
+  }
+  if (table->end_time() < sc.simulation.duration_s) {
+    throw InputError(source.file, source.pointer,
+                     "'" + source.csv + "' ends at t = " + FormatNumber(table->end_time()) +
+                         " s (line " + std::to_string(table->line_of_row(table->rows() - 1)) +
+                         "), before the end of the run (simulation/duration_s = " +
+                         FormatNumber(sc.simulation.duration_s) + " s)");
+  }
+}
+
+SensorSettings ReadSensors(JsonReader r, double sample_period_s) {
+  SensorSettings s;
+  if (auto o = r.OptionalObject("quantization")) {
+    JsonReader x = *o;
+    s.quantization << x.Number("x_m", 0.0), x.Number("y_m", 0.0), x.Number("delta_rad", 0.0),
+        x.Number("theta_rad", 0.0);
+  }
+  if (auto o = r.OptionalObject("noise_std")) {
+    JsonReader x = *o;
+    s.noise_std << x.Number("x_m", 0.0), x.Number("y_m", 0.0), x.Number("delta_rad", 0.0),
+        x.Number("theta_rad", 0.0);
+  }
+  s.ship_noise_std_rad = r.Number("ship_noise_std_rad", s.ship_noise_std_rad);
+  s.velocity_filter_hz = r.Number("velocity_filter_hz", s.velocity_filter_hz);
+  s.seed = r.Integer<std::uint64_t>("seed", s.seed);
+  try {
+    s.Validate(sample_period_s);
+  } catch (const ParameterError& e) {
+    FailField(r, e);
+  }
+  return s;
+}
+
+ActuatorSettings ReadActuator(JsonReader r) {
+  ActuatorSettings a;
+  a.rate_limit_N_per_s = r.Number("rate_limit_N_per_s", a.rate_limit_N_per_s);  // absent: none
+  try {
+    a.Validate();
+  } catch (const ParameterError& e) {
+    FailField(r, e);
+  }
+  return a;
+}
+
+// The keys of each ship model but its own, for a precise message: a key of another model in the
+// file that chose this one (an inherited one was dropped when the model changed, see
+// ScenarioRules).
+void RefuseOtherModelKeys(const JsonReader& r, const std::string& model) {
+  struct ModelKeys {
+    std::string_view model;
+    std::initializer_list<std::string_view> keys;
+  };
+  static const ModelKeys kModels[] = {{"harmonics", {"roll_deg", "pitch_deg", "heave_m"}},
+                                      {"spectrum", {"spectrum", "roll", "pitch", "heave"}},
+                                      {"table", {"table"}}};
+  for (const ModelKeys& other : kModels) {
+    if (other.model == model) continue;
+    for (std::string_view key : other.keys) {
+      r.Require(!r.Has(key), key,
+                "is a key of ship model '" + std::string(other.model) + "', not of '" + model +
+                    "' (a model set in a file drops the inherited keys of the previous one)");
+    }
+  }
+}
+
+ShipMotion ReadShip(JsonReader r, TableSource* table_source) {
+  const std::string model = r.Enum("model", {"still", "harmonics", "spectrum", "table"}, "still");
+  RefuseOtherModelKeys(r, model);
+  if (model == "still") return ShipMotion{};
+  if (model == "spectrum") return ReadSpectrumShip(r);
+  if (model == "table") return ReadTableShip(r, table_source);
+  MotionChannel roll, pitch, heave;
+  if (auto c = r.OptionalObject("roll_deg")) roll = ReadChannel(*c, kDeg);
+  if (auto c = r.OptionalObject("pitch_deg")) pitch = ReadChannel(*c, kDeg);
+  if (auto c = r.OptionalObject("heave_m")) heave = ReadChannel(*c, 1.0);
+  // cos φ, cos ψ appear as divisors in the reference mapping (docs/design.md#reference).
+  auto bound = [](const MotionChannel& ch) {
+    double b = std::abs(ch.offset);
+    for (const Harmonic& h : ch.harmonics) b += std::abs(h.amplitude);
+    return b;
+  };
+  r.Require(bound(roll) < 60.0 * kDeg, "roll_deg", "roll amplitude must stay below 60 deg");
+  r.Require(bound(pitch) < 60.0 * kDeg, "pitch_deg", "pitch amplitude must stay below 60 deg");
+  return ShipMotion(std::move(roll), std::move(pitch), std::move(heave));
+}
+
+PulseShape ReadShape(JsonReader& r) {
+  return r.Enum("shape", {"half-sine", "rectangular"}, "half-sine") == "rectangular"
+             ? PulseShape::kRectangular
+             : PulseShape::kHalfSine;
+}
+
+template <int N>
+Pulse<N> ReadPulse(JsonReader& r, std::string_view peak_key) {
+  Pulse<N> p;
+  p.start_s = r.NonNegative("start_s", r.Number("start_s"));
+  p.duration_s = r.Positive("duration_s", r.Number("duration_s"));
+  p.shape = ReadShape(r);
+  const auto v = r.NumberArray<static_cast<std::size_t>(N)>(peak_key);
+  for (int i = 0; i < N; ++i) p.peak[i] = v[static_cast<std::size_t>(i)];
+  return p;
+}
+
+Disturbances ReadDisturbances(JsonReader r) {
+  Disturbances d;
+  d.constant_generalized = ReadVector<4>(r, "constant_generalized");
+  d.constant_payload_force_N = ReadVector<3>(r, "constant_payload_force_N");
+  if (r.Has("generalized_pulses")) {
+    for (JsonReader p : r.Objects("generalized_pulses")) {
+      d.generalized_pulses.push_back(ReadPulse<4>(p, "peak"));
+    }
+  }
+  if (r.Has("payload_pulses")) {
+    for (JsonReader p : r.Objects("payload_pulses")) {
+      d.payload_pulses.push_back(ReadPulse<3>(p, "peak_N"));
+    }
+  }
+  return d;
+}
+
+ReferenceSettings ReadReference(JsonReader r) {
+  ReferenceSettings s;
+  const std::string kind = r.Enum("kind", {"circle", "constant", "move"}, "circle");
+  s.kind = kind == "circle"
+               ? ReferenceKind::kCircle
+               : (kind == "constant" ? ReferenceKind::kConstant : ReferenceKind::kMove);
+  s.mapping = r.Enum("mapping", {"exact", "paper_eq12"}, "exact") == "exact"
+                  ? ReferenceMapping::kExact
+                  : ReferenceMapping::kPaperEq12;
+  s.center_m = ReadVec2(r, "center_m", s.center_m);
+  s.radius_m = r.NonNegative("radius_m", r.Number("radius_m", s.radius_m));
+  s.angular_rate_radps = r.Number("angular_rate_radps", s.angular_rate_radps);
+  s.move_to_m = ReadVec2(r, "move_to_m", s.move_to_m);
+  s.move_start_s = r.Number("move_start_s", s.move_start_s);
+  s.move_duration_s = r.Positive("move_duration_s", r.Number("move_duration_s", s.move_duration_s));
+  try {
+    s.Validate();
+  } catch (const ParameterError& e) {
+    FailField(r, e);
+  }
+  return s;
+}
+
+Vec8 ReadInitial(JsonReader r) {
+  Vec8 y;
+  y << r.Number("x_m", 0.3), r.Number("y_m", 0.0), r.Number("delta_rad", 0.0),
+      r.Number("theta_rad", 0.0), r.Number("x_rate_mps", 0.0), r.Number("y_rate_mps", 0.0),
+      r.Number("delta_rate_radps", 0.0), r.Number("theta_rate_radps", 0.0);
+  r.InRange("delta_rad", y[kDelta], -1.45, 1.45);
+  r.InRange("theta_rad", y[kTheta], -1.45, 1.45);
+  return y;
+}
+
+IntegratorSettings ReadIntegrator(JsonReader r) {
+  IntegratorSettings s;
+  const std::string method =
+      r.Enum("method", {"adams", "bdf", "rk4", "erk", "arkode-erk"}, "adams");
+  for (IntegrationMethod m :
+       {IntegrationMethod::kAdams, IntegrationMethod::kBdf, IntegrationMethod::kRk4,
+        IntegrationMethod::kErk, IntegrationMethod::kArkodeErk}) {
+    if (method == IntegrationMethodName(m)) s.method = m;
+  }
+  const std::string tableau =
+      r.Enum("tableau", {"bogacki-shampine-3-2", "dormand-prince-5-4"}, "bogacki-shampine-3-2");
+  s.tableau = tableau == "dormand-prince-5-4" ? ErkTableau::kDormandPrince54
+                                              : ErkTableau::kBogackiShampine32;
+  s.relative_tolerance = r.Number("relative_tolerance", s.relative_tolerance);
+  s.absolute_tolerance = r.Number("absolute_tolerance", s.absolute_tolerance);
+  s.rk4_substeps = r.Integer<int>("rk4_substeps", s.rk4_substeps);
+  s.reinit_on_input_change = r.Bool("reinit_on_input_change", s.reinit_on_input_change);
+  s.max_steps_per_interval = r.Integer<long>("max_steps_per_interval", s.max_steps_per_interval);
+  s.max_step_s = r.Number("max_step_s", s.max_step_s);
+  s.max_order = r.Integer<int>("max_order", s.max_order);
+  s.initial_step_s = r.Number("initial_step_s", s.initial_step_s);
+  try {
+    s.Validate();
+  } catch (const ParameterError& e) {
+    FailField(r, e);
+  }
+  return s;
+}
+
+std::vector<double> DefaultWindows(const Disturbances& d, double duration) {
+  std::vector<double> starts = {0.0};
+  for (const auto& p : d.payload_pulses) starts.push_back(p.start_s);
+  for (const auto& p : d.generalized_pulses) starts.push_back(p.start_s);
+  std::sort(starts.begin(), starts.end());
+  starts.erase(std::unique(starts.begin(), starts.end()), starts.end());
+  starts.erase(
+      std::remove_if(starts.begin(), starts.end(), [&](double t) { return t >= duration; }),
+      starts.end());
+  return starts;
+}
+
+// The members of a scenario that mean something to another document (json_document.hpp):
+// gain_overrides is a merge patch onto the gain set (its nulls are kept, they delete there), and a
+// file that changes the ship model replaces the ship section, dropping the other model's keys.
+MergeRules ScenarioRules() {
+  return MergeRules{{"/gain_overrides"}, {"/ship/model"}};
+}
+
+LoadOptions NamedScenarios() {
+  LoadOptions o;
+  o.rules = ScenarioRules();
+  o.resolve_name = [](std::string_view name) { return FindShipped(name, ShippedKind::kScenario); };
+  return o;
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::filesystem::path& path,
+                      const std::vector<std::string>& set_overrides) {
+  JsonDocument doc = LoadJsonDocument(path, NamedScenarios());
+  for (const std::string& s : set_overrides) ApplySetOverride(doc, s);
+
+  Scenario sc;
+  sc.name = path.stem().string();
+  sc.file = path.string();
+  sc.resolved = doc.root;
+  JsonReader root(doc);
+  sc.description = root.String("description", "");
+  sc.plant = CraneParameters{};
+  if (auto r = root.OptionalObject("plant")) sc.plant = ReadCrane(*r, CraneParameters{});
+  // The controllers' model defaults to the paper's rig (Sec. IV), never to the true plant:
+  // c2-uncertainty changes the truth only.
+  sc.nominal = CraneParameters{};
+  if (auto r = root.OptionalObject("nominal")) sc.nominal = ReadCrane(*r, CraneParameters{});
+  TableSource table_source;
+  if (auto r = root.OptionalObject("ship")) sc.ship = ReadShip(*r, &table_source);
+  sc.ship_table_file = table_source.csv;
+  if (auto r = root.OptionalObject("reference")) sc.reference = ReadReference(*r);
+  if (auto r = root.OptionalObject("disturbances")) sc.disturbances = ReadDisturbances(*r);
+  sc.initial_state << 0.3, 0, 0, 0, 0, 0, 0, 0;  // (36)
+  if (auto r = root.OptionalObject("initial")) sc.initial_state = ReadInitial(*r);
+
+  if (auto r = root.OptionalObject("simulation")) {
+    JsonReader sim = *r;
+    sc.simulation.duration_s = sim.Positive("duration_s", sim.Number("duration_s", 100.0));
+    sc.sample_period_s = sim.Positive("sample_period_s", sim.Number("sample_period_s", 1e-3));
+    sim.Require(sc.sample_period_s <= sc.simulation.duration_s, "sample_period_s",
+                "must not exceed duration_s (" + FormatNumber(sc.simulation.duration_s) +
+                    " s), got " + FormatNumber(sc.sample_period_s));
+    sim.Require(sc.simulation.duration_s / sc.sample_period_s <= 1e8, "duration_s",
+                "more than 1e8 samples (" + FormatNumber(sc.simulation.duration_s) + " s at " +
+                    FormatNumber(sc.sample_period_s) + " s): refused");
+    sc.simulation.max_swing_rad =
+        sim.InRange("max_swing_rad", sim.Number("max_swing_rad", 1.45), 1e-6, 1.5);
+    sc.simulation.max_force_N = sim.Positive("max_force_N", sim.Number("max_force_N", 1e9));
+    if (auto i = sim.OptionalObject("integrator")) sc.simulation.integrator = ReadIntegrator(*i);
+  }
+  CheckShipTableCoverage(table_source, sc);
+  if (auto r = root.OptionalObject("sensors")) sc.sensors = ReadSensors(*r, sc.sample_period_s);
+  if (auto r = root.OptionalObject("actuator")) sc.actuator = ReadActuator(*r);
+  sc.window_starts_s = DefaultWindows(sc.disturbances, sc.simulation.duration_s);
+  if (auto r = root.OptionalObject("metrics")) {
+    JsonReader m = *r;
+    if (m.Has("window_starts_s")) {
+      std::vector<double> w = m.Numbers("window_starts_s");
+      m.Require(!w.empty() && w.front() == 0.0, "window_starts_s", "must start with 0");
+      m.Require(
+          std::is_sorted(w.begin(), w.end()) && std::adjacent_find(w.begin(), w.end()) == w.end(),
+          "window_starts_s", "must be strictly increasing");
+      m.Require(
+          w.back() < sc.simulation.duration_s, "window_starts_s",
+          "must lie inside the run (duration_s = " + FormatNumber(sc.simulation.duration_s) + ")");
+      sc.window_starts_s = w;
+    }
+  }
+
+  sc.controllers = {ControlLaw::kProposedAsmc, ControlLaw::kZhuKhayatiAsmc,
+                    ControlLaw::kNgoHongSmc};
+  if (root.Has("controllers")) {
+    sc.controllers.clear();
+    for (const std::string& name : root.Strings("controllers")) {
+      ControlLaw law;
+      root.Require(ParseControlLaw(name, &law), "controllers",
+                   "unknown controller '" + name +
+                       "' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)");
+      sc.controllers.push_back(law);
+    }
+    root.Require(!sc.controllers.empty(), "controllers", "must name at least one controller");
+  }
+  sc.gains_ref = root.String("gains", "paper-saturated");
+  sc.gains_file = root.Has("gains") ? doc.SourceOf("/gains") : sc.file;
+  sc.gain_overrides = nlohmann::json::object();
+  if (root.Has("gain_overrides")) {
+    sc.gain_overrides = root.Raw("gain_overrides");
+    root.Require(sc.gain_overrides.is_object(), "gain_overrides", "must be an object");
+    constexpr std::string_view kOverrides = "/gain_overrides";
+    for (auto it = doc.sources.lower_bound(kOverrides); it != doc.sources.end(); ++it) {
+      const std::string_view pointer = it->first;
+      if (pointer.substr(0, kOverrides.size()) != kOverrides) break;
+      if (pointer.size() == kOverrides.size() || pointer[kOverrides.size()] == '/') {
+        sc.gain_override_sources.insert(*it);
+      }
+    }
+    // Not listed: inherited from an ancestor, i.e. the file that set the whole document.
+    sc.gain_override_sources.emplace(kOverrides, doc.SourceOf(kOverrides));
+  }
+  root.Finish();
+  return sc;
+}
+
+namespace {
+
+// Where a gain set is referenced from and what patches it, for the messages.
+struct GainSetRequest {
+  std::string ref;
+  std::filesystem::path base_dir;  // for a relative path
+  std::string ref_file;            // the file (or "--set") holding the reference; "" = command line
+  std::string ref_pointer;         // "/gains" in a scenario
+  const nlohmann::json* overrides = nullptr;
+  const std::map<std::string, std::string, std::less<>>* override_sources = nullptr;
+  std::string overrides_file;  // for overrides whose source is not listed
+};
+
+// Loads and validates the gain set of a request. Defined after the public LoadGainSet functions:
+// test_scenario_schema reads the keys below the first "GainSet LoadGainSet(" as gain-set keys.
+GainSet LoadRequestedGainSet(const GainSetRequest& request);
+
+}  // namespace
+
+GainSet LoadGainSet(const std::string& ref, const std::filesystem::path& base_dir,
+                    const nlohmann::json& overrides) {
+  GainSetRequest request;
+  request.ref = ref;
+  request.base_dir = base_dir;
+  request.overrides = &overrides;
+  return LoadRequestedGainSet(request);
+}
+
+GainSet LoadGainSet(const Scenario& scenario, const std::string& gains) {
+  GainSetRequest request;
+  if (gains.empty()) {
+    request.ref = scenario.gains_ref;
+    // Relative to the folder of the file that names it; a --set value to the working directory.
+    if (scenario.gains_file != "--set") {
+      request.base_dir = std::filesystem::path(scenario.gains_file).parent_path();
+    }
+    request.ref_file = scenario.gains_file;
+    request.ref_pointer = "/gains";
+  } else {
+    request.ref = gains;  // --gains: relative to the working directory
+  }
+  request.overrides = &scenario.gain_overrides;
+  request.override_sources = &scenario.gain_override_sources;
+  request.overrides_file = scenario.file;
+  return LoadRequestedGainSet(request);
+}
+
+namespace {
+
+GainSet LoadRequestedGainSet(const GainSetRequest& request) {
+  const std::string& ref = request.ref;
+  const bool bare = IsShippedName(ref);
+  const std::filesystem::path path = ResolveReference(ref, request.base_dir, ShippedKind::kGainSet);
+  LoadOptions options;
+  options.resolve_name = [](std::string_view name) {
+    return FindShipped(name, ShippedKind::kGainSet);
+  };
+  if (bare && !FindShipped(ref, ShippedKind::kGainSet)) {
+    throw InputError(
+        request.ref_file, request.ref_pointer,
+        "unknown gain set '" + ref + "' (shipped: " + ShippedNameList(ShippedKind::kGainSet) + ")");
+  }
+  JsonDocument doc = LoadJsonDocument(path, options);
+  if (request.overrides != nullptr && !request.overrides->empty()) {
+    // Each patched value stays located in the scenario: "s.json:/gain_overrides/alpha: ...".
+    const std::map<std::string, std::string, std::less<>> none;
+    ApplyMergePatch(doc, *request.overrides,
+                    request.override_sources ? *request.override_sources : none, "/gain_overrides",
+                    request.overrides_file);
+  }
+
+  GainSet gs;
+  gs.name = bare ? ref : path.stem().string();
+  gs.file = path.string();
+  gs.resolved = doc.root;
+  JsonReader r(doc);
+  ControllerGains& g = gs.gains;
+  r.Skip("description");
+  g.surface.lambda1 = ReadVec2(r, "lambda1", g.surface.lambda1);
+  g.surface.lambda2 = ReadVec2(r, "lambda2", g.surface.lambda2);
+  g.surface.lambda3 = ReadVec2(r, "lambda3", g.surface.lambda3);
+  g.include_reference_acceleration =
+      r.Bool("include_reference_acceleration", g.include_reference_acceleration);
+  g.k_smc_N = ReadVec2(r, "k_smc_N", g.k_smc_N);
+  g.boundary_layer = ReadVec2(r, "boundary_layer", g.boundary_layer);
+  g.k_star_initial_N = r.Number("k_star_initial_N", g.k_star_initial_N);
+  g.alpha = r.Number("alpha", g.alpha);
+  g.beta_N = r.Number("beta_N", g.beta_N);
+  g.epsilon_factor = r.Number("epsilon_factor", g.epsilon_factor);
+  g.k_star_min_N = r.Number("k_star_min_N", g.k_star_min_N);     // absent: unbounded (paper)
+  g.exp_sigma_cap = r.Number("exp_sigma_cap", g.exp_sigma_cap);  // absent: literal e^‖σ‖
+  g.kappa = ReadVec2(r, "kappa", g.kappa);
+  g.anti_windup = r.Bool("anti_windup", g.anti_windup);
+  g.force_limit_N = r.Number("force_limit_N", g.force_limit_N);  // absent: no limit
+  g.delay_samples = r.Integer<int>("delay_samples", g.delay_samples);
+  try {
+    g.Validate();
+  } catch (const ParameterError& e) {
+    FailField(r, e);
+  }
+  r.Finish();
+  return gs;
+}
+
+}  // namespace
+
+ClosedLoopProblem MakeProblem(const Scenario& sc, const Plant& plant, ControlLaw law,
+                              const GainSet& gains) {
+  ClosedLoopProblem p;
+  p.plant = &plant;
+  p.law = law;
+  p.gains = gains.gains;
+  p.gains.nominal = sc.nominal;
+  p.gains.sample_period_s = sc.sample_period_s;
+  p.reference = sc.reference;
+  p.simulation = sc.simulation;
+  p.initial_state = sc.initial_state;
+  p.sensors = sc.sensors;
+  p.actuator = sc.actuator;
+  return p;
+}
+
+}  // namespace cranebench

@@ -1,0 +1,78 @@
+// Scenario files and gain sets (docs/design.md#scenarios): JSON documents, resolved through
+// `extends` (RFC 7386 merge patch) and read strictly: every key known, every value typed and
+// range-checked, every error an InputError naming the file, the JSON pointer and the reason.
+// scenarios/README.md lists every key with its unit and default; scenarios/scenario.schema.json is
+// the JSON Schema.
+#pragma once
+
+#include <filesystem>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "scenarios/reader/shipped_data.hpp"
+#include "sim/closed_loop.hpp"
+
+namespace cranebench {
+
+struct GainSet {
+  std::string name;  // file stem, or "<inline>"
+  std::string file;
+  nlohmann::json resolved;  // after extends and overrides, for the trace attributes
+  ControllerGains gains;    // nominal parameters and T_s come from the scenario
+};
+
+struct Scenario {
+  std::string name;  // file stem
+  std::string file;
+  std::string description;
+  nlohmann::json resolved;  // after extends and --set
+
+  CraneParameters plant;    // the truth
+  CraneParameters nominal;  // what every controller believes
+  ShipMotion ship;
+  std::string ship_table_file;  // model "table": the CSV file as opened (else empty)
+  ReferenceSettings reference;
+  Disturbances disturbances;
+  Vec8 initial_state = Vec8::Zero();
+  double sample_period_s = 1e-3;
+  SimulationSettings simulation;
+  SensorSettings sensors;               // "sensors" (sim/sensors.hpp); default: exact measurement
+  ActuatorSettings actuator;            // "actuator"; the force limit and delay are in the gain set
+  std::vector<double> window_starts_s;  // metric windows: 0 and each perturbation time
+
+  std::vector<ControlLaw> controllers;  // the scenario's default controller list
+  std::string gains_ref;                // gain set name or path, resolved against gains_file
+  std::string gains_file;               // the file (or "--set") that set "gains"; else `file`
+  // Merge patch onto the gain set ({} if none). Its nulls are kept: they delete gain-set keys.
+  nlohmann::json gain_overrides;
+  // "/gain_overrides/..." -> the file (or "--set") that set the value (JsonDocument::sources).
+  std::map<std::string, std::string, std::less<>> gain_override_sources;
+};
+
+// Loads, resolves extends, applies the --set overrides (each "/pointer=value"), and validates.
+Scenario LoadScenario(const std::filesystem::path& path,
+                      const std::vector<std::string>& set_overrides = {});
+
+// `ref` is a shipped name ("paper-saturated") or a path to a JSON file. `base_dir` resolves
+// relative paths. The overrides are a merge patch (null deletes a key); errors in them name
+// "<input>:/gain_overrides/...". An unknown name: "<input>:/: unknown gain set 'x' (shipped: ...)".
+GainSet LoadGainSet(const std::string& ref, const std::filesystem::path& base_dir = {},
+                    const nlohmann::json& overrides = nlohmann::json::object());
+
+// The gain set of `scenario` (its "gains", relative to the folder of the file that set it, or
+// `gains` when not empty, e.g. `run --gains`, relative to the working directory) patched with its
+// gain_overrides. Messages name the scenario file that holds the reference or the override:
+// "s.json:/gains: unknown gain set 'x' (shipped: ...)", "s.json:/gain_overrides/alpha: must be > 0,
+// got -3".
+GainSet LoadGainSet(const Scenario& scenario, const std::string& gains = {});
+
+// The closed-loop problem for one (scenario, law, gains) triple. The plant must outlive it.
+ClosedLoopProblem MakeProblem(const Scenario& scenario, const Plant& plant, ControlLaw law,
+                              const GainSet& gains);
+
+}  // namespace cranebench

@@ -1,0 +1,66 @@
+#include "scenarios/reader/shipped_data.hpp"
+
+#include <algorithm>
+#include <cstdlib>
+#include <system_error>
+
+namespace cranebench {
+namespace {
+
+std::filesystem::path KindDir(ShippedKind kind) {
+  return kind == ShippedKind::kGainSet ? ShippedDataDir() / "gains" : ShippedDataDir();
+}
+
+}  // namespace
+
+std::filesystem::path ShippedDataDir() {
+  if (const char* dir = std::getenv("CRANEBENCH_DATA_DIR"); dir != nullptr && *dir != '\0') {
+    return dir;
+  }
+  return std::filesystem::path(CRANEBENCH_SOURCE_DIR) / "scenarios";
+}
+
+std::vector<std::string> ShippedScenarioNames() {
+  return {"c1-waves", "c2-uncertainty", "c3-initial-swing", "c4-impact", "harsh"};
+}
+
+std::vector<std::string> ShippedGainSetNames() {
+  std::vector<std::string> out;
+  std::error_code ec;
+  for (const auto& entry :
+       std::filesystem::directory_iterator(KindDir(ShippedKind::kGainSet), ec)) {
+    if (entry.path().extension() == ".json") out.push_back(entry.path().stem().string());
+  }
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+bool IsShippedName(std::string_view ref) {
+  const bool json_suffix = ref.size() > 5 && ref.substr(ref.size() - 5) == ".json";
+  return ref.find('/') == std::string_view::npos && !json_suffix;
+}
+
+std::optional<std::filesystem::path> FindShipped(std::string_view name, ShippedKind kind) {
+  if (name.empty() || !IsShippedName(name)) return std::nullopt;
+  const std::filesystem::path p = KindDir(kind) / (std::string(name) + ".json");
+  std::error_code error;  // a name longer than NAME_MAX is unknown, not a filesystem_error
+  if (std::filesystem::is_regular_file(p, error)) return p;
+  return std::nullopt;
+}
+
+std::string ShippedNameList(ShippedKind kind) {
+  const std::vector<std::string> names =
+      kind == ShippedKind::kGainSet ? ShippedGainSetNames() : ShippedScenarioNames();
+  std::string list;
+  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  return list;
+}
+
+std::filesystem::path ResolveReference(const std::string& ref,
+                                       const std::filesystem::path& base_dir, ShippedKind kind) {
+  if (IsShippedName(ref)) return KindDir(kind) / (ref + ".json");
+  const std::filesystem::path path(ref);
+  return base_dir.empty() || path.is_absolute() ? path : base_dir / path;
+}
+
+}  // namespace cranebench

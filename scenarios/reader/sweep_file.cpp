@@ -1,0 +1,564 @@
+#include "scenarios/reader/sweep_file.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <fstream>
+#include <random>
+#include <set>
+#include <system_error>
+#include <utility>
+
+#include "core/format.hpp"
+#include "core/random.hpp"
+#include "scenarios/reader/json_reader.hpp"
+
+namespace cranebench {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+// Shards
+
+std::string Shard::ToString() const {
+  return std::to_string(index) + "/" + std::to_string(count);
+}
+
+Shard ParseShard(std::string_view text) {
+  const auto fail = [&]() -> InputError {
+    return InputError("--shard", "",
+                      "expected K/N with 0 <= K < N (e.g. 0/4), got '" + std::string(text) + "'");
+  };
+  const std::size_t slash = text.find('/');
+  if (slash == std::string_view::npos) throw fail();
+  const auto parse = [&](std::string_view part) {
+    std::size_t value = 0;
+    const auto [ptr, ec] = std::from_chars(part.data(), part.data() + part.size(), value);
+    if (part.empty() || ec != std::errc() || ptr != part.data() + part.size()) throw fail();
+    return value;
+  };
+  Shard shard;
+  shard.index = parse(text.substr(0, slash));
+  shard.count = parse(text.substr(slash + 1));
+  if (shard.count == 0 || shard.index >= shard.count) throw fail();
+  return shard;
+}
+
+namespace {
+
+// Upper bound on the points of one sweep: the plan lists every point.
+constexpr std::size_t kMaxPoints = 1000000;
+
+std::string Fnv1a64(std::string_view text) {
+  std::uint64_t hash = 14695981039346656037ull;
+  for (const char c : text) {
+    hash ^= static_cast<unsigned char>(c);
+    hash *= 1099511628211ull;
+  }
+  char buffer[17];
+  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash));
+  return buffer;
+}
+
+[[noreturn]] void FailAt(const JsonDocument& doc, const std::string& pointer, std::string reason) {
+  throw InputError(doc.SourceOf(pointer), pointer, std::move(reason));
+}
+
+// "c1-waves" → the shipped scenario; anything with a '/' or a ".json" suffix → a path relative to
+// the sweep file's folder.
+fs::path ResolveBase(const std::string& ref, const fs::path& sweep_dir, const JsonDocument& doc,
+                     const std::string& pointer) {
+  if (IsShippedName(ref)) {
+    if (const auto shipped = FindShipped(ref, ShippedKind::kScenario)) return *shipped;
+    FailAt(doc, pointer,
+           "unknown shipped scenario '" + ref + "' (shipped: " +
+               ShippedNameList(ShippedKind::kScenario) + "; a file needs a '/' or a .json suffix)");
+  }
+  std::error_code ec;
+  const fs::path path = ResolveReference(ref, sweep_dir, ShippedKind::kScenario);
+  if (!fs::exists(path, ec)) FailAt(doc, pointer, "cannot open '" + path.string() + "'");
+  return path;
+}
+
+// The values of a JSON array member that must hold values of any type, non-empty.
+std::vector<json> ReadValues(JsonReader& axis, const JsonDocument& doc, bool numbers_only) {
+  const json& raw = axis.Raw("values");
+  const std::string pointer = axis.PointerTo("values");
+  if (!raw.is_array())
+    FailAt(doc, pointer, "expected an array, got " + std::string(raw.type_name()));
+  if (raw.empty()) FailAt(doc, pointer, "must not be empty");
+  std::vector<json> values;
+  for (std::size_t i = 0; i < raw.size(); ++i) {
+    const json& v = raw[i];
+    if (v.is_null()) FailAt(doc, AppendPointer(pointer, i), "null is not a sweep value");
+    if (numbers_only && !v.is_number()) {
+      FailAt(doc, AppendPointer(pointer, i),
+             "a 'scale' axis multiplies numbers: expected a number, got " +
+                 std::string(v.type_name()));
+    }
+    values.push_back(v);
+  }
+  return values;
+}
+
+std::vector<json> Linspace(JsonReader& axis, const JsonDocument& doc) {
+  const std::vector<double> spec = axis.Numbers("linspace", 3);
+  const std::string pointer = AppendPointer(axis.PointerTo("linspace"), 2);
+  const double n = spec[2];
+  if (n < 1 || n != std::floor(n) || n > static_cast<double>(kMaxPoints)) {
+    FailAt(doc, pointer,
+           "the number of values must be an integer in [1, 1000000], got " + FormatNumber(n));
+  }
+  const auto count = static_cast<std::size_t>(n);
+  std::vector<json> values;
+  for (std::size_t i = 0; i < count; ++i) {
+    // The last value is `stop` exactly, not start + (stop − start)·1 with its rounding.
+    const double v = i + 1 == count && count > 1
+                         ? spec[1]
+                         : spec[0] + (spec[1] - spec[0]) * static_cast<double>(i) /
+                                         static_cast<double>(count > 1 ? count - 1 : 1);
+    values.emplace_back(v);
+  }
+  return values;
+}
+
+RandomAxis ReadRandom(JsonReader random) {
+  RandomAxis r;
+  const std::string d = random.Enum("distribution", {"uniform", "log-uniform", "normal"});
+  if (d == "normal") {
+    r.distribution = Distribution::kNormal;
+    r.mean = random.Number("mean");
+    r.std_dev = random.Positive("std", random.Number("std"));
+  } else {
+    r.distribution = d == "uniform" ? Distribution::kUniform : Distribution::kLogUniform;
+    r.low = random.Number("low");
+    r.high = random.Number("high");
+    if (r.distribution == Distribution::kLogUniform) random.Positive("low", r.low);
+    random.Require(r.high > r.low, "high",
+                   "must be > low (" + FormatNumber(r.low) + "), got " + FormatNumber(r.high));
+  }
+  const auto samples = random.Integer<std::int64_t>("samples");
+  random.Require(samples >= 1 && samples <= static_cast<std::int64_t>(kMaxPoints), "samples",
+                 "must be in [1, 1000000], got " + std::to_string(samples));
+  r.samples = static_cast<std::size_t>(samples);
+  return r;
+}
+
+SweepAxis ReadAxis(JsonReader axis, const JsonDocument& doc) {
+  SweepAxis a;
+  const bool one = axis.Has("pointer"), many = axis.Has("pointers");
+  if (one && many) axis.Fail("pointers", "give 'pointer' or 'pointers', not both");
+  if (!one && !many) axis.Fail("pointer", "missing required key 'pointer' (or 'pointers')");
+  std::string list_pointer;
+  if (one) {
+    a.pointers = {axis.String("pointer")};
+    list_pointer = axis.PointerTo("pointer");
+  } else {
+    a.pointers = axis.Strings("pointers");
+    axis.Require(!a.pointers.empty(), "pointers", "must not be empty");
+  }
+  for (std::size_t k = 0; k < a.pointers.size(); ++k) {
+    const std::string where = one ? list_pointer : AppendPointer(axis.PointerTo("pointers"), k);
+    const std::string& p = a.pointers[k];
+    bool valid = !p.empty() && p[0] == '/';
+    if (valid) {
+      try {
+        (void)json::json_pointer(p);
+      } catch (const json::exception&) {
+        valid = false;
+      }
+    }
+    if (!valid) {
+      FailAt(doc, where,
+             "'" + p + "' is not a JSON pointer (RFC 6901, e.g. /plant/payload_mass_kg)");
+    }
+  }
+  a.name = axis.String("name", a.pointers.front());
+  axis.Require(!a.name.empty(), "name", "must not be empty");
+  a.operation = axis.Enum("operation", {"set", "scale"}, "set") == "scale" ? AxisOperation::kScale
+                                                                           : AxisOperation::kSet;
+  const int sources = int{axis.Has("values")} + int{axis.Has("linspace")} + int{axis.Has("random")};
+  if (sources != 1) {
+    axis.Fail(sources == 0 ? "values" : "random",
+              sources == 0 ? "missing required key 'values' (or 'linspace' or 'random')"
+                           : "give exactly one of 'values', 'linspace' and 'random'");
+  }
+  if (axis.Has("values")) {
+    a.values = ReadValues(axis, doc, a.operation == AxisOperation::kScale);
+  } else if (axis.Has("linspace")) {
+    a.values = Linspace(axis, doc);
+  } else {
+    a.random = ReadRandom(axis.Object("random"));
+  }
+  return a;
+}
+
+// The same error mapped onto the sweep file: `where` is the sweep member behind the override.
+[[noreturn]] void RethrowOverrideError(const InputError& e,
+                                       const std::vector<std::string>& overrides,
+                                       const JsonDocument& doc, const std::string& where,
+                                       const std::string& context) {
+  FailAt(doc, where, OverrideErrorText(e, overrides) + " (" + context + ")");
+}
+
+std::size_t GridSize(const SweepDefinition& s) {
+  std::size_t g = 1;
+  for (const SweepAxis& a : s.axes) {
+    if (a.is_random()) continue;
+    if (a.values.size() > kMaxPoints / g) return kMaxPoints + 1;
+    g *= a.values.size();
+  }
+  return g;
+}
+
+std::size_t AxisLength(const SweepAxis& a) {
+  return a.is_random() ? a.random->samples : a.values.size();
+}
+
+// Points per base (see the top of sweep.hpp).
+std::size_t PointsPerBase(const SweepDefinition& s) {
+  if (s.mode == SweepMode::kZip) return s.axes.empty() ? 1 : AxisLength(s.axes.front());
+  std::size_t samples = 1;
+  for (const SweepAxis& a : s.axes) {
+    if (a.is_random()) samples = a.random->samples;
+  }
+  const std::size_t g = GridSize(s);
+  return g > kMaxPoints / samples ? kMaxPoints + 1 : g * samples;
+}
+
+std::string FormatSetOverride(const std::string& pointer, const json& value) {
+  return pointer + "=" + value.dump();
+}
+
+// The value at `pointer`, or nullptr when there is none. json::contains alone is not enough: it
+// throws (out_of_range 404) for an array index beyond size_t (/controllers/99999999999999999999).
+const json* ValueAt(const json& document, const json::json_pointer& pointer) {
+  try {
+    return document.contains(pointer) ? &document.at(pointer) : nullptr;
+  } catch (const json::exception&) {
+    return nullptr;
+  }
+}
+
+// The value an axis writes at one pointer of one base.
+json AxisValueAt(const SweepAxis& a, const SweepBase& base, const std::string& pointer,
+                 const json& value) {
+  if (a.operation == AxisOperation::kSet) return value;
+  const json& original = base.resolved.at(json::json_pointer(pointer));
+  return json(original.get<double>() * value.get<double>());
+}
+
+void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < s.axes.size(); ++i) {
+    const SweepAxis& a = s.axes[i];
+    const std::string axis_pointer = AppendPointer("/axes", i);
+    if (!names.insert(a.name).second) {
+      FailAt(doc, AppendPointer(axis_pointer, "name"),
+             "axis name '" + a.name + "' given twice (names label the outputs)");
+    }
+    const std::string pointers_key = a.pointers.size() == 1 ? "pointer" : "pointers";
+    for (const SweepBase& base : s.bases) {
+      for (std::size_t k = 0; k < a.pointers.size(); ++k) {
+        const std::string where = a.pointers.size() == 1
+                                      ? AppendPointer(axis_pointer, pointers_key)
+                                      : AppendPointer(AppendPointer(axis_pointer, "pointers"), k);
+        const std::string& p = a.pointers[k];
+        const json::json_pointer jp(p);
+        if (a.operation == AxisOperation::kScale) {
+          const json* original = ValueAt(base.resolved, jp);
+          if (original == nullptr) {
+            FailAt(doc, where,
+                   "'" + p + "' does not exist in base '" + base.name +
+                       "' (a 'scale' axis "
+                       "multiplies the base's value)");
+          }
+          if (!original->is_number()) {
+            FailAt(doc, where,
+                   "'" + p + "' is a " + std::string(original->type_name()) + " in base '" +
+                       base.name + "', a 'scale' axis multiplies a number");
+          }
+          continue;
+        }
+        json probe = base.resolved;
+        try {
+          ApplySetOverride(probe, FormatSetOverride(p, a.is_random() ? json(0.0) : a.values[0]));
+        } catch (const InputError& e) {
+          FailAt(doc, where, e.reason() + " (in base '" + base.name + "')");
+        }
+      }
+    }
+    // Each grid value alone on each base: a non-physical value is named where it is written.
+    if (a.is_random()) continue;
+    for (const SweepBase& base : s.bases) {
+      for (std::size_t j = 0; j < a.values.size(); ++j) {
+        std::vector<std::string> overrides = s.set;
+        for (const std::string& p : a.pointers) {
+          overrides.push_back(FormatSetOverride(p, AxisValueAt(a, base, p, a.values[j])));
+        }
+        const bool listed = doc.root.at("axes").at(i).contains("values");
+        const std::string where = listed ? AppendPointer(AppendPointer(axis_pointer, "values"), j)
+                                         : AppendPointer(axis_pointer, "linspace");
+        try {
+          (void)LoadPointScenario(s, base, overrides);
+        } catch (const InputError& e) {
+          RethrowOverrideError(e, overrides, doc, where,
+                               "value " + a.values[j].dump() + " on base '" + base.name + "'");
+        }
+      }
+    }
+  }
+  if (s.mode == SweepMode::kGrid) {
+    const SweepAxis* first_random = nullptr;
+    for (std::size_t i = 0; i < s.axes.size(); ++i) {
+      const SweepAxis& a = s.axes[i];
+      if (!a.is_random()) continue;
+      if (first_random == nullptr) {
+        first_random = &a;
+      } else if (a.random->samples != first_random->random->samples) {
+        FailAt(doc, AppendPointer(AppendPointer(AppendPointer("/axes", i), "random"), "samples"),
+               "every random axis of a grid sweep draws once per point, so all give the same "
+               "samples: axis '" +
+                   first_random->name + "' gives " + std::to_string(first_random->random->samples) +
+                   ", this one " + std::to_string(a.random->samples));
+      }
+    }
+  } else {
+    for (std::size_t i = 1; i < s.axes.size(); ++i) {
+      if (AxisLength(s.axes[i]) != AxisLength(s.axes[0])) {
+        FailAt(doc, AppendPointer("/axes", i),
+               "a zip sweep takes the i-th value of every axis, so all have the same length: "
+               "axis '" +
+                   s.axes[0].name + "' has " + std::to_string(AxisLength(s.axes[0])) +
+                   ", this one " + std::to_string(AxisLength(s.axes[i])));
+      }
+    }
+  }
+  const std::size_t per_base = PointsPerBase(s);
+  if (per_base > kMaxPoints / s.bases.size()) {
+    FailAt(doc, "/axes", "the sweep has more than " + std::to_string(kMaxPoints) + " points");
+  }
+}
+
+}  // namespace
+
+std::string OverrideErrorText(const InputError& e, const std::vector<std::string>& overrides) {
+  for (const std::string& o : overrides) {
+    if (!e.pointer().empty() && o.rfind(e.pointer() + "=", 0) == 0) {
+      return e.pointer() + ": " + e.reason();
+    }
+  }
+  return e.file() == "--set" ? e.pointer() + ": " + e.reason() : e.what();
+}
+
+Scenario LoadPointScenario(const SweepDefinition& s, const SweepBase& base,
+                           const std::vector<std::string>& overrides) {
+  Scenario sc = LoadScenario(base.path, overrides);
+  (void)LoadGainSet(sc, s.gains);
+  return sc;
+}
+
+nlohmann::json SweepDefaultIntegrator() {
+  // The fast path chosen by the integrator study (README "Integrator study"): one Bogacki–Shampine
+  // step per sample, swing metrics within 0.01 % of CVODE at rtol 1e-12 for the SMC and the
+  // Zhu–Khayati ASMC on harsh, at 4 RHS evaluations per sample.
+  return {{"method", "erk"},
+          {"tableau", "bogacki-shampine-3-2"},
+          {"relative_tolerance", 1e-6},
+          {"absolute_tolerance", 1e-8}};
+}
+
+SweepDefinition LoadSweep(const fs::path& path) {
+  const JsonDocument doc = LoadJsonDocument(path);
+  JsonReader root(doc);
+  SweepDefinition s;
+  s.file = path.string();
+  const fs::path dir = path.parent_path();
+  s.description = root.String("description", "");
+
+  std::vector<std::pair<std::string, std::string>> base_refs;  // ref, pointer
+  const json& base = root.Raw("base");
+  if (base.is_string()) {
+    base_refs.emplace_back(base.get<std::string>(), "/base");
+  } else if (base.is_array() && !base.empty()) {
+    for (std::size_t i = 0; i < base.size(); ++i) {
+      const std::string pointer = AppendPointer("/base", i);
+      if (!base[i].is_string())
+        FailAt(doc, pointer, "expected a string, got " + std::string(base[i].type_name()));
+      base_refs.emplace_back(base[i].get<std::string>(), pointer);
+    }
+  } else {
+    FailAt(doc, "/base",
+           "expected a scenario (shipped name or file) or a non-empty list of them, got " +
+               (base.is_array() ? std::string("an empty array") : std::string(base.type_name())));
+  }
+  if (root.Has("set")) s.set = root.Strings("set");
+  // The integrator of every point: a sweep is batch work, so by default it runs on the fast path
+  // (SweepDefaultIntegrator); "scenario" keeps each base's own, an object replaces it.
+  nlohmann::json integrator = SweepDefaultIntegrator();
+  s.integrator_note = "the sweep default (\"integrator\": \"scenario\" keeps each base's)";
+  if (root.Has("integrator")) {
+    const json& given = root.Raw("integrator");
+    if (given.is_string() && given.get<std::string>() == "scenario") {
+      integrator = nullptr;
+      s.integrator_note = "each base's own (\"integrator\": \"scenario\")";
+    } else if (given.is_object()) {
+      integrator = given;
+      s.integrator_note = "the sweep file's";
+    } else {
+      FailAt(doc, "/integrator",
+             "expected \"scenario\" (each base's own integrator) or an integrator object, got " +
+                 (given.is_string() ? "'" + given.get<std::string>() + "'"
+                                    : std::string(given.type_name())));
+    }
+  }
+  if (!integrator.is_null()) {
+    s.set.insert(s.set.begin(), std::string(kIntegratorPointer) + "=" + integrator.dump());
+  }
+  s.integrator = integrator;
+  std::vector<ControlLaw> controllers;
+  if (root.Has("controllers")) {
+    const std::vector<std::string> names = root.Strings("controllers");
+    root.Require(!names.empty(), "controllers", "must not be empty (omit it for each base's list)");
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      ControlLaw law;
+      if (!ParseControlLaw(names[i], &law)) {
+        FailAt(doc, AppendPointer("/controllers", i),
+               "unknown controller '" + names[i] +
+                   "' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)");
+      }
+      if (std::find(controllers.begin(), controllers.end(), law) != controllers.end()) {
+        FailAt(doc, AppendPointer("/controllers", i), "controller '" + names[i] + "' given twice");
+      }
+      controllers.push_back(law);
+    }
+  }
+  s.gains_ref = root.String("gains", "");
+  if (!s.gains_ref.empty()) {
+    // RunBatch resolves a bare name itself (and names it in messages as written).
+    s.gains = IsShippedName(s.gains_ref)
+                  ? s.gains_ref
+                  : ResolveReference(s.gains_ref, dir, ShippedKind::kGainSet).string();
+  }
+  const std::int64_t seed = root.Integer<std::int64_t>("seed", 1);
+  root.Require(seed >= 0, "seed", "must be >= 0, got " + std::to_string(seed));
+  s.seed = static_cast<std::uint64_t>(seed);
+  s.mode = root.Enum("mode", {"grid", "zip"}, "grid") == "zip" ? SweepMode::kZip : SweepMode::kGrid;
+  if (root.Has("axes")) {
+    for (JsonReader axis : root.Objects("axes")) s.axes.push_back(ReadAxis(axis, doc));
+  }
+  root.Finish();
+
+  std::set<std::string> base_names;
+  for (const auto& [ref, pointer] : base_refs) {
+    SweepBase b;
+    b.ref = ref;
+    b.path = ResolveBase(ref, dir, doc, pointer);
+    b.name = b.path.stem().string();
+    if (!base_names.insert(b.name).second) {
+      FailAt(doc, pointer, "base '" + b.name + "' given twice (bases are named by file stem)");
+    }
+    Scenario sc;
+    try {
+      sc = LoadScenario(b.path, s.set);
+    } catch (const InputError& e) {
+      std::string where;
+      const std::size_t first_set = integrator.is_null() ? 0 : 1;  // after the injected one
+      for (std::size_t k = first_set; k < s.set.size(); ++k) {
+        if (s.set[k].rfind(e.pointer() + "=", 0) == 0) {
+          where = AppendPointer("/set", k - first_set);
+        }
+      }
+      if (where.empty() && !integrator.is_null() && e.pointer().rfind(kIntegratorPointer, 0) == 0) {
+        // A bad key or value in the sweep's integrator object.
+        FailAt(doc, "/integrator" + e.pointer().substr(std::string(kIntegratorPointer).size()),
+               e.reason() + " (base '" + b.name + "')");
+      }
+      if (where.empty() && e.file() != "--set") throw;  // the base itself is at fault
+      RethrowOverrideError(e, s.set, doc, where.empty() ? "/set" : where, "base '" + b.name + "'");
+    }
+    b.resolved = sc.resolved;
+    b.controllers = controllers.empty() ? sc.controllers : controllers;
+    // A table ship's record is named, not contained, in the resolved document: its bytes go into
+    // the hash too, so a resume or a merge cannot mix points of two different records.
+    std::string hashed = sc.resolved.dump();
+    if (!sc.ship_table_file.empty()) {
+      std::ifstream record(sc.ship_table_file,
+                           std::ios::binary);  // read once already by the loader
+      hashed += '\0';
+      hashed.append(std::istreambuf_iterator<char>(record), std::istreambuf_iterator<char>());
+    }
+    b.scenario_hash = Fnv1a64(hashed);
+    GainSet gains;
+    try {
+      gains = LoadGainSet(sc, s.gains);
+    } catch (const InputError& e) {
+      if (s.gains.empty()) throw;
+      FailAt(doc, "/gains", e.what());
+    }
+    b.gains_hash = Fnv1a64(gains.resolved.dump());
+    s.bases.push_back(std::move(b));
+  }
+  ValidateAxes(s, doc);
+  return s;
+}
+
+std::string PointName(std::size_t index, std::size_t total) {
+  const std::size_t width = std::max<std::size_t>(4, std::to_string(total - 1).size());
+  const std::string digits = std::to_string(index);
+  return "p" + std::string(width - std::min(width, digits.size()), '0') + digits;
+}
+
+std::vector<SweepPoint> ExpandSweep(const SweepDefinition& s) {
+  const std::size_t per_base = PointsPerBase(s);
+  std::size_t samples = 1;
+  for (const SweepAxis& a : s.axes) {
+    if (a.is_random()) samples = a.random->samples;
+  }
+  const std::size_t total = s.bases.size() * per_base;
+  std::vector<SweepPoint> points;
+  points.reserve(total);
+  for (std::size_t b = 0; b < s.bases.size(); ++b) {
+    for (std::size_t k = 0; k < per_base; ++k) {
+      SweepPoint pt;
+      pt.index = b * per_base + k;
+      pt.name = PointName(pt.index, total);
+      pt.base = b;
+      pt.values.resize(s.axes.size());
+      // Grid: the last grid axis varies fastest, the replicate index fastest of all.
+      std::size_t g = s.mode == SweepMode::kGrid ? k / samples : k;
+      for (std::size_t a = s.axes.size(); a-- > 0;) {
+        const SweepAxis& axis = s.axes[a];
+        if (axis.is_random()) {
+          std::mt19937_64 rng = StreamGenerator(s.seed, pt.index, static_cast<std::uint32_t>(a));
+          const RandomAxis& r = *axis.random;
+          const double v =
+              r.distribution == Distribution::kNormal    ? DrawNormal(rng, r.mean, r.std_dev)
+              : r.distribution == Distribution::kUniform ? DrawUniform(rng, r.low, r.high)
+                                                         : DrawLogUniform(rng, r.low, r.high);
+          pt.values[a] = v;
+        } else if (s.mode == SweepMode::kZip) {
+          pt.values[a] = axis.values[k];
+        } else {
+          pt.values[a] = axis.values[g % axis.values.size()];
+          g /= axis.values.size();
+        }
+      }
+      pt.overrides = s.set;
+      for (std::size_t a = 0; a < s.axes.size(); ++a) {
+        for (const std::string& p : s.axes[a].pointers) {
+          pt.overrides.push_back(
+              FormatSetOverride(p, AxisValueAt(s.axes[a], s.bases[b], p, pt.values[a])));
+        }
+      }
+      points.push_back(std::move(pt));
+    }
+  }
+  return points;
+}
+
+// ---------------------------------------------------------------------------------------------
+// Point files
+
+}  // namespace cranebench

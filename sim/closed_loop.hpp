@@ -1,0 +1,94 @@
+// Sampled-data closed loop (docs/design.md#controllers and #simulation): at each sample instant t_k
+// = k T_s the sensors measure the plant (sim/sensors.hpp: exact by default), the controller
+// computes u_cmd; the actuator limits it per axis, limits its rate, and delays it by whole samples;
+// the plant integrates with that force held over [t_k, t_{k+1}).
+//
+//   applied_k = D_d[ R(S(u_cmd,k)) ],  S: |u_i| ≤ u_max,
+//   R: u_k = u_{k−1} + clamp(S_k − u_{k−1}, −ρ T_s, ρ T_s) per axis (u_{−1} = 0; ρ = ∞: none),
+//   D_d: d whole samples of delay (zeros before the first command arrives).
+// R and D_d commute (both start from zero), and R keeps |u_i| ≤ u_max.
+//
+// A run ends early, with status kFailed and a reason, when the integrator fails, the state or the
+// commanded force becomes non-finite or exceeds 1e9 N, or a swing angle leaves ±1.45 rad. A
+// failure is data, never an exception.
+//
+// Each sample is handed to a SampleSink (the io layer traces and computes metrics from it); the
+// loop itself neither allocates per sample nor does I/O.
+#pragma once
+
+#include <atomic>
+#include <limits>
+#include <string>
+
+#include "controllers/controller.hpp"
+#include "plant/integrator.hpp"
+#include "sim/sensors.hpp"
+
+namespace cranebench {
+
+struct SimulationSettings {
+  double duration_s = 100.0;
+  IntegratorSettings integrator;
+  double max_swing_rad = 1.45;
+  double max_force_N = 1e9;
+
+  void Validate(double sample_period_s) const;  // ParameterError naming the field
+};
+
+// The rig's actuator beyond the gain set's force limit and delay.
+struct ActuatorSettings {
+  double rate_limit_N_per_s = std::numeric_limits<double>::infinity();  // ρ; ∞ = none
+
+  void Validate() const;  // ParameterError "rate_limit_N_per_s"
+};
+
+// Everything known at one sample instant t_k (after the controller ran, before integrating).
+struct SampleRecord {
+  double t = 0.0;
+  Vec4 q = Vec4::Zero(), qd = Vec4::Zero();
+  ReferenceSample reference;      // the true target in the crane frame (true attitude), for metrics
+  ControlOutput control;          // computed with the target mapped through the measured attitude
+  Vec2 u_applied = Vec2::Zero();  // after the force limit, the rate limit and the delay
+  Measurement measured;           // what the controller saw (sensors applied)
+  ShipState ship;
+  Vec3 payload_position = Vec3::Zero();
+  Vec3 payload_force = Vec3::Zero();  // F(t), inertial
+  Vec4 disturbance = Vec4::Zero();    // Q_d(t) = Δ + J_lᵀ F
+};
+
+class SampleSink {
+ public:
+  virtual ~SampleSink() = default;
+  virtual void OnSample(const SampleRecord& record) = 0;
+};
+
+// kCancelled: stopped from outside (SIGINT) before the end; such a run is not a result.
+enum class RunStatus { kOk, kFailed, kCancelled };
+
+struct RunOutcome {
+  RunStatus status = RunStatus::kOk;
+  std::string reason;  // empty when ok
+  double failure_time_s = 0.0;
+  long samples = 0;  // samples handed to the sink
+  SolverStats solver;
+  double wall_time_s = 0.0;
+};
+
+struct ClosedLoopProblem {
+  const Plant* plant = nullptr;
+  ControlLaw law = ControlLaw::kPassive;
+  ControllerGains gains;
+  ReferenceSettings reference;
+  SimulationSettings simulation;
+  Vec8 initial_state = Vec8::Zero();
+  SensorSettings sensors;
+  ActuatorSettings actuator;
+  // Polled every 1000 samples; when it reads true the run stops with kCancelled. May be null.
+  const std::atomic<bool>* cancel = nullptr;
+};
+
+// Validates the gains, the simulation, the sensor and the actuator settings first (ParameterError
+// naming the field, before any sample), so a problem built in code gets the loader's checks.
+RunOutcome RunClosedLoop(const ClosedLoopProblem& problem, SampleSink* sink);
+
+}  // namespace cranebench
