@@ -29,3 +29,8 @@ cranebench_layer_tests(cli cranebench_io)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt AND TARGET cranebench)
   add_subdirectory(tools)
 endif()
+
+# Python reader tests (python/cranebench_results).
+if(TARGET cranebench)
+  add_subdirectory(python)
+endif()
