@@ -512,6 +512,11 @@ Scenario LoadScenario(const std::filesystem::path& path,
       root.Require(ParseControlLaw(name, &law), "controllers",
                    "unknown controller '" + name +
                        "' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)");
+      // The message of RunBatch, so `validate` refuses what `run` refuses: two runs would need
+      // the same /runs/<scenario>/<controller> group.
+      root.Require(
+          std::find(sc.controllers.begin(), sc.controllers.end(), law) == sc.controllers.end(),
+          "controllers", "controller '" + name + "' listed twice");
       sc.controllers.push_back(law);
     }
     root.Require(!sc.controllers.empty(), "controllers", "must name at least one controller");

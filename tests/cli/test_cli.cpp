@@ -798,6 +798,19 @@ TEST_F(Cli, ValidateReportsABadFile) {
   EXPECT_EQ(set.out, "s.json: ok (scenario 's', 100 s, gains 'paper-saturated')\n");
 }
 
+// validate refuses a controller listed twice with run's message, at the file that lists it.
+TEST_F(Cli, ValidateRefusesAControllerListedTwice) {
+  Write("s.json",
+        R"({ "extends": "c1-waves", "controllers": ["passive", "ngo-hong-smc", "passive"] })");
+  const CliResult r = Run("validate s.json");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "cranebench: error: s.json:/controllers: controller 'passive' listed twice\n");
+  Write("t.json", R"({ "extends": "s.json", "description": "inherits the list" })");
+  const CliResult t = Run("validate t.json");
+  EXPECT_EQ(t.exit_code, 2);
+  EXPECT_EQ(t.err, "cranebench: error: s.json:/controllers: controller 'passive' listed twice\n");
+}
+
 TEST_F(Cli, ListNamesEveryScenarioControllerAndGainSet) {
   const CliResult r = Run("list");
   EXPECT_EQ(r.exit_code, 0) << r.err;
