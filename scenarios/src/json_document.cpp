@@ -483,6 +483,7 @@ bool IsDiscriminator(const MergeRules& rules, std::string_view pointer) {
 struct Provenance {
   Sources& sources;
   Sources& pointers;
+  std::map<std::string, DeletedMember, std::less<>>* deleted = nullptr;  // null: not recorded
 
   void EraseSubtree(std::string_view pointer) {
     cranebench::EraseSubtree(sources, pointer);
@@ -549,6 +550,10 @@ void MergePatch(json& target, Provenance& provenance, const json& patch, const P
     if (value.is_null() && !InPatchMember(rules, child)) {
       target.erase(key);
       provenance.EraseSubtree(child);
+      if (provenance.deleted != nullptr) {
+        (*provenance.deleted)[child] = DeletedMember{
+            key, Locate(origin.sources, origin.pointers, origin.prefix + child, origin.file)};
+      }
     } else {
       MergePatch(target[key], provenance, value, origin, child, rules);
     }
@@ -611,7 +616,7 @@ JsonDocument Resolve(const std::string& display, std::vector<ChainEntry>& chain,
   JsonDocument result;
   result.file = display;
   result.rules = options.rules;
-  Provenance provenance{result.sources, result.source_pointers};
+  Provenance provenance{result.sources, result.source_pointers, &result.deleted};
   if (own.is_object() && own.contains("extends")) {
     const std::vector<ExtendsEntry> entries = ExtendsEntries(own["extends"], display);
     own.erase("extends");
@@ -655,6 +660,7 @@ JsonDocument Resolve(const std::string& display, std::vector<ChainEntry>& chain,
       chain.pop_back();
       const PatchOrigin origin{parent.sources, parent.source_pointers, parent.file, ""};
       MergePatch(result.root, provenance, parent.root, origin, "", options.rules);
+      for (const auto& [pointer, member] : parent.deleted) result.deleted[pointer] = member;
     }
   }
   const Sources own_sources{{"", display}};
@@ -841,6 +847,7 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
         if (value.is_null() && !InPatchMember(rules, here)) {
           parent->erase(token);
           record(here, nullptr);
+          if (doc) doc->deleted[here] = DeletedMember{token, SourceLocation{"--set", here}};
           return;
         }
         const auto current = parent->find(token);
@@ -969,7 +976,7 @@ void ApplyMergePatch(JsonDocument& document, const json& patch, const Sources& p
     throw InputError(patch_file, patch_pointer,
                      "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   }
-  Provenance provenance{document.sources, document.source_pointers};
+  Provenance provenance{document.sources, document.source_pointers, &document.deleted};
   const Sources no_pointers;
   const PatchOrigin origin{patch_sources, no_pointers, patch_file, patch_pointer};
   MergePatch(document.root, provenance, patch, origin, "", document.rules);
@@ -1077,6 +1084,7 @@ void JsonReader::Fail(const ParameterError& error) const {
 }
 
 bool JsonReader::Has(std::string_view key) const {
+  Known(key);
   return object_->find(key) != object_->end();
 }
 
@@ -1320,6 +1328,24 @@ void JsonReader::Finish() const {
       break;  // items() is sorted: later members of this object come after this one
     }
   }
+  // A null for a key this reader does not know deleted nothing a loader would read: a typo.
+  std::optional<SourceLocation> null_at;  // where that null was written
+  static const std::map<std::string, DeletedMember, std::less<>> kNone;
+  for (const auto& [pointer, member] : state_->document ? state_->document->deleted : kNone) {
+    const std::string_view parent = std::string_view(pointer).substr(0, pointer.rfind('/'));
+    const auto record = records.find(parent);
+    if (!IsSameOrBelow(parent, pointer_) || record == records.end() ||
+        record->second.known.count(member.key) != 0) {
+      continue;
+    }
+    if (!first_pointer || pointer < *first_pointer) {
+      first_pointer = pointer;
+      first_reason =
+          "unknown key " + Quote(member.key) + Suggestion(member.key, record->second.known);
+      null_at = member.source;
+    }
+  }
+  if (null_at) throw InputError(null_at->file, null_at->pointer, first_reason);
   if (first_pointer) throw state_->ErrorAt(*first_pointer, first_reason);
 }
 

@@ -90,6 +90,12 @@ struct SourceLocation {
   std::string pointer;
 };
 
+// A member that a null deleted (merge patch, --set): its key and where the null was written.
+struct DeletedMember {
+  std::string key;
+  SourceLocation source;
+};
+
 // A resolved document and, for error messages, where each value came from.
 struct JsonDocument {
   nlohmann::json root;
@@ -102,6 +108,10 @@ struct JsonDocument {
   // Not listed: the same pointer.
   std::map<std::string, std::string, std::less<>> source_pointers;
   MergeRules rules;  // the rules it was resolved with; ApplySetOverride follows them too
+  // pointer -> the member a null deleted there (in a file of the chain, a --set or a patch), so
+  // that JsonReader::Finish refuses a null for a key the reader does not know: a misspelt key is
+  // an error even when its value is null.
+  std::map<std::string, DeletedMember, std::less<>> deleted;
 
   // The file that set the value at `pointer` (falls back to `file`).
   const std::string& SourceOf(std::string_view pointer) const;
@@ -178,7 +188,8 @@ class JsonReader {
   const nlohmann::json& value() const { return *object_; }
   std::string PointerTo(std::string_view key) const { return AppendPointer(pointer_, key); }
 
-  // Presence and iteration; neither marks members as read.
+  // Presence and iteration; neither marks members as read. Has marks `key` as known (for the
+  // suggestions, and a null may delete it, see Finish).
   bool Has(std::string_view key) const;
   std::vector<std::string> Keys() const;
   // Marks a member as read without interpreting it (e.g. "description").
@@ -240,7 +251,8 @@ class JsonReader {
   [[noreturn]] void Fail(const ParameterError& error) const;
 
   // Throws for the first member (in pointer order) of this object or any sub-object reached through
-  // it that was never read.
+  // it that was never read, or that a null deleted without being a key the reader knows (asked
+  // for by an accessor or Has): "unknown key 'pay_load'", named where the null was written.
   void Finish() const;
 
  private:

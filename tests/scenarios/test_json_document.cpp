@@ -670,6 +670,9 @@ TEST_F(JsonFiles, PatchFromAnotherDocumentIsLocatedThere) {
   JsonReader reader(target);
   EXPECT_EQ(ErrorOf([&] { reader.String("beta"); }),
             "s.json:/overrides/beta: expected a string, got array");
+  // The null deleted alpha, a key this reader never asked for: named where the patch wrote it.
+  EXPECT_EQ(ErrorOf([&] { reader.Finish(); }), "s.json:/overrides/alpha: unknown key 'alpha'");
+  EXPECT_EQ(reader.Number("alpha", 7.0), 7.0);
   EXPECT_EQ(ErrorOf([&] { reader.Finish(); }), "s.json:/overrides/gamma: unknown key 'gamma'");
   // A patch built in code is depth-checked before the recursive merge.
   json deep = 1;
@@ -886,6 +889,48 @@ TEST_F(JsonFiles, ReaderMessagesNameTheFileThatSetTheValue) {
             base +
                 ":/plant/rope_lenght_m: unknown key 'rope_lenght_m' (did you mean "
                 "'rope_length_m'?)");
+}
+
+// A null deletes a member, and it is refused as an unknown key when the reader does not know the
+// key (a misspelt null deletes nothing it meant to), named in the file or --set that wrote it.
+TEST_F(JsonFiles, NullForAKeyTheReaderDoesNotKnowIsAnUnknownKey) {
+  const std::string base = Write("base.json", R"({"plant": {"rope_length_m": 0.32}})");
+  const std::string child = Write("child.json", R"({"extends": "base.json",
+      "plant": {"rope_length_m": null, "payload_mas_kg": null}})");
+  JsonDocument document = LoadJsonDocument(child);
+  EXPECT_EQ(document.root, json::parse(R"({"plant": {}})"));
+  JsonReader root(document);
+  JsonReader plant = root.Object("plant");
+  EXPECT_EQ(plant.Number("rope_length_m", 0.5), 0.5);
+  (void)plant.Has("payload_mass_kg");  // Has makes a key known too (ship keys of other models)
+  EXPECT_EQ(ErrorOf([&] { root.Finish(); }),
+            child +
+                ":/plant/payload_mas_kg: unknown key 'payload_mas_kg' (did you mean "
+                "'payload_mass_kg'?)");
+
+  // Named in the parent that wrote it; a known key deleted there is fine.
+  Write("parent.json", R"({"plant": {"rope_length_m": null, "zz": null}})");
+  const std::string grandchild = Write("grandchild.json", R"({"extends": "parent.json"})");
+  const JsonDocument inherited = LoadJsonDocument(grandchild);
+  JsonReader inherited_root(inherited);
+  EXPECT_EQ(inherited_root.Object("plant").Number("rope_length_m", 0.5), 0.5);
+  EXPECT_EQ(ErrorOf([&] { inherited_root.Finish(); }),
+            PathOf("parent.json") + ":/plant/zz: unknown key 'zz'");
+
+  // --set: the pointer of the assignment.
+  JsonDocument set = LoadJsonDocument(base);
+  ApplySetOverride(set, "/plant/rope_lenght_m=null");
+  JsonReader set_root(set);
+  EXPECT_EQ(set_root.Object("plant").Number("rope_length_m"), 0.32);
+  EXPECT_EQ(ErrorOf([&] { set_root.Finish(); }),
+            "--set:/plant/rope_lenght_m: unknown key 'rope_lenght_m' (did you mean "
+            "'rope_length_m'?)");
+
+  // Below an object no reader reached (a whole unknown member), the member itself is reported.
+  const std::string nested = Write("nested.json", R"({"plnt": {"zz": null}})");
+  const JsonDocument nested_document = LoadJsonDocument(nested);
+  JsonReader nested_root(nested_document);
+  EXPECT_EQ(ErrorOf([&] { nested_root.Finish(); }), nested + ":/plnt: unknown key 'plnt'");
 }
 
 }  // namespace
