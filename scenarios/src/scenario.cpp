@@ -555,8 +555,7 @@ struct GainSetRequest {
   std::string overrides_file;  // for overrides whose source is not listed
 };
 
-// Loads and validates the gain set of a request. Defined after the public LoadGainSet functions:
-// test_scenario_schema reads the keys below the first "GainSet LoadGainSet(" as gain-set keys.
+// Loads and validates the gain set of a request.
 GainSet LoadRequestedGainSet(const GainSetRequest& request);
 
 }  // namespace
