@@ -29,3 +29,8 @@ cranebench_layer_tests(cli cranebench_io)
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt AND TARGET cranebench)
   add_subdirectory(tools)
 endif()
+
+# The JSON Schemas against the loader (python3-jsonschema; tests/schema/check_schemas.py).
+if(TARGET cranebench)
+  add_subdirectory(schema)
+endif()
