@@ -12,6 +12,9 @@ packages=(
   python3 python3-numpy python3-matplotlib python3-h5py
   # scripts/bench_compare.sh: compare.py (libbenchmark-tools) runs its Mann-Whitney U test with scipy
   python3-scipy
+  # tests/schema/check_schemas.py (ctest schema_agrees_with_loader): the Draft 2020-12 validator
+  # that checks scenarios/*.schema.json against the loader
+  python3-jsonschema
 )
 
 missing=()
