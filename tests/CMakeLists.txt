@@ -36,3 +36,8 @@ endif()
 if(TARGET cranebench)
   add_subdirectory(python)
 endif()
+
+# The JSON Schemas against the loader (python3-jsonschema; tests/schema/check_schemas.py).
+if(TARGET cranebench)
+  add_subdirectory(schema)
+endif()

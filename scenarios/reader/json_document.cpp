@@ -99,6 +99,7 @@ bool IsDiscriminator(const MergeRules& rules, std::string_view pointer) {
 struct Provenance {
   Sources& sources;
   Sources& pointers;
+  std::map<std::string, DeletedMember, std::less<>>* deleted = nullptr;  // null: not recorded
 
   void EraseSubtree(std::string_view pointer) {
     cranebench::EraseSubtree(sources, pointer);
@@ -165,6 +166,10 @@ void MergePatch(json& target, Provenance& provenance, const json& patch, const P
     if (value.is_null() && !InPatchMember(rules, child)) {
       target.erase(key);
       provenance.EraseSubtree(child);
+      if (provenance.deleted != nullptr) {
+        (*provenance.deleted)[child] = DeletedMember{
+            key, Locate(origin.sources, origin.pointers, origin.prefix + child, origin.file)};
+      }
     } else {
       MergePatch(target[key], provenance, value, origin, child, rules);
     }
@@ -224,7 +229,7 @@ JsonDocument Resolve(const std::string& display, std::vector<ChainEntry>& chain,
   JsonDocument result;
   result.file = display;
   result.rules = options.rules;
-  Provenance provenance{result.sources, result.source_pointers};
+  Provenance provenance{result.sources, result.source_pointers, &result.deleted};
   if (own.is_object() && own.contains("extends")) {
     const std::vector<ExtendsEntry> entries = ExtendsEntries(own["extends"], display);
     own.erase("extends");
@@ -268,6 +273,7 @@ JsonDocument Resolve(const std::string& display, std::vector<ChainEntry>& chain,
       chain.pop_back();
       const PatchOrigin origin{parent.sources, parent.source_pointers, parent.file, ""};
       MergePatch(result.root, provenance, parent.root, origin, "", options.rules);
+      for (const auto& [pointer, member] : parent.deleted) result.deleted[pointer] = member;
     }
   }
   const Sources own_sources{{"", display}};
@@ -442,6 +448,7 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
         if (value.is_null() && !InPatchMember(rules, here)) {
           parent->erase(token);
           record(here, nullptr);
+          if (doc) doc->deleted[here] = DeletedMember{token, SourceLocation{"--set", here}};
           return;
         }
         const auto current = parent->find(token);
@@ -530,7 +537,7 @@ void ApplyMergePatch(JsonDocument& document, const json& patch, const Sources& p
     throw InputError(patch_file, patch_pointer,
                      "nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   }
-  Provenance provenance{document.sources, document.source_pointers};
+  Provenance provenance{document.sources, document.source_pointers, &document.deleted};
   const Sources no_pointers;
   const PatchOrigin origin{patch_sources, no_pointers, patch_file, patch_pointer};
   MergePatch(document.root, provenance, patch, origin, "", document.rules);

@@ -45,6 +45,12 @@ struct SourceLocation {
   std::string pointer;
 };
 
+// A member that a null deleted (merge patch, --set): its key and where the null was written.
+struct DeletedMember {
+  std::string key;
+  SourceLocation source;
+};
+
 // A resolved document and, for error messages, where each value came from.
 struct JsonDocument {
   nlohmann::json root;
@@ -57,6 +63,10 @@ struct JsonDocument {
   // Not listed: the same pointer.
   std::map<std::string, std::string, std::less<>> source_pointers;
   MergeRules rules;  // the rules it was resolved with; ApplySetOverride follows them too
+  // pointer -> the member a null deleted there (in a file of the chain, a --set or a patch), so
+  // that JsonReader::Finish refuses a null for a key the reader does not know: a misspelt key is
+  // an error even when its value is null.
+  std::map<std::string, DeletedMember, std::less<>> deleted;
 
   // The file that set the value at `pointer` (falls back to `file`).
   const std::string& SourceOf(std::string_view pointer) const;

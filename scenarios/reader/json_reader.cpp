@@ -9,6 +9,7 @@
 #include <cmath>
 #include <iterator>
 #include <limits>
+#include <map>
 #include <optional>
 #include <set>
 #include <system_error>
@@ -115,6 +116,7 @@ void JsonReader::Fail(const ParameterError& error) const {
 }
 
 bool JsonReader::Has(std::string_view key) const {
+  Known(key);
   return object_->find(key) != object_->end();
 }
 
@@ -363,6 +365,24 @@ void JsonReader::Finish() const {
       break;  // items() is sorted: later members of this object come after this one
     }
   }
+  // A null for a key this reader does not know deleted nothing a loader would read: a typo.
+  std::optional<SourceLocation> null_at;  // where that null was written
+  static const std::map<std::string, DeletedMember, std::less<>> kNone;
+  for (const auto& [pointer, member] : state_->document ? state_->document->deleted : kNone) {
+    const std::string_view parent = std::string_view(pointer).substr(0, pointer.rfind('/'));
+    const auto record = records.find(parent);
+    if (!IsSameOrBelow(parent, pointer_) || record == records.end() ||
+        record->second.known.count(member.key) != 0) {
+      continue;
+    }
+    if (!first_pointer || pointer < *first_pointer) {
+      first_pointer = pointer;
+      first_reason =
+          "unknown key " + Quote(member.key) + Suggestion(member.key, record->second.known);
+      null_at = member.source;
+    }
+  }
+  if (null_at) throw InputError(null_at->file, null_at->pointer, first_reason);
   if (first_pointer) throw state_->ErrorAt(*first_pointer, first_reason);
 }
 

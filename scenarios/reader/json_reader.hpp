@@ -52,7 +52,8 @@ class JsonReader {
   const nlohmann::json& value() const { return *object_; }
   std::string PointerTo(std::string_view key) const { return AppendPointer(pointer_, key); }
 
-  // Presence and iteration; neither marks members as read.
+  // Presence and iteration; neither marks members as read. Has marks `key` as known (for the
+  // suggestions, and a null may delete it, see Finish).
   bool Has(std::string_view key) const;
   std::vector<std::string> Keys() const;
   // Marks a member as read without interpreting it (e.g. "description").
@@ -114,7 +115,8 @@ class JsonReader {
   [[noreturn]] void Fail(const ParameterError& error) const;
 
   // Throws for the first member (in pointer order) of this object or any sub-object reached through
-  // it that was never read.
+  // it that was never read, or that a null deleted without being a key the reader knows (asked
+  // for by an accessor or Has): "unknown key 'pay_load'", named where the null was written.
   void Finish() const;
 
  private:

@@ -487,6 +487,11 @@ Scenario LoadScenario(const std::filesystem::path& path,
       root.Require(ParseControlLaw(name, &law), "controllers",
                    "unknown controller '" + name +
                        "' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)");
+      // The message of RunBatch, so `validate` refuses what `run` refuses: two runs would need
+      // the same /runs/<scenario>/<controller> group.
+      root.Require(
+          std::find(sc.controllers.begin(), sc.controllers.end(), law) == sc.controllers.end(),
+          "controllers", "controller '" + name + "' listed twice");
       sc.controllers.push_back(law);
     }
     root.Require(!sc.controllers.empty(), "controllers", "must name at least one controller");
@@ -525,8 +530,7 @@ struct GainSetRequest {
   std::string overrides_file;  // for overrides whose source is not listed
 };
 
-// Loads and validates the gain set of a request. Defined after the public LoadGainSet functions:
-// test_scenario_schema reads the keys below the first "GainSet LoadGainSet(" as gain-set keys.
+// Loads and validates the gain set of a request.
 GainSet LoadRequestedGainSet(const GainSetRequest& request);
 
 }  // namespace
