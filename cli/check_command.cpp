@@ -17,6 +17,7 @@ struct CheckOptions {
   bool update = false;
   std::string description = "cranebench regression baseline";
   std::string command;
+  CheckPolicy policy;
 };
 
 int RunCheck(const CheckOptions& o) {
@@ -40,7 +41,8 @@ int RunCheck(const CheckOptions& o) {
     return 0;
   }
   const nlohmann::json baseline = LoadJsonFile(o.baseline);
-  const CheckReport report = CheckAgainstBaseline(metrics, o.metrics, baseline, o.baseline);
+  const CheckReport report =
+      CheckAgainstBaseline(metrics, o.metrics, baseline, o.baseline, o.policy);
   std::cout << FormatCheckReport(report);
   return report.regressions == 0 ? 0 : 1;
 }
@@ -56,6 +58,10 @@ Command AddCheckCommand(CLI::App& app) {
       ->required();
   check->add_flag("--update", options->update,
                   "Write the baseline from METRICS instead (keeps its tolerances)");
+  check->add_flag("--allow-extra", options->policy.allow_extra,
+                  "Candidate runs and metrics the baseline lacks are reported, not regressions");
+  check->add_flag("--allow-missing", options->policy.allow_missing,
+                  "Baseline runs and metrics the candidate lacks are reported, not regressions");
   check->add_option("--description", options->description, "Baseline description (--update)");
   check->add_option("--command", options->command, "Command that made the baseline (--update)");
   check->footer(

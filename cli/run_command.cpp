@@ -108,6 +108,12 @@ int CommandRun(const RunOptions& o, const CommandContext& context) {
   settings.cancel = context.interrupted;
   const bool tty = isatty(STDERR_FILENO) == 1 && !o.quiet;
   const BatchResult result = RunBatch(scenarios, settings, tty ? PrintProgress : nullptr);
+  if (!result.committed) {
+    std::cerr << "cranebench: interrupted before any run finished: nothing written, the earlier "
+                 "outputs in '"
+              << o.out_dir << "' are as they were\n";
+    return kExitInterrupted;
+  }
   std::cout << MetricsTable(result.runs);
   std::cout << "\nwrote " << result.metrics_json.string() << ", " << result.metrics_csv.string();
   if (settings.write_traces_file) std::cout << ", " << result.traces_file.string();

@@ -134,6 +134,10 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
   // dropped), so an interrupted batch keeps exactly runs 0..done−1.
   result.interrupted = done < runs.size();
   for (std::size_t i = 0; i < done; ++i) result.runs.push_back(std::move(finished[i].summary));
+  // Interrupted before any run finished: nothing to commit, the earlier outputs stay as they were
+  // (the writer's temporaries go with it).
+  if (result.interrupted && result.runs.empty()) return result;
+  result.committed = true;
   const auto commit_start = std::chrono::steady_clock::now();
   writer.Commit(result.runs);
   if (writer.writes_traces()) {

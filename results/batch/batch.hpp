@@ -73,6 +73,7 @@ struct BatchResult {
   std::vector<RunSummary> runs;  // in task order: scenarios as given, controllers as listed
   std::filesystem::path traces_file, metrics_json, metrics_csv;
   bool interrupted = false;  // stopped early: runs holds the finished ones only
+  bool committed = false;    // the outputs were written (not when interrupted before any run)
   BatchOutputTiming output;
   bool all_ok() const;
 };

@@ -13,6 +13,9 @@
 #include "core/parallel.hpp"
 #include "results/batch/runner.hpp"
 #include "results/output/atomic_file.hpp"
+#include "results/output/folder_lock.hpp"
+#include "results/output/h5_writer.hpp"
+#include "results/output/output_commit.hpp"
 #include "scenarios/reader/json_document.hpp"
 
 namespace cranebench {
@@ -23,35 +26,13 @@ using nlohmann::json;
 SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings,
                      const std::function<void(const SweepProgress&)>& progress) {
   const std::vector<SweepPoint> points = ExpandSweep(sweep);
-  const std::string plan_text = MakePlan(sweep, points).dump(2) + "\n";
-  const json plan = json::parse(plan_text);
-  const std::vector<PlannedPoint> planned = PlannedPoints(plan);
-  const fs::path& out = settings.out_dir;
-  CreateDirectory(out / "points");
-  WriteOrCheckPlan(out, plan_text, "'" + sweep.file + "'");
-
-  // The shard's points: finished ones are read back (and checked), the others run.
-  SweepResult result;
-  std::vector<std::optional<PointRecord>> records(points.size());
-  std::vector<std::size_t> pending;
-  std::size_t expected = 0;
+  // Everything checkable is checked before anything is written: every point of the shard loads
+  // (its Monte-Carlo draws included), and the memory of the in-flight window fits. The tasks load
+  // the scenarios again rather than holding every point's for the whole sweep (loading costs
+  // ~1 ms, a run ~100×).
+  std::vector<TaskMemory> memory;
   for (const SweepPoint& p : points) {
     if (!settings.shard.Contains(p.index)) continue;
-    ++expected;
-    const fs::path file = PointFile(out, p.name);
-    std::error_code ec;
-    if (fs::exists(file, ec)) {
-      records[p.index] = ParsePointRecord(ReadSmallFile(file), file.string(), planned[p.index]);
-      ++result.points_resumed;
-    } else {
-      pending.push_back(p.index);
-    }
-  }
-  // Every pending point's scenario loads before any run starts. The tasks load them again rather
-  // than holding every point's scenario for the whole sweep (loading costs ~1 ms, a run ~100×).
-  std::vector<TaskMemory> memory;
-  for (std::size_t i : pending) {
-    const SweepPoint& p = points[i];
     const SweepBase& base = sweep.bases[p.base];
     try {
       const Scenario sc = LoadPointScenario(sweep, base, p.overrides);
@@ -72,15 +53,51 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
                            "): " + OverrideErrorText(e, p.overrides));
     }
   }
+  const std::size_t window = InFlightWindow(settings.jobs, memory.size());
+  CheckInFlightMemory(memory, window, settings.trace_every, settings.memory_limit_bytes);
+
+  const std::string plan_text = MakePlan(sweep, points, settings.trace_every).dump(2) + "\n";
+  const json plan = json::parse(plan_text);
+  const std::vector<PlannedPoint> planned = PlannedPoints(plan);
+  const fs::path& out = settings.out_dir;
+  {
+    // Shards may share a folder: the plan is written (or checked) by one at a time.
+    const FolderLock lock(out, FolderLock::Mode::kWait, settings.cancel);
+    RemoveStaleTemporaries(out);
+    WriteOrCheckPlan(out, plan_text, "'" + sweep.file + "'");
+    CreateDirectory(out / "points");
+    RemoveStaleTemporaries(out / "points");
+  }
+
+  // The shard's points: finished ones are read back (and checked), the others run.
+  SweepResult result;
+  std::vector<std::optional<PointRecord>> records(points.size());
+  std::vector<std::size_t> pending;
+  std::size_t expected = 0;
+  const auto read_back = [&](const SweepPoint& p) {
+    const fs::path file = PointFile(out, p.name);
+    std::error_code ec;
+    if (!fs::exists(file, ec)) return false;
+    records[p.index] = ParsePointRecord(ReadSmallFile(file), file.string(), planned[p.index]);
+    return true;
+  };
+  for (const SweepPoint& p : points) {
+    if (!settings.shard.Contains(p.index)) continue;
+    ++expected;
+    if (read_back(p)) {
+      ++result.points_resumed;
+    } else {
+      pending.push_back(p.index);
+    }
+  }
   OrderedRunOptions schedule;
   schedule.max_in_flight = InFlightWindow(settings.jobs, pending.size());
-  CheckInFlightMemory(std::move(memory), schedule.max_in_flight, settings.trace_every,
-                      settings.memory_limit_bytes);
   schedule.stop = [&] { return settings.cancel != nullptr && settings.cancel->load(); };
   if (settings.trace_every > 0) CreateDirectory(out / "traces");
 
   // A point in flight: its scenario, gain set and plant (the runs point into them) and its runs.
   struct PointRuns {
+    std::unique_ptr<PointLock> lock;  // null: another process runs (or ran) this point
     std::unique_ptr<Scenario> scenario;
     std::unique_ptr<GainSet> gains;
     std::unique_ptr<Plant> plant;
@@ -99,6 +116,9 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
         const SweepPoint& p = points[pending[i]];
         const SweepBase& base = sweep.bases[p.base];
         PointRuns& pr = in_flight[i];
+        // Two invocations in one folder share the work: a point another one holds is skipped.
+        pr.lock = PointLock::TryAcquire(PointFile(out, p.name));
+        if (!pr.lock) return;
         pr.scenario = std::make_unique<Scenario>(LoadScenario(base.path, p.overrides));
         pr.scenario->name = base.name + "." + p.name;
         pr.gains = std::make_unique<GainSet>(LoadGainSet(*pr.scenario, sweep.gains));
@@ -113,6 +133,7 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
         // In point order, one at a time. An unfinished point (a run cancelled) is absent, as if it
         // never started, and so is every point after it: the outputs hold a prefix.
         PointRuns pr = std::move(in_flight[i]);
+        if (!pr.lock) return;  // read back at the end, if the other invocation finished it
         for (const FinishedRun& f : pr.runs) {
           cancelled = cancelled || f.summary.outcome.status == RunStatus::kCancelled;
         }
@@ -122,7 +143,7 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
         for (const FinishedRun& f : pr.runs) summaries.push_back(f.summary);
         if (settings.trace_every > 0) {
           // The point's traces first, then the point file that says the point is there.
-          RunOutputWriter writer(out / "traces" / p.name, true);
+          RunOutputWriter writer(out / "traces" / p.name, true, /*lock=*/false);
           for (std::size_t k = 0; k < pr.runs.size(); ++k) {
             writer.Write(*pr.scenario, *pr.gains, pr.specs[k].law, pr.runs[k].summary,
                          pr.runs[k].trace);
@@ -145,12 +166,20 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
   result.run_wall_s =
       std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   result.jobs = settings.jobs == 0 ? DefaultJobs() : settings.jobs;
-  result.interrupted = result.points_run < pending.size();
+  for (std::size_t i : pending) {
+    if (!records[i]) (void)read_back(points[i]);  // finished by another invocation meanwhile
+  }
+  std::size_t finished = 0;
+  for (std::size_t i : pending) finished += records[i] ? 1 : 0;
+  // Unfinished points are interrupted ones, or points another invocation is still running.
+  result.interrupted =
+      settings.cancel != nullptr && settings.cancel->load() && finished < pending.size();
 
   std::vector<const PointRecord*> present;
   for (const auto& r : records) {
     if (r) present.push_back(&*r);
   }
+  const FolderLock lock(out, FolderLock::Mode::kWait, settings.cancel);
   result.outputs = WriteOutputs(out, plan, settings.shard, expected, present);
   return result;
 }
@@ -250,6 +279,29 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
       records[p.index] = std::move(rec);
       source[p.index] = i;
     }
+  }
+  // A traced sweep's points come with their trace files, complete: each opens with HDF5 and holds
+  // the group of every run of its point file. A point whose traces are missing or broken counts as
+  // missing.
+  const bool traced = plan.value("trace_every", 0) > 0;
+  std::vector<std::string> broken;
+  for (const PlannedPoint& p : planned) {
+    if (!traced || !records[p.index]) continue;
+    const fs::path file = inputs[source[p.index]] / "traces" / p.name / "traces.h5";
+    std::vector<std::string> groups;
+    for (const RunSummary& run : records[p.index]->runs) {
+      groups.push_back("/runs/" + run.scenario + "/" + run.controller);
+    }
+    const std::string problem = CheckTraceFile(file, groups);
+    if (problem.empty()) continue;
+    if (!allow_incomplete) {
+      throw InputError(file.string(), "",
+                       problem + ": point " + p.name +
+                           " is not complete (run its shard again, or merge with "
+                           "--allow-incomplete to leave it out)");
+    }
+    broken.push_back(p.name);
+    records[p.index].reset();
   }
   std::vector<std::string> missing;
   for (const PlannedPoint& p : planned) {

@@ -67,7 +67,8 @@ std::string Show(const nlohmann::json& v) {
 }  // namespace
 
 CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::string& cfile,
-                                 const nlohmann::json& baseline, const std::string& bfile) {
+                                 const nlohmann::json& baseline, const std::string& bfile,
+                                 const CheckPolicy& policy) {
   Tolerance def{1e-9, 0.01};
   std::vector<Rule> rules;
   if (baseline.is_object() && baseline.contains("tolerances")) {
@@ -89,40 +90,79 @@ CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::str
   const nlohmann::json& cruns = RequireMember(candidate, "runs", cfile, "");
   if (!bruns.is_array()) throw InputError(bfile, "/runs", "expected an array");
   if (!cruns.is_array()) throw InputError(cfile, "/runs", "expected an array");
-  std::map<std::string, const nlohmann::json*> by_key;
-  for (std::size_t i = 0; i < cruns.size(); ++i) {
-    by_key[RunKey(cruns[i], cfile, "/runs/" + std::to_string(i))] = &cruns[i];
+  if (bruns.empty() && !policy.allow_extra) {
+    throw InputError(bfile, "/runs",
+                     "the baseline holds no runs: nothing would be checked (regenerate it with "
+                     "--update, or pass --allow-extra)");
   }
+  const auto index = [](const nlohmann::json& runs, const std::string& file) {
+    std::map<std::string, std::size_t> by_key;
+    for (std::size_t i = 0; i < runs.size(); ++i) {
+      const std::string ptr = "/runs/" + std::to_string(i);
+      const std::string key = RunKey(runs[i], file, ptr);
+      const auto [it, inserted] = by_key.emplace(key, i);
+      if (!inserted) {
+        throw InputError(file, ptr,
+                         "run '" + key + "' appears twice (also at /runs/" +
+                             std::to_string(it->second) + "): one of them would hide the other");
+      }
+      const nlohmann::json& metrics = RequireMember(runs[i], "metrics", file, ptr);
+      if (!metrics.is_object()) throw InputError(file, ptr + "/metrics", "expected an object");
+      for (const auto& [name, value] : metrics.items()) {
+        if (!value.is_null() && !value.is_number()) {
+          throw InputError(file, ptr + "/metrics/" + name,
+                           "expected a number or null, got " + std::string(value.type_name()));
+        }
+      }
+    }
+    return by_key;
+  };
+  const std::map<std::string, std::size_t> baseline_runs = index(bruns, bfile);
+  const std::map<std::string, std::size_t> by_key = index(cruns, cfile);
 
   CheckReport report;
+  // Candidate runs the baseline does not know: a regression unless allowed (a new run can hide a
+  // renamed one).
+  for (const auto& [key, i] : by_key) {
+    if (baseline_runs.count(key) != 0) continue;
+    report.diffs.push_back({key, "presence", "absent", "present", 0.0, !policy.allow_extra});
+    if (!policy.allow_extra) ++report.regressions;
+  }
   for (std::size_t i = 0; i < bruns.size(); ++i) {
     const std::string ptr = "/runs/" + std::to_string(i);
     const std::string key = RunKey(bruns[i], bfile, ptr);
     ++report.runs_checked;
     auto it = by_key.find(key);
     if (it == by_key.end()) {
-      report.diffs.push_back({key, "presence", "present", "missing", 0.0, true});
-      ++report.regressions;
+      report.diffs.push_back({key, "presence", "present", "missing", 0.0, !policy.allow_missing});
+      if (!policy.allow_missing) ++report.regressions;
       continue;
     }
-    const nlohmann::json& c = *it->second;
+    const std::string cptr = "/runs/" + std::to_string(it->second);
+    const nlohmann::json& c = cruns[it->second];
     const nlohmann::json& bstatus = RequireMember(bruns[i], "status", bfile, ptr);
-    const nlohmann::json& cstatus = RequireMember(c, "status", cfile, "/runs");
+    const nlohmann::json& cstatus = RequireMember(c, "status", cfile, cptr);
     if (bstatus != cstatus) {
       report.diffs.push_back({key, "status", Show(bstatus), Show(cstatus), 0.0, true});
       ++report.regressions;
     }
     const nlohmann::json& bm = RequireMember(bruns[i], "metrics", bfile, ptr);
-    const nlohmann::json& cm = RequireMember(c, "metrics", cfile, "/runs");
-    if (!bm.is_object()) throw InputError(bfile, ptr + "/metrics", "expected an object");
+    const nlohmann::json& cm = RequireMember(c, "metrics", cfile, cptr);
     MetricDiff worst;
     double worst_ratio = -1.0;
+    for (const auto& [name, cv] : cm.items()) {
+      if (bm.contains(name)) continue;
+      report.diffs.push_back({key, name, "absent", Show(cv), 0.0, !policy.allow_extra});
+      if (!policy.allow_extra) ++report.regressions;
+    }
     for (const auto& [name, bv] : bm.items()) {
       ++report.metrics_checked;
-      if (!bv.is_null() && !bv.is_number()) {
-        throw InputError(bfile, ptr + "/metrics/" + name, "expected a number or null");
+      if (!cm.contains(name)) {
+        report.diffs.push_back({key, name, Show(bv), "absent", 0.0, !policy.allow_missing});
+        if (!policy.allow_missing) ++report.regressions;
+        continue;
       }
-      const nlohmann::json cv = cm.contains(name) ? cm.at(name) : nlohmann::json(nullptr);
+      const nlohmann::json& cv = cm.at(name);
       Tolerance tol = def;
       const std::string qualified = key + ":" + name;
       for (const Rule& r : rules) {
@@ -133,7 +173,7 @@ CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::str
       }
       MetricDiff d{key, name, Show(bv), Show(cv), 0.0, false};
       double ratio = 0.0;
-      if (bv.is_null() != cv.is_null() || (!cv.is_null() && !cv.is_number())) {
+      if (bv.is_null() != cv.is_null()) {
         d.regression = true;
       } else if (!bv.is_null()) {
         const double b = bv.get<double>(), a = cv.get<double>();
@@ -165,7 +205,10 @@ std::string FormatCheckReport(const CheckReport& r) {
     std::snprintf(line, sizeof line, "%-48s %-30s %14s %14s %12s  %s\n", d.run.c_str(),
                   d.metric.c_str(), d.baseline.c_str(), d.candidate.c_str(),
                   Show(nlohmann::json(d.allowed)).c_str(),
-                  d.regression ? "REGRESSION" : "ok (worst)");
+                  d.regression ? "REGRESSION"
+                  : d.baseline == "absent" || d.candidate == "absent" || d.metric == "presence"
+                      ? "allowed"
+                      : "ok (worst)");
     out << line;
   }
   out << r.runs_checked << " runs, " << r.metrics_checked << " metrics checked: " << r.regressions

@@ -9,9 +9,9 @@
 // A rule applies when `match` is a substring of "<scenario>/<controller>/<gains>:<metric>" (first
 // matching rule wins, else the default), so a rule can name a metric, a controller or both. A
 // metric passes when both values are null, or both are numbers with |a − b| ≤ abs + rel·|b|.
-// null vs number is a regression either way ("never" appearing or disappearing). A run missing
-// from the candidate, or a different status, is a regression; extra candidate runs are reported
-// and ignored.
+// null vs number is a regression either way ("never" appearing or disappearing). A different
+// status is a regression; so is a run or a metric present in one file and absent from the other,
+// unless CheckPolicy allows it (then it is reported, not counted).
 #pragma once
 
 #include <string>
@@ -36,9 +36,18 @@ struct CheckReport {
   int regressions = 0;
 };
 
-// Throws InputError (file, pointer, reason) for malformed documents.
+// What may differ between the two files without being a regression.
+struct CheckPolicy {
+  bool allow_extra = false;    // candidate runs and metrics the baseline lacks (and an empty one)
+  bool allow_missing = false;  // baseline runs and metrics the candidate lacks
+};
+
+// Throws InputError (file, pointer, reason) for malformed documents: a run listed twice in either
+// file (it would hide the other), a metric that is neither a number nor null, a baseline with no
+// runs (unless allow_extra).
 CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::string& candidate_file,
-                                 const nlohmann::json& baseline, const std::string& baseline_file);
+                                 const nlohmann::json& baseline, const std::string& baseline_file,
+                                 const CheckPolicy& policy = {});
 
 std::string FormatCheckReport(const CheckReport& report);
 

@@ -71,7 +71,8 @@ TemporaryOutputFile::TemporaryOutputFile(TemporaryOutputFile&& other) noexcept
     : final_path_(std::move(other.final_path_)),
       temp_path_(std::exchange(other.temp_path_, {})),
       fd_(std::exchange(other.fd_, -1)),
-      committed_(std::exchange(other.committed_, false)) {}
+      committed_(std::exchange(other.committed_, false)),
+      finished_(std::exchange(other.finished_, false)) {}
 
 TemporaryOutputFile& TemporaryOutputFile::operator=(TemporaryOutputFile&& other) noexcept {
   if (this != &other) {
@@ -80,6 +81,7 @@ TemporaryOutputFile& TemporaryOutputFile::operator=(TemporaryOutputFile&& other)
     temp_path_ = std::exchange(other.temp_path_, {});
     fd_ = std::exchange(other.fd_, -1);
     committed_ = std::exchange(other.committed_, false);
+    finished_ = std::exchange(other.finished_, false);
   }
   return *this;
 }
@@ -118,14 +120,28 @@ void TemporaryOutputFile::Write(std::string_view bytes) {
   }
 }
 
-void TemporaryOutputFile::Commit() {
-  if (committed_ || fd_ < 0) {
-    throw std::logic_error("TemporaryOutputFile::Commit on a committed or moved-from object");
+void TemporaryOutputFile::Finish() {
+  if (committed_ || temp_path_.empty()) {
+    throw std::logic_error("TemporaryOutputFile::Finish on a committed or moved-from object");
   }
+  if (finished_) return;
   if (::fsync(fd_) != 0) ThrowWriteError("fsync", errno);
   // close() can report a deferred write error (NFS); the descriptor is gone either way.
   const int close_result = ::close(std::exchange(fd_, -1));
   if (close_result != 0 && errno != EINTR) ThrowWriteError("close", errno);
+  finished_ = true;
+}
+
+void TemporaryOutputFile::MarkCommitted() {
+  committed_ = true;
+  temp_path_.clear();
+}
+
+void TemporaryOutputFile::Commit() {
+  if (committed_ || temp_path_.empty()) {
+    throw std::logic_error("TemporaryOutputFile::Commit on a committed or moved-from object");
+  }
+  Finish();
   if (::rename(temp_path_.c_str(), final_path_.c_str()) != 0) ThrowWriteError("rename", errno);
   committed_ = true;
   temp_path_.clear();

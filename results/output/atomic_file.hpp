@@ -59,6 +59,15 @@ class TemporaryOutputFile {
   // std::logic_error if already committed or moved-from.
   void Commit();
 
+  // The first half of Commit() for OutputCommit (output_commit.hpp), which puts several files in
+  // place together: fsync + close the temporary, keep it under its temporary name. Throws as
+  // Commit() does. Idempotent.
+  void Finish();
+  bool finished() const { return finished_; }
+  // Called by OutputCommit once the temporary is in place under the final name: the object no
+  // longer owns a temporary (nothing is removed on destruction).
+  void MarkCommitted();
+
  private:
   [[noreturn]] void ThrowWriteError(std::string_view step, int error_number) const;
   void Discard() noexcept;
@@ -67,6 +76,7 @@ class TemporaryOutputFile {
   std::filesystem::path temp_path_;
   int fd_ = -1;
   bool committed_ = false;
+  bool finished_ = false;
 };
 
 }  // namespace cranebench

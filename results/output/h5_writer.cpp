@@ -821,7 +821,13 @@ void H5File::SetInt64Attribute(std::string_view object_path, std::string_view na
 }
 
 void H5File::Commit() {
+  Finish();
+  temp_.Commit();
+}
+
+void H5File::Finish() {
   const Hdf5Lock lock(Hdf5Mutex());
+  if (temp_.finished()) return;
   const hid_t file_id = RequireUsable("committing");
   const Where where{final_path(), guard_.get(), "committing", ""};
   try {
@@ -835,11 +841,11 @@ void H5File::Commit() {
       ThrowHdf5({final_path(), kept, "committing", ""}, "H5Fclose");
     }
     RequireNoIoFailure("committing", "");
+    temp_.Finish();
   } catch (...) {
     Discard();
     throw;
   }
-  temp_.Commit();
 }
 
 bool Hdf5LibraryIsThreadSafe() {
@@ -847,6 +853,32 @@ bool Hdf5LibraryIsThreadSafe() {
   hbool_t threadsafe = false;
   if (H5is_library_threadsafe(&threadsafe) < 0) return false;
   return threadsafe > 0;
+}
+
+std::string CheckTraceFile(const std::filesystem::path& path,
+                           const std::vector<std::string>& groups) {
+  const Hdf5Lock lock(Hdf5Mutex());
+  DisableHdf5ErrorPrinting();
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return "missing";
+  H5FileId file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
+  if (!file.valid()) return "cannot open it as an HDF5 file: " + TakeHdf5ErrorStack();
+  for (const std::string& group : groups) {
+    // Each link of the path in turn: H5Lexists needs the parents to exist.
+    std::string prefix;
+    std::size_t start = 1;
+    while (start <= group.size()) {
+      const std::size_t slash = group.find('/', start);
+      prefix = group.substr(0, slash);
+      if (H5Lexists(file.get(), prefix.c_str(), H5P_DEFAULT) <= 0) {
+        (void)TakeHdf5ErrorStack();
+        return "no group " + group;
+      }
+      if (slash == std::string::npos) break;
+      start = slash + 1;
+    }
+  }
+  return "";
 }
 
 }  // namespace cranebench

@@ -148,6 +148,11 @@ using H5AttributeId = H5Id<h5_closers::Attribute>;
 using H5DatatypeId = H5Id<h5_closers::Datatype>;
 using H5ObjectId = H5Id<h5_closers::Object>;
 
+// Why `path` is not a complete trace file holding every group of `groups` ("/runs/harsh/
+// proposed-asmc"): "cannot open it as an HDF5 file: ...", "no group /runs/...", or "" when it is.
+std::string CheckTraceFile(const std::filesystem::path& path,
+                           const std::vector<std::string>& groups);
+
 // What the linked libhdf5 says of itself (H5is_library_threadsafe).
 bool Hdf5LibraryIsThreadSafe();
 
@@ -250,6 +255,10 @@ class H5File {
   // Flush, close, fsync, rename to final_path(). After an OutputError the file is discarded; the
   // destructor removes the temporary.
   void Commit();
+  // Commit() without the rename, for OutputCommit (output_commit.hpp): the complete file stays
+  // under temp_path(); temporary() hands it to the commit.
+  void Finish();
+  TemporaryOutputFile& temporary() { return temp_; }
 
  private:
   H5GroupId OpenOrCreateGroup(std::string_view group_path);

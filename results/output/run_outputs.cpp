@@ -12,6 +12,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "results/output/atomic_file.hpp"
+#include "results/output/output_commit.hpp"
 
 namespace cranebench {
 namespace {
@@ -235,7 +236,7 @@ std::string MetricsTable(const std::vector<RunSummary>& runs) {
   return out.str();
 }
 
-RunOutputWriter::RunOutputWriter(std::filesystem::path out_dir, bool write_traces)
+RunOutputWriter::RunOutputWriter(std::filesystem::path out_dir, bool write_traces, bool lock)
     : out_dir_(std::move(out_dir)) {
   std::error_code ec;
   std::filesystem::create_directories(out_dir_, ec);
@@ -243,6 +244,13 @@ RunOutputWriter::RunOutputWriter(std::filesystem::path out_dir, bool write_trace
     throw OutputError("cannot create output directory '" + out_dir_.string() +
                       "': " + ec.message());
   }
+  if (lock) lock_.emplace(out_dir_, FolderLock::Mode::kFailIfHeld);
+  RemoveStaleTemporaries(out_dir_);
+  for (const auto& output : {metrics_json(), metrics_csv(), traces_file()}) {
+    RequireReplaceable(output);
+  }
+  json_.emplace(metrics_json());
+  csv_.emplace(metrics_csv());
   if (write_traces) h5_.emplace(traces_file());
 }
 
@@ -252,21 +260,21 @@ void RunOutputWriter::Write(const Scenario& scenario, const GainSet& gains, Cont
 }
 
 void RunOutputWriter::Commit(const std::vector<RunSummary>& runs) {
-  // Commit order: the small text files first, the trace file last. A failure on the way leaves
-  // the uncommitted trace file to be discarded, so traces.h5 never appears without the metrics of
-  // the same invocation; a failing trace commit removes the metrics files written just before.
-  WriteFileAtomically(metrics_json(), MetricsJson(runs));
-  WriteFileAtomically(metrics_csv(), MetricsCsv(runs));
-  if (!h5_) return;
-  try {
+  json_->Write(MetricsJson(runs));
+  json_->Finish();
+  csv_->Write(MetricsCsv(runs));
+  csv_->Finish();
+  OutputCommit commit;
+  commit.Replace(*json_);
+  commit.Replace(*csv_);
+  if (h5_) {
     h5_->SetStringAttribute("/", "version", CRANEBENCH_VERSION);
-    h5_->Commit();
-  } catch (...) {
-    std::error_code ec;
-    std::filesystem::remove(metrics_json(), ec);
-    std::filesystem::remove(metrics_csv(), ec);
-    throw;
+    h5_->Finish();
+    commit.Replace(h5_->temporary());
+  } else {
+    commit.Remove(traces_file());
   }
+  commit.Run();
 }
 
 }  // namespace cranebench

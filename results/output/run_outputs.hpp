@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "core/metrics.hpp"
+#include "results/output/folder_lock.hpp"
 #include "results/output/h5_writer.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "sim/run_recorder.hpp"
@@ -49,13 +50,16 @@ void WriteRunGroup(H5File& file, const Scenario& scenario, const GainSet& gains,
                    const RunSummary& summary, const EncodedRun& encoded);
 
 // The output folder of one invocation: traces.h5 (optional), metrics.json, metrics.csv.
-// Construction creates the folder and opens the trace file's temporary, so an unwritable folder
-// fails before any run; Write stores a run (one thread at a time, in the outputs' order); Commit
-// writes the metrics files, then renames the trace file (a failing trace commit removes the metrics
-// files it wrote just before). Destroying an uncommitted writer discards the trace file.
+// Construction creates the folder, takes its lock (folder_lock.hpp; `lock` false for a sweep
+// point's trace folder, which its point's lock covers), removes the temporaries of processes that
+// no longer run, and creates every temporary, so an unwritable folder fails before any run. Write
+// stores a run (one thread at a time, in the outputs' order). Commit puts all the files in place in
+// one OutputCommit (output_commit.hpp): all of them or none, and without traces an earlier
+// traces.h5 is removed in the same step. Destroying an uncommitted writer leaves the folder as it
+// was.
 class RunOutputWriter {
  public:
-  RunOutputWriter(std::filesystem::path out_dir, bool write_traces);
+  RunOutputWriter(std::filesystem::path out_dir, bool write_traces, bool lock = true);
 
   std::filesystem::path traces_file() const { return out_dir_ / "traces.h5"; }
   std::filesystem::path metrics_json() const { return out_dir_ / "metrics.json"; }
@@ -68,6 +72,8 @@ class RunOutputWriter {
 
  private:
   std::filesystem::path out_dir_;
+  std::optional<FolderLock> lock_;
+  std::optional<TemporaryOutputFile> json_, csv_;
   std::optional<H5File> h5_;
 };
 

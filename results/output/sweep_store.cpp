@@ -14,6 +14,7 @@
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "results/output/atomic_file.hpp"
+#include "results/output/output_commit.hpp"
 #include "scenarios/reader/json_reader.hpp"
 
 namespace cranebench {
@@ -422,13 +423,15 @@ std::string ReadSmallFile(const fs::path& path) {
   return text;
 }
 
-ordered_json MakePlan(const SweepDefinition& s, const std::vector<SweepPoint>& points) {
+ordered_json MakePlan(const SweepDefinition& s, const std::vector<SweepPoint>& points,
+                      int trace_every) {
   ordered_json plan;
   plan["cranebench_sweep_format"] = 1;
   plan["cranebench_version"] = CRANEBENCH_VERSION;
   plan["description"] = s.description;
   plan["mode"] = s.mode == SweepMode::kZip ? "zip" : "grid";
   plan["seed"] = s.seed;
+  plan["trace_every"] = trace_every;
   plan["set"] = s.set;
   plan["gains"] = s.gains_ref.empty() ? ordered_json(nullptr) : ordered_json(s.gains_ref);
   plan["bases"] = ordered_json::array();
@@ -590,7 +593,7 @@ SweepOutputs WriteOutputs(const fs::path& out, const json& plan, const Shard& sh
     }
     text += "\n  ]\n}";
   }
-  WriteFileAtomically(o.metrics_json, text + "\n");
+  const std::string metrics_json_text = text + "\n";
 
   // metrics.csv: `run`'s columns, then the point's.
   const std::vector<std::string> rows = CsvRecords(MetricsCsv(runs));
@@ -606,10 +609,19 @@ SweepOutputs WriteOutputs(const fs::path& out, const json& plan, const Shard& sh
     }
     csv += "\n";
   }
-  WriteFileAtomically(o.metrics_csv, csv);
-
   const ordered_json aggregate = Aggregate(plan, shard, expected, records);
-  WriteFileAtomically(o.aggregate_json, aggregate.dump(2) + "\n");
+  // The three files together or not at all (output_commit.hpp).
+  TemporaryOutputFile json_file(o.metrics_json), csv_file(o.metrics_csv),
+      aggregate_file(o.aggregate_json);
+  json_file.Write(metrics_json_text);
+  csv_file.Write(csv);
+  aggregate_file.Write(aggregate.dump(2) + "\n");
+  OutputCommit commit;
+  for (TemporaryOutputFile* f : {&json_file, &csv_file, &aggregate_file}) {
+    f->Finish();
+    commit.Replace(*f);
+  }
+  commit.Run();
   o.table = AggregateTable(json::parse(aggregate.dump()));
   return o;
 }

@@ -62,9 +62,10 @@ struct SweepOutputs {
   std::string table;  // the aggregate table (AggregateTable)
 };
 
-// The plan (sweep.json) of a sweep and its points.
-nlohmann::ordered_json MakePlan(const SweepDefinition& sweep,
-                                const std::vector<SweepPoint>& points);
+// The plan (sweep.json) of a sweep, its points and its --trace-every (a resumed sweep or a shard
+// must trace as the others did).
+nlohmann::ordered_json MakePlan(const SweepDefinition& sweep, const std::vector<SweepPoint>& points,
+                                int trace_every);
 // The plan's points, checked (throws PlanError).
 std::vector<PlannedPoint> PlannedPoints(const nlohmann::json& plan);
 // Writes out/sweep.json, or checks that an existing one is the same sweep (InputError naming the

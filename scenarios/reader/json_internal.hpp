@@ -13,6 +13,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "scenarios/reader/json_text.hpp"
+
 namespace cranebench::json_internal {
 
 // 'text', clipped: a hostile 10 MB key or value is not echoed whole into a message (a path up to
@@ -71,7 +73,9 @@ struct FileText {
   std::string error;
   bool cannot_open = false;
 };
-FileText ReadFileText(const std::filesystem::path& path);
+// Every user file is read through it: opened non-blocking, refused unless a regular file (so a FIFO
+// without a writer cannot hang a run), at most `max_bytes`.
+FileText ReadFileText(const std::filesystem::path& path, std::size_t max_bytes = kMaxJsonFileBytes);
 
 // Whether `pointer` is `ancestor` or below it.
 bool IsSameOrBelow(std::string_view pointer, std::string_view ancestor);

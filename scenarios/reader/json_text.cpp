@@ -321,13 +321,15 @@ class FileDescriptor {
   int fd_;
 };
 
-std::string TooLarge() {
-  return "file is larger than " + std::to_string(kMaxJsonFileBytes >> 20) + " MiB";
+std::string TooLarge(std::size_t max_bytes) {
+  return "file is larger than " + std::to_string(max_bytes >> 20) + " MiB";
 }
 
-FileText ReadFileText(const std::filesystem::path& path) {
+FileText ReadFileText(const std::filesystem::path& path, std::size_t max_bytes) {
   FileText out;
-  FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  // Non-blocking, so that a FIFO without a writer cannot hang the open; refused below unless it is
+  // a regular file (a FIFO, a device or a socket could block or never end).
+  FileDescriptor fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK));
   if (fd.get() < 0) {
     out.error = ErrnoMessage(errno);
     out.cannot_open = true;
@@ -344,11 +346,18 @@ FileText ReadFileText(const std::filesystem::path& path) {
     out.cannot_open = true;
     return out;
   }
-  if (S_ISREG(info.st_mode) && static_cast<std::uintmax_t>(info.st_size) > kMaxJsonFileBytes) {
-    out.error = TooLarge();
+  if (!S_ISREG(info.st_mode)) {
+    out.error = S_ISFIFO(info.st_mode)   ? "not a regular file (a FIFO or pipe)"
+                : S_ISSOCK(info.st_mode) ? "not a regular file (a socket)"
+                                         : "not a regular file (a device)";
+    out.cannot_open = true;
     return out;
   }
-  // Read at most one byte past the limit, so pipes and growing files are bounded too.
+  if (static_cast<std::uintmax_t>(info.st_size) > max_bytes) {
+    out.error = TooLarge(max_bytes);
+    return out;
+  }
+  // Read at most one byte past the limit, so growing files are bounded too.
   std::array<char, 65536> buffer{};
   for (;;) {
     const ssize_t count = ::read(fd.get(), buffer.data(), buffer.size());
@@ -359,8 +368,8 @@ FileText ReadFileText(const std::filesystem::path& path) {
     }
     if (count == 0) break;
     out.text.append(buffer.data(), static_cast<std::size_t>(count));
-    if (out.text.size() > kMaxJsonFileBytes) {
-      out.error = TooLarge();
+    if (out.text.size() > max_bytes) {
+      out.error = TooLarge(max_bytes);
       return out;
     }
   }
@@ -409,6 +418,13 @@ json LoadJsonFile(const std::filesystem::path& path) {
   if (file.cannot_open) throw InputError(path.string(), "", "cannot open file: " + file.error);
   if (!file.error.empty()) throw InputError(path.string(), "", file.error);
   return ParseJson(file.text, path.string());
+}
+
+std::string ReadUserFile(const std::filesystem::path& path, std::size_t max_bytes) {
+  FileText file = ReadFileText(path, max_bytes);
+  if (file.cannot_open) throw InputError(path.string(), "", "cannot open file: " + file.error);
+  if (!file.error.empty()) throw InputError(path.string(), "", file.error);
+  return std::move(file.text);
 }
 
 }  // namespace cranebench

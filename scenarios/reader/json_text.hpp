@@ -40,4 +40,9 @@ nlohmann::json ParseJson(std::string_view text, const std::string& file);
 // more than kMaxJsonFileBytes: "file is larger than 16 MiB".
 nlohmann::json LoadJsonFile(const std::filesystem::path& path);
 
+// The bytes of a user file that is not JSON (a ship-motion CSV record), read as the JSON files are:
+// non-blocking, regular files only, at most `max_bytes`. Throws InputError(path, "", reason):
+// "cannot open file: not a regular file (a FIFO or pipe)", "file is larger than 64 MiB".
+std::string ReadUserFile(const std::filesystem::path& path, std::size_t max_bytes);
+
 }  // namespace cranebench

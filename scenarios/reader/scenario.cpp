@@ -179,15 +179,22 @@ ShipMotion ReadTableShip(JsonReader& r, TableSource* source_out) {
                                          ? std::filesystem::path(file)
                                          : base / file;
   *source_out = TableSource{path.string(), x.Error("file", "").file(), x.PointerTo("file")};
-  std::ifstream in(path, std::ios::binary);
-  if (!in) x.Fail("file", "cannot open '" + path.string() + "': " + std::strerror(errno));
-  std::ostringstream text;
-  text << in.rdbuf();
-  x.Require(text.str().size() <= (std::size_t{64} << 20), "file",
-            "'" + path.string() + "' is larger than 64 MiB");
+  std::string text;
+  try {
+    text = ReadUserFile(path, std::size_t{64} << 20);
+  } catch (const InputError& e) {
+    // Named at the scenario's /ship/table/file: "cannot open 'rec.csv': No such file or
+    // directory", "'rec.csv' is larger than 64 MiB".
+    constexpr std::string_view kCannotOpen = "cannot open file: ";
+    const std::string& reason = e.reason();
+    x.Fail("file", reason.rfind(kCannotOpen, 0) == 0
+                       ? "cannot open '" + path.string() + "': " + reason.substr(kCannotOpen.size())
+                       : "'" + path.string() + "' " +
+                             (reason.rfind("file is ", 0) == 0 ? reason.substr(5) : reason));
+  }
   std::shared_ptr<const ShipTable> table;
   try {
-    table = std::make_shared<const ShipTable>(ShipTable::FromCsv(text.str(), options));
+    table = std::make_shared<const ShipTable>(ShipTable::FromCsv(text, options));
   } catch (const ShipTableError& e) {
     x.Fail("file", "'" + path.string() + "' " + e.what());
   }

@@ -484,10 +484,8 @@ SweepDefinition LoadSweep(const fs::path& path) {
     // the hash too, so a resume or a merge cannot mix points of two different records.
     std::string hashed = sc.resolved.dump();
     if (!sc.ship_table_file.empty()) {
-      std::ifstream record(sc.ship_table_file,
-                           std::ios::binary);  // read once already by the loader
       hashed += '\0';
-      hashed.append(std::istreambuf_iterator<char>(record), std::istreambuf_iterator<char>());
+      hashed += ReadUserFile(sc.ship_table_file, std::size_t{64} << 20);  // read by the loader too
     }
     b.scenario_hash = Fnv1a64(hashed);
     GainSet gains;

@@ -695,16 +695,16 @@ TEST_F(Cli, BadInputExitsTwoWithTheMessageAndWritesNothing) {
   }
 }
 
-// An output that cannot be committed: the runs happen, the rename fails, no temporary remains and
-// nothing appears under the final names (the metrics written just before are removed).
+// An output that cannot be committed (a directory holds its name): refused before any run, no
+// temporary remains and nothing appears under the final names.
 TEST_F(Cli, UncommittableTraceFileLeavesNoTemporary) {
   fs::create_directories(work_ / "out" / "traces.h5");  // a directory where the file should go
   const CliResult r =
       Run("run c1-waves --controllers passive --set /simulation/duration_s=0.1 --out out");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err,
-            "cranebench: error: cannot write output file 'out/traces.h5': rename: Is a "
-            "directory\n");
+            "cranebench: error: cannot write output file 'out/traces.h5': a directory or other "
+            "non-file is in the way (the earlier outputs were left as they were)\n");
   EXPECT_EQ(Tree(work_ / "out"), std::vector<std::string>{"traces.h5"});
 }
 
@@ -742,15 +742,15 @@ TEST_F(Cli, DuplicateControllerIsAnInputError) {
 }
 
 // metrics.json cannot be committed (here a directory holds its name): traces.h5 used to be renamed
-// already and stayed. Now the metrics are committed first and the trace file is discarded.
+// already and stayed. Now the folder is checked before any run and nothing is written.
 TEST_F(Cli, FailedMetricsCommitLeavesNoTraces) {
   fs::create_directories(work_ / "out" / "metrics.json");
   const CliResult r =
       Run("run c1-waves --controllers passive --set /simulation/duration_s=0.1 --out out");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err,
-            "cranebench: error: cannot write output file 'out/metrics.json': rename: Is a "
-            "directory\n");
+            "cranebench: error: cannot write output file 'out/metrics.json': a directory or other "
+            "non-file is in the way (the earlier outputs were left as they were)\n");
   EXPECT_EQ(Tree(work_ / "out"), std::vector<std::string>{"metrics.json"});
 }
 

@@ -242,15 +242,16 @@ TEST_F(JsonFiles, HostileFilesAreRefusedWithTheirName) {
   EXPECT_EQ(ErrorOf([&] { LoadJsonDocument(child); }),
             deep + ":/plant" + RepeatedPointer("0", 63) +
                 ": JSON nested deeper than 64 levels at line 1, column 74");
-  // A 17 MiB string value, and an endless device, are stopped at 16 MiB (read, not allocated
-  // beyond one buffer past the limit).
+  // A 17 MiB string value is stopped at 16 MiB (read, not allocated beyond one buffer past the
+  // limit); an endless device is refused before a byte is read: only regular files are read.
   const std::string big = Write("big.json", "{\"s\": \"" + std::string(17 << 20, 'x') + "\"}");
   const std::string uses_big = Write("uses-big.json", R"({"extends": "big.json"})");
   EXPECT_EQ(ErrorOf([&] { LoadJsonDocument(uses_big); }), big + ":/: file is larger than 16 MiB");
   const std::string zero = Write("zero.json", R"({"extends": "/dev/zero"})");
-  EXPECT_EQ(ErrorOf([&] { LoadJsonDocument(zero); }), "/dev/zero:/: file is larger than 16 MiB");
+  EXPECT_EQ(ErrorOf([&] { LoadJsonDocument(zero); }),
+            zero + ":/extends: cannot open '/dev/zero': not a regular file (a device)");
   EXPECT_EQ(ErrorOf([&] { LoadJsonDocument("/dev/zero"); }),
-            "/dev/zero:/: file is larger than 16 MiB");
+            "/dev/zero:/: cannot open file: not a regular file (a device)");
 }
 
 TEST(JsonParse, ValueCountIsLimited) {

@@ -1,0 +1,183 @@
+#include "results/output/output_commit.hpp"
+
+#include <fcntl.h>
+#include <signal.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <atomic>
+#include <cerrno>
+#include <cstdio>
+#include <set>
+#include <string>
+#include <system_error>
+
+#include "core/error.hpp"
+
+namespace cranebench {
+namespace {
+
+namespace fs = std::filesystem;
+
+std::string ErrnoMessage(int error_number) {
+  return std::generic_category().message(error_number);
+}
+
+[[noreturn]] void Fail(const fs::path& path, const std::string& reason) {
+  throw OutputError("cannot write output file '" + path.string() + "': " + reason +
+                    " (the earlier outputs were left as they were)");
+}
+
+fs::path AsideName(const fs::path& final_path) {
+  static std::atomic<unsigned long> counter{0};
+  return fs::path(final_path.string() + ".old." + std::to_string(static_cast<long>(::getpid())) +
+                  "." + std::to_string(counter.fetch_add(1)));
+}
+
+// A step of the commit and how to undo it.
+struct Step {
+  enum Kind { kExchanged, kRenamed, kMovedAside, kTwoRenames } kind;
+  fs::path from, to;  // kExchanged: temp, final; kRenamed: temp -> final; kMovedAside: final ->
+                      // aside; kTwoRenames: final -> aside (to undo: aside -> final), temp -> final
+  fs::path aside;
+};
+
+bool Exists(const fs::path& path, struct stat* st) {
+  return ::lstat(path.c_str(), st) == 0;
+}
+
+void FsyncFolder(const fs::path& folder) {
+  const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  if (fd < 0) return;
+  (void)::fsync(fd);
+  ::close(fd);
+}
+
+}  // namespace
+
+void RequireReplaceable(const fs::path& final_path) {
+  struct stat st {};
+  if (Exists(final_path, &st) && !S_ISREG(st.st_mode)) {
+    Fail(final_path, "a directory or other non-file is in the way");
+  }
+}
+
+void OutputCommit::Replace(TemporaryOutputFile& file) {
+  files_.push_back(&file);
+}
+
+void OutputCommit::Remove(fs::path earlier_output) {
+  removals_.push_back(std::move(earlier_output));
+}
+
+void OutputCommit::Run() {
+  // 1. Every final name is free or a regular file.
+  for (TemporaryOutputFile* f : files_) RequireReplaceable(f->final_path());
+  for (const fs::path& r : removals_) RequireReplaceable(r);
+  std::vector<Step> done;
+  const auto undo = [&] {
+    for (auto it = done.rbegin(); it != done.rend(); ++it) {
+      switch (it->kind) {
+        case Step::kExchanged:
+          (void)::renameat2(AT_FDCWD, it->from.c_str(), AT_FDCWD, it->to.c_str(), RENAME_EXCHANGE);
+          break;
+        case Step::kRenamed:
+          (void)::rename(it->to.c_str(), it->from.c_str());
+          break;
+        case Step::kMovedAside:
+          (void)::rename(it->to.c_str(), it->from.c_str());
+          break;
+        case Step::kTwoRenames:
+          (void)::rename(it->to.c_str(), it->from.c_str());
+          (void)::rename(it->aside.c_str(), it->to.c_str());
+          break;
+      }
+    }
+  };
+  try {
+    // 2. Earlier outputs this invocation does not write.
+    for (const fs::path& r : removals_) {
+      struct stat st {};
+      if (!Exists(r, &st)) continue;
+      const fs::path aside = AsideName(r);
+      if (::rename(r.c_str(), aside.c_str()) != 0) Fail(r, "rename: " + ErrnoMessage(errno));
+      done.push_back({Step::kMovedAside, r, aside, {}});
+    }
+    // 3. The new files.
+    for (TemporaryOutputFile* f : files_) {
+      const fs::path& temp = f->temp_path();
+      const fs::path& final_path = f->final_path();
+      struct stat st {};
+      if (!Exists(final_path, &st)) {
+        if (::rename(temp.c_str(), final_path.c_str()) != 0) {
+          Fail(final_path, "rename: " + ErrnoMessage(errno));
+        }
+        done.push_back({Step::kRenamed, temp, final_path, {}});
+        continue;
+      }
+      if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, final_path.c_str(), RENAME_EXCHANGE) == 0) {
+        done.push_back({Step::kExchanged, temp, final_path, {}});
+        continue;
+      }
+      const int exchange_error = errno;
+      if (exchange_error != EINVAL && exchange_error != ENOSYS && exchange_error != ENOTSUP) {
+        Fail(final_path, "rename: " + ErrnoMessage(exchange_error));
+      }
+      // No RENAME_EXCHANGE here: the earlier file aside, then the new one in place.
+      const fs::path aside = AsideName(final_path);
+      if (::rename(final_path.c_str(), aside.c_str()) != 0) {
+        Fail(final_path, "rename: " + ErrnoMessage(errno));
+      }
+      if (::rename(temp.c_str(), final_path.c_str()) != 0) {
+        const int e = errno;
+        (void)::rename(aside.c_str(), final_path.c_str());
+        Fail(final_path, "rename: " + ErrnoMessage(e));
+      }
+      done.push_back({Step::kTwoRenames, temp, final_path, aside});
+    }
+  } catch (...) {
+    undo();
+    throw;
+  }
+  // 4. Durable, then the earlier files go.
+  std::set<fs::path> folders;
+  for (TemporaryOutputFile* f : files_) folders.insert(f->final_path().parent_path());
+  for (const fs::path& r : removals_) folders.insert(r.parent_path());
+  for (const fs::path& folder : folders) FsyncFolder(folder);
+  for (const Step& s : done) {
+    if (s.kind == Step::kExchanged) ::unlink(s.from.c_str());  // the earlier file, now there
+    if (s.kind == Step::kMovedAside) ::unlink(s.to.c_str());
+    if (s.kind == Step::kTwoRenames) ::unlink(s.aside.c_str());
+  }
+  for (TemporaryOutputFile* f : files_) f->MarkCommitted();
+}
+
+int RemoveStaleTemporaries(const fs::path& folder) {
+  int removed = 0;
+  std::error_code ec;
+  for (const auto& entry : fs::directory_iterator(folder, ec)) {
+    const std::string name = entry.path().filename().string();
+    // "<name>.tmp.<pid>.<n>" or "<name>.old.<pid>.<n>"
+    std::size_t marker = name.rfind(".tmp.");
+    if (marker == std::string::npos) marker = name.rfind(".old.");
+    if (marker == std::string::npos) continue;
+    const std::string rest = name.substr(marker + 5);
+    const std::size_t dot = rest.find('.');
+    if (dot == std::string::npos || dot == 0) continue;
+    long pid = 0;
+    try {
+      std::size_t used = 0;
+      pid = std::stol(rest.substr(0, dot), &used);
+      if (used != dot) continue;
+    } catch (const std::exception&) {
+      continue;
+    }
+    if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
+    if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
+    std::error_code remove_error;
+    if (entry.is_regular_file(remove_error) && fs::remove(entry.path(), remove_error)) ++removed;
+  }
+  return removed;
+}
+
+}  // namespace cranebench

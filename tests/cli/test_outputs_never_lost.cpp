@@ -1,0 +1,391 @@
+// Outputs are never lost or mixed, through the real binary: one commit per invocation (an immutable
+// file or a stale trace file cannot leave a mixed folder), one writer per folder (flock), stale
+// temporaries of dead processes cleaned, no hang on a FIFO, everything checkable checked before the
+// first run, and a regression gate that cannot be fooled.
+#include <fcntl.h>
+#include <gtest/gtest.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <csignal>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "support/output_files.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+using cranebench::test_support::Quote;
+using cranebench::test_support::ReadText;
+using nlohmann::json;
+
+const std::string kBinary = CRANEBENCH_BINARY;
+const std::string kShort = " --set /simulation/duration_s=0.3 --controllers ngo-hong-smc --quiet";
+
+struct Result {
+  int exit_code = -1;
+  std::string out, err;
+  double seconds = 0.0;
+};
+
+// Every entry below `dir` (relative path -> content; directories as "<dir>").
+std::map<std::string, std::string> Snapshot(const fs::path& dir) {
+  std::map<std::string, std::string> out;
+  if (!fs::exists(dir)) return out;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    out[fs::relative(e.path(), dir).string()] = e.is_directory() ? "<dir>" : ReadText(e.path());
+  }
+  return out;
+}
+
+class OutputsNeverLost : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = fs::temp_directory_path() /
+           ("cranebench_outputs_" + std::to_string(::getpid()) + "_" + info->name());
+    fs::remove_all(dir_);
+    fs::create_directories(dir_);
+  }
+  void TearDown() override {
+    for (const fs::path& p : immutable_) {
+      (void)std::system(("chattr -i " + Quote(p.string()) + " 2>/dev/null").c_str());
+    }
+    fs::remove_all(dir_);
+  }
+
+  Result Run(const std::string& args) const {
+    const std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
+    const auto start = std::chrono::steady_clock::now();
+    const int status = std::system(("cd " + Quote(dir_.string()) + " && " + Quote(kBinary) + " " +
+                                    args + " > " + Quote(out) + " 2> " + Quote(err))
+                                       .c_str());
+    Result r;
+    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+    r.out = ReadText(out);
+    r.err = ReadText(err);
+    fs::remove(out);
+    fs::remove(err);
+    return r;
+  }
+
+  void Write(const std::string& name, const std::string& text) const {
+    std::ofstream(dir_ / name) << text;
+  }
+
+  // chattr +i, remembered for TearDown; false where the file system or the user cannot.
+  bool MakeImmutable(const fs::path& p) {
+    if (std::system(("chattr +i " + Quote(p.string()) + " 2>/dev/null").c_str()) != 0) return false;
+    immutable_.push_back(p);
+    return true;
+  }
+
+  // A two-point sweep traced every 10 samples into dir_/s.
+  void TracedTwoPointSweep() const {
+    Write("sweep.json",
+          R"({ "base": "c4-impact", "controllers": ["ngo-hong-smc"],
+               "set": ["/simulation/duration_s=0.2"],
+               "axes": [{ "name": "m", "pointer": "/plant/payload_mass_kg", "values": [0.5, 1] }] })");
+    ASSERT_EQ(Run("sweep sweep.json --quiet --trace-every 10 --out s").exit_code, 0);
+  }
+
+  fs::path dir_;
+  std::vector<fs::path> immutable_;
+};
+
+// An immutable traces.h5 (then metrics.csv): the second run cannot replace it, so it replaces
+// nothing: the earlier metrics.json, metrics.csv and traces.h5 stay byte for byte, no temporary.
+TEST_F(OutputsNeverLost, ImmutableOutputLeavesTheEarlierOutputsByteIdentical) {
+  for (const std::string blocked : {"traces.h5", "metrics.csv"}) {
+    SCOPED_TRACE(blocked);
+    const fs::path out = dir_ / ("out-" + blocked);
+    ASSERT_EQ(Run("run c1-waves" + kShort + " --out " + Quote(out.string())).exit_code, 0);
+    const auto before = Snapshot(out);
+    ASSERT_EQ(before.size(), 3u);
+    if (!MakeImmutable(out / blocked)) GTEST_SKIP() << "chattr +i is not available here";
+    const Result r = Run("run c3-initial-swing" + kShort + " --out " + Quote(out.string()));
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_NE(r.err.find("cannot write output file '" + (out / blocked).string() + "': rename: "),
+              std::string::npos)
+        << r.err;
+    EXPECT_NE(r.err.find("the earlier outputs were left as they were"), std::string::npos);
+    EXPECT_EQ(Snapshot(out), before);
+  }
+}
+
+// --trace-every 0 writes no traces: the earlier traces.h5 goes in the same commit, so the folder
+// never holds traces of another invocation beside new metrics.
+TEST_F(OutputsNeverLost, NoTracesRemovesTheStaleTraceFileInTheSameCommit) {
+  ASSERT_EQ(Run("run c1-waves" + kShort + " --out out").exit_code, 0);
+  ASSERT_TRUE(fs::exists(dir_ / "out" / "traces.h5"));
+  const Result r = Run("run c3-initial-swing" + kShort + " --trace-every 0 --out out");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::vector<std::string> names;
+  for (const auto& [name, content] : Snapshot(dir_ / "out")) names.push_back(name);
+  EXPECT_EQ(names, (std::vector<std::string>{"metrics.csv", "metrics.json"}));
+  EXPECT_NE(ReadText(dir_ / "out" / "metrics.json").find("c3-initial-swing"), std::string::npos);
+}
+
+// A second `run` into a folder another one is writing exits 2 at once, naming the holder; the first
+// finishes normally.
+TEST_F(OutputsNeverLost, SecondRunIntoABusyFolderExitsTwoNamingTheHolder) {
+  const pid_t first = ::fork();
+  ASSERT_GE(first, 0);
+  if (first == 0) {
+    ::execl(kBinary.c_str(), kBinary.c_str(), "run", "harsh", "--set", "/simulation/duration_s=20",
+            "--controllers", "proposed-asmc", "--quiet", "--out", (dir_ / "out").c_str(),
+            static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  // The lock file appears once the first holds the folder.
+  for (int i = 0; i < 500 && !fs::exists(dir_ / "out" / ".cranebench.lock"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  const Result second = Run("run c1-waves" + kShort + " --out out");
+  int status = 0;
+  ASSERT_EQ(::waitpid(first, &status, 0), first);
+  EXPECT_EQ(second.exit_code, 2) << second.err;
+  EXPECT_EQ(second.err,
+            "cranebench: error: output folder 'out' is in use by another cranebench (pid " +
+                std::to_string(first) + "): wait for it to finish, or use another --out\n");
+  EXPECT_LT(second.seconds, 5.0);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 0);
+  const json metrics = json::parse(ReadText(dir_ / "out" / "metrics.json"));
+  ASSERT_EQ(metrics.at("runs").size(), 1u);
+  EXPECT_EQ(metrics.at("runs")[0].at("scenario"), "harsh");
+  EXPECT_FALSE(fs::exists(dir_ / "out" / ".cranebench.lock"));
+}
+
+// Shards sharing one --out (no traces) each finish their points, 10 times out of 10, and a merge of
+// the folder has them all.
+TEST_F(OutputsNeverLost, ShardsSharingOneFolderFinishEveryPoint) {
+  Write("sweep.json",
+        R"({ "base": "c4-impact", "gains": "retuned", "controllers": ["ngo-hong-smc"],
+             "set": ["/simulation/duration_s=0.2"],
+             "axes": [{ "name": "m", "pointer": "/plant/payload_mass_kg",
+                        "values": [0.5, 0.75, 1, 1.25, 1.5, 1.75] }] })");
+  for (int trial = 0; trial < 10; ++trial) {
+    SCOPED_TRACE("trial " + std::to_string(trial));
+    const std::string out = "shared-" + std::to_string(trial);
+    std::vector<pid_t> shards;
+    for (int k = 0; k < 2; ++k) {
+      const pid_t pid = ::fork();
+      ASSERT_GE(pid, 0);
+      if (pid == 0) {
+        const std::string shard = std::to_string(k) + "/2";
+        const fs::path file = dir_ / "sweep.json";
+        const fs::path folder = dir_ / out;
+        ::execl(kBinary.c_str(), kBinary.c_str(), "sweep", file.c_str(), "--shard", shard.c_str(),
+                "--jobs", "1", "--quiet", "--out", folder.c_str(), static_cast<char*>(nullptr));
+        std::_Exit(127);
+      }
+      shards.push_back(pid);
+    }
+    for (pid_t pid : shards) {
+      int status = 0;
+      ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+      EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << status;
+    }
+    for (int p = 0; p < 6; ++p) {
+      EXPECT_TRUE(fs::exists(dir_ / out / "points" / ("p000" + std::to_string(p) + ".json"))) << p;
+    }
+    const Result merged = Run("merge " + out + " --out " + out);
+    EXPECT_EQ(merged.exit_code, 0) << merged.err;
+    EXPECT_NE(merged.out.find("merged 6 of 6 points"), std::string::npos) << merged.out;
+  }
+}
+
+// A FIFO without a writer (named directly, through extends, or as a ship record) is refused at
+// once instead of blocking in open().
+TEST_F(OutputsNeverLost, FifoWithoutWriterIsRefusedWithinOneSecond) {
+  ASSERT_EQ(::mkfifo((dir_ / "fifo.json").c_str(), 0600), 0);
+  Write("child.json", R"({"extends": "fifo.json"})");
+  for (const std::string args :
+       {"validate fifo.json", "run fifo.json --quiet --out out", "validate child.json"}) {
+    SCOPED_TRACE(args);
+    const Result r = Run(args);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_LT(r.seconds, 1.0);
+    EXPECT_NE(r.err.find("not a regular file (a FIFO or pipe)"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find("fifo.json"), std::string::npos) << r.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+// SIGINT before any run has finished: exit 130 and the earlier outputs exactly as they were (no
+// 0-run files replacing them).
+TEST_F(OutputsNeverLost, InterruptBeforeAnyRunLeavesTheEarlierOutputs) {
+  ASSERT_EQ(Run("run c1-waves" + kShort + " --out out").exit_code, 0);
+  const auto before = Snapshot(dir_ / "out");
+  const std::string err = (dir_ / "err.txt").string();
+  const pid_t pid = ::fork();
+  ASSERT_GE(pid, 0);
+  if (pid == 0) {
+    const int fd = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+    ::dup2(fd, STDERR_FILENO);
+    ::execl(kBinary.c_str(), kBinary.c_str(), "run", "harsh", "--set", "/simulation/duration_s=100",
+            "--quiet", "--out", (dir_ / "out").c_str(), static_cast<char*>(nullptr));
+    std::_Exit(127);
+  }
+  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  ::kill(pid, SIGINT);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 130);
+  EXPECT_NE(ReadText(err).find("interrupted before any run finished: nothing written"),
+            std::string::npos)
+      << ReadText(err);
+  EXPECT_EQ(Snapshot(dir_ / "out"), before);
+}
+
+// Temporaries of processes that no longer run (SIGKILL, a power loss) are removed by the next
+// invocation in the folder; those of a live process are left alone.
+TEST_F(OutputsNeverLost, StaleTemporariesOfDeadProcessesAreRemoved) {
+  const pid_t dead = ::fork();
+  ASSERT_GE(dead, 0);
+  if (dead == 0) std::_Exit(0);
+  ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);
+  fs::create_directories(dir_ / "out");
+  const std::string d = std::to_string(dead), live = std::to_string(::getpid());
+  for (const std::string name : {"traces.h5.tmp." + d + ".0", "metrics.json.old." + d + ".3",
+                                 "traces.h5.tmp." + live + ".0", std::string("notes.tmp.txt")}) {
+    std::ofstream(dir_ / "out" / name) << "x";
+  }
+  ASSERT_EQ(Run("run c1-waves" + kShort + " --out out").exit_code, 0);
+  std::vector<std::string> names;
+  for (const auto& [name, content] : Snapshot(dir_ / "out")) names.push_back(name);
+  EXPECT_EQ(names, (std::vector<std::string>{"metrics.csv", "metrics.json", "notes.tmp.txt",
+                                             "traces.h5", "traces.h5.tmp." + live + ".0"}));
+}
+
+// A resumed sweep must trace as the first invocation did (the plan records --trace-every).
+TEST_F(OutputsNeverLost, SweepResumeWithAnotherTraceEveryIsRefused) {
+  TracedTwoPointSweep();
+  const auto before = Snapshot(dir_ / "s");
+  const Result r = Run("sweep sweep.json --quiet --trace-every 0 --out s");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("s/sweep.json:/trace_every: the output directory holds a different sweep"),
+            std::string::npos)
+      << r.err;
+  EXPECT_EQ(Snapshot(dir_ / "s"), before);
+}
+
+// A sweep whose Monte-Carlo draw is invalid writes nothing, so the corrected sweep can use the
+// folder.
+TEST_F(OutputsNeverLost, InvalidSweepPointWritesNothing) {
+  Write("sweep.json",
+        R"({ "base": "c4-impact", "controllers": ["ngo-hong-smc"],
+             "set": ["/simulation/duration_s=0.2"],
+             "axes": [{ "name": "m", "pointer": "/plant/payload_mass_kg",
+                        "random": { "distribution": "normal", "mean": 0, "std": 1,
+                                    "samples": 4 } }] })");
+  const Result r = Run("sweep sweep.json --quiet --out s");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("/axes: point p000"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "s"));
+}
+
+// ---------------------------------------------------------------------------------------------
+// The regression gate
+
+class Gate : public OutputsNeverLost {
+ protected:
+  static json RunEntry(const std::string& scenario, double value) {
+    return {{"scenario", scenario},
+            {"controller", "ngo-hong-smc"},
+            {"gains", "retuned"},
+            {"status", "ok"},
+            {"metrics", {{"m", value}}}};
+  }
+  Result Check(const json& candidate, const json& baseline, const std::string& flags = "") {
+    Write("candidate.json", candidate.dump());
+    Write("baseline.json", baseline.dump());
+    return Run("check candidate.json --baseline baseline.json" + flags);
+  }
+};
+
+TEST_F(Gate, DuplicateRunInEitherFileIsBadInput) {
+  const json good = {{"runs", {RunEntry("a", 1.0)}}};
+  const json twice = {{"runs", {RunEntry("a", 9.0), RunEntry("a", 1.0)}}};
+  const Result candidate = Check(twice, good);
+  EXPECT_EQ(candidate.exit_code, 2) << candidate.out << candidate.err;
+  EXPECT_NE(
+      candidate.err.find("candidate.json:/runs/1: run 'a/ngo-hong-smc/retuned' appears twice"),
+      std::string::npos)
+      << candidate.err;
+  EXPECT_EQ(Check(good, twice).exit_code, 2);
+}
+
+TEST_F(Gate, EmptyBaselineIsBadInputUnlessAllowed) {
+  const Result r = Check({{"runs", {RunEntry("a", 1.0)}}}, {{"runs", json::array()}});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("baseline.json:/runs: the baseline holds no runs"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(Check({{"runs", {RunEntry("a", 1.0)}}}, {{"runs", json::array()}}, " --allow-extra")
+                .exit_code,
+            0);
+}
+
+TEST_F(Gate, RunsAndMetricsInOneFileOnlyFailUnlessAllowed) {
+  const json one = {{"runs", {RunEntry("a", 1.0)}}};
+  const json two = {{"runs", {RunEntry("a", 1.0), RunEntry("b", 2.0)}}};
+  EXPECT_EQ(Check(two, one).exit_code, 1);  // a candidate run the baseline lacks
+  EXPECT_EQ(Check(two, one, " --allow-extra").exit_code, 0);
+  EXPECT_EQ(Check(one, two).exit_code, 1);  // a baseline run the candidate lacks
+  EXPECT_EQ(Check(one, two, " --allow-missing").exit_code, 0);
+  json extra_metric = one;
+  extra_metric["runs"][0]["metrics"]["new"] = 3.0;
+  EXPECT_EQ(Check(extra_metric, one).exit_code, 1);
+  EXPECT_EQ(Check(extra_metric, one, " --allow-extra").exit_code, 0);
+  EXPECT_EQ(Check(one, extra_metric).exit_code, 1);
+  EXPECT_EQ(Check(one, extra_metric, " --allow-missing").exit_code, 0);
+}
+
+TEST_F(Gate, NonNumericMetricIsBadInput) {
+  json text = {{"runs", {RunEntry("a", 1.0)}}};
+  text["runs"][0]["metrics"]["m"] = "50";
+  const Result r = Check(text, {{"runs", {RunEntry("a", 50.0)}}});
+  EXPECT_EQ(r.exit_code, 2) << r.out;
+  EXPECT_NE(r.err.find("candidate.json:/runs/0/metrics/m: expected a number or null, got string"),
+            std::string::npos)
+      << r.err;
+}
+
+// merge checks each trace file it copies: a truncated one, or a missing one, is refused unless
+// --allow-incomplete, which leaves that point out.
+TEST_F(OutputsNeverLost, MergeRefusesABrokenOrMissingTraceFile) {
+  TracedTwoPointSweep();
+  const fs::path traces = dir_ / "s" / "traces" / "p0001" / "traces.h5";
+  fs::resize_file(traces, fs::file_size(traces) / 2);
+  const Result truncated = Run("merge s --out m");
+  EXPECT_EQ(truncated.exit_code, 2);
+  EXPECT_NE(truncated.err.find(traces.lexically_relative(dir_).string() +
+                               ":/: cannot open it as an HDF5 file"),
+            std::string::npos)
+      << truncated.err;
+  EXPECT_FALSE(fs::exists(dir_ / "m"));
+  fs::remove(traces);
+  const Result missing = Run("merge s --out m");
+  EXPECT_EQ(missing.exit_code, 2);
+  EXPECT_NE(missing.err.find("missing: point p0001 is not complete"), std::string::npos)
+      << missing.err;
+  const Result allowed = Run("merge s --out m --allow-incomplete");
+  EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
+  EXPECT_TRUE(fs::exists(dir_ / "m" / "points" / "p0000.json"));
+  EXPECT_FALSE(fs::exists(dir_ / "m" / "points" / "p0001.json"));
+}
+
+}  // namespace
