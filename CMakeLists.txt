@@ -10,6 +10,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Install layout (bin/, share/cranebench, share/doc/cranebench, share/man): packaging/CMakeLists.txt.
+include(GNUInstallDirs)
 
 option(CRANEBENCH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CRANEBENCH_TSAN "Build with ThreadSanitizer" OFF)

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
 #include <system_error>
 
 namespace cranebench {
@@ -11,12 +12,31 @@ std::filesystem::path KindDir(ShippedKind kind) {
   return kind == ShippedKind::kGainSet ? ShippedDataDir() / "gains" : ShippedDataDir();
 }
 
+// The data folder of an installed binary: CRANEBENCH_INSTALL_DATA_RELATIVE (the install's data
+// folder relative to its bin folder, "../share/cranebench" with GNUInstallDirs' defaults) from the
+// folder of the running executable, when that folder exists. /proc/self/exe has the symbolic links
+// resolved, so a link to the binary finds the data of the binary it points to. Looked up once.
+const std::optional<std::filesystem::path>& InstalledDataDir() {
+  static const std::optional<std::filesystem::path> dir =
+      []() -> std::optional<std::filesystem::path> {
+    std::error_code error;
+    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
+    if (error || exe.empty()) return std::nullopt;
+    const std::filesystem::path data =
+        (exe.parent_path() / CRANEBENCH_INSTALL_DATA_RELATIVE).lexically_normal();
+    if (!std::filesystem::is_directory(data, error)) return std::nullopt;
+    return data;
+  }();
+  return dir;
+}
+
 }  // namespace
 
 std::filesystem::path ShippedDataDir() {
   if (const char* dir = std::getenv("CRANEBENCH_DATA_DIR"); dir != nullptr && *dir != '\0') {
     return dir;
   }
+  if (const auto& installed = InstalledDataDir()) return *installed;
   return std::filesystem::path(CRANEBENCH_SOURCE_DIR) / "scenarios";
 }
 

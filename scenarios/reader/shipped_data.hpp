@@ -14,7 +14,9 @@
 
 namespace cranebench {
 
-// $CRANEBENCH_DATA_DIR if set, else the source tree's scenarios/ folder (compiled in).
+// The folder of the shipped files, the first of: $CRANEBENCH_DATA_DIR if set and not empty; an
+// installed binary's data folder, <executable's folder>/../share/cranebench, if it exists; the source
+// tree's scenarios/ folder (compiled in: a binary in its build tree).
 std::filesystem::path ShippedDataDir();
 // The shipped paper set, in the order of the paper's conditions: c1-waves … harsh.
 std::vector<std::string> ShippedScenarioNames();
