@@ -235,6 +235,13 @@ Command AddValidateCommand(CLI::App& app) {
 
 Command AddListCommand(CLI::App& app) {
   CLI::App* list = app.add_subcommand("list", "List shipped scenarios, controllers and gain sets");
+  list->footer(
+      "The folder of the shipped files, printed in the headings: $CRANEBENCH_DATA_DIR if set, else\n"
+      "../share/cranebench beside an installed binary, else the source tree's scenarios/.\n\n"
+      "Examples:\n"
+      "  cranebench list\n"
+      "  CRANEBENCH_DATA_DIR=$HOME/crane-data cranebench list   # a copy of share/cranebench\n"
+      "  cranebench run c4-impact --gains retuned              # names it lists");
   return {list, [](const CommandContext&) { return CommandList(); }};
 }
 
