@@ -71,6 +71,9 @@ add_subdirectory(scenarios)
 add_subdirectory(results)
 add_subdirectory(cli)
 
+# cmake --install and the Debian package (CPack).
+add_subdirectory(packaging)
+
 if(CRANEBENCH_BUILD_BENCH)
   find_package(benchmark REQUIRED)
   add_subdirectory(bench)
