@@ -1,5 +1,5 @@
-# Installing cranebench (`cmake --install BUILD [--prefix DIR]`, GNUInstallDirs) and its Debian
-# package (`cpack -G DEB`, scripts/package.sh). The layout:
+# Installing cranebench (`cmake --install BUILD [--prefix DIR]`, GNUInstallDirs), its man page and
+# its Debian package (`cpack -G DEB`, scripts/package.sh). The layout:
 #   bin/cranebench
 #   share/cranebench/            the shipped scenarios, gain sets, sweeps, examples (with the CSV
 #                                record) and JSON Schemas, laid out as the source scenarios/ folder;
@@ -9,8 +9,9 @@
 #   share/doc/cranebench/        README.md, ARCHITECTURE.md, LICENSE, docs/design.md, the READMEs of
 #                                scenarios/ and scenarios/sweeps/, results/REPORT.md and
 #                                RIG_EFFECTS.md with their figures: the README's relative links hold
+#   share/man/man1/cranebench.1.gz   (when help2man is found)
 
-# One line on what cranebench is: the package's synopsis.
+# One line on what cranebench is: the man page's NAME and the package's synopsis.
 set(CRANEBENCH_SUMMARY "simulate and benchmark anti-sway control of offshore container cranes")
 set(CRANEBENCH_INSTALL_DATADIR "${CMAKE_INSTALL_DATADIR}/cranebench")
 set(CRANEBENCH_INSTALL_DOCDIR "${CMAKE_INSTALL_DOCDIR}")
@@ -43,6 +44,35 @@ install(FILES ${PROJECT_SOURCE_DIR}/results/REPORT.md ${PROJECT_SOURCE_DIR}/resu
         DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/results)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/results/figures DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/results
         FILES_MATCHING PATTERN "*.png")
+
+# The man page, generated from the binary's own --help and --version by help2man, with the sections
+# of cranebench.h2m and one subsection per subcommand (its --help: man_include.sh).
+find_program(CRANEBENCH_HELP2MAN help2man DOC "help2man, for the man page cranebench.1")
+if(CRANEBENCH_HELP2MAN)
+  set(man_include ${CMAKE_CURRENT_BINARY_DIR}/cranebench.h2m)
+  set(man_page ${CMAKE_CURRENT_BINARY_DIR}/cranebench.1)
+  add_custom_command(
+    OUTPUT ${man_page}
+    COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/man_include.sh $<TARGET_FILE:cranebench>
+            ${CMAKE_CURRENT_SOURCE_DIR}/cranebench.h2m ${man_include}
+    COMMAND ${CMAKE_COMMAND} -E env CRANEBENCH_DATA_DIR= ${CRANEBENCH_HELP2MAN} --no-info
+            --section=1 --name=${CRANEBENCH_SUMMARY} --include=${man_include}
+            --output=${man_page} $<TARGET_FILE:cranebench>
+    DEPENDS cranebench ${CMAKE_CURRENT_SOURCE_DIR}/man_include.sh
+            ${CMAKE_CURRENT_SOURCE_DIR}/cranebench.h2m
+    COMMENT "Generating the man page cranebench.1 (help2man)"
+    VERBATIM)
+  # Debian policy compresses man pages; man reads both.
+  add_custom_command(
+    OUTPUT ${man_page}.gz
+    COMMAND gzip -9 -n -f -k ${man_page}
+    DEPENDS ${man_page}
+    VERBATIM)
+  add_custom_target(cranebench_man ALL DEPENDS ${man_page}.gz)
+  install(FILES ${man_page}.gz DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)
+else()
+  message(STATUS "help2man not found: no man page (Debian: apt-get install help2man)")
+endif()
 
 # The Debian package: cpack -G DEB in the build folder (scripts/package.sh).
 set(CPACK_GENERATOR DEB)

@@ -15,6 +15,8 @@ packages=(
   # tests/schema/check_schemas.py (ctest schema_agrees_with_loader): the Draft 2020-12 validator
   # that checks scenarios/*.schema.json against the loader
   python3-jsonschema
+  # the man page cranebench.1, generated at build time from the binary's --help (packaging/)
+  help2man
 )
 
 missing=()
