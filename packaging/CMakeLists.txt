@@ -1,5 +1,5 @@
-# Installing cranebench (`cmake --install BUILD [--prefix DIR]`, GNUInstallDirs), its man page and
-# its Debian package (`cpack -G DEB`, scripts/package.sh). The layout:
+# Installing cranebench (`cmake --install BUILD [--prefix DIR]`, GNUInstallDirs), its man page, its
+# bash completion and its Debian package (`cpack -G DEB`, scripts/package.sh). The layout:
 #   bin/cranebench
 #   share/cranebench/            the shipped scenarios, gain sets, sweeps, examples (with the CSV
 #                                record) and JSON Schemas, laid out as the source scenarios/ folder;
@@ -10,6 +10,7 @@
 #                                scenarios/ and scenarios/sweeps/, results/REPORT.md and
 #                                RIG_EFFECTS.md with their figures: the README's relative links hold
 #   share/man/man1/cranebench.1.gz   (when help2man is found)
+#   share/bash-completion/completions/cranebench
 
 # One line on what cranebench is: the man page's NAME and the package's synopsis.
 set(CRANEBENCH_SUMMARY "simulate and benchmark anti-sway control of offshore container cranes")
@@ -73,6 +74,25 @@ if(CRANEBENCH_HELP2MAN)
 else()
   message(STATUS "help2man not found: no man page (Debian: apt-get install help2man)")
 endif()
+
+# The bash completion, where bash-completion loads it on demand: its completionsdir, taken relative
+# to bash-completion's prefix so that it lands under this install's prefix
+# (share/bash-completion/completions, which bash-completion also searches under every
+# $XDG_DATA_DIRS, /usr/local/share included).
+set(completions_dir "${CMAKE_INSTALL_DATADIR}/bash-completion/completions")
+find_package(PkgConfig QUIET)
+if(PKG_CONFIG_FOUND)
+  pkg_get_variable(bash_completion_dir bash-completion completionsdir)
+  pkg_get_variable(bash_completion_prefix bash-completion prefix)
+  if(bash_completion_dir AND bash_completion_prefix
+     AND bash_completion_dir MATCHES "^${bash_completion_prefix}/(.+)$")
+    set(completions_dir "${CMAKE_MATCH_1}")
+  endif()
+endif()
+set(CRANEBENCH_INSTALL_BASH_COMPLETIONDIR "${completions_dir}" CACHE STRING
+    "Where the bash completion is installed (relative to the prefix, or absolute)")
+install(FILES ${PROJECT_SOURCE_DIR}/completions/cranebench.bash
+        DESTINATION ${CRANEBENCH_INSTALL_BASH_COMPLETIONDIR} RENAME cranebench)
 
 # The Debian package: cpack -G DEB in the build folder (scripts/package.sh).
 set(CPACK_GENERATOR DEB)

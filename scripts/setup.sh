@@ -17,6 +17,9 @@ packages=(
   python3-jsonschema
   # the man page cranebench.1, generated at build time from the binary's --help (packaging/)
   help2man
+  # the bash completion's library (completions/cranebench.bash uses its _init_completion and
+  # _filedir; the ctest bash_completion loads it) and its folder for the install
+  bash-completion
 )
 
 missing=()
