@@ -71,7 +71,8 @@ add_subdirectory(scenarios)
 add_subdirectory(results)
 add_subdirectory(cli)
 
-# cmake --install, the man page (help2man), the bash completion and the Debian package (CPack).
+# cmake --install, the man page (help2man), the bash completion and the Debian package (CPack);
+# before tests/, whose install test needs to know whether there is a man page.
 add_subdirectory(packaging)
 
 if(CRANEBENCH_BUILD_BENCH)

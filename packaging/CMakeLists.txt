@@ -11,6 +11,7 @@
 #                                RIG_EFFECTS.md with their figures: the README's relative links hold
 #   share/man/man1/cranebench.1.gz   (when help2man is found)
 #   share/bash-completion/completions/cranebench
+# The tests: tests/install (an install into a temporary prefix, the completion).
 
 # One line on what cranebench is: the man page's NAME and the package's synopsis.
 set(CRANEBENCH_SUMMARY "simulate and benchmark anti-sway control of offshore container cranes")

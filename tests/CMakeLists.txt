@@ -41,3 +41,8 @@ endif()
 if(TARGET cranebench)
   add_subdirectory(schema)
 endif()
+
+# The installed tree and the bash completion (packaging/; tests/install).
+if(TARGET cranebench)
+  add_subdirectory(install)
+endif()

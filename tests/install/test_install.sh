@@ -1,0 +1,148 @@
+#!/usr/bin/env bash
+# `cmake --install` into a temporary prefix, then, from an unrelated working folder, the installed
+# binary: `run harsh` (1 s), a sweep (a shortened copy of the installed payload-rope.json, by
+# shipped names), `list` showing the installed share folder, `validate` of an installed example;
+# the layout (data as the source scenarios/ folder, documentation, man page, completion, Python
+# reader); CRANEBENCH_DATA_DIR overriding; the build-tree binary still on the source tree's files;
+# and user-facing text that stands alone (no reference to files outside the repository).
+# Usage: test_install.sh CMAKE BUILD_DIR SOURCE_DIR BUILD_BINARY MAN_PAGE(1|0)
+set -euo pipefail
+cmake_command=$1
+build_dir=$2
+source_dir=$3
+build_binary=$4
+man_page=$5
+unset CRANEBENCH_DATA_DIR
+
+fail() {
+  echo "FAIL: $*" >&2
+  exit 1
+}
+
+tmp=$(mktemp -d)
+trap 'rm -rf "$tmp"' EXIT
+tmp=$(cd "$tmp" && pwd -P)  # /proc/self/exe has the links resolved: so must the expected paths
+prefix=$tmp/prefix
+"$cmake_command" --install "$build_dir" --prefix "$prefix" > "$tmp/install.log" ||
+  { cat "$tmp/install.log" >&2; fail "cmake --install $build_dir --prefix $prefix"; }
+bin=$prefix/bin/cranebench
+share=$prefix/share/cranebench
+doc=$prefix/share/doc/cranebench
+[ -x "$bin" ] || fail "no executable $bin"
+echo "ok: installed into $prefix ($(find "$prefix" -type f | wc -l) files)"
+
+# The data: every JSON and CSV file of scenarios/ at the same place, and nothing else (no C++, no
+# CMakeLists.txt, no README: those are documentation).
+(cd "$source_dir/scenarios" && find . -path ./reader -prune -o -type f \( -name '*.json' -o -name '*.csv' \) -print | sort) > "$tmp/want"
+(cd "$share" && find . -path ./python -prune -o -type f -print | sort) > "$tmp/got"
+diff "$tmp/want" "$tmp/got" > "$tmp/diff" || { cat "$tmp/diff" >&2; fail "share/cranebench differs from scenarios/"; }
+for f in harsh.json gains/paper-saturated.json sweeps/payload-rope.json examples/ss3-record.csv \
+  scenario.schema.json gain-set.schema.json; do
+  [ -f "$share/$f" ] || fail "no $share/$f"
+done
+[ -f "$share/python/cranebench_results/__init__.py" ] || fail "no Python reader in $share/python"
+for f in README.md ARCHITECTURE.md LICENSE docs/design.md results/REPORT.md scenarios/README.md \
+  scenarios/sweeps/README.md; do
+  [ -f "$doc/$f" ] || fail "no $doc/$f"
+done
+[ -f "$prefix/share/bash-completion/completions/cranebench" ] || fail "no bash completion"
+echo "ok: layout (data as scenarios/, docs, Python reader, completion)"
+
+# From an unrelated folder: the installed binary must find its data from its own location.
+work=$tmp/work
+mkdir "$work"
+cd "$work"
+
+"$bin" list > list.txt || fail "cranebench list"
+grep -Fxq "scenarios ($share):" list.txt || { cat list.txt >&2; fail "list does not show $share"; }
+grep -Fxq "gain sets ($share/gains):" list.txt || fail "list does not show $share/gains"
+echo "ok: cranebench list shows $share and $share/gains"
+
+"$bin" run harsh --set /simulation/duration_s=1 --out o --quiet > run.txt ||
+  { cat run.txt >&2; fail "cranebench run harsh exited $?"; }
+for f in metrics.json metrics.csv traces.h5; do [ -s "o/$f" ] || fail "run: no o/$f"; done
+for law in proposed-asmc zhu-khayati-asmc ngo-hong-smc; do
+  grep -q "\"controller\": \"$law\"" o/metrics.json || fail "run: no $law in metrics.json"
+done
+grep -q '"w0.peak_swing_rad"' o/metrics.json || fail "run: no metrics in metrics.json"
+echo "ok: cranebench run harsh (1 s): exit 0, metrics of the three laws"
+
+# A sweep: the installed payload-rope.json, shortened to 0.5 s runs, its base and gains still named
+# by shipped name (resolved in the installed share folder).
+sed 's#"/simulation/duration_s=20"#"/simulation/duration_s=0.5"#' "$share/sweeps/payload-rope.json" > short.json
+grep -q 'duration_s=0.5' short.json || fail "payload-rope.json no longer sets duration_s=20"
+grep -q '"base": "c1-waves"' short.json || fail "payload-rope.json: base is not the shipped name"
+"$bin" sweep short.json --jobs 2 --out s --quiet > sweep.txt ||
+  { cat sweep.txt >&2; fail "cranebench sweep exited $?"; }
+for f in metrics.json aggregate.json; do [ -s "s/$f" ] || fail "sweep: no s/$f"; done
+echo "ok: cranebench sweep (payload-rope, 16 points x 3 laws, 0.5 s, --jobs 2)"
+
+"$bin" validate "$share/examples/table-harmonic.json" rig-harsh "$share/gains/retuned.json" > validate.txt ||
+  { cat validate.txt >&2; fail "cranebench validate of installed files"; }
+echo "ok: cranebench validate (an example with its CSV record, a shipped name, a gain set)"
+
+# CRANEBENCH_DATA_DIR still overrides; the build-tree binary still reads the source tree.
+CRANEBENCH_DATA_DIR=$source_dir/scenarios "$bin" list | grep -Fxq "scenarios ($source_dir/scenarios):" ||
+  fail "CRANEBENCH_DATA_DIR does not override the installed folder"
+"$build_binary" list | grep -Fxq "scenarios ($source_dir/scenarios):" ||
+  fail "the build-tree binary does not read $source_dir/scenarios"
+echo "ok: CRANEBENCH_DATA_DIR overrides; the build-tree binary reads $source_dir/scenarios"
+
+# The Python reader, from its installed place, on the run's outputs (needs python3-numpy, -h5py).
+if /usr/bin/python3 -c 'import numpy, h5py' 2> /dev/null; then
+  PYTHONPATH=$share/python PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 - << 'EOF' || fail "Python reader"
+from cranebench_results import open_traces, read_metrics
+m = read_metrics("o/metrics.json")
+assert "harsh/proposed-asmc" in m.run_names(), m.run_names()
+with open_traces("o") as tr:
+    assert tr.run("harsh/proposed-asmc").t[-1] > 0.9
+EOF
+  echo "ok: the Python reader from $share/python"
+else
+  echo "skip: the Python reader (no python3-numpy / python3-h5py)"
+fi
+
+# The man page: every section of packaging/cranebench.h2m and every subcommand, no build path.
+if [ "$man_page" = 1 ]; then
+  page=$prefix/share/man/man1/cranebench.1.gz
+  [ -f "$page" ] || fail "no $page"
+  gzip -dc "$page" > man.txt
+  for section in NAME SYNOPSIS DESCRIPTION '"EXIT STATUS"' ENVIRONMENT FILES '"SEE ALSO"' COMMANDS; do
+    grep -q "^\.SH $section" man.txt || fail "man page: no section $section"
+  done
+  for sub in run validate list sweep merge check analyze; do
+    grep -q "^\.SS \"cranebench $sub\"" man.txt || fail "man page: no subsection for $sub"
+  done
+  grep -q 'CRANEBENCH_DATA_DIR' man.txt || fail "man page: no CRANEBENCH_DATA_DIR"
+  if grep -Fq "$build_dir" man.txt; then fail "man page names the build folder $build_dir"; fi
+  if command -v man > /dev/null; then
+    MANWIDTH=100 man -l "$page" 2> man.err > man.rendered || fail "man -l $page"
+    grep -q 'cranebench sweep' man.rendered || fail "man page does not render"
+  fi
+  echo "ok: man page (sections, every subcommand)"
+else
+  echo "skip: the man page (help2man not found at configure time)"
+fi
+
+# The completion, installed, with the installed binary (names from the installed share folder).
+bash "$(dirname "$0")/test_completion.sh" "$prefix/share/bash-completion/completions/cranebench" \
+  "$bin" > completion.txt || { cat completion.txt >&2; fail "the installed bash completion"; }
+echo "ok: the installed bash completion"
+
+# User-facing text stands alone: no reference to files outside the repository (the project's
+# specification, a sibling shared/ folder, the paper's file): cite docs/design.md#section or the
+# paper's equation numbers instead. The installed tree (man page uncompressed), list and every --help.
+{
+  "$bin" --help
+  for sub in run validate list sweep merge check analyze; do "$bin" "$sub" --help; done
+  cat list.txt
+} > texts.txt
+patterns=(-e 'SPEC §' -e 'SPEC\.md' -e '\.\./shared' -e 'shared/paper')
+texts=("$prefix/share" texts.txt)
+[ -f man.txt ] && texts+=(man.txt)
+if grep -rIn "${patterns[@]}" "${texts[@]}"; then
+  fail "user-facing text refers to files outside the repository (above)"
+fi
+if grep -rIlF "$source_dir" "$share" "$doc"; then fail "installed files name the source folder"; fi
+echo "ok: installed text, list and --help stand alone"
+echo "install test: all checks passed"
