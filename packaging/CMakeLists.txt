@@ -105,15 +105,20 @@ set(CRANEBENCH_MAINTAINER "cranebench maintainers <maintainers@users.noreply.h-s
 set(CPACK_PACKAGE_CONTACT "${CRANEBENCH_MAINTAINER}")
 set(CPACK_DEBIAN_PACKAGE_MAINTAINER "${CRANEBENCH_MAINTAINER}")
 set(CPACK_PACKAGE_DESCRIPTION_SUMMARY "${CRANEBENCH_SUMMARY}")
+# At most 80 columns a line (Debian policy 5.6.13); CPACK_VERBATIM_VARIABLES keeps its quotes intact
+# in CPackConfig.cmake.
+set(CPACK_VERBATIM_VARIABLES ON)
 set(CPACK_PACKAGE_DESCRIPTION
-    "cranebench simulates a container crane on a rolling, pitching and heaving ship (trolley in x
-and y, payload swinging in two angles, uncertain payload mass and rope length, impacts) in a
-sampled-data loop with a 1 kHz controller, and runs the adaptive sliding-mode controller of
-\"Adaptive Sliding-Mode Control of an Offshore Container Crane With Unknown Disturbances\", the
-Ngo-Hong SMC and the Zhu-Khayati ASMC on it: batches of runs and parameter sweeps in parallel,
-HDF5 traces, swing-reduction metrics (JSON, CSV), a regression gate and an analysis of the
-sliding dynamics. It ships the paper's scenarios and gain sets, the JSON Schemas of its input files
-and a Python reader of its outputs (/usr/share/cranebench/python).")
+    "cranebench simulates a container crane on a rolling, pitching and heaving
+ship (trolley in x and y, payload swinging in two angles, uncertain payload
+mass and rope length, impacts) in a sampled-data loop with a 1 kHz
+controller, and runs on it the adaptive sliding-mode controller of the paper
+\"Adaptive Sliding-Mode Control of an Offshore Container Crane With Unknown
+Disturbances\", the Ngo-Hong SMC and the Zhu-Khayati ASMC: batches of runs
+and parameter sweeps in parallel, HDF5 traces, swing-reduction metrics (JSON,
+CSV), a regression gate and an analysis of the sliding dynamics. It ships the
+paper's scenarios and gain sets, the JSON Schemas of its input files and a
+Python reader of its outputs (/usr/share/cranebench/python).")
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)

@@ -20,6 +20,8 @@ packages=(
   # the bash completion's library (completions/cranebench.bash uses its _init_completion and
   # _filedir; the ctest bash_completion loads it) and its folder for the install
   bash-completion
+  # scripts/package.sh: cpack -G DEB finds the runtime dependencies with dpkg-shlibdeps
+  dpkg-dev
 )
 
 missing=()
