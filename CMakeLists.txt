@@ -10,6 +10,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+# Install layout (bin/, share/cranebench, share/doc/cranebench, share/man): packaging/CMakeLists.txt.
+include(GNUInstallDirs)
 
 option(CRANEBENCH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
 option(CRANEBENCH_TSAN "Build with ThreadSanitizer" OFF)
@@ -68,6 +70,10 @@ add_subdirectory(sim)
 add_subdirectory(scenarios)
 add_subdirectory(results)
 add_subdirectory(cli)
+
+# cmake --install, the man page (help2man), the bash completion and the Debian package (CPack);
+# before tests/, whose install test needs to know whether there is a man page.
+add_subdirectory(packaging)
 
 if(CRANEBENCH_BUILD_BENCH)
   find_package(benchmark REQUIRED)

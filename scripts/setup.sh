@@ -15,6 +15,13 @@ packages=(
   # tests/schema/check_schemas.py (ctest schema_agrees_with_loader): the Draft 2020-12 validator
   # that checks scenarios/*.schema.json against the loader
   python3-jsonschema
+  # the man page cranebench.1, generated at build time from the binary's --help (packaging/)
+  help2man
+  # the bash completion's library (completions/cranebench.bash uses its _init_completion and
+  # _filedir; the ctest bash_completion loads it) and its folder for the install
+  bash-completion
+  # scripts/package.sh: cpack -G DEB finds the runtime dependencies with dpkg-shlibdeps
+  dpkg-dev
 )
 
 missing=()
