@@ -2,7 +2,7 @@
 # Rig effects on the harsh conditions (results/RIG_EFFECTS.md): scenarios/rig-harsh.json for the
 # three laws with the paper-saturated gains, each rig effect alone, a sweep of the swing damping,
 # the actuator effects left out of rig-harsh (one sample of delay, a slew-rate limit), and the
-# retuned gains on the rig; then writes results/RIG_EFFECTS.md (scripts/rig_effects_report.py).
+# retuned gains on the rig; then writes results/RIG_EFFECTS.md (tools/rig_effects_report.py).
 # Usage: scripts/rig_effects.sh [BUILD_DIR=build] [OUT_DIR=out/rig-effects]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -44,4 +44,4 @@ done
 run rig-retuned scenarios/rig-harsh.json --gains retuned
 run rigid-retuned scenarios/harsh.json --gains retuned
 
-/usr/bin/python3 scripts/rig_effects_report.py "$out" --out-file results/RIG_EFFECTS.md
+/usr/bin/python3 tools/rig_effects_report.py "$out" --out-file results/RIG_EFFECTS.md

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """Writes results/RIG_EFFECTS.md from the metrics.json files of scripts/rig_effects.sh.
 
-    scripts/rig_effects_report.py OUT_DIR [--out-file results/RIG_EFFECTS.md]
+    tools/rig_effects_report.py OUT_DIR [--out-file results/RIG_EFFECTS.md]
 
 Every measured number in the text is computed from OUT_DIR/<variant>/metrics.json. The rig's
 assumptions, the payload, rope, crane height, force limit and gains quoted are read from the shipped
@@ -244,7 +244,7 @@ def main():
 
 Regenerate with `bash scripts/rig_effects.sh build out/rig-effects` (after a build; it runs every
 variant below through `cranebench run … --trace-every 0` and writes this file with
-`scripts/rig_effects_report.py`). The headline run alone is
+`tools/rig_effects_report.py`). The headline run alone is
 `cranebench run scenarios/rig-harsh.json --out /tmp/rig`. Gains `paper-saturated` ((37)/(39),
 {limit_n:g} N force limit, K* ≥ 0) unless a row says otherwise; {HARSH["simulation"]["duration_s"]:g} s, {1e-3 / HARSH["simulation"]["sample_period_s"]:g} kHz, CVODE {HARSH["simulation"]["integrator"]["method"].capitalize()} rtol {f'{HARSH["simulation"]["integrator"]["relative_tolerance"]:g}'.replace("e-0", "e-")}; windows
 start at 0 and at the 50 s impact; t_red(A) is the time until √(δ²+θ²) stays below A (docs/design.md#metrics).
