@@ -1,23 +1,27 @@
-#!/usr/bin/env python3
-"""Compare two cranebench metrics.json files run by run (the integrator convergence study).
+#!/usr/bin/python3
+"""Compare two cranebench metrics files run by run (the integrator convergence study).
 
 For every (scenario, controller) present in both files and every metric, the relative difference
 |a - b| / max(|b|, floor) is computed (floor 1e-9 keeps exact zeros comparable); a metric that is
 null in one file and a number in the other counts as a mismatch. Prints, per run, the worst metric
 and its relative difference, and the fraction of metrics within --tol (default 1 %).
 
-    tools/compare_metrics.py CANDIDATE.json REFERENCE.json [--tol 0.01]
-Exit status: 0 when every metric of every run is within --tol, 1 otherwise.
+    /usr/bin/python3 tools/compare_metrics.py CANDIDATE.json REFERENCE.json [--tol 0.01]
+The files are read through python/cranebench_results (metrics.json or metrics.csv, of a run or a
+sweep, or a folder holding one), hence Debian's /usr/bin/python3 (python3-numpy, python3-h5py).
+Exit status: 0 when every metric of every run is within --tol, 1 otherwise, 2 when a file cannot
+be read.
 """
 import argparse
-import json
+import os
 import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "python"))
+from cranebench_results import ResultsError, read_metrics  # noqa: E402
 
 
 def load(path):
-    with open(path) as f:
-        doc = json.load(f)
-    return {(r["scenario"], r["controller"]): r for r in doc["runs"]}
+    return read_metrics(path).by_key()
 
 
 def main():
@@ -30,7 +34,11 @@ def main():
                          "e^|sigma| at t = 0 and identical by construction)")
     args = ap.parse_args()
     skip = set(filter(None, args.skip.split(",")))
-    a, b = load(args.candidate), load(args.reference)
+    try:
+        a, b = load(args.candidate), load(args.reference)
+    except ResultsError as e:
+        print(f"compare_metrics.py: {e}", file=sys.stderr)
+        return 2
     all_ok = True
     print(f"{'scenario':18} {'controller':18} {'within':>8} {'worst metric':34} {'rel.diff':>10}")
     for key in b:

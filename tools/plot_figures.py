@@ -14,27 +14,30 @@ and prints each written path. A failed run is never dropped: its samples are plo
 the last one) and every figure carries "<controller>: FAILED at t = <t> s: <reason>"; the same
 lines are printed on stdout.
 
-Uses Debian's python3-matplotlib / python3-h5py / python3-numpy, hence /usr/bin/python3.
+Reads the file through python/cranebench_results (the project's reader of its outputs). Uses
+Debian's python3-matplotlib / python3-h5py / python3-numpy, hence /usr/bin/python3.
 Exit status: 0 figures written, 2 bad input (missing/unreadable file, missing scenario group,
 no trace datasets).
 """
 import argparse
 import io
-import json
 import math
 import os
 import sys
 import textwrap
 
+# The reader of cranebench's outputs, python/cranebench_results, beside this folder.
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "python"))
+
 try:
     import numpy as np
-    import h5py
     import matplotlib
 
     matplotlib.use("Agg")
     import matplotlib.pyplot as plt
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
+    from cranebench_results import ResultsError, UnknownNameError, open_traces
 except ImportError as e:  # pragma: no cover - environment problem, not a figure problem
     sys.stderr.write(f"plot_figures.py: {e}; run it with Debian's /usr/bin/python3 "
                      "(python3-matplotlib, python3-h5py, python3-numpy)\n")
@@ -59,90 +62,58 @@ class InputError(Exception):
 
 
 # ----------------------------------------------------------------------------------------------
-# Reading the traces
-
-
-def _text(value):
-    if isinstance(value, bytes):
-        return value.decode("utf-8", "replace")
-    if isinstance(value, np.ndarray) and value.shape == ():
-        return _text(value[()])
-    return str(value)
-
-
-def _json_attr(group, name):
-    if name not in group.attrs:
-        return {}
-    try:
-        return json.loads(_text(group.attrs[name]))
-    except (ValueError, TypeError):
-        return {}
+# Reading the traces (python/cranebench_results)
 
 
 class Run:
-    """One /runs/<scenario>/<controller> group: attributes eagerly, datasets on demand."""
+    """One run of the figures: a cranebench_results Run with its colour; a dataset the run does
+    not have (it failed before its first sample) reads as an empty array."""
 
-    def __init__(self, group, name, colour):
-        self.group = group
-        self.name = name
+    def __init__(self, run, colour):
+        self.run = run
+        self.name = run.controller
         self.colour = colour
-        a = group.attrs
-        self.status = _text(a.get("status", "unknown"))
-        self.reason = _text(a.get("reason", ""))
-        ft = a.get("failure_time_s", float("nan"))
-        try:
-            self.failure_time = float(ft)
-        except (TypeError, ValueError):
-            self.failure_time = float("nan")
-        self.gains_name = _text(a.get("gains_name", "?"))
-        self.version = _text(a.get("version", "?"))
-        self.samples = int(a.get("samples", -1))
-        self.metrics = _json_attr(group, "metrics_json")
-        self.scenario = _json_attr(group, "scenario_json")
-        self.gains = _json_attr(group, "gains_json")
-        self._cache = {}
+        self.status = run.status
+        self.reason = run.reason or ""
+        self.failure_time = (float("nan") if run.failure_time_s is None
+                             else float(run.failure_time_s))
+        self.gains_name = run.gains_name or "?"
+        self.version = run.version or "?"
+        self.metrics = run.metrics
+        self.scenario = run.scenario_config
+        self.gains = run.gains
 
     @property
     def failed(self):
-        return self.status != "ok"
+        return self.run.failed
 
     def has(self, dataset):
-        return dataset in self.group and isinstance(self.group[dataset], h5py.Dataset)
+        return dataset in self.run.datasets()
 
     def data(self, dataset):
         """The dataset as a float array (N or N x k); an empty array when it is missing."""
-        if dataset not in self._cache:
-            if self.has(dataset):
-                self._cache[dataset] = np.asarray(self.group[dataset][()], dtype=float)
-            else:
-                self._cache[dataset] = np.zeros((0,), dtype=float)
-        return self._cache[dataset]
+        return self.run[dataset] if self.has(dataset) else np.zeros((0,), dtype=float)
 
     def column(self, dataset, name):
-        """One named column of an N x k dataset (looked up in its `columns` attribute)."""
-        arr = self.data(dataset)
-        if arr.size == 0:
-            return arr.reshape(0)
-        if arr.ndim == 1:
-            return arr
-        cols = [_text(c) for c in self.group[dataset].attrs.get("columns", [])]
-        if name not in cols:
-            raise InputError(f"{self.group.name}/{dataset}: no column '{name}' (has {cols})")
-        return arr[:, cols.index(name)]
+        """One named column of a dataset (by its `columns` attribute); empty when missing."""
+        if not self.has(dataset):
+            return np.zeros((0,), dtype=float)
+        try:
+            return self.run.column(dataset, name)
+        except UnknownNameError as e:
+            raise InputError(str(e)) from None
 
     def unit(self, dataset, name):
         if not self.has(dataset):
             return ""
-        ds = self.group[dataset]
-        units = [u.strip() for u in _text(ds.attrs.get("units", "")).split(",")]
-        cols = [_text(c) for c in ds.attrs.get("columns", [])]
-        if name in cols and len(units) == len(cols):
-            return units[cols.index(name)]
-        return units[0] if units else ""
+        try:
+            return self.run.unit(dataset, name)
+        except UnknownNameError:
+            return self.run.units[dataset].split(",")[0].strip()
 
     @property
     def t(self):
-        return self.data("t").reshape(-1)
+        return self.run.t
 
     def failure_text(self):
         reason = self.reason or "(no reason recorded)"
@@ -163,36 +134,36 @@ def fmt_time(t):
 
 
 def load_runs(path, scenario):
-    if not os.path.exists(path):
-        raise InputError(f"{path}: no such file")
+    """(the open TracesFile, the scenario, its runs in controller order)."""
     try:
-        f = h5py.File(path, "r")
-    except OSError as e:
-        raise InputError(f"{path}: not a readable HDF5 file ({e})")
-    if "runs" not in f or not isinstance(f["runs"], h5py.Group):
-        raise InputError(f"{path}: no /runs group (not a cranebench traces file?)")
-    available = sorted(k for k in f["runs"] if isinstance(f["runs"][k], h5py.Group))
-    if scenario is None:
-        if len(available) != 1:
-            raise InputError(f"{path}: holds {len(available)} scenarios, choose one with "
-                             f"--scenario; available: {', '.join(available) or '(none)'}")
-        scenario = available[0]
-    if scenario not in available:
-        raise InputError(f"{path}: no scenario group /runs/{scenario}; available scenarios: "
-                         f"{', '.join(available) or '(none)'}")
-    sg = f["runs"][scenario]
-    names = [k for k in sg if isinstance(sg[k], h5py.Group)]
-    if not names:
-        raise InputError(f"{path}: /runs/{scenario} holds no runs")
-    names.sort(key=lambda n: (CONTROLLER_STYLE.get(n, {"order": 99})["order"], n))
-    runs, spare = [], iter(FALLBACK_COLOURS * 4)
-    for n in names:
-        colour = CONTROLLER_STYLE[n]["color"] if n in CONTROLLER_STYLE else next(spare)
-        runs.append(Run(sg[n], n, colour))
-    if not any(r.has("t") and len(r.t) > 0 for r in runs):
-        raise InputError(f"{path}: /runs/{scenario} has no trace datasets (written with "
-                         "--trace-every 0?)")
-    return f, scenario, runs
+        traces = open_traces(path)
+    except ResultsError as e:
+        raise InputError(str(e)) from None
+    try:
+        available = traces.scenarios()
+        if scenario is None:
+            if len(available) != 1:
+                raise InputError(f"{path}: holds {len(available)} scenarios, choose one with "
+                                 f"--scenario; available: {', '.join(available) or '(none)'}")
+            scenario = available[0]
+        if scenario not in available:
+            raise InputError(f"{path}: no scenario group /runs/{scenario}; available scenarios: "
+                             f"{', '.join(available) or '(none)'}")
+        selected = sorted(traces.select(scenario),
+                          key=lambda r: (CONTROLLER_STYLE.get(r.controller, {"order": 99})["order"],
+                                         r.controller))
+        runs, spare = [], iter(FALLBACK_COLOURS * 4)
+        for r in selected:
+            colour = (CONTROLLER_STYLE[r.controller]["color"] if r.controller in CONTROLLER_STYLE
+                      else next(spare))
+            runs.append(Run(r, colour))
+        if not any(r.has("t") and len(r.t) > 0 for r in runs):
+            raise InputError(f"{path}: /runs/{scenario} has no trace datasets (written with "
+                             "--trace-every 0?)")
+    except BaseException:
+        traces.close()
+        raise
+    return traces, scenario, runs
 
 
 # ----------------------------------------------------------------------------------------------
@@ -699,7 +670,7 @@ def main(argv=None):
     args = ap.parse_args(argv)
     try:
         h5, scenario, runs = load_runs(args.traces, args.scenario)
-    except InputError as e:
+    except (InputError, ResultsError) as e:
         print(f"plot_figures.py: {e}", file=sys.stderr)
         return 2
     with h5:
@@ -733,7 +704,7 @@ def main(argv=None):
             fig5(runs, ctx)
             fig6(runs, ctx)
             fig7(runs, ctx)
-        except InputError as e:
+        except (InputError, ResultsError) as e:
             print(f"plot_figures.py: {e}", file=sys.stderr)
             return 2
     return 0
