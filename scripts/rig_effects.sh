@@ -3,6 +3,8 @@
 # three laws with the paper-saturated gains, each rig effect alone, a sweep of the swing damping,
 # the actuator effects left out of rig-harsh (one sample of delay, a slew-rate limit), and the
 # retuned gains on the rig; then writes results/RIG_EFFECTS.md (tools/rig_effects_report.py).
+# Each variant's folder OUT/NAME holds its metrics.json and resolved.json (`cranebench validate
+# --print-resolved` with the run's own --set arguments): the report's only inputs.
 # Usage: scripts/rig_effects.sh [BUILD_DIR=build] [OUT_DIR=out/rig-effects]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -11,10 +13,14 @@ out="${2:-out/rig-effects}"
 bin="$build/cli/cranebench"
 mkdir -p "$out"
 
-run() {  # NAME SCENARIO [cranebench run options...]
+run() {  # NAME SCENARIO [--set /pointer=value ...]
   local name="$1" scenario="$2"
   shift 2
   echo "== $name" >&2
+  mkdir -p "$out/$name"
+  # The scenario and gain set as this run sees them (extends and the --set applied), for the
+  # report: it reads every value it quotes from here, never from the files themselves.
+  "$bin" validate "$scenario" --print-resolved "$@" > "$out/$name/resolved.json"
   # Exit code 1 (a run failed) is data here, not an error.
   "$bin" run "$scenario" --trace-every 0 --out "$out/$name" --quiet "$@" > "$out/$name.txt" ||
     [ $? -eq 1 ]
@@ -41,7 +47,7 @@ run rig-delay-1 scenarios/rig-harsh.json --set '/gain_overrides={"delay_samples"
 for r in 1000 5000 20000; do
   run "rig-rate-$r" scenarios/rig-harsh.json --set "/actuator={\"rate_limit_N_per_s\":$r}"
 done
-run rig-retuned scenarios/rig-harsh.json --gains retuned
-run rigid-retuned scenarios/harsh.json --gains retuned
+run rig-retuned scenarios/rig-harsh.json --set /gains=retuned
+run rigid-retuned scenarios/harsh.json --set /gains=retuned
 
 /usr/bin/python3 tools/rig_effects_report.py "$out" --out-file results/RIG_EFFECTS.md

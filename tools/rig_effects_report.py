@@ -1,76 +1,82 @@
-#!/usr/bin/env python3
-"""Writes results/RIG_EFFECTS.md from the metrics.json files of scripts/rig_effects.sh.
+#!/usr/bin/python3
+"""Writes results/RIG_EFFECTS.md from the outputs of scripts/rig_effects.sh.
 
-    tools/rig_effects_report.py OUT_DIR [--out-file results/RIG_EFFECTS.md]
+    /usr/bin/python3 tools/rig_effects_report.py OUT_DIR [--out-file results/RIG_EFFECTS.md]
 
-Every measured number in the text is computed from OUT_DIR/<variant>/metrics.json. The rig's
-assumptions, the payload, rope, crane height, force limit and gains quoted are read from the shipped
-files (scenarios/rig-harsh.json, scenarios/harsh.json and scenarios/gains/paper-saturated.json with
-their `extends` applied). Variants that fail or never reach a threshold are named, not dropped.
+OUT_DIR/<variant>/ holds, for every variant of scripts/rig_effects.sh, the run's metrics.json and
+resolved.json: the scenario and gain set as the binary resolved them for that run (`cranebench
+validate SCENARIO --set ... --print-resolved`, with the run's own arguments). Every number in the
+text is computed from those files (metrics through python/cranebench_results); what a resolved
+document leaves out takes the schema's default (tools/reportlib.py, Defaults). The fixed text is
+tools/templates/rig_effects.md.in. Variants that fail or never reach a threshold are named, not
+dropped; the damping sweep (damping-*) and the slew limits (rig-rate-*) are the variants present.
 """
 import argparse
-import json
+import glob
 import math
 import os
+import sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, "python"))
+from cranebench_results import ResultsError, read_metrics  # noqa: E402
+
+import reportlib  # noqa: E402
+from reportlib import PAPER_SUPPRESSION_S, ReportError  # noqa: E402
 
 LAWS = ["proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc"]
 SHORT = ["proposed", "Zhu–Khayati", "SMC"]
+SCENARIO = reportlib.Defaults("scenario")
+GAINS = reportlib.Defaults("gain-set")
+TEMPLATES = reportlib.Templates("rig_effects.md.in")
 
 
-def merge_patch(target, patch):
-    """RFC 7386, as the loader applies `extends`."""
-    if not isinstance(patch, dict):
-        return patch
-    result = dict(target) if isinstance(target, dict) else {}
-    for key, value in patch.items():
-        if value is None:
-            result.pop(key, None)
-        else:
-            result[key] = merge_patch(result.get(key), value)
-    return result
+class Variants:
+    """OUT/<name>/: the runs by controller (metrics.json) and the resolved scenario and gains."""
 
+    def __init__(self, out):
+        self.out = out
+        self._runs, self._docs = {}, {}
 
-def resolved(path):
-    """A scenario or gain-set file with its `extends` chain applied (file names relative to it)."""
-    with open(path) as f:
-        doc = json.load(f)
-    parents = doc.pop("extends", [])
-    base = {}
-    for parent in [parents] if isinstance(parents, str) else parents:
-        name = parent if parent.endswith(".json") else parent + ".json"
-        base = merge_patch(base, resolved(os.path.join(os.path.dirname(path), name)))
-    return merge_patch(base, doc)
+    def runs(self, name):
+        if name not in self._runs:
+            table = read_metrics(os.path.join(self.out, name, "metrics.json"))
+            self._runs[name] = {r["controller"]: r for r in table}
+        return self._runs[name]
 
+    def resolved(self, name):
+        if name not in self._docs:
+            self._docs[name] = reportlib.read_resolved(
+                os.path.join(self.out, name, "resolved.json"))
+        return self._docs[name]
 
-HARSH = resolved("scenarios/harsh.json")
-GAINS = resolved("scenarios/gains/paper-saturated.json")
-# harsh's true payload and rope: the swing damping c_s gives the free pendulum
-# ζ = c_s / (2 m_p l² ω_n) and an amplitude time constant 2 m_p l² / c_s.
-M_P = HARSH["plant"]["payload_mass_kg"]
-L = HARSH["plant"]["rope_length_m"]
-H = HARSH["plant"]["crane_height_m"]
-G = HARSH["plant"].get("gravity_mps2", 9.81)  # the loader's default
-ZETA_PER_CS = 1.0 / (2.0 * M_P * L * L * math.sqrt(G / L))
-TAU_TIMES_CS = 2.0 * M_P * L * L
-DAMPING_SWEEP = ["0.004", "0.008", "0.02", "0.05", "0.12"]  # 0.004 is rig-harsh itself
+    def scenario(self, name, pointer):
+        return SCENARIO.get(self.resolved(name)["scenario"], pointer)
 
+    def gain(self, name, pointer):
+        return GAINS.get(self.resolved(name)["gains"], pointer)
 
-def load(out, name):
-    with open(f"{out}/{name}/metrics.json") as f:
-        return {r["controller"]: r for r in json.load(f)["runs"]}
+    def family(self, prefix, pointer):
+        """The variants named PREFIX*, as (value of `pointer` in the resolved scenario, name),
+        sorted by that value."""
+        names = [os.path.basename(os.path.dirname(p))
+                 for p in glob.glob(os.path.join(glob.escape(self.out), prefix + "*",
+                                                 "metrics.json"))]
+        return sorted((float(self.scenario(n, pointer)), n) for n in names
+                      if is_number(n[len(prefix):]))
+
+    def metric(self, name, law, key):
+        r = self.runs(name)[law]
+        return r["metrics"].get(key) if r["status"] == "ok" else None
 
 
 def fmt(v, digits=1, none="never"):
     return none if v is None else f"{v:.{digits}f}"
 
 
-def table(out, rows):
-    lines = ["| variant | controller | status | t_red 0.02 rad [s] | t_red 0.05 rad [s] | "
-             "t_red 10 % peak [s] | decay τ [s] | after impact: t_red 0.02 rad [s] | "
-             "RMS track. err. > 5 s [m] | RMS u (x, y) [N] | chattering (x+y) [N/s] |",
-             "|---|---|---|---|---|---|---|---|---|---|---|"]
+def table(variants, rows):
+    lines = [TEMPLATES.fill("table_header")]
     for label, name in rows:
-        runs = load(out, name)
+        runs = variants.runs(name)
         for law in LAWS:
             r = runs[law]
             m = r["metrics"]
@@ -88,38 +94,50 @@ def table(out, rows):
     return "\n".join(lines)
 
 
-def metric(out, name, law, key):
-    r = load(out, name)[law]
-    return r["metrics"].get(key) if r["status"] == "ok" else None
-
-
-def span(out, name, key):
-    values = [metric(out, name, law, key) for law in LAWS]
+def span(variants, name, key):
+    values = [variants.metric(name, law, key) for law in LAWS]
     values = [v for v in values if v is not None]
     return (min(values), max(values)) if values else (None, None)
 
 
-def ranking(out, name, key):
-    values = [(metric(out, name, law, key), law) for law in LAWS]
+def ranking(variants, name, key):
+    values = [(variants.metric(name, law, key), law) for law in LAWS]
     ordered = sorted(values, key=lambda p: math.inf if p[0] is None else p[0])
     return " < ".join(f"{law} {fmt(v)}" for v, law in ordered)
 
 
-def needed_damping(out, threshold):
+def needed_damping(variants, sweep, threshold):
     """Per law: (c_s below, its t_red, c_s at or above, its t_red) bracketing t_red(0.02 rad) =
     threshold on the sweep; the first pair is None when the smallest value already reaches it."""
     result = {}
     for law in LAWS:
         result[law] = None
         previous = (None, None)
-        for cs in DAMPING_SWEEP:
-            name = "rig" if cs == "0.004" else f"damping-{cs}"
-            t = metric(out, name, law, "w0.t_red_0.02rad_s")
+        for cs, name in sweep:
+            t = variants.metric(name, law, "w0.t_red_0.02rad_s")
             if t is not None and t <= threshold:
-                result[law] = (previous[0], previous[1], float(cs), t)
+                result[law] = (previous[0], previous[1], cs, t)
                 break
-            previous = (float(cs), t)
+            previous = (cs, t)
     return result
+
+
+def is_number(text):
+    try:
+        float(text)
+    except ValueError:
+        return False
+    return True
+
+
+def samples(n, words=True):
+    """'one sample', 'two samples' (words) or '1 sample', '2 samples'."""
+    count = {1: "one", 2: "two", 3: "three"}.get(n, str(n)) if words else str(n)
+    return f"{count} sample{'' if n == 1 else 's'}"
+
+
+def tolerance_text(value):
+    return f"{value:g}".replace("e-0", "e-")
 
 
 def main():
@@ -127,225 +145,273 @@ def main():
     ap.add_argument("out")
     ap.add_argument("--out-file", default="results/RIG_EFFECTS.md")
     args = ap.parse_args()
-    out = args.out
-    rig = resolved("scenarios/rig-harsh.json")
-    initial = HARSH["initial"]
-    s0 = math.hypot(initial["delta_rad"], initial["theta_rad"])
-    # Envelope e^{-t/τ} from s0 to 0.02 rad: t = τ ln(s0 / 0.02).
-    tau_for_6 = 6.0 / math.log(s0 / 0.02)
-    tau_for_16 = 16.0 / math.log(s0 / 0.02)
+    try:
+        text = report(Variants(args.out))
+    except (ReportError, ResultsError) as e:
+        print(f"rig_effects_report.py: {e}", file=sys.stderr)
+        return 2
+    with open(args.out_file, "w") as f:
+        f.write(text + "\n")
+    print(f"wrote {args.out_file}")
+    return 0
 
-    tau_rigid = span(out, "rigid", "w0.decay_time_constant_s")
-    tau_rig = span(out, "rig", "w0.decay_time_constant_s")
-    tau_damping = span(out, "damping-only", "w0.decay_time_constant_s")
-    tau_friction = span(out, "friction-only", "w0.decay_time_constant_s")
-    tau_sensors = span(out, "sensors-only", "w0.decay_time_constant_s")
-    t10_rig = span(out, "rig", "w0.t_red_10pct_s")
-    impact_rig = span(out, "rig", "w1.t_red_0.02rad_s")
-    need6 = needed_damping(out, 6.0)
-    need16 = needed_damping(out, 16.0)
-    smc_rms = (metric(out, "rigid", "ngo-hong-smc", "rms_ux_N"),
-               metric(out, "rigid", "ngo-hong-smc", "rms_uy_N"),
-               metric(out, "sensors-only", "ngo-hong-smc", "rms_ux_N"),
-               metric(out, "sensors-only", "ngo-hong-smc", "rms_uy_N"))
-    chatter_ratio = []
-    for law in LAWS:
-        exact = (metric(out, "rigid", law, "chattering_ux_N_per_s") +
-                 metric(out, "rigid", law, "chattering_uy_N_per_s"))
-        noisy = (metric(out, "sensors-only", law, "chattering_ux_N_per_s") +
-                 metric(out, "sensors-only", law, "chattering_uy_N_per_s"))
-        chatter_ratio.append(noisy / exact)
-    n_phi = float(rig["sensors"]["ship_noise_std_rad"])
+
+def report(v):
+    def rig(pointer):
+        """A value of rig-harsh as the "rig" variant ran it (resolved, or the default)."""
+        return v.scenario("rig", pointer)
+
+    # The truth of the rig (harsh's payload, rope, height and gravity): the swing damping c_s
+    # gives the free pendulum ζ = c_s / (2 m_p l² ω_n) and an amplitude time constant 2 m_p l² / c_s.
+    m_p = rig("/plant/payload_mass_kg")
+    rope = rig("/plant/rope_length_m")
+    height = rig("/plant/crane_height_m")
+    g = rig("/plant/gravity_mps2")
+    zeta_per_cs = 1.0 / (2.0 * m_p * rope * rope * math.sqrt(g / rope))
+    tau_times_cs = 2.0 * m_p * rope * rope
+    cs_rig = float(rig("/plant/swing_damping_Nmsprad"))
+    # The damping sweep: rig-harsh itself, then the damping-* variants.
+    sweep = [(cs_rig, "rig")] + v.family("damping-", "/plant/swing_damping_Nmsprad")
+    rates = v.family("rig-rate-", "/actuator/rate_limit_N_per_s")
+    paper_fast = PAPER_SUPPRESSION_S["proposed-asmc"]
+    paper_slow = PAPER_SUPPRESSION_S["ngo-hong-smc"]
+
+    s0 = math.hypot(v.scenario("rigid", "/initial/delta_rad"),
+                    v.scenario("rigid", "/initial/theta_rad"))
+    # Envelope e^{-t/τ} from s0 to 0.02 rad: t = τ ln(s0 / 0.02).
+    tau_for_fast = paper_fast / math.log(s0 / 0.02)
+    tau_for_slow = paper_slow / math.log(s0 / 0.02)
+
+    tau_rigid = span(v, "rigid", "w0.decay_time_constant_s")
+    tau_rig = span(v, "rig", "w0.decay_time_constant_s")
+    tau_damping = span(v, "damping-only", "w0.decay_time_constant_s")
+    tau_friction = span(v, "friction-only", "w0.decay_time_constant_s")
+    tau_sensors = span(v, "sensors-only", "w0.decay_time_constant_s")
+    t10_rig = span(v, "rig", "w0.t_red_10pct_s")
+    need_fast = needed_damping(v, sweep, paper_fast)
+    need_slow = needed_damping(v, sweep, paper_slow)
+    smc_rms = [v.metric(name, "ngo-hong-smc", key) for name in ("rigid", "sensors-only")
+               for key in ("rms_ux_N", "rms_uy_N")]
+
+    def chattering(name, law):
+        return (v.metric(name, law, "chattering_ux_N_per_s") +
+                v.metric(name, law, "chattering_uy_N_per_s"))
+
+    chatter_ratio = [chattering("sensors-only", law) / chattering("rigid", law) for law in LAWS]
+    n_phi = float(rig("/sensors/ship_noise_std_rad"))
     group_rms = {}
     for name in ("sensors-trolley", "sensors-angles", "sensors-ship"):
-        group_rms[name] = (f"{metric(out, name, 'ngo-hong-smc', 'rms_ux_N'):.1f}, "
-                           f"{metric(out, name, 'ngo-hong-smc', 'rms_uy_N'):.1f}")
-    retuned = span(out, "rig-retuned", "w0.t_red_0.02rad_s")
-    retuned_fastest = min(LAWS, key=lambda law: metric(out, "rig-retuned", law,
-                                                        "w0.t_red_0.02rad_s") or math.inf)
-    retuned_chatter = [
-        (metric(out, "rig-retuned", law, "chattering_ux_N_per_s") +
-         metric(out, "rig-retuned", law, "chattering_uy_N_per_s")) /
-        (metric(out, "rigid-retuned", law, "chattering_ux_N_per_s") +
-         metric(out, "rigid-retuned", law, "chattering_uy_N_per_s")) for law in LAWS]
-    max_k = metric(out, "rig", "proposed-asmc", "max_k_N")
-    rates = (1000, 5000, 20000)
-    ok_rates = [r for r in rates
-                if all(load(out, f"rig-rate-{r}")[law]["status"] == "ok" for law in LAWS[:2])]
-    failing_rates = [r for r in rates if r not in ok_rates]
-    limit_n = GAINS["force_limit_N"]
+        group_rms[name] = (f"{v.metric(name, 'ngo-hong-smc', 'rms_ux_N'):.1f}, "
+                           f"{v.metric(name, 'ngo-hong-smc', 'rms_uy_N'):.1f}")
+    retuned = span(v, "rig-retuned", "w0.t_red_0.02rad_s")
+    retuned_fastest = min(LAWS, key=lambda law: v.metric("rig-retuned", law,
+                                                         "w0.t_red_0.02rad_s") or math.inf)
+    retuned_chatter = [chattering("rig-retuned", law) / chattering("rigid-retuned", law)
+                       for law in LAWS]
+    max_k = v.metric("rig", "proposed-asmc", "max_k_N")
+    ok_rates = [r for r, name in rates
+                if all(v.runs(name)[law]["status"] == "ok" for law in LAWS[:2])]
+    failing_rates = [r for r, _ in rates if r not in ok_rates]
+    limit_n = v.gain("rig", "/force_limit_N")
     if ok_rates and failing_rates:
         slowest_ok = (f"faster than {max(failing_rates) / 1000:g} kN/s (where they fail); of the "
                       f"rates tried, {ok_rates[0] / 1000:g} kN/s ({limit_n:g} N in "
                       f"{limit_n / ok_rates[0] * 1000:g} ms) is enough")
     elif ok_rates:
         slowest_ok = f"no faster than {ok_rates[0] / 1000:g} kN/s (all rates tried work)"
+    elif rates:
+        slowest_ok = f"faster than {rates[-1][0] / 1000:g} kN/s (the fastest tried)"
     else:
-        slowest_ok = f"faster than {rates[-1] / 1000:g} kN/s (the fastest tried)"
-    rigid_delay_fails = any(load(out, "rigid-delay-1")[law]["status"] != "ok"
-                            for law in LAWS[:2])
-    t10 = {law: metric(out, "rig", law, "w0.t_red_10pct_s") for law in LAWS}
-    first_window = ("none of them" if all(metric(out, "rig", law, "w0.t_red_0.02rad_s") is None
+        raise ReportError(f"{v.out}: no rig-rate-* variant (scripts/rig_effects.sh runs them)")
+    rigid_delay_fails = any(v.runs("rigid-delay-1")[law]["status"] != "ok" for law in LAWS[:2])
+    delay = {name: int(v.gain(name, "/delay_samples")) for name in ("rigid-delay-1", "rig-delay-1")}
+    t10 = {law: v.metric("rig", law, "w0.t_red_10pct_s") for law in LAWS}
+    first_window = ("none of them" if all(v.metric("rig", law, "w0.t_red_0.02rad_s") is None
                                           for law in LAWS)
-                    else ranking(out, "rig", "w0.t_red_0.02rad_s") + " s")
+                    else ranking(v, "rig", "w0.t_red_0.02rad_s") + " s")
     proposed_note = (", and the proposed ASMC is the slowest"
                      if t10["proposed-asmc"] == max(t10.values()) else
                      ", and the proposed ASMC is not the fastest"
                      if t10["proposed-asmc"] != min(t10.values()) else "")
+    paper_order = ("appears, not its times"
+                   if None not in t10.values() and
+                   t10["proposed-asmc"] < t10["zhu-khayati-asmc"] < t10["ngo-hong-smc"]
+                   else "does not appear")
     spreads, partial = [], []
-    for cs in DAMPING_SWEEP[1:]:
-        name = f"damping-{cs}"
-        reached = {law: metric(out, name, law, "w0.t_red_0.02rad_s") for law in LAWS}
-        values = [v for v in reached.values() if v is not None]
+    for cs, name in sweep[1:]:
+        reached = {law: v.metric(name, law, "w0.t_red_0.02rad_s") for law in LAWS}
+        values = [t for t in reached.values() if t is not None]
         if len(values) == len(LAWS):
             spreads.append(max(values) / min(values))
         elif values:
-            who = ", ".join(f"{law} ({fmt(v)} s)" for law, v in reached.items() if v is not None)
+            who = ", ".join(f"{law} ({fmt(t)} s)" for law, t in reached.items() if t is not None)
             verb = "reaches" if len(values) == 1 else "reach"
-            partial.append(f"c_s = {cs}, where only {who} {verb} it")
+            partial.append(f"c_s = {cs:g}, where only {who} {verb} it")
     spread_text = (f"where all three reach 0.02 rad within the first window, the slowest law is at "
                    f"most {100 * (max(spreads) - 1):.0f} % slower than the fastest"
                    if spreads else "no swept value lets all three reach 0.02 rad")
     if partial:
         spread_text += " (not counted: " + "; ".join(partial) + ")"
-    cs_rig = float(rig["plant"]["swing_damping_Nmsprad"])
-    decay_factor = (tau_rigid[0] / tau_rig[1], tau_rigid[1] / tau_rig[0])
+    paper_ratio = paper_slow / paper_fast
+    # The share of the rig's shortening of τ that the swing damping alone gives, per law.
+    shares = [(v.metric("rigid", law, "w0.decay_time_constant_s") -
+               v.metric("damping-only", law, "w0.decay_time_constant_s")) /
+              (v.metric("rigid", law, "w0.decay_time_constant_s") -
+               v.metric("rig", law, "w0.decay_time_constant_s")) for law in LAWS]
+    damping_share = ("Almost all of it" if min(shares) >= 0.9 else
+                     f"{100 * min(shares):.0f}–{100 * max(shares):.0f} % of it")
 
     def range_text(lo_hi):
         lo, hi = lo_hi
         return fmt(lo) if fmt(lo) == fmt(hi) else f"{fmt(lo)}–{fmt(hi)}"
 
     def per_law(values):
-        return ", ".join(f"{v:.{0 if v >= 100 else 1}f}× ({short})" for short, v in zip(SHORT, values))
+        return ", ".join(f"{x:.{0 if x >= 100 else 1}f}× ({short})" for short, x in zip(SHORT, values))
 
     def cs_text(bracket):
         if bracket is None:
-            return "none of the swept values (up to 0.12 N m s/rad)"
+            return f"none of the swept values (up to {sweep[-1][0]:g} N m s/rad)"
         lo, t_lo, hi, t_hi = bracket
-        free = lambda cs: (f"{cs:g} N m s/rad (free-swing ζ = {cs * ZETA_PER_CS:.3f}, amplitude "
-                           f"time constant {TAU_TIMES_CS / cs:.1f} s; t_red {fmt(t_hi)} s)")
+        free = lambda cs: (f"{cs:g} N m s/rad (free-swing ζ = {cs * zeta_per_cs:.3f}, amplitude "
+                           f"time constant {tau_times_cs / cs:.1f} s; t_red {fmt(t_hi)} s)")
         if lo is None:
             return "c_s = " + free(hi)
         return f"c_s between {lo:g} (t_red {fmt(t_lo)} s) and " + free(hi)
 
+    def rate_label(rate):
+        return f"{rate / 1000:g} kN/s"
+
     failures = []
-    for name, label in [("rigid-delay-1", "harsh (rigid) with one sample of delay"),
-                        ("rig-delay-1", "rig-harsh with one sample of delay"),
-                        ("rig-rate-1000", "rig-harsh behind a 1 kN/s slew limit"),
-                        ("rig-rate-5000", "rig-harsh behind a 5 kN/s slew limit"),
-                        ("rig-rate-20000", "rig-harsh behind a 20 kN/s slew limit")]:
-        runs = load(out, name)
+    for name, label in ([("rigid-delay-1", f"harsh (rigid) with {samples(delay['rigid-delay-1'])} of delay"),
+                         ("rig-delay-1", f"rig-harsh with {samples(delay['rig-delay-1'])} of delay")] +
+                        [(name, f"rig-harsh behind a {rate_label(r)} slew limit")
+                         for r, name in rates]):
+        runs = v.runs(name)
         failed = [f"{law} at {runs[law]['failure_time_s']:.2f} s" for law in LAWS
                   if runs[law]["status"] != "ok"]
         failures.append(f"{label}: " + ("all three run" if not failed
                                          else "fails " + ", ".join(failed)))
+    rig_failed = [law for law in LAWS if v.runs("rig")[law]["status"] != "ok"]
+    rig_delay = int(v.gain("rig", "/delay_samples"))
+    rig_rate = v.resolved("rig")["scenario"].get("actuator", {}).get("rate_limit_N_per_s")
+    actuator = ", ".join(
+        [f"{samples(rig_delay)} of actuator delay" if rig_delay else "no actuator delay"] +
+        [f"a {rate_label(rig_rate)} slew limit" if rig_rate is not None else "no slew limit"])
+    if actuator == "no actuator delay, no slew limit":
+        actuator = "no actuator delay or slew limit"
+    integrator = v.scenario("rigid", "/simulation/integrator/method")
+    rig_gains = v.resolved("rig")["scenario"].get("gains", SCENARIO.default("/gains"))
+    # The metric windows (from t = 0 and from the impact), as the runs report them.
+    windows = next(r["metrics"] for r in v.runs("rig").values() if r["status"] == "ok")
 
-    text = f"""## Rig effects: how much of the paper's swing reduction can a laboratory rig explain?
+    coulomb = rig("/plant/trolley_coulomb_friction_N")
 
-Regenerate with `bash scripts/rig_effects.sh build out/rig-effects` (after a build; it runs every
-variant below through `cranebench run … --trace-every 0` and writes this file with
-`tools/rig_effects_report.py`). The headline run alone is
-`cranebench run scenarios/rig-harsh.json --out /tmp/rig`. Gains `paper-saturated` ((37)/(39),
-{limit_n:g} N force limit, K* ≥ 0) unless a row says otherwise; {HARSH["simulation"]["duration_s"]:g} s, {1e-3 / HARSH["simulation"]["sample_period_s"]:g} kHz, CVODE {HARSH["simulation"]["integrator"]["method"].capitalize()} rtol {f'{HARSH["simulation"]["integrator"]["relative_tolerance"]:g}'.replace("e-0", "e-")}; windows
-start at 0 and at the 50 s impact; t_red(A) is the time until √(δ²+θ²) stays below A (docs/design.md#metrics).
+    def pair(values, digits):
+        return ", ".join(f"{x:.{digits}f}" for x in values)
 
-**The rig** (`scenarios/rig-harsh.json` = `harsh` + the values below). None of them is measured on
-the paper's rig (an INTECO 3-D crane on a Stewart platform); each is an assumption of a plausible
-order of magnitude for such a tabletop crane, and the controllers' model keeps none of them (they
-are unknown disturbances to every law):
-
-- trolley friction per rail: viscous {rig['plant']['trolley_viscous_friction_Nspm']} N s/m and Coulomb
-  {rig['plant']['trolley_coulomb_friction_N']} N ({100 * rig['plant']['trolley_coulomb_friction_N'] / (HARSH['plant']['trolley_mass_kg'] * G):.0f} % of the trolley's weight), tanh-smoothed over
-  {rig['plant']['coulomb_smoothing_mps'] * 1000:g} mm/s;
-- viscous swing damping {rig['plant']['swing_damping_Nmsprad']} N m s/rad on δ and θ: a free-swing damping
-  ratio of {float(rig['plant']['swing_damping_Nmsprad']) * ZETA_PER_CS:.4f} for the {M_P:g} kg payload on the
-  {L:g} m rope (amplitude time constant {TAU_TIMES_CS / float(rig['plant']['swing_damping_Nmsprad']):.0f} s);
-- encoders: trolley {rig['sensors']['quantization']['x_m'] * 1e6:g} µm per count with
-  {rig['sensors']['noise_std']['x_m'] * 1e6:g} µm jitter; swing angles {2 * math.pi / rig['sensors']['quantization']['delta_rad']:.0f} counts per turn
-  ({rig['sensors']['quantization']['delta_rad']:g} rad) with {rig['sensors']['noise_std']['delta_rad']:g} rad jitter;
-  IMU roll/pitch noise {rig['sensors']['ship_noise_std_rad']:g} rad; every velocity estimated by a
-  {rig['sensors']['velocity_filter_hz']:g} Hz low-pass of the backward difference;
-- no actuator delay or slew limit (their effect is shown separately below).
-
-### The three laws on rig-harsh against the rigid harsh, and each effect alone
-
-{table(out, [("harsh (rigid)", "rigid"), ("rig-harsh (all)", "rig"),
-              ("friction only", "friction-only"), ("swing damping only", "damping-only"),
-              ("sensors only", "sensors-only"), ("trolley encoders only", "sensors-trolley"),
-              ("angle encoders only", "sensors-angles"), ("IMU noise only", "sensors-ship")])}
-
-### More swing damping (rig-harsh with c_s varied; free-swing ζ = {ZETA_PER_CS:.3f} c_s)
-
-{table(out, [(f"c_s = {cs}", f"damping-{cs}") for cs in DAMPING_SWEEP[1:]])}
-
-### Actuator effects left out of rig-harsh
-
-{table(out, [("harsh (rigid) + 1 sample delay", "rigid-delay-1"),
-              ("rig-harsh + 1 sample delay", "rig-delay-1"),
-              ("rig-harsh + 1 kN/s slew limit", "rig-rate-1000"),
-              ("rig-harsh + 5 kN/s slew limit", "rig-rate-5000"),
-              ("rig-harsh + 20 kN/s slew limit", "rig-rate-20000")])}
-
-### The retuned surface (docs/design.md#controllers) on the rigid model and on the rig
-
-{table(out, [("harsh (rigid), retuned", "rigid-retuned"), ("rig-harsh, retuned", "rig-retuned")])}
-
-### What this says
-
-- **Ranking on rig-harsh.** All three laws run. Swing below 10 % of its peak:
-  {ranking(out, "rig", "w0.t_red_10pct_s")} s; envelope decay time constant:
-  {ranking(out, "rig", "w0.decay_time_constant_s")} s; after the impact, below 0.02 rad:
-  {ranking(out, "rig", "w1.t_red_0.02rad_s")} s. Below 0.02 rad within the first window (0–50 s):
-  {first_window}. The three are within
-  {100 * (t10_rig[1] / t10_rig[0] - 1):.0f} % of each other{proposed_note}; the paper's order
-  (proposed ≈ 6 s, SMC ≈ 16 s) does not appear.
-- **How much the rig explains.** The assumed rig shortens the swing's decay time constant from
-  {range_text(tau_rigid)} s (rigid) to {range_text(tau_rig)} s, a factor of about
-  {tau_rigid[0] / tau_rig[1]:.1f}–{tau_rigid[1] / tau_rig[0]:.1f}. Almost all of it is the swing damping
-  (alone: {range_text(tau_damping)} s, the same for all three laws); the trolley friction alone gives
-  {range_text(tau_friction)} s and the sensors {range_text(tau_sensors)} s.
-  From the harsh initial swing of {s0:.3f} rad, 0.02 rad is ln({s0 / 0.02:.1f}) = {math.log(s0 / 0.02):.2f}
-  time constants away: the paper's 6 s needs τ ≈ {tau_for_6:.1f} s and its 16 s τ ≈ {tau_for_16:.1f} s,
-  i.e. {tau_rigid[0] / tau_for_6:.0f}× and {tau_rigid[0] / tau_for_16:.0f}× faster than the rigid model,
-  where the assumed rig gives {tau_rigid[0] / tau_rig[1]:.1f}–{tau_rigid[1] / tau_rig[0]:.1f}×.
-- **What damping the paper's numbers would need.** t_red(0.02 rad) ≤ 6 s first happens at
-  {cs_text(need6['proposed-asmc'])} for the proposed ASMC and {cs_text(need6['ngo-hong-smc'])} for the SMC;
-  ≤ 16 s at {cs_text(need16['proposed-asmc'])} (proposed) and {cs_text(need16['ngo-hong-smc'])} (SMC).
-  A free pendulum that dies out within seconds would be obvious on the rig (a free-swing test
-  measures c_s directly); the value assumed here, ζ = {cs_rig * ZETA_PER_CS:.4f}, lets it swing with an
-  amplitude time constant of {TAU_TIMES_CS / cs_rig:.0f} s. So plausible rig damping explains a factor of
-  {decay_factor[0]:.1f}–{decay_factor[1]:.1f} in the decay time constant, not the paper's 6 s or 16 s.
-- **It cannot explain the ordering.** Swing damping acts on the plant whatever the law: across the
-  sweep, {spread_text}; never
-  the 2.7× between the paper's SMC (16 s) and proposed ASMC (6 s).
-- **Sensors hurt, mostly through the force.** The swing decay does not change (decay time constant
-  {range_text(tau_sensors)} s with the sensors alone), but the SMC's RMS force rises from
-  {smc_rms[0]:.1f}, {smc_rms[1]:.1f} N (exact measurement) to {smc_rms[2]:.1f}, {smc_rms[3]:.1f} N (the limit is
-  {limit_n:g} N) and the chattering index by {per_law(chatter_ratio)}. One sensor group at a time (SMC, RMS u
-  x, y): trolley encoders {group_rms["sensors-trolley"]}, angle encoders {group_rms["sensors-angles"]},
-  IMU roll/pitch noise {group_rms["sensors-ship"]} N. The IMU term is the largest: the controllers map
-  the inertial target into the crane frame through the measured attitude
-  (y_d = (Y_d + h sinφ)/cosφ, docs/design.md#reference), so n_φ = {n_phi:g} rad moves y_d by h n_φ ≈
-  {H * n_phi * 1000:.2f} mm (h = {H:g} m), which
-  λ1 = ({GAINS["lambda1"][0]:g}, {GAINS["lambda1"][1]:g}) 1/s puts into σ and the SMC's K/Φ = ({GAINS["k_smc_N"][0] / GAINS["boundary_layer"][0]:g}, {GAINS["k_smc_N"][1] / GAINS["boundary_layer"][1]:g}) into the force. A rig that
-  filters its attitude, or maps the target with the platform's commanded attitude, avoids it.
-- **Actuator dynamics break the paper's ASMCs.** {"; ".join(failures)}. Their switching gain
-  K = K* + β(e^‖σ‖ − 1) (max {max_k:.1e} N) makes them bang-bang ±{limit_n:g} N from one sample to the
-  next; a drive that cannot reverse within a few samples lets the swing run away{
-      ", and on the rigid harsh plant one sample of delay already does" if rigid_delay_fails else ""}.
-  A rig running these gains as printed needs a drive that slews {slowest_ok}.
-- **A surface designed for the swing survives the rig.** With `retuned` all three laws still bring
-  the swing below 0.02 rad within {fmt(retuned[0])}–{fmt(retuned[1])} s on rig-harsh ({retuned_fastest}
-  fastest); the rig raises their chattering by {per_law(retuned_chatter)}.
-
-Limits: the rig values are assumptions (each one a single `--set` away from a measured value, e.g.
-`--set /plant/swing_damping_Nmsprad=0.01`); the friction is a smoothed Coulomb + viscous law (no
-stiction, no Stribeck curve); the ship angles' rates reach the controllers exactly; one noise seed.
-"""
-    with open(args.out_file, "w") as f:
-        f.write(text)
-    print(f"wrote {args.out_file}")
+    return TEMPLATES.fill(
+        "document",
+        gains_name=rig_gains,
+        limit_n=f"{limit_n:g}",
+        k_star_min=f"{v.gain('rig', '/k_star_min_N'):g}",
+        duration=f"{v.scenario('rigid', '/simulation/duration_s'):g}",
+        rate_khz=f"{1e-3 / v.scenario('rigid', '/simulation/sample_period_s'):g}",
+        integrator=(("CVODE " + integrator.capitalize() if integrator in ("adams", "bdf")
+                     else f"`{integrator}`") + " rtol " + tolerance_text(
+                         v.scenario("rigid", "/simulation/integrator/relative_tolerance"))),
+        w0_start=f"{windows['w0.start_s']:g}",
+        w0_end=f"{windows['w0.end_s']:g}",
+        impact=f"{windows['w1.start_s']:g}",
+        viscous=str(rig("/plant/trolley_viscous_friction_Nspm")),
+        coulomb=str(coulomb),
+        coulomb_pct=f"{100 * coulomb / (rig('/plant/trolley_mass_kg') * g):.0f}",
+        smoothing_mmps=f"{rig('/plant/coulomb_smoothing_mps') * 1000:g}",
+        cs_rig=str(rig("/plant/swing_damping_Nmsprad")),
+        zeta_rig=f"{cs_rig * zeta_per_cs:.4f}",
+        payload=f"{m_p:g}",
+        rope=f"{rope:g}",
+        tau_free_rig=f"{tau_times_cs / cs_rig:.0f}",
+        trolley_count_um=f"{rig('/sensors/quantization/x_m') * 1e6:g}",
+        trolley_jitter_um=f"{rig('/sensors/noise_std/x_m') * 1e6:g}",
+        counts_per_turn=f"{2 * math.pi / rig('/sensors/quantization/delta_rad'):.0f}",
+        angle_count=f"{rig('/sensors/quantization/delta_rad'):g}",
+        angle_jitter=f"{rig('/sensors/noise_std/delta_rad'):g}",
+        imu_noise=f"{n_phi:g}",
+        filter_hz=f"{rig('/sensors/velocity_filter_hz'):g}",
+        actuator=actuator,
+        table_effects=table(v, [("harsh (rigid)", "rigid"), ("rig-harsh (all)", "rig"),
+                                ("friction only", "friction-only"),
+                                ("swing damping only", "damping-only"),
+                                ("sensors only", "sensors-only"),
+                                ("trolley encoders only", "sensors-trolley"),
+                                ("angle encoders only", "sensors-angles"),
+                                ("IMU noise only", "sensors-ship")]),
+        zeta_per_cs=f"{zeta_per_cs:.3f}",
+        table_damping=table(v, [(f"c_s = {cs:g}", name) for cs, name in sweep[1:]]),
+        table_actuator=table(v, [(f"harsh (rigid) + {samples(delay['rigid-delay-1'], False)} delay",
+                                  "rigid-delay-1"),
+                                 (f"rig-harsh + {samples(delay['rig-delay-1'], False)} delay",
+                                  "rig-delay-1")] +
+                             [(f"rig-harsh + {rate_label(r)} slew limit", name)
+                              for r, name in rates]),
+        table_retuned=table(v, [("harsh (rigid), retuned", "rigid-retuned"),
+                                ("rig-harsh, retuned", "rig-retuned")]),
+        rig_runs=("All three laws run." if not rig_failed else
+                  f"{' and '.join(rig_failed)} fail{'s' if len(rig_failed) == 1 else ''}."),
+        rank_t10=ranking(v, "rig", "w0.t_red_10pct_s"),
+        rank_tau=ranking(v, "rig", "w0.decay_time_constant_s"),
+        rank_impact=ranking(v, "rig", "w1.t_red_0.02rad_s"),
+        first_window=first_window,
+        t10_spread_pct=f"{100 * (t10_rig[1] / t10_rig[0] - 1):.0f}",
+        proposed_note=proposed_note,
+        paper_proposed_s=f"{paper_fast:g}",
+        paper_smc_s=f"{paper_slow:g}",
+        paper_order=paper_order,
+        tau_rigid=range_text(tau_rigid),
+        tau_rig=range_text(tau_rig),
+        factor=f"{tau_rigid[0] / tau_rig[1]:.1f}–{tau_rigid[1] / tau_rig[0]:.1f}",
+        damping_share=damping_share,
+        tau_damping=range_text(tau_damping),
+        damping_same=(", the same for all three laws"
+                      if fmt(tau_damping[0]) == fmt(tau_damping[1]) else ""),
+        tau_friction=range_text(tau_friction),
+        tau_sensors=range_text(tau_sensors),
+        s0=f"{s0:.3f}",
+        s0_ratio=f"{s0 / 0.02:.1f}",
+        n_tau=f"{math.log(s0 / 0.02):.2f}",
+        tau_for_proposed=f"{tau_for_fast:.1f}",
+        tau_for_smc=f"{tau_for_slow:.1f}",
+        speedup_proposed=f"{tau_rigid[0] / tau_for_fast:.0f}",
+        speedup_smc=f"{tau_rigid[0] / tau_for_slow:.0f}",
+        need_fast_proposed=cs_text(need_fast["proposed-asmc"]),
+        need_fast_smc=cs_text(need_fast["ngo-hong-smc"]),
+        need_slow_proposed=cs_text(need_slow["proposed-asmc"]),
+        need_slow_smc=cs_text(need_slow["ngo-hong-smc"]),
+        spread_text=spread_text,
+        spread_verdict="never" if not spreads or max(spreads) < paper_ratio else "reaching",
+        paper_ratio=f"{paper_ratio:.1f}",
+        smc_rms_exact=pair(smc_rms[:2], 1),
+        smc_rms_noisy=pair(smc_rms[2:], 1),
+        chatter_ratios=per_law(chatter_ratio),
+        rms_trolley=group_rms["sensors-trolley"],
+        rms_angles=group_rms["sensors-angles"],
+        rms_ship=group_rms["sensors-ship"],
+        n_phi=f"{n_phi:g}",
+        y_shift_mm=f"{height * n_phi * 1000:.2f}",
+        h=f"{height:g}",
+        lambda1=", ".join(f"{x:g}" for x in v.gain("rig", "/lambda1")),
+        k_over_phi=", ".join(f"{k / phi:g}" for k, phi in zip(v.gain("rig", "/k_smc_N"),
+                                                            v.gain("rig", "/boundary_layer"))),
+        failures="; ".join(failures),
+        max_k=f"{max_k:.1e}",
+        rigid_delay_note=(f", and on the rigid harsh plant {samples(delay['rigid-delay-1'])} of delay "
+                          "already does" if rigid_delay_fails else ""),
+        slowest_ok=slowest_ok,
+        retuned_name=v.resolved("rig-retuned")["scenario"]["gains"],
+        retuned_range=f"{fmt(retuned[0])}–{fmt(retuned[1])}",
+        retuned_fastest=retuned_fastest,
+        retuned_chatter=per_law(retuned_chatter))
 
 
 if __name__ == "__main__":
-    main()
+    sys.exit(main())
