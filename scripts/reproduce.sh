@@ -2,7 +2,9 @@
 # The paper reproduction: runs the shipped matrix (5 scenarios x 3 controllers, 100 s) for each
 # gain set (paper, paper-saturated, retuned), full-rate traces of `harsh` for the figures, the
 # sliding-dynamics analysis, the rig effects on rig-harsh (scripts/rig_effects.sh), then regenerates
-# results/figures/*.png, results/RIG_EFFECTS.md and results/REPORT.md.
+# results/figures/*.png, results/RIG_EFFECTS.md and results/REPORT.md with the scripts in tools/
+# (they read the outputs through python/cranebench_results and ask the binary for the resolved
+# scenarios).
 # Usage: scripts/reproduce.sh [BUILD_DIR=build] [OUT_DIR=out]
 set -euo pipefail
 cd "$(dirname "$0")/.."
@@ -26,7 +28,7 @@ for gains in paper retuned; do
 done
 echo "== rig effects (results/RIG_EFFECTS.md)"
 bash scripts/rig_effects.sh "$build" "$out/rig-effects"
-"$py" tools/make_report.py --out results/REPORT.md --rig results/RIG_EFFECTS.md \
+"$py" tools/make_report.py --cranebench "$bin" --out results/REPORT.md --rig results/RIG_EFFECTS.md \
   --metrics paper="$out/paper/metrics.json" \
   --metrics paper-saturated="$out/paper-saturated/metrics.json" \
   --metrics retuned="$out/retuned/metrics.json" \
