@@ -1,6 +1,7 @@
 # The JSON Schemas of scenarios and gain sets (scenarios/*.schema.json) against the loader, with
-# Debian's python3-jsonschema (Draft 2020-12): shipped files, the corpus in corpus/, cases generated
-# from the schemas and the key tables of scenarios/README.md (check_schemas.py explains each).
+# Debian's python3-jsonschema (Draft 2020-12): shipped files (as written and as resolved by the
+# binary), the corpus in corpus/, cases generated from the schemas and the key tables of
+# scenarios/README.md (check_schemas.py explains each).
 add_test(NAME schema_agrees_with_loader
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/check_schemas.py
                  --binary $<TARGET_FILE:cranebench> --source-dir ${PROJECT_SOURCE_DIR})

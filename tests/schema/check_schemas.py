@@ -8,7 +8,10 @@ Run with Debian's /usr/bin/python3 (python3-jsonschema >= 4.10, Draft 2020-12). 
      additionalProperties false and every number carries its [unit];
   2. every shipped file is valid under its schema and accepted by `cranebench validate`:
      scenarios/*.json and scenarios/examples/*.json (scenario), scenarios/gains/*.json (gain set),
-     as written (the binary cannot print a resolved document);
+     as written; and as the loader resolves it (`cranebench validate FILE... --print-resolved`:
+     extends applied, no `extends` left): a scenario's resolved document under the scenario schema
+     and its resolved gain set (gain_overrides applied) under the gain-set schema, a gain set's
+     resolved document under the gain-set schema;
   3. the corpus tests/schema/corpus: the schema's verdict equals the loader's (`cranebench validate
      FILE`: exit 0 accepted, exit 2 refused) for every file in accepted/ and refused/; a refused
      file's two errors point at the same place (one pointer is the other or below it); files in
@@ -213,6 +216,19 @@ class Loader:
                                % (path, r.returncode, r.stdout, r.stderr))
         return r.returncode == 0, (r.stderr if r.returncode else r.stdout).strip()
 
+    def resolved(self, paths):
+        """The documents `cranebench validate PATH... --print-resolved` prints, one per path."""
+        r = subprocess.run([self.binary, "validate", *paths, "--print-resolved"],
+                           capture_output=True, text=True, timeout=300)
+        if r.returncode != 0:
+            raise RuntimeError("cranebench validate --print-resolved exited %d: %s"
+                               % (r.returncode, r.stderr))
+        docs = [json.loads(line) for line in r.stdout.splitlines() if line.strip()]
+        if len(docs) != len(paths):
+            raise RuntimeError("cranebench validate --print-resolved printed %d documents for %d "
+                               "files" % (len(docs), len(paths)))
+        return docs
+
     def write(self, kind, document, name):
         """Writes a generated document where validate reads it as `kind`; returns the path."""
         self.count += 1
@@ -334,7 +350,35 @@ def check_shipped(report, schemas, loader, source_dir):
     compare_all(report, [(os.path.relpath(path, source_dir) + " (shipped, as written)",
                           kind_of(path), read_text(path), path, "accepted") for path in files],
                 loader, schemas)
+    check_resolved(report, schemas, loader, files, source_dir)
     return len(files)
+
+
+def check_resolved(report, schemas, loader, files, source_dir):
+    """Each shipped file as the loader resolves it: the resolved scenario (no `extends` left)
+    under the scenario schema and its resolved gain set under the gain-set schema; a gain set's
+    resolved document under the gain-set schema."""
+    for path, doc in zip(files, loader.resolved(files)):
+        name = os.path.relpath(path, source_dir) + " (shipped, resolved)"
+        kind = kind_of(path)
+        if not report.check(doc.get("file") == path and doc.get("kind") == kind,
+                            "%s: validate --print-resolved printed file %r, kind %r; expected %r, "
+                            "%r" % (name, doc.get("file"), doc.get("kind"), path, kind)):
+            continue
+        parts = ([("scenario", "scenario", doc.get("scenario"))] if kind == "scenario" else [])
+        parts.append(("gain-set", "gains", doc.get("gains")))
+        for part_kind, member, instance in parts:
+            where = "%s: member %r" % (name, member)
+            if not report.check(isinstance(instance, dict), "%s is not an object" % where):
+                continue
+            report.check("extends" not in instance,
+                         "%s still has an 'extends' member: not resolved" % where)
+            accepted, error = schemas.verdict(part_kind, json.dumps(instance))
+            report.check(accepted, "%s: the resolved document is refused by %s at %s\n"
+                         "    resolved: %s" % (where, SCHEMAS[part_kind], error,
+                                               json.dumps(instance)[:2000]))
+            if report.verbose:
+                print(("ok:   " if accepted else "FAIL: ") + where + " under " + SCHEMAS[part_kind])
 
 
 def check_corpus(report, schemas, loader, corpus_dir, source_dir):
@@ -617,7 +661,8 @@ def main():
     check_readme(report, schemas, os.path.join(scenario_dir, "README.md"))
     for message in report.failures:
         print("FAIL: " + message)
-    print("schemas checked with jsonschema %s (Draft 2020-12): %d shipped files (as written), "
+    print("schemas checked with jsonschema %s (Draft 2020-12): %d shipped files (as written and "
+          "resolved), "
           "corpus %d accepted, %d refused, %d loader-only, %d generated cases"
           % (importlib.metadata.version("jsonschema"), shipped,
              counts["accepted"], counts["refused"], counts["loader-only"], generated))
