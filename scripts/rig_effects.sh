@@ -6,10 +6,16 @@
 # Each variant's folder OUT/NAME holds its metrics.json and resolved.json (`cranebench validate
 # --print-resolved` with the run's own --set arguments): the report's only inputs.
 # Usage: scripts/rig_effects.sh [BUILD_DIR=build] [OUT_DIR=out/rig-effects]
+#                               [REPORT=results/RIG_EFFECTS.md] [--set /pointer=value ...]
+# The --set arguments after REPORT apply to every variant (tests/tools/test_reports.sh runs short
+# variants on the fast path this way); paths are relative to the repository root.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 build="${1:-build}"
 out="${2:-out/rig-effects}"
+report="${3:-results/RIG_EFFECTS.md}"
+shift $(( $# < 3 ? $# : 3 ))
+every=("$@")
 bin="$build/cli/cranebench"
 mkdir -p "$out"
 
@@ -20,10 +26,11 @@ run() {  # NAME SCENARIO [--set /pointer=value ...]
   mkdir -p "$out/$name"
   # The scenario and gain set as this run sees them (extends and the --set applied), for the
   # report: it reads every value it quotes from here, never from the files themselves.
-  "$bin" validate "$scenario" --print-resolved "$@" > "$out/$name/resolved.json"
+  "$bin" validate "$scenario" --print-resolved "$@" ${every[@]+"${every[@]}"} \
+    > "$out/$name/resolved.json"
   # Exit code 1 (a run failed) is data here, not an error.
-  "$bin" run "$scenario" --trace-every 0 --out "$out/$name" --quiet "$@" > "$out/$name.txt" ||
-    [ $? -eq 1 ]
+  "$bin" run "$scenario" --trace-every 0 --out "$out/$name" --quiet "$@" \
+    ${every[@]+"${every[@]}"} > "$out/$name.txt" || [ $? -eq 1 ]
 }
 
 no_friction=(--set /plant/trolley_viscous_friction_Nspm=0 --set /plant/trolley_coulomb_friction_N=0)
@@ -50,4 +57,4 @@ done
 run rig-retuned scenarios/rig-harsh.json --set /gains=retuned
 run rigid-retuned scenarios/harsh.json --set /gains=retuned
 
-/usr/bin/python3 tools/rig_effects_report.py "$out" --out-file results/RIG_EFFECTS.md
+/usr/bin/python3 tools/rig_effects_report.py "$out" --out-file "$report"

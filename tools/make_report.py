@@ -4,13 +4,13 @@
     /usr/bin/python3 tools/make_report.py --cranebench build/cli/cranebench --out results/REPORT.md \
         --metrics paper=out/paper/metrics.json --metrics paper-saturated=... --metrics retuned=... \
         --analysis paper=out/analysis-paper.json --analysis retuned=out/analysis-retuned.json \
-        [--rig results/RIG_EFFECTS.md]
+        [--rig results/RIG_EFFECTS.md] [--set /pointer=value ...]
 
 scripts/reproduce.sh runs everything that feeds it. Every number in the report comes from those
 files: the metrics (read through python/cranebench_results), the `cranebench analyze --json`
 outputs, and the scenarios and gain sets of the runs as the binary resolves them (`cranebench
-validate SCENARIO... --set /gains=GAINS --print-resolved`; a key they leave out takes the schema's
-default, tools/reportlib.py). The statements about the paper's claims are computed from the metrics
+validate SCENARIO... --set /gains=GAINS [--set ...] --print-resolved`, with the --set arguments the
+runs were made with; a key they leave out takes the schema's default, tools/reportlib.py). The statements about the paper's claims are computed from the metrics
 (claims()); the paper's own figures are reportlib.PAPER_SUPPRESSION_S. The fixed text is
 tools/templates/report.md.in.
 """
@@ -79,7 +79,7 @@ class Inputs:
     """The metrics per gain set ({(scenario, controller): record}), the analyses per gain set and
     the resolved scenarios and gain sets (per gain set: {scenario: doc}, gains doc)."""
 
-    def __init__(self, cranebench, metrics, analyses):
+    def __init__(self, cranebench, metrics, analyses, sets=()):
         self.runs, self.version = {}, "?"
         for name, path in metrics:
             table = read_metrics(path)
@@ -96,7 +96,8 @@ class Inputs:
                                if any(s == sc for runs in self.runs.values() for sc, _ in runs)]
         self.scenarios, self.gains = {}, {}
         for gains in self.runs:
-            docs = reportlib.resolve(cranebench, self.scenario_names, [f"/gains={gains}"])
+            docs = reportlib.resolve(cranebench, self.scenario_names,
+                                     [f"/gains={gains}", *sets])
             self.scenarios[gains] = {d["name"]: d["scenario"] for d in docs}
             self.gains[gains] = docs[0]["gains"]
 
@@ -511,6 +512,9 @@ def main():
     ap.add_argument("--analysis", action="append", default=[], help="GAINS=analysis.json")
     ap.add_argument("--rig", help="results/RIG_EFFECTS.md from scripts/rig_effects.sh, included "
                     "as the section 'Rig effects'")
+    ap.add_argument("--set", action="append", default=[], dest="sets", metavar="/POINTER=VALUE",
+                    help="a --set the runs were made with (repeatable): the scenarios are "
+                    "resolved with it")
     args = ap.parse_args()
     try:
         text = report(args)
@@ -543,7 +547,7 @@ def report(args):
         if not rig_text.startswith("## "):
             raise ReportError(f"{args.rig}: expected a level-2 heading on its first line")
     inputs = Inputs(args.cranebench, pairs(args.metrics, "--metrics"),
-                    pairs(args.analysis, "--analysis"))
+                    pairs(args.analysis, "--analysis"), args.sets)
     if not inputs.runs:
         raise ReportError("no --metrics given")
     durations = {inputs.scenario(s, "/simulation/duration_s") for s in inputs.scenario_names}

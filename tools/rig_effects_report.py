@@ -73,6 +73,19 @@ def fmt(v, digits=1, none="never"):
     return none if v is None else f"{v:.{digits}f}"
 
 
+def num(v, spec):
+    """format(v, spec), or n/a for a value a run did not give (failed, or too short)."""
+    return "n/a" if v is None else format(v, spec)
+
+
+def ratio(a, b):
+    return None if a is None or b is None or b == 0 else a / b
+
+
+def add(*values):
+    return None if None in values else sum(values)
+
+
 def table(variants, rows):
     lines = [TEMPLATES.fill("table_header")]
     for label, name in rows:
@@ -179,8 +192,8 @@ def report(v):
     s0 = math.hypot(v.scenario("rigid", "/initial/delta_rad"),
                     v.scenario("rigid", "/initial/theta_rad"))
     # Envelope e^{-t/τ} from s0 to 0.02 rad: t = τ ln(s0 / 0.02).
-    tau_for_fast = paper_fast / math.log(s0 / 0.02)
-    tau_for_slow = paper_slow / math.log(s0 / 0.02)
+    tau_for_fast = ratio(paper_fast, math.log(s0 / 0.02))
+    tau_for_slow = ratio(paper_slow, math.log(s0 / 0.02))
 
     tau_rigid = span(v, "rigid", "w0.decay_time_constant_s")
     tau_rig = span(v, "rig", "w0.decay_time_constant_s")
@@ -194,19 +207,20 @@ def report(v):
                for key in ("rms_ux_N", "rms_uy_N")]
 
     def chattering(name, law):
-        return (v.metric(name, law, "chattering_ux_N_per_s") +
-                v.metric(name, law, "chattering_uy_N_per_s"))
+        return add(v.metric(name, law, "chattering_ux_N_per_s"),
+                   v.metric(name, law, "chattering_uy_N_per_s"))
 
-    chatter_ratio = [chattering("sensors-only", law) / chattering("rigid", law) for law in LAWS]
+    chatter_ratio = [ratio(chattering("sensors-only", law), chattering("rigid", law))
+                     for law in LAWS]
     n_phi = float(rig("/sensors/ship_noise_std_rad"))
     group_rms = {}
     for name in ("sensors-trolley", "sensors-angles", "sensors-ship"):
-        group_rms[name] = (f"{v.metric(name, 'ngo-hong-smc', 'rms_ux_N'):.1f}, "
-                           f"{v.metric(name, 'ngo-hong-smc', 'rms_uy_N'):.1f}")
+        group_rms[name] = (f"{num(v.metric(name, 'ngo-hong-smc', 'rms_ux_N'), '.1f')}, "
+                           f"{num(v.metric(name, 'ngo-hong-smc', 'rms_uy_N'), '.1f')}")
     retuned = span(v, "rig-retuned", "w0.t_red_0.02rad_s")
     retuned_fastest = min(LAWS, key=lambda law: v.metric("rig-retuned", law,
                                                          "w0.t_red_0.02rad_s") or math.inf)
-    retuned_chatter = [chattering("rig-retuned", law) / chattering("rigid-retuned", law)
+    retuned_chatter = [ratio(chattering("rig-retuned", law), chattering("rigid-retuned", law))
                        for law in LAWS]
     max_k = v.metric("rig", "proposed-asmc", "max_k_N")
     ok_rates = [r for r, name in rates
@@ -229,7 +243,8 @@ def report(v):
     first_window = ("none of them" if all(v.metric("rig", law, "w0.t_red_0.02rad_s") is None
                                           for law in LAWS)
                     else ranking(v, "rig", "w0.t_red_0.02rad_s") + " s")
-    proposed_note = (", and the proposed ASMC is the slowest"
+    proposed_note = ("" if None in t10.values() else
+                     ", and the proposed ASMC is the slowest"
                      if t10["proposed-asmc"] == max(t10.values()) else
                      ", and the proposed ASMC is not the fastest"
                      if t10["proposed-asmc"] != min(t10.values()) else "")
@@ -254,19 +269,26 @@ def report(v):
         spread_text += " (not counted: " + "; ".join(partial) + ")"
     paper_ratio = paper_slow / paper_fast
     # The share of the rig's shortening of τ that the swing damping alone gives, per law.
-    shares = [(v.metric("rigid", law, "w0.decay_time_constant_s") -
-               v.metric("damping-only", law, "w0.decay_time_constant_s")) /
-              (v.metric("rigid", law, "w0.decay_time_constant_s") -
-               v.metric("rig", law, "w0.decay_time_constant_s")) for law in LAWS]
-    damping_share = ("Almost all of it" if min(shares) >= 0.9 else
-                     f"{100 * min(shares):.0f}–{100 * max(shares):.0f} % of it")
+    shares = []
+    for law in LAWS:
+        tau = {name: v.metric(name, law, "w0.decay_time_constant_s")
+               for name in ("rigid", "damping-only", "rig")}
+        if None not in tau.values():
+            shares.append(ratio(tau["rigid"] - tau["damping-only"], tau["rigid"] - tau["rig"]))
+    shares = [x for x in shares if x is not None]
+    damping_share = ("Part of it" if not shares else "Almost all of it" if min(shares) >= 0.9
+                     else f"{100 * min(shares):.0f}–{100 * max(shares):.0f} % of it")
 
     def range_text(lo_hi):
         lo, hi = lo_hi
         return fmt(lo) if fmt(lo) == fmt(hi) else f"{fmt(lo)}–{fmt(hi)}"
 
     def per_law(values):
-        return ", ".join(f"{x:.{0 if x >= 100 else 1}f}× ({short})" for short, x in zip(SHORT, values))
+        return ", ".join(("n/a" if x is None else f"{x:.{0 if x >= 100 else 1}f}×") + f" ({short})"
+                         for short, x in zip(SHORT, values))
+
+    def factor_text(a, b):
+        return "n/a" if None in (a, b) else f"{a[0] / b[1]:.1f}–{a[1] / b[0]:.1f}"
 
     def cs_text(bracket):
         if bracket is None:
@@ -276,7 +298,8 @@ def report(v):
                            f"time constant {tau_times_cs / cs:.1f} s; t_red {fmt(t_hi)} s)")
         if lo is None:
             return "c_s = " + free(hi)
-        return f"c_s between {lo:g} (t_red {fmt(t_lo)} s) and " + free(hi)
+        return (f"c_s between {lo:g} (t_red {'never' if t_lo is None else fmt(t_lo) + ' s'}) "
+                "and " + free(hi))
 
     def rate_label(rate):
         return f"{rate / 1000:g} kN/s"
@@ -302,12 +325,12 @@ def report(v):
     integrator = v.scenario("rigid", "/simulation/integrator/method")
     rig_gains = v.resolved("rig")["scenario"].get("gains", SCENARIO.default("/gains"))
     # The metric windows (from t = 0 and from the impact), as the runs report them.
-    windows = next(r["metrics"] for r in v.runs("rig").values() if r["status"] == "ok")
+    windows = next(iter(v.runs("rig").values()))["metrics"]
 
     coulomb = rig("/plant/trolley_coulomb_friction_N")
 
     def pair(values, digits):
-        return ", ".join(f"{x:.{digits}f}" for x in values)
+        return ", ".join(num(x, f".{digits}f") for x in values)
 
     return TEMPLATES.fill(
         "document",
@@ -319,9 +342,9 @@ def report(v):
         integrator=(("CVODE " + integrator.capitalize() if integrator in ("adams", "bdf")
                      else f"`{integrator}`") + " rtol " + tolerance_text(
                          v.scenario("rigid", "/simulation/integrator/relative_tolerance"))),
-        w0_start=f"{windows['w0.start_s']:g}",
-        w0_end=f"{windows['w0.end_s']:g}",
-        impact=f"{windows['w1.start_s']:g}",
+        w0_start=num(windows.get("w0.start_s"), "g"),
+        w0_end=num(windows.get("w0.end_s"), "g"),
+        impact=num(windows.get("w1.start_s"), "g"),
         viscous=str(rig("/plant/trolley_viscous_friction_Nspm")),
         coulomb=str(coulomb),
         coulomb_pct=f"{100 * coulomb / (rig('/plant/trolley_mass_kg') * g):.0f}",
@@ -362,14 +385,16 @@ def report(v):
         rank_tau=ranking(v, "rig", "w0.decay_time_constant_s"),
         rank_impact=ranking(v, "rig", "w1.t_red_0.02rad_s"),
         first_window=first_window,
-        t10_spread_pct=f"{100 * (t10_rig[1] / t10_rig[0] - 1):.0f}",
+        t10_spread_pct=num(None if ratio(t10_rig[1], t10_rig[0]) is None
+                           else 100 * (t10_rig[1] / t10_rig[0] - 1), ".0f"),
         proposed_note=proposed_note,
         paper_proposed_s=f"{paper_fast:g}",
         paper_smc_s=f"{paper_slow:g}",
         paper_order=paper_order,
         tau_rigid=range_text(tau_rigid),
         tau_rig=range_text(tau_rig),
-        factor=f"{tau_rigid[0] / tau_rig[1]:.1f}–{tau_rigid[1] / tau_rig[0]:.1f}",
+        factor=factor_text(tau_rigid if None not in tau_rigid else None,
+                           tau_rig if None not in tau_rig else None),
         damping_share=damping_share,
         tau_damping=range_text(tau_damping),
         damping_same=(", the same for all three laws"
@@ -379,10 +404,10 @@ def report(v):
         s0=f"{s0:.3f}",
         s0_ratio=f"{s0 / 0.02:.1f}",
         n_tau=f"{math.log(s0 / 0.02):.2f}",
-        tau_for_proposed=f"{tau_for_fast:.1f}",
-        tau_for_smc=f"{tau_for_slow:.1f}",
-        speedup_proposed=f"{tau_rigid[0] / tau_for_fast:.0f}",
-        speedup_smc=f"{tau_rigid[0] / tau_for_slow:.0f}",
+        tau_for_proposed=num(tau_for_fast, ".1f"),
+        tau_for_smc=num(tau_for_slow, ".1f"),
+        speedup_proposed=num(ratio(tau_rigid[0], tau_for_fast), ".0f"),
+        speedup_smc=num(ratio(tau_rigid[0], tau_for_slow), ".0f"),
         need_fast_proposed=cs_text(need_fast["proposed-asmc"]),
         need_fast_smc=cs_text(need_fast["ngo-hong-smc"]),
         need_slow_proposed=cs_text(need_slow["proposed-asmc"]),
@@ -403,7 +428,7 @@ def report(v):
         k_over_phi=", ".join(f"{k / phi:g}" for k, phi in zip(v.gain("rig", "/k_smc_N"),
                                                             v.gain("rig", "/boundary_layer"))),
         failures="; ".join(failures),
-        max_k=f"{max_k:.1e}",
+        max_k=num(max_k, ".1e"),
         rigid_delay_note=(f", and on the rigid harsh plant {samples(delay['rigid-delay-1'])} of delay "
                           "already does" if rigid_delay_fails else ""),
         slowest_ok=slowest_ok,
