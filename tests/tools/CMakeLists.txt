@@ -1,6 +1,16 @@
-# Script test of the figure tool (tools/plot_figures.py) on short traces from the real binary.
-# Skips (77) when Debian's /usr/bin/python3 lacks python3-matplotlib / python3-h5py.
-add_test(NAME plot_figures_short_trace
+# Script tests of the tools in tools/ on short outputs of the real binary. Both skip (77) when
+# Debian's /usr/bin/python3 lacks the packages they need (python3-matplotlib, python3-h5py,
+# python3-numpy).
+# The figure tool (tools/plot_figures.py).
+add_test(NAME tools_plot_figures_short_trace
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_figures.sh $<TARGET_FILE:cranebench>
                  ${PROJECT_SOURCE_DIR})
-set_tests_properties(plot_figures_short_trace PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300)
+set_tests_properties(tools_plot_figures_short_trace PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+# The report generators: scripts/rig_effects.sh -> tools/rig_effects_report.py, and
+# tools/make_report.py, on 20 s runs on the fast path.
+add_test(NAME tools_reports
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_reports.sh $<TARGET_FILE:cranebench>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_reports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
