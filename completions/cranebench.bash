@@ -19,7 +19,7 @@ _cranebench_options() {
     list) echo "-h --help" ;;
     sweep) echo "-h --help -j --jobs -o --out --shard --trace-every -q --quiet" ;;
     merge) echo "-h --help -o --out --allow-incomplete" ;;
-    check) echo "-h --help --baseline --update --description --command" ;;
+    check) echo "-h --help --baseline --update --description --command --allow-extra --allow-missing" ;;
     analyze) echo "-h --help --gains --rope-length --place --write-gains --json" ;;
   esac
 }
