@@ -42,6 +42,20 @@ int main(int argc, char** argv) {
       AddRunCommand(app),      AddSweepCommand(app), AddMergeCommand(app),  AddCheckCommand(app),
       AddValidateCommand(app), AddListCommand(app),  AddAnalyzeCommand(app)};
 
+  // CLI11 would say "A subcommand is required" for a mistyped one.
+  if (argc > 1 && argv[1][0] != '-') {
+    std::string names;
+    bool known = false;
+    for (const Command& command : commands) {
+      names += (names.empty() ? "" : ", ") + command.app->get_name();
+      known = known || command.app->get_name() == argv[1];
+    }
+    if (!known) {
+      std::cerr << "cranebench: error: unknown command '" << argv[1] << "' (commands: " << names
+                << "; see cranebench --help)\n";
+      return kExitBadInput;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

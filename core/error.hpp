@@ -28,6 +28,23 @@ class InputError : public std::runtime_error {
     out += pointer.empty() ? std::string("/") : pointer;
     out += ": ";
     out += reason;
+    return Printable(out);
+  }
+  // A message is printed as a C string: a NUL (a key "\u0000") would cut it short, and other
+  // control characters would garble the terminal. They are written as JSON escapes instead.
+  static std::string Printable(const std::string& text) {
+    std::string out;
+    for (const char c : text) {
+      const auto u = static_cast<unsigned char>(c);
+      if ((u < 0x20 && c != '\n' && c != '\t') || u == 0x7f) {
+        static const char* const kHex = "0123456789abcdef";
+        out += "\\u00";
+        out += kHex[u >> 4];
+        out += kHex[u & 0xf];
+      } else {
+        out += c;
+      }
+    }
     return out;
   }
 

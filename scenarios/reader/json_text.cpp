@@ -404,6 +404,14 @@ std::string AppendPointer(std::string_view pointer, std::size_t index) {
 }
 
 json ParseJson(std::string_view text, const std::string& file) {
+  // UTF-16 (a byte-order mark, or the NUL bytes of ASCII in UTF-16) would read as "invalid
+  // literal": say what it is.
+  const bool bom16 = text.size() >= 2 && ((text[0] == '\xff' && text[1] == '\xfe') ||
+                                          (text[0] == '\xfe' && text[1] == '\xff'));
+  if (bom16 || (text.size() >= 2 && (text[0] == '\0' || text[1] == '\0'))) {
+    throw InputError(file, "",
+                     "not UTF-8 text: the file looks like UTF-16 (save it as UTF-8 JSON)");
+  }
   json value;
   std::string pointer;
   std::string reason;

@@ -429,6 +429,11 @@ LoadOptions NamedScenarios() {
 Scenario LoadScenario(const std::filesystem::path& path,
                       const std::vector<std::string>& set_overrides) {
   JsonDocument doc = LoadJsonDocument(path, NamedScenarios());
+  // A document that is not an object is the file's fault, whatever --set would do to it.
+  if (!doc.root.is_object()) {
+    throw InputError(path.string(), "",
+                     std::string("expected an object, got ") + doc.root.type_name());
+  }
   for (const std::string& s : set_overrides) ApplySetOverride(doc, s);
 
   Scenario sc;
@@ -563,6 +568,7 @@ GainSet LoadGainSet(const Scenario& scenario, const std::string& gains) {
     request.ref_pointer = "/gains";
   } else {
     request.ref = gains;  // --gains: relative to the working directory
+    request.ref_file = "--gains";
   }
   request.overrides = &scenario.gain_overrides;
   request.override_sources = &scenario.gain_override_sources;
@@ -584,6 +590,12 @@ GainSet LoadRequestedGainSet(const GainSetRequest& request) {
     throw InputError(
         request.ref_file, request.ref_pointer,
         "unknown gain set '" + ref + "' (shipped: " + ShippedNameList(ShippedKind::kGainSet) + ")");
+  }
+  std::error_code missing;
+  if (!bare && !request.ref_file.empty() && !std::filesystem::exists(path, missing)) {
+    // Named where the reference is ("s.json:/gains", "--gains"), not as a file of its own.
+    throw InputError(request.ref_file, request.ref_pointer,
+                     "cannot open gain set '" + path.string() + "': No such file or directory");
   }
   JsonDocument doc = LoadJsonDocument(path, options);
   if (request.overrides != nullptr && !request.overrides->empty()) {
