@@ -1,8 +1,10 @@
-// Helpers shared by the end-to-end tests that read cranebench's outputs back.
+// Reading files and outputs back: the bytes of a file, the entries of a directory, a metrics
+// document without its wall times.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -23,6 +25,15 @@ inline std::string ReadText(const std::filesystem::path& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
+}
+
+// The names of the entries of a directory (not recursive).
+inline std::set<std::string> Entries(const std::filesystem::path& directory) {
+  std::set<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+    names.insert(entry.path().filename().string());
+  }
+  return names;
 }
 
 // The document without its wall-time members ("timing"), which differ between identical runs.
