@@ -1,6 +1,7 @@
 // Ship model `spectrum` (plant/ship_spectrum.hpp): the spectra integrate to m0 = Hs²/16, the
 // synthesised elevation has that variance over a long record, the shaped channels obey their
-// second-order response, the portable random mapping is fixed, and the seed alone decides the sea.
+// second-order response, the first bin follows from the seed through the portable random mapping,
+// and the seed alone decides the sea.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -133,16 +134,9 @@ TEST(WaveSpectrum, SameSeedSameSeaDifferentSeedDifferentSea) {
   EXPECT_GT(max_difference, 0.1);
 }
 
-TEST(WaveSpectrum, PortableUniformMappingOfTheStandardEngine) {
-  // [rand.predef]: the 10000th output of a default-constructed mt19937_64 is 9981545732273789042.
-  std::mt19937_64 engine;
-  engine.discard(9999);
-  const std::uint64_t raw = engine();
-  ASSERT_EQ(raw, 9981545732273789042ull);
-  EXPECT_EQ(UniformFromRaw(raw), static_cast<double>(raw >> 11) / 9007199254740992.0);
-  EXPECT_EQ(UniformFromRaw(0), 0.0);
-  EXPECT_LT(UniformFromRaw(~std::uint64_t{0}), 1.0);
-  // Hence the first bin of seed 1 is fixed on every platform: u_0, v_0 are outputs 1 and 2.
+// The portable mapping of the standard engine's output (tests/core/test_random.cpp) fixes the first
+// bin of seed 1 on every platform: u_0, v_0 are outputs 1 and 2.
+TEST(WaveSpectrum, FirstBinIsFixedByTheSeedOnEveryPlatform) {
   std::mt19937_64 seeded(1);
   const double u0 = UniformFromRaw(seeded());
   const double v0 = UniformFromRaw(seeded());

@@ -1,7 +1,8 @@
-// Sweeps (results/batch/sweep.hpp): the platform-independent random draws, the expansion of axes
-// into points, every validation path by its full message, and the output directory contract —
-// resume after deletion or cancellation writes the same bytes as an uninterrupted sweep, shards
-// merge into the unsharded outputs. Runs are 1 s long: the tests check bookkeeping, not physics.
+// Sweeps (results/batch/sweep.hpp): the expansion of axes into points (random axes drawn per point;
+// the draws themselves are tests/core/test_random.cpp's), every validation path by its full
+// message, and the output directory contract — resume after deletion or cancellation writes the
+// same bytes as an uninterrupted sweep, shards merge into the unsharded outputs. Runs are 1 s long:
+// the tests check bookkeeping, not physics.
 #include <gtest/gtest.h>
 
 #include <unistd.h>
@@ -10,6 +11,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <random>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -42,53 +44,6 @@ std::string Slurp(const fs::path& p) {
   std::stringstream ss;
   ss << in.rdbuf();
   return ss.str();
-}
-
-TEST(SweepRandomTest, TheEngineIsTheStandardOneAndUniformUsesItsTop53Bits) {
-  // [rand.predef]: the 10000th output of a default-constructed mt19937_64.
-  std::mt19937_64 reference;
-  reference.discard(9999);
-  EXPECT_EQ(reference(), 9981545732273789042ull);
-
-  std::mt19937_64 a, b;
-  for (int i = 0; i < 100; ++i) {
-    const std::uint64_t raw = a();
-    EXPECT_EQ(UniformUnit(b), static_cast<double>(raw >> 11) / 9007199254740992.0);
-  }
-}
-
-TEST(SweepRandomTest, DistributionsHaveTheirMomentsAndBounds) {
-  std::mt19937_64 rng = StreamGenerator(1, 0, 0);
-  constexpr int kN = 20000;
-  double sum = 0, sum2 = 0, log_sum = 0;
-  for (int i = 0; i < kN; ++i) {
-    const double x = DrawNormal(rng, 2.0, 0.5);
-    sum += x;
-    sum2 += x * x;
-    const double u = DrawUniform(rng, -1.0, 3.0);
-    EXPECT_GE(u, -1.0);
-    EXPECT_LT(u, 3.0);
-    const double l = DrawLogUniform(rng, 0.2, 0.5);
-    EXPECT_GE(l, 0.2);
-    EXPECT_LE(l, 0.5);
-    log_sum += std::log(l);
-  }
-  const double mean = sum / kN, var = sum2 / kN - mean * mean;
-  // 5 standard errors: σ/√n = 0.0035 for the mean, ≈ σ²·√(2/n) = 0.0025 for the variance.
-  EXPECT_NEAR(mean, 2.0, 5 * 0.5 / std::sqrt(kN));
-  EXPECT_NEAR(var, 0.25, 5 * 0.25 * std::sqrt(2.0 / kN));
-  // ln of a log-uniform draw is uniform on [ln 0.2, ln 0.5]: mean (ln 0.2 + ln 0.5)/2, sd 0.26.
-  EXPECT_NEAR(log_sum / kN, 0.5 * (std::log(0.2) + std::log(0.5)), 5 * 0.265 / std::sqrt(kN));
-}
-
-TEST(SweepRandomTest, EachPointAndAxisHasItsOwnReproducibleStream) {
-  std::mt19937_64 a = StreamGenerator(7, 3, 1), b = StreamGenerator(7, 3, 1);
-  EXPECT_EQ(a(), b());
-  EXPECT_NE(StreamGenerator(7, 3, 1)(), StreamGenerator(7, 4, 1)());
-  EXPECT_NE(StreamGenerator(7, 3, 1)(), StreamGenerator(7, 3, 0)());
-  EXPECT_NE(StreamGenerator(7, 3, 1)(), StreamGenerator(8, 3, 1)());
-  // The upper 32 bits of the seed matter too.
-  EXPECT_NE(StreamGenerator(1, 0, 0)(), StreamGenerator(1 + (1ull << 32), 0, 0)());
 }
 
 TEST(SweepStatisticsTest, PercentileInterpolatesBetweenOrderStatistics) {
