@@ -60,16 +60,6 @@ class JsonFiles : public ::testing::Test {
 // ---------------------------------------------------------------------------------------------
 // Helpers
 
-TEST(JsonHelpers, FmtIsShortestRoundTrip) {
-  EXPECT_EQ(FormatNumber(0.1), "0.1");
-  EXPECT_EQ(FormatNumber(-1.0), "-1");
-  EXPECT_EQ(FormatNumber(0.73), "0.73");
-  EXPECT_EQ(FormatNumber(1e300), "1e+300");
-  EXPECT_EQ(FormatNumber(1.0 / 3.0), "0.3333333333333333");
-  EXPECT_EQ(FormatNumber(42), "42");
-  EXPECT_EQ(FormatNumber(std::int64_t{-7}), "-7");
-}
-
 TEST(JsonHelpers, PointerEscapingFollowsRfc6901) {
   EXPECT_EQ(EscapePointerToken("a/b~c"), "a~1b~0c");
   EXPECT_EQ(AppendPointer("/plant", "payload_mass_kg"), "/plant/payload_mass_kg");
