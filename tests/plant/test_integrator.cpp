@@ -9,11 +9,16 @@
 #include "core/error.hpp"
 #include "plant/integrator.hpp"
 #include "support/disturbance_fixtures.hpp"
+#include "support/passive_plant.hpp"
 
 namespace cranebench {
 namespace {
 
-constexpr double kSample = 1e-3;
+using test_support::Energy;
+using test_support::ReferenceSettings;
+using test_support::RunPassive;
+
+constexpr double kSample = test_support::kPassiveSample_s;
 
 Vec8 InitialState(double delta, double theta, double x = 0.3, double y = 0.0) {
   Vec8 y0 = Vec8::Zero();
@@ -21,29 +26,9 @@ Vec8 InitialState(double delta, double theta, double x = 0.3, double y = 0.0) {
   return y0;
 }
 
-// Runs the passive plant (u = 0) at 1 kHz samples, calling observe(t, y) after each sample.
-template <typename Observe>
-void RunPassive(const Plant& plant, const IntegratorSettings& settings, const Vec8& y0,
-                double duration, Observe observe) {
-  PlantIntegrator integ(plant, settings, 0.0, y0);
-  const long n = std::lround(duration / kSample);
-  for (long k = 1; k <= n; ++k) {
-    const IntegrationStatus st = integ.AdvanceTo(static_cast<double>(k) * kSample, Vec2::Zero());
-    ASSERT_TRUE(st.ok) << st.reason;
-    observe(integ.time(), integ.state());
-  }
-}
-
-double Energy(const Plant& plant, double t, const Vec8& y) {
-  return ComputeEnergy(plant.params(), plant.Observe(t, y).model).total();
-}
-
 TEST(Integrator, EnergyIsConservedWithShipStillPassiveUndamped) {
   const Plant plant(CraneParameters{}, ShipMotion{}, Disturbances{});
-  IntegratorSettings tight;
-  tight.relative_tolerance = 1e-12;
-  tight.absolute_tolerance = 1e-14;
-  tight.max_order = 0;  // CVODE's own order selection: the reference grade
+  const IntegratorSettings tight = ReferenceSettings(1e-12, 1e-14);
   const Vec8 y0 = InitialState(0.5, 0.0);
   const double e0 = Energy(plant, 0.0, y0);
   // Normalise by the swing energy E0 − V(hanging), not by E0 itself: E0 is dominated by the
@@ -64,10 +49,7 @@ TEST(Integrator, EnergyCheckDetectsDissipation) {
   CraneParameters damped;
   damped.swing_damping_Nmsprad = 1e-5;
   const Plant plant(damped, ShipMotion{}, Disturbances{});
-  IntegratorSettings tight;
-  tight.relative_tolerance = 1e-12;
-  tight.absolute_tolerance = 1e-14;
-  tight.max_order = 0;  // CVODE's own order selection: the reference grade
+  const IntegratorSettings tight = ReferenceSettings(1e-12, 1e-14);
   const Vec8 y0 = InitialState(0.5, 0.0);
   const double e0 = Energy(plant, 0.0, y0);
   double e_end = e0;
@@ -77,10 +59,7 @@ TEST(Integrator, EnergyCheckDetectsDissipation) {
 
 // Period from the zero crossings of δ (linear interpolation between samples).
 double MeasuredFrequency(const Plant& plant, double delta0, double duration) {
-  IntegratorSettings tight;
-  tight.relative_tolerance = 1e-11;
-  tight.absolute_tolerance = 1e-13;
-  tight.max_order = 0;
+  const IntegratorSettings tight = ReferenceSettings(1e-11, 1e-13);
   std::vector<double> crossings;
   double prev_t = 0.0, prev_d = delta0;
   RunPassive(plant, tight, InitialState(delta0, 0.0), duration, [&](double t, const Vec8& y) {
@@ -194,8 +173,7 @@ TEST(Integrator, HalfSinePulseImpulse) {
   s.relative_tolerance = 1e-8;
   s.absolute_tolerance = 1e-10;
   s.max_order = 0;
-  RunPassive(plant, s, InitialState(0.0, 0.0), 0.2,
-             [&](double, const Vec8& y) { y_end = y; });
+  RunPassive(plant, s, InitialState(0.0, 0.0), 0.2, [&](double, const Vec8& y) { y_end = y; });
   const double impulse = MomentumX(plant, 0.2, y_end) - MomentumX(plant, 0.0, InitialState(0, 0));
   EXPECT_NEAR(impulse / (2.0 / std::numbers::pi * 6.0 * 0.1), 1.0, 1e-6);
 }
