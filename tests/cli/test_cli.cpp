@@ -4,8 +4,6 @@
 // bad-input path checked by its message on stderr and by the absence of output files.
 #include <gtest/gtest.h>
 #include <hdf5.h>
-#include <sys/wait.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <cmath>
@@ -13,7 +11,6 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <set>
 #include <sstream>
@@ -25,14 +22,19 @@
 #include "results/output/h5_writer.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "sim/run_recorder.hpp"
+#include "support/binary.hpp"
+#include "support/output_files.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test_support::CliResult;
+using test_support::Quote;
+using test_support::ReadText;
 
-const std::string kBinary = CRANEBENCH_BINARY;
 const fs::path kSource = CRANEBENCH_SOURCE_DIR;
 const std::vector<std::string> kLaws = {"proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc"};
 const std::string kKnownControllers =
@@ -43,20 +45,6 @@ std::string UnknownGainSet(const std::string& name) {
   std::string known;
   for (const std::string& n : ShippedGainSetNames()) known += (known.empty() ? "" : ", ") + n;
   return "<input>:/: unknown gain set '" + name + "' (shipped: " + known + ")";
-}
-
-// Shell-quotes one argument.
-std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
-std::string ReadText(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::stringstream buffer;
-  buffer << in.rdbuf();
-  return buffer.str();
 }
 
 std::vector<std::string> Lines(const std::string& text) {
@@ -87,11 +75,6 @@ bool HasTemporary(const fs::path& dir) {
 bool CommandAvailable(const std::string& command) {
   return std::system((command + " >/dev/null 2>&1").c_str()) == 0;
 }
-
-struct CliResult {
-  int exit_code = -1;
-  std::string out, err;
-};
 
 // ---------------------------------------------------------------------------------------------
 // Reading traces.h5 back with the C API.
@@ -211,39 +194,24 @@ class H5Reader {
 
 // ---------------------------------------------------------------------------------------------
 
-class Cli : public ::testing::Test {
+// Each test in its own scratch directory (kept when the test fails): the binary runs in work/,
+// which holds only what the test wrote and what cranebench wrote; capture/ takes its stdout and
+// stderr.
+class Cli : public test_support::ScratchTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("cranebench_cli_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(root_);
-    work_ = root_ / "work";
+  Cli() : ScratchTest(test_support::ScratchDir::Keep::kOnFailure) {
     fs::create_directories(work_);
-    fs::create_directories(root_ / "capture");
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(root_);
+    fs::create_directories(dir_ / "capture");
   }
 
   // Runs the binary in the work directory with `args` (already shell-quoted where needed).
   CliResult Run(const std::string& args) {
-    const fs::path out = root_ / "capture" / "stdout";
-    const fs::path err = root_ / "capture" / "stderr";
-    const std::string command = "cd " + Quote(work_.string()) + " && " + Quote(kBinary) + " " +
-                                args + " >" + Quote(out.string()) + " 2>" + Quote(err.string());
-    const int status = std::system(command.c_str());
-    CliResult r;
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadText(out);
-    r.err = ReadText(err);
-    return r;
+    return test_support::RunCranebench(args, dir_ / "capture", work_);
   }
 
+  // Writes work/<name>; returns `name`, the path relative to the work directory.
   std::string Write(const std::string& name, const std::string& text) {
-    const fs::path path = work_ / name;
-    fs::create_directories(path.parent_path());
-    std::ofstream(path, std::ios::binary) << text;
+    ScratchTest::Write("work/" + name, text);
     return name;
   }
 
@@ -251,7 +219,7 @@ class Cli : public ::testing::Test {
     return json::parse(ReadText(work_ / out_dir / "metrics.json"));
   }
 
-  fs::path root_, work_;
+  const fs::path work_ = dir_ / "work";
 };
 
 // The (scenario, controller, status) of each table row on stdout.
@@ -408,7 +376,7 @@ TEST_F(Cli, Hdf5LayoutReadsBack) {
   }
 
   if (CommandAvailable("command -v h5dump")) {
-    const fs::path header = root_ / "capture" / "h5dump.txt";
+    const fs::path header = dir_ / "capture" / "h5dump.txt";
     ASSERT_EQ(
         std::system(("h5dump -H " + Quote(file.string()) + " >" + Quote(header.string())).c_str()),
         0);
@@ -450,7 +418,7 @@ with h5py.File(sys.argv[1], "r") as f:
     assert f.attrs["version"] == "0.1.0"
 print("h5py ok")
 )");
-  const fs::path out = root_ / "capture" / "h5py.txt";
+  const fs::path out = dir_ / "capture" / "h5py.txt";
   const int status = std::system(("/usr/bin/python3 " + Quote((work_ / script).string()) + " " +
                                   Quote((work_ / "out" / "traces.h5").string()) + " >" +
                                   Quote(out.string()) + " 2>&1")

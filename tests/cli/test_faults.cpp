@@ -11,7 +11,6 @@
 
 #include <fcntl.h>
 #include <poll.h>
-#include <spawn.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -31,19 +30,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/binary.hpp"
 #include "support/output_files.hpp"
-
-extern char** environ;
+#include "support/scratch_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
-using cranebench::test_support::Quote;
-using cranebench::test_support::ReadText;
-using cranebench::test_support::WithoutTiming;
+namespace test_support = cranebench::test_support;
 using nlohmann::json;
-
-const std::string kBinary = CRANEBENCH_BINARY;
+using test_support::CliResult;
+using test_support::kCranebench;
+using test_support::Quote;
+using test_support::ReadText;
+using test_support::Spawn;
+using test_support::WithoutTiming;
 
 // Every regular file below `dir` (relative path -> content).
 std::map<std::string, std::string> Files(const fs::path& dir) {
@@ -87,47 +88,30 @@ void ExpectNothingPartial(const fs::path& dir) {
   }
 }
 
-struct Result {
-  int exit_code = -1;
-  std::string out, err;
-};
-
-class Faults : public ::testing::Test {
+class Faults : public test_support::ScratchTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    root_ = fs::temp_directory_path() /
-            ("cranebench_faults_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override {
-    if (!HasFailure()) fs::remove_all(root_);
+  Faults() : ScratchTest(test_support::ScratchDir::Keep::kOnFailure) {}
+
+  // `cranebench ARGS` in dir_, stdout/stderr captured in dir_/capture.
+  CliResult Run(const std::string& args) {
+    return test_support::RunCranebench(args, dir_ / "capture", dir_);
   }
 
-  // `cranebench ARGS` in root_, stdout/stderr captured.
-  Result Run(const std::string& args) {
-    const std::string command = "cd " + Quote(root_.string()) + " && " + Quote(kBinary) + " " +
-                                args + " > capture.out 2> capture.err";
-    const int status = std::system(command.c_str());
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(root_ / "capture.out"),
-            ReadText(root_ / "capture.err")};
-  }
-
-  // `cranebench ARGS` in root_ with every file it writes capped at `bytes` (SIGXFSZ ignored, so a
+  // `cranebench ARGS` in dir_ with every file it writes capped at `bytes` (SIGXFSZ ignored, so a
   // write past the cap fails with EFBIG "File too large"), in a child process.
-  Result RunWithFileSizeLimit(const std::vector<std::string>& args, rlim_t bytes) {
-    std::vector<std::string> all = {kBinary};
+  CliResult RunWithFileSizeLimit(const std::vector<std::string>& args, rlim_t bytes) {
+    std::vector<std::string> all = {kCranebench};
     all.insert(all.end(), args.begin(), args.end());
     std::vector<char*> argv;
     for (std::string& a : all) argv.push_back(a.data());
     argv.push_back(nullptr);
-    const std::string out = (root_ / "capture.out").string();
-    const std::string err = (root_ / "capture.err").string();
+    fs::create_directories(dir_ / "capture");
+    const std::string out = (dir_ / "capture" / "stdout").string();
+    const std::string err = (dir_ / "capture" / "stderr").string();
     const pid_t pid = ::fork();
     if (pid == 0) {
       // Only async-signal-safe calls between fork and exec.
-      if (::chdir(root_.c_str()) != 0) ::_exit(126);
+      if (::chdir(dir_.c_str()) != 0) ::_exit(126);
       const int o = ::open(out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       const int e = ::open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
       if (o < 0 || e < 0 || ::dup2(o, 1) < 0 || ::dup2(e, 2) < 0) ::_exit(126);
@@ -139,14 +123,14 @@ class Faults : public ::testing::Test {
     }
     int status = 0;
     EXPECT_EQ(::waitpid(pid, &status, 0), pid);
-    return {WIFEXITED(status) ? WEXITSTATUS(status) : -1, ReadText(out), ReadText(err)};
+    return {test_support::ExitCode(status), ReadText(out), ReadText(err)};
   }
 
   // Runs `script` (sh) in a private mount namespace where $T is a fresh tmpfs of `kib` KiB and
-  // $W is root_. Returns false when the machine allows no such namespace or mount (no
+  // $W is dir_. Returns false when the machine allows no such namespace or mount (no
   // CAP_SYS_ADMIN and no unprivileged user namespaces); the caller then skips.
   bool InTinyFileSystem(int kib, const std::string& script) {
-    const fs::path t = root_ / "tiny";
+    const fs::path t = dir_ / "tiny";
     fs::create_directories(t);
     const std::string probe = "unshare -m sh -c " +
                               Quote("mount -t tmpfs -o size=4k tmpfs " + Quote(t.string())) +
@@ -159,8 +143,8 @@ class Faults : public ::testing::Test {
                                      " > /dev/null 2>&1";
       if (std::system(user_probe.c_str()) != 0) return false;
     }
-    const std::string body = "set -u; T=" + Quote(t.string()) + "; W=" + Quote(root_.string()) +
-                             "; B=" + Quote(kBinary) +
+    const std::string body = "set -u; T=" + Quote(t.string()) + "; W=" + Quote(dir_.string()) +
+                             "; B=" + Quote(kCranebench) +
                              "; mount -t tmpfs -o size=" + std::to_string(kib) +
                              "k tmpfs \"$T\" || exit 99; cd \"$T\"; " + script +
                              "; mkdir -p \"$W/snapshot\"; cp -a \"$T/.\" \"$W/snapshot/\"";
@@ -168,8 +152,6 @@ class Faults : public ::testing::Test {
     EXPECT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << "script status " << status;
     return true;
   }
-
-  fs::path root_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -189,32 +171,32 @@ TEST_F(Faults, RunOnAFullFileSystemExitsTwoAndKeepsTheEarlierOutputs) {
                 "mkdir -p \"$W/before\"; cp -a out/. \"$W/before/\"; \"$B\" " +
                 kBigRun + " > \"$W/big.out\" 2> \"$W/big.err\"; echo $? > \"$W/big.rc\"");
   if (!ran) GTEST_SKIP() << "no private mount namespace with tmpfs on this machine";
-  ASSERT_EQ(ReadText(root_ / "small.rc"), "0\n") << ReadText(root_ / "small.err");
-  EXPECT_EQ(ReadText(root_ / "big.rc"), "2\n") << ReadText(root_ / "big.out");
-  const std::string err = ReadText(root_ / "big.err");
+  ASSERT_EQ(ReadText(dir_ / "small.rc"), "0\n") << ReadText(dir_ / "small.err");
+  EXPECT_EQ(ReadText(dir_ / "big.rc"), "2\n") << ReadText(dir_ / "big.out");
+  const std::string err = ReadText(dir_ / "big.err");
   EXPECT_EQ(err.rfind("cranebench: error: cannot write output file 'out/traces.h5': ", 0), 0u)
       << err;
   EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
-  const auto before = Files(root_ / "before");
+  const auto before = Files(dir_ / "before");
   EXPECT_EQ(Names(before), (std::vector<std::string>{"metrics.csv", "metrics.json", "traces.h5"}));
-  EXPECT_EQ(Files(root_ / "snapshot" / "out"), before);  // byte for byte
-  ExpectNothingPartial(root_ / "snapshot");
+  EXPECT_EQ(Files(dir_ / "snapshot" / "out"), before);  // byte for byte
+  ExpectNothingPartial(dir_ / "snapshot");
 }
 
 TEST_F(Faults, RunPastAFileSizeLimitExitsTwoAndKeepsTheEarlierOutputs) {
   ASSERT_EQ(Run(kSmallRun).exit_code, 0);
-  const auto before = Files(root_ / "out");
+  const auto before = Files(dir_ / "out");
   ASSERT_EQ(Names(before), (std::vector<std::string>{"metrics.csv", "metrics.json", "traces.h5"}));
   std::vector<std::string> args;
   std::istringstream words(kBigRun);
   for (std::string w; words >> w;) args.push_back(w);
-  const Result r = RunWithFileSizeLimit(args, 256 * 1024);
+  const CliResult r = RunWithFileSizeLimit(args, 256 * 1024);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_EQ(r.err.rfind("cranebench: error: cannot write output file 'out/traces.h5': ", 0), 0u)
       << r.err;
   EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
-  EXPECT_EQ(Files(root_ / "out"), before);
-  ExpectNothingPartial(root_);
+  EXPECT_EQ(Files(dir_ / "out"), before);
+  ExpectNothingPartial(dir_);
 }
 
 // 4 points × 1 controller of 3 s, with full-rate traces per point.
@@ -224,10 +206,10 @@ constexpr const char* kSweep = R"({
   "axes": [{"pointer": "/plant/payload_mass_kg", "values": [0.5, 1.0, 1.5, 2.0]}]})";
 
 TEST_F(Faults, SweepPastAFileSizeLimitExitsTwoAndLeavesOnlyCompletePoints) {
-  std::ofstream(root_ / "s.json") << kSweep;
+  std::ofstream(dir_ / "s.json") << kSweep;
   ASSERT_EQ(Run("sweep s.json -q --jobs 2 --out earlier").exit_code, 0);
-  const auto earlier = Files(root_ / "earlier");
-  const Result r = RunWithFileSizeLimit(
+  const auto earlier = Files(dir_ / "earlier");
+  const CliResult r = RunWithFileSizeLimit(
       {"sweep", "s.json", "-q", "--jobs", "2", "--trace-every", "1", "--out", "faulted"},
       128 * 1024);
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
@@ -235,23 +217,23 @@ TEST_F(Faults, SweepPastAFileSizeLimitExitsTwoAndLeavesOnlyCompletePoints) {
       << r.err;
   EXPECT_NE(r.err.find("/traces.h5': "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
-  EXPECT_EQ(Files(root_ / "earlier"), earlier);
-  ExpectNothingPartial(root_ / "faulted");
+  EXPECT_EQ(Files(dir_ / "earlier"), earlier);
+  ExpectNothingPartial(dir_ / "faulted");
   // A point without its traces is not finished: no point file claims it.
-  for (const auto& [name, content] : Files(root_ / "faulted")) {
+  for (const auto& [name, content] : Files(dir_ / "faulted")) {
     if (name.rfind("points/", 0) != 0) continue;
     const std::string point = fs::path(name).stem().string();
-    EXPECT_TRUE(fs::exists(root_ / "faulted" / "traces" / point / "traces.h5")) << name;
+    EXPECT_TRUE(fs::exists(dir_ / "faulted" / "traces" / point / "traces.h5")) << name;
   }
   // Without the limit, the same command resumes and completes.
-  const Result resumed = Run("sweep s.json -q --jobs 2 --trace-every 1 --out faulted");
+  const CliResult resumed = Run("sweep s.json -q --jobs 2 --trace-every 1 --out faulted");
   EXPECT_EQ(resumed.exit_code, 0) << resumed.err;
-  EXPECT_EQ(WithoutTiming(json::parse(ReadText(root_ / "faulted" / "metrics.json"))),
+  EXPECT_EQ(WithoutTiming(json::parse(ReadText(dir_ / "faulted" / "metrics.json"))),
             WithoutTiming(json::parse(earlier.at("metrics.json"))));
 }
 
 TEST_F(Faults, SweepOnAFullFileSystemExitsTwoAndKeepsTheEarlierSweep) {
-  std::ofstream(root_ / "s.json") << kSweep;
+  std::ofstream(dir_ / "s.json") << kSweep;
   const bool ran = InTinyFileSystem(
       512,
       "\"$B\" sweep \"$W/s.json\" -q --jobs 2 --out earlier > \"$W/a.out\" 2> \"$W/a.err\"; "
@@ -259,17 +241,17 @@ TEST_F(Faults, SweepOnAFullFileSystemExitsTwoAndKeepsTheEarlierSweep) {
       "\"$B\" sweep \"$W/s.json\" -q --jobs 2 --trace-every 1 --out faulted > \"$W/b.out\" "
       "2> \"$W/b.err\"; echo $? > \"$W/b.rc\"");
   if (!ran) GTEST_SKIP() << "no private mount namespace with tmpfs on this machine";
-  ASSERT_EQ(ReadText(root_ / "a.rc"), "0\n") << ReadText(root_ / "a.err");
-  EXPECT_EQ(ReadText(root_ / "b.rc"), "2\n") << ReadText(root_ / "b.out");
-  const std::string err = ReadText(root_ / "b.err");
+  ASSERT_EQ(ReadText(dir_ / "a.rc"), "0\n") << ReadText(dir_ / "a.err");
+  EXPECT_EQ(ReadText(dir_ / "b.rc"), "2\n") << ReadText(dir_ / "b.out");
+  const std::string err = ReadText(dir_ / "b.err");
   EXPECT_EQ(err.rfind("cranebench: error: cannot ", 0), 0u) << err;
   EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
-  EXPECT_EQ(Files(root_ / "snapshot" / "earlier"), Files(root_ / "before"));
-  ExpectNothingPartial(root_ / "snapshot");
+  EXPECT_EQ(Files(dir_ / "snapshot" / "earlier"), Files(dir_ / "before"));
+  ExpectNothingPartial(dir_ / "snapshot");
 }
 
 TEST_F(Faults, MergeOnAFullFileSystemExitsTwoAndLeavesNoPartialTraceFile) {
-  std::ofstream(root_ / "s.json") << kSweep;
+  std::ofstream(dir_ / "s.json") << kSweep;
   for (int k = 0; k < 2; ++k) {
     const std::string shard = std::to_string(k) + "/2";
     ASSERT_EQ(
@@ -283,16 +265,16 @@ TEST_F(Faults, MergeOnAFullFileSystemExitsTwoAndLeavesNoPartialTraceFile) {
                        "\"$B\" merge \"$W/shard0\" \"$W/shard1\" --out merged > \"$W/m.out\" 2> "
                        "\"$W/m.err\"; echo $? > \"$W/m.rc\"");
   if (!ran) GTEST_SKIP() << "no private mount namespace with tmpfs on this machine";
-  EXPECT_EQ(ReadText(root_ / "m.rc"), "2\n") << ReadText(root_ / "m.out");
-  const std::string err = ReadText(root_ / "m.err");
+  EXPECT_EQ(ReadText(dir_ / "m.rc"), "2\n") << ReadText(dir_ / "m.out");
+  const std::string err = ReadText(dir_ / "m.err");
   EXPECT_EQ(err.rfind("cranebench: error: cannot ", 0), 0u) << err;
   EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
-  ExpectNothingPartial(root_ / "snapshot");
+  ExpectNothingPartial(dir_ / "snapshot");
   // Whatever trace file made it is the shard's, byte for byte.
-  for (const auto& [name, content] : Files(root_ / "snapshot" / "merged")) {
+  for (const auto& [name, content] : Files(dir_ / "snapshot" / "merged")) {
     if (name.rfind("traces/", 0) != 0) continue;
-    const std::string from0 = ReadText(root_ / "shard0" / name);
-    const std::string from1 = ReadText(root_ / "shard1" / name);
+    const std::string from0 = ReadText(dir_ / "shard0" / name);
+    const std::string from1 = ReadText(dir_ / "shard1" / name);
     EXPECT_TRUE(content == from0 || content == from1) << name;
   }
 }
@@ -313,23 +295,6 @@ bool ReadUntil(int fd, const std::string& needle, std::string* seen,
     seen->append(buf, static_cast<std::size_t>(n));
   }
   return seen->find(needle) != std::string::npos;
-}
-
-// Spawns `args` (argv[0] the binary) with stdout and stderr opened on the given paths (a path may
-// be a terminal's). Returns the pid, or -1.
-pid_t Spawn(const std::vector<std::string>& args, const std::string& out, const std::string& err) {
-  std::vector<char*> argv;
-  for (const std::string& a : args) argv.push_back(const_cast<char*>(a.c_str()));
-  argv.push_back(nullptr);
-  posix_spawn_file_actions_t actions;
-  posix_spawn_file_actions_init(&actions);
-  posix_spawn_file_actions_addopen(&actions, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&actions, 2, err.c_str(), O_RDWR | O_CREAT | O_TRUNC | O_NOCTTY,
-                                   0644);
-  pid_t pid = -1;
-  if (posix_spawn(&pid, argv[0], &actions, nullptr, argv.data(), environ) != 0) pid = -1;
-  posix_spawn_file_actions_destroy(&actions);
-  return pid;
 }
 
 // Waits for `pid` until the deadline (which only guards a hang: then it is killed and nullopt
@@ -356,7 +321,7 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
   // 80 RHS evaluations, ~0.3 s per run), so the margin does not shrink when the defaults get
   // faster.
   const std::vector<std::string> args = {
-      kBinary,
+      kCranebench,
       "run",
       "c1-waves",
       "c2-uncertainty",
@@ -371,7 +336,7 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
       "--jobs",
       "1",
       "--out",
-      (root_ / "out").string()};
+      (dir_ / "out").string()};
   constexpr std::size_t kTotal = 8;
   // stderr on a pseudo terminal: the progress line "runs k/8" shows when run k is written.
   const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
@@ -379,7 +344,7 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
   ASSERT_EQ(::grantpt(master), 0);
   ASSERT_EQ(::unlockpt(master), 0);
   const std::string slave = ::ptsname(master);
-  const pid_t pid = Spawn(args, (root_ / "stdout").string(), slave);
+  const pid_t pid = Spawn(args, (dir_ / "stdout").string(), slave);
   ASSERT_GT(pid, 0);
 
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
@@ -396,7 +361,7 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 130) << progress;
 
-  const fs::path out = root_ / "out";
+  const fs::path out = dir_ / "out";
   const json metrics = json::parse(ReadText(out / "metrics.json"));
   const std::size_t kept = metrics.at("runs").size();
   EXPECT_GE(kept, 1u);
@@ -425,7 +390,7 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
   ExpectNothingPartial(out);
   if (std::system("command -v h5dump > /dev/null 2>&1") == 0) {
     // Exactly the kept runs' groups in the trace file.
-    const std::string listing = (root_ / "listing").string();
+    const std::string listing = (dir_ / "listing").string();
     ASSERT_EQ(
         std::system(
             ("h5dump -n " + Quote((out / "traces.h5").string()) + " > " + Quote(listing)).c_str()),
@@ -438,12 +403,12 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
     }
   }
   // The first run's metrics are those of the same run done alone.
-  const Result alone =
+  const CliResult alone =
       Run("run c1-waves --controllers ngo-hong-smc --set /simulation/duration_s=20 "
           R"(--set '/simulation/integrator={"method":"rk4","rk4_substeps":20}' )"
           "-q --trace-every 0 --out alone");
   ASSERT_EQ(alone.exit_code, 0) << alone.err;
-  EXPECT_EQ(WithoutTiming(json::parse(ReadText(root_ / "alone" / "metrics.json")))["runs"][0],
+  EXPECT_EQ(WithoutTiming(json::parse(ReadText(dir_ / "alone" / "metrics.json")))["runs"][0],
             WithoutTiming(metrics)["runs"][0]);
 }
 
@@ -452,17 +417,17 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
 // exit 130, the finished points kept and complete, the unfinished ones absent (no file, no
 // traces), and the same command completes the sweep.
 TEST_F(Faults, SigtermMidSweepKeepsFinishedPointsAndExits130) {
-  std::ofstream(root_ / "long.json") << R"({
+  std::ofstream(dir_ / "long.json") << R"({
     "base": "c1-waves", "gains": "retuned", "set": ["/simulation/duration_s=3"],
     "integrator": {"method": "rk4", "rk4_substeps": 50},
     "controllers": ["ngo-hong-smc"],
     "axes": [{"pointer": "/plant/payload_mass_kg", "linspace": [0.5, 2.0, 16]}]})";
-  const fs::path out = root_ / "out";
-  const std::vector<std::string> args = {kBinary,         "sweep", (root_ / "long.json").string(),
+  const fs::path out = dir_ / "out";
+  const std::vector<std::string> args = {kCranebench,     "sweep", (dir_ / "long.json").string(),
                                          "--jobs",        "1",     "-q",
                                          "--trace-every", "10",    "--out",
                                          out.string()};
-  const pid_t pid = Spawn(args, (root_ / "stdout").string(), (root_ / "stderr").string());
+  const pid_t pid = Spawn(args, (dir_ / "stdout").string(), (dir_ / "stderr").string());
   ASSERT_GT(pid, 0);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
   while (!fs::exists(out / "points" / "p0000.json") &&
@@ -474,9 +439,9 @@ TEST_F(Faults, SigtermMidSweepKeepsFinishedPointsAndExits130) {
   ASSERT_TRUE(waited.has_value()) << "cranebench did not stop after SIGTERM";
   const int status = *waited;
   ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
-  EXPECT_EQ(WEXITSTATUS(status), 130) << ReadText(root_ / "stderr");
-  EXPECT_NE(ReadText(root_ / "stderr").find("cranebench: interrupted: "), std::string::npos)
-      << ReadText(root_ / "stderr");
+  EXPECT_EQ(WEXITSTATUS(status), 130) << ReadText(dir_ / "stderr");
+  EXPECT_NE(ReadText(dir_ / "stderr").find("cranebench: interrupted: "), std::string::npos)
+      << ReadText(dir_ / "stderr");
   ExpectNothingPartial(out);
   std::size_t kept = 0;
   for (const auto& e : fs::directory_iterator(out / "points")) {
@@ -494,7 +459,7 @@ TEST_F(Faults, SigtermMidSweepKeepsFinishedPointsAndExits130) {
     ++trace_dirs;
   }
   EXPECT_EQ(trace_dirs, kept);
-  const Result resumed =
+  const CliResult resumed =
       Run("sweep long.json --jobs 2 -q --trace-every 10 --out " + Quote(out.string()));
   ASSERT_EQ(resumed.exit_code, 0) << resumed.err;
   EXPECT_NE(resumed.out.find("; " + std::to_string(kept) + " point"), std::string::npos)

@@ -12,13 +12,6 @@
 
 namespace cranebench::test_support {
 
-// Shell-quotes one argument.
-inline std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 // The bytes of a file ("" when it cannot be read).
 inline std::string ReadText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
