@@ -1,96 +1,38 @@
 // Atomic text output: the final name holds either the previous complete file or the new one.
 #include <gtest/gtest.h>
-#include <sys/resource.h>
-#include <sys/stat.h>
 #include <unistd.h>
 
-#include <csignal>
-#include <cstdlib>
 #include <filesystem>
-#include <fstream>
-#include <iterator>
 #include <set>
-#include <sstream>
 #include <stdexcept>
 #include <string>
 
 #include "core/error.hpp"
 #include "results/output/atomic_file.hpp"
+#include "support/errors.hpp"
+#include "support/file_size_limit.hpp"
+#include "support/output_files.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
 
 namespace fs = std::filesystem;
-
-// A fresh directory per test, removed (after restoring write permission) at the end.
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string pattern = (fs::temp_directory_path() / "cranebench-atomic-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::permissions(path_, fs::perms::owner_all, ignored);
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::set<std::string> Entries(const fs::path& directory) {
-  std::set<std::string> names;
-  for (const auto& entry : fs::directory_iterator(directory)) {
-    names.insert(entry.path().filename().string());
-  }
-  return names;
-}
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
-// Caps the size of any file this process writes; works for root too, unlike permission bits.
-// Writing past the cap fails with EFBIG once SIGXFSZ is ignored.
-class FileSizeLimit {
- public:
-  explicit FileSizeLimit(rlim_t bytes) {
-    ::getrlimit(RLIMIT_FSIZE, &saved_);
-    previous_handler_ = std::signal(SIGXFSZ, SIG_IGN);
-    rlimit limited = saved_;
-    limited.rlim_cur = bytes;
-    ok_ = ::setrlimit(RLIMIT_FSIZE, &limited) == 0;
-  }
-  ~FileSizeLimit() {
-    ::setrlimit(RLIMIT_FSIZE, &saved_);
-    std::signal(SIGXFSZ, previous_handler_);
-  }
-  bool ok() const { return ok_; }
-
- private:
-  rlimit saved_{};
-  void (*previous_handler_)(int) = nullptr;
-  bool ok_ = false;
-};
+using test_support::Entries;
+using test_support::ErrorOf;
+using test_support::FileSizeLimit;
+using test_support::ReadText;
+using test_support::ScratchDir;
 
 std::string MessageOf(const fs::path& path, std::string_view content) {
-  try {
-    WriteFileAtomically(path, content);
-  } catch (const OutputError& error) {
-    return error.what();
-  }
-  return "<no OutputError>";
+  return ErrorOf<OutputError>([&] { WriteFileAtomically(path, content); });
 }
 
 TEST(AtomicFileTest, WritesContentAndLeavesNoTemporary) {
   ScratchDir dir;
   const fs::path path = dir.path() / "metrics.json";
   WriteFileAtomically(path, "{\"ok\": true}\n");
-  EXPECT_EQ(ReadAll(path), "{\"ok\": true}\n");
+  EXPECT_EQ(ReadText(path), "{\"ok\": true}\n");
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.json"});
 }
 
@@ -99,7 +41,7 @@ TEST(AtomicFileTest, ReplacesAnEarlierFileAndWritesEmptyContent) {
   const fs::path path = dir.path() / "metrics.csv";
   WriteFileAtomically(path, "a,b\n1,2\n");
   WriteFileAtomically(path, "");
-  EXPECT_EQ(ReadAll(path), "");
+  EXPECT_EQ(ReadText(path), "");
   EXPECT_EQ(fs::file_size(path), 0u);
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.csv"});
 }
@@ -110,7 +52,7 @@ TEST(AtomicFileTest, RelativePathWritesInTheCurrentDirectory) {
   fs::current_path(dir.path());
   WriteFileAtomically("metrics.json", "{}");
   fs::current_path(previous);
-  EXPECT_EQ(ReadAll(dir.path() / "metrics.json"), "{}");
+  EXPECT_EQ(ReadText(dir.path() / "metrics.json"), "{}");
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.json"});
 }
 
@@ -140,7 +82,7 @@ TEST(AtomicFileTest, UnwritableDirectoryKeepsTheEarlierFile) {
   EXPECT_EQ(MessageOf(path, "new"),
             "cannot create output file '" + path.string() + "': Permission denied");
   fs::permissions(dir.path(), fs::perms::owner_all);
-  EXPECT_EQ(ReadAll(path), "old");
+  EXPECT_EQ(ReadText(path), "old");
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.json"});
 }
 
@@ -155,7 +97,7 @@ TEST(AtomicFileTest, WriteFailureRemovesTemporaryAndKeepsTheEarlierFile) {
     message = MessageOf(path, std::string(64 * 1024, 'x'));
   }
   EXPECT_EQ(message, "cannot write output file '" + path.string() + "': write: File too large");
-  EXPECT_EQ(ReadAll(path), "old complete file");
+  EXPECT_EQ(ReadText(path), "old complete file");
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.json"});
 }
 
@@ -169,7 +111,7 @@ TEST(AtomicFileTest, RenameFailureRemovesTemporary) {
   EXPECT_EQ(message.rfind("cannot write output file '" + path.string() + "': rename: ", 0), 0u)
       << message;
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"taken"});
-  EXPECT_EQ(ReadAll(path / "inside"), "keep");
+  EXPECT_EQ(ReadText(path / "inside"), "keep");
 }
 
 TEST(AtomicFileTest, TemporaryIsASiblingAndIsRemovedWithoutCommit) {
@@ -201,7 +143,7 @@ TEST(AtomicFileTest, TwoPendingFilesForOnePathDoNotCollide) {
   second.Write("second");
   first.Commit();
   second.Commit();  // last rename wins, both complete
-  EXPECT_EQ(ReadAll(path), "second");
+  EXPECT_EQ(ReadText(path), "second");
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"out.txt"});
 }
 
@@ -217,7 +159,7 @@ TEST(AtomicFileTest, MoveTransfersOwnershipAndCommitTwiceIsALogicError) {
   EXPECT_TRUE(moved.committed());
   EXPECT_THROW(moved.Commit(), std::logic_error);
   EXPECT_THROW(moved.Write("more"), std::logic_error);
-  EXPECT_EQ(ReadAll(path), "data");
+  EXPECT_EQ(ReadText(path), "data");
 }
 
 }  // namespace

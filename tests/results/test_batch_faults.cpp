@@ -4,8 +4,6 @@
 // whose in-flight runs would not fit the memory limit is refused before anything is written.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <atomic>
 #include <chrono>
@@ -25,6 +23,7 @@
 #include "results/output/h5_writer.hpp"
 #include "sim/run_recorder.hpp"
 #include "support/output_files.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
@@ -41,19 +40,7 @@ Scenario Shipped(const std::string& shipped, const std::string& name,
   return sc;
 }
 
-class BatchFaults : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("cranebench_batch_faults_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path dir_;
-};
+class BatchFaults : public test_support::ScratchTest {};
 
 // Three kinds of failure in one batch of six runs, each beside a run that succeeds.
 std::vector<Scenario> MixedScenarios() {

@@ -7,12 +7,9 @@
 // simulated time and the slowest takes well under a second on this machine).
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cctype>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,11 +17,14 @@
 #include "core/error.hpp"
 #include "results/batch/batch.hpp"
 #include "results/batch/sweep.hpp"
+#include "support/errors.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
 
 namespace fs = std::filesystem;
+using test_support::ErrorOf;
 
 struct Case {
   std::string name;
@@ -153,16 +153,8 @@ std::vector<Case> Cases() {
   };
 }
 
-class ExtremeValues : public ::testing::TestWithParam<Case> {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("cranebench_extreme_" + std::to_string(::getpid()) + "_" + GetParam().name);
-    fs::remove_all(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
-};
+class ExtremeValues : public test_support::ScratchTest,
+                      public ::testing::WithParamInterface<Case> {};
 
 TEST_P(ExtremeValues, RunsOrIsRefusedNamingTheField) {
   const Case& c = GetParam();
@@ -175,13 +167,10 @@ TEST_P(ExtremeValues, RunsOrIsRefusedNamingTheField) {
   settings.trace_every = c.trace_every;
   settings.write_traces_file = c.trace_every > 0;
   std::optional<BatchResult> result;
-  std::string error = "<no error>";
-  try {
+  const std::string error = ErrorOf([&] {
     const Scenario sc = LoadScenario(ShippedDataDir() / "c1-waves.json", sets);
     result = RunBatch({sc}, settings);
-  } catch (const InputError& e) {
-    error = e.what();
-  }
+  });
   if (!c.refused.empty()) {
     EXPECT_EQ(error, c.refused);
     EXPECT_FALSE(fs::exists(dir_ / "out")) << "a refused input wrote outputs";
@@ -219,31 +208,7 @@ INSTANTIATE_TEST_SUITE_P(Table, ExtremeValues, ::testing::ValuesIn(Cases()),
 
 // Files: a number that overflows a double inside a scenario file, and sweep grids beyond the
 // 1e6-point cap (a product of axes, a linspace count, a random sample count).
-class ExtremeFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() /
-           ("cranebench_extreme_files_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) {
-    std::ofstream(dir_ / name) << text;
-    return (dir_ / name).string();
-  }
-  template <typename F>
-  static std::string ErrorOf(F&& f) {
-    try {
-      f();
-    } catch (const InputError& e) {
-      return e.what();
-    }
-    return "<no error>";
-  }
-  fs::path dir_;
-};
+class ExtremeFiles : public test_support::ScratchTest {};
 
 TEST_F(ExtremeFiles, ANumberBeyondADoubleInAFileNamesItsPointer) {
   const std::string f =

@@ -1,21 +1,18 @@
 // HDF5 writer: files are read back with the plain HDF5 C API (and h5dump), never with the writer.
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <sys/resource.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
 #include <bit>
 #include <chrono>
-#include <csignal>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
-#include <iterator>
 #include <limits>
 #include <optional>
 #include <random>
@@ -27,42 +24,20 @@
 
 #include "core/error.hpp"
 #include "results/output/h5_writer.hpp"
+#include "support/errors.hpp"
+#include "support/file_size_limit.hpp"
+#include "support/output_files.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
 
 namespace fs = std::filesystem;
-
-class ScratchDir {
- public:
-  ScratchDir() {
-    std::string pattern = (fs::temp_directory_path() / "cranebench-h5-XXXXXX").string();
-    if (::mkdtemp(pattern.data()) == nullptr) throw std::runtime_error("mkdtemp failed");
-    path_ = pattern;
-  }
-  ~ScratchDir() {
-    std::error_code ignored;
-    fs::permissions(path_, fs::perms::owner_all, ignored);
-    fs::remove_all(path_, ignored);
-  }
-  const fs::path& path() const { return path_; }
-
- private:
-  fs::path path_;
-};
-
-std::set<std::string> Entries(const fs::path& directory) {
-  std::set<std::string> names;
-  for (const auto& entry : fs::directory_iterator(directory)) {
-    names.insert(entry.path().filename().string());
-  }
-  return names;
-}
-
-std::string ReadAll(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
+using test_support::Entries;
+using test_support::ErrorOf;
+using test_support::FileSizeLimit;
+using test_support::ReadText;
+using test_support::ScratchDir;
 
 // Read-back helpers over the raw C API. ASSERT-style failures throw so that helpers can return.
 void Require(bool condition, const std::string& what) {
@@ -319,12 +294,7 @@ TEST(H5WriterTest, ExceptionUnwindingLeavesNothing) {
 }
 
 std::string CreationMessage(const fs::path& path) {
-  try {
-    H5File file(path);
-  } catch (const OutputError& error) {
-    return error.what();
-  }
-  return "<no OutputError>";
+  return ErrorOf<OutputError>([&] { H5File file(path); });
 }
 
 TEST(H5WriterTest, MissingDirectoryIsReportedBeforeAnyWork) {
@@ -375,26 +345,9 @@ void FillDiskUnder(const fs::path& temp) {
   ::close(full);
 }
 
-// Caps the size of every file this process writes (root too); writes past it fail with EFBIG.
-// Unlike /dev/full it also hits any attempt to flush the doomed file while discarding it.
-class FileSizeLimit {
- public:
-  explicit FileSizeLimit(rlim_t bytes) {
-    ::getrlimit(RLIMIT_FSIZE, &saved_);
-    previous_handler_ = std::signal(SIGXFSZ, SIG_IGN);
-    rlimit limited = saved_;
-    limited.rlim_cur = bytes;
-    ::setrlimit(RLIMIT_FSIZE, &limited);
-  }
-  ~FileSizeLimit() {
-    ::setrlimit(RLIMIT_FSIZE, &saved_);
-    std::signal(SIGXFSZ, previous_handler_);
-  }
-
- private:
-  rlimit saved_{};
-  void (*previous_handler_)(int) = nullptr;
-};
+// FileSizeLimit (support/file_size_limit.hpp) caps the size of every file this process writes (root
+// too): writes past it fail with EFBIG. Unlike /dev/full it also hits any attempt to flush the
+// doomed file while discarding it.
 
 enum class Failure { kDiskFull, kFileSizeLimit };
 
@@ -410,17 +363,14 @@ struct FailureCase {
 std::string WriteWithFailure(const fs::path& path, Failure failure, std::size_t rows) {
   const std::vector<double> data = MakeTrace(rows, kCols, 7);
   std::optional<FileSizeLimit> limit;
-  try {
+  return ErrorOf<OutputError>([&] {
     H5File file(path);
     if (failure == Failure::kDiskFull) FillDiskUnder(file.temp_path());
     if (failure == Failure::kFileSizeLimit) limit.emplace(256 * 1024);
     file.WriteMatrix(kRunGroup, "q", data.data(), rows, kCols, "m", kQColumns);
     file.SetStringAttribute(kRunGroup, "status", "ok");
     file.Commit();
-  } catch (const OutputError& error) {
-    return error.what();
-  }
-  return "<no OutputError>";
+  });
 }
 
 class H5WriterFailureTest : public ::testing::TestWithParam<FailureCase> {};
@@ -429,17 +379,17 @@ TEST_P(H5WriterFailureTest, KeepsTheEarlierFileAndLeavesHdf5Healthy) {
   ScratchDir dir;
   const fs::path path = dir.path() / "traces.h5";
   WriteExampleFile(path);
-  const std::string earlier = ReadAll(path);
+  const std::string earlier = ReadText(path);
 
   EXPECT_EQ(WriteWithFailure(path, GetParam().failure, GetParam().rows),
             "cannot write output file '" + path.string() + "': " + GetParam().expected);
-  EXPECT_EQ(ReadAll(path), earlier);
+  EXPECT_EQ(ReadText(path), earlier);
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"traces.h5"});
   // The discarded file was really closed (a half-closed one would stay listed), and the library
   // still writes files, byte for byte as before.
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_ALL), 0);
   WriteExampleFile(dir.path() / "after.h5");
-  EXPECT_EQ(ReadAll(dir.path() / "after.h5"), earlier);
+  EXPECT_EQ(ReadText(dir.path() / "after.h5"), earlier);
 }
 
 // Where the first write happens decides where the failure shows: 3 MB of chunks leave the chunk
@@ -659,8 +609,8 @@ TEST(H5WriterTest, RepeatedWritesAreByteIdentical) {
   WriteExampleFile(dir.path() / "first.h5");
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));
   WriteExampleFile(dir.path() / "second.h5");
-  const std::string first = ReadAll(dir.path() / "first.h5");
-  const std::string second = ReadAll(dir.path() / "second.h5");
+  const std::string first = ReadText(dir.path() / "first.h5");
+  const std::string second = ReadText(dir.path() / "second.h5");
   ASSERT_FALSE(first.empty());
   EXPECT_TRUE(first == second) << "files differ: " << first.size() << " vs " << second.size()
                                << " bytes";

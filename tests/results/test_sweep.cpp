@@ -5,46 +5,27 @@
 // the tests check bookkeeping, not physics.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <atomic>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <random>
-#include <sstream>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
 #include "results/batch/sweep.hpp"
+#include "support/errors.hpp"
 #include "support/output_files.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test_support::ErrorOf;
+using test_support::ReadText;
 using test_support::WithoutTiming;
-
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& error) {
-    return error.what();
-  } catch (const std::exception& error) {
-    return std::string("<not an InputError: ") + error.what() + ">";
-  }
-  return "<no error>";
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
 
 TEST(SweepStatisticsTest, PercentileInterpolatesBetweenOrderStatistics) {
   // NumPy: np.percentile([1, 2, 3, 4], [5, 50, 95, 100]) = 1.15, 2.5, 3.85, 4.
@@ -88,22 +69,8 @@ TEST(SweepExamplesTest, EveryShippedSweepLoadsWithItsPointCount) {
   }
 }
 
-class SweepFiles : public ::testing::Test {
+class SweepFiles : public test_support::ScratchTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("cranebench_sweep_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
   // A sweep file with the given axes (JSON text of the array) on c1-waves, 1 s runs.
   std::string WriteSweep(const std::string& name, const std::string& axes,
                          const std::string& extra = "") {
@@ -112,8 +79,6 @@ class SweepFiles : public ::testing::Test {
       "gains": "retuned",)" +
                            extra + R"( "axes": )" + axes + "}");
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SweepFiles, GridIsTheCartesianProductWithTheLastAxisFastest) {
@@ -140,7 +105,7 @@ TEST_F(SweepFiles, ATableRecordsBytesAreInTheBaseHash) {
   // change the plan, or a resume or merge would mix points of two seas.
   const fs::path record =
       fs::path(CRANEBENCH_SOURCE_DIR) / "scenarios" / "examples" / "ss3-record.csv";
-  std::string csv = Slurp(record);
+  std::string csv = ReadText(record);
   Write("record.csv", csv);
   Write("table.json",
         R"({"extends": ")" +
@@ -381,8 +346,9 @@ class SweepRun : public SweepFiles {
   }
   // metrics.json and aggregate.json without wall times, metrics.csv and sweep.json as bytes.
   static std::string Outputs(const fs::path& out) {
-    return WithoutTiming(json::parse(Slurp(out / "metrics.json"))).dump(1) +
-           Slurp(out / "aggregate.json") + Slurp(out / "metrics.csv") + Slurp(out / "sweep.json");
+    return WithoutTiming(json::parse(ReadText(out / "metrics.json"))).dump(1) +
+           ReadText(out / "aggregate.json") + ReadText(out / "metrics.csv") +
+           ReadText(out / "sweep.json");
   }
 
   std::string file_;
@@ -401,7 +367,7 @@ TEST_F(SweepRun, WritesPointFilesMetricsAndAggregates) {
   }
   EXPECT_FALSE(fs::exists(out / ".scratch"));
 
-  const json metrics = json::parse(Slurp(out / "metrics.json"));
+  const json metrics = json::parse(ReadText(out / "metrics.json"));
   ASSERT_EQ(metrics.at("runs").size(), 8u);
   const json& run3 = metrics.at("runs").at(3);  // point 1, second controller
   EXPECT_EQ(run3.at("scenario"), "c1-waves.p0001");
@@ -412,12 +378,12 @@ TEST_F(SweepRun, WritesPointFilesMetricsAndAggregates) {
   EXPECT_EQ(run3.at("status"), "ok");
   EXPECT_TRUE(metrics.at("sweep").at("complete").get<bool>());
   // The run entry is the point file's entry (MetricsJson's schema) plus the point's fields.
-  json from_point = json::parse(Slurp(out / "points" / "p0001.json")).at("runs").at(1);
+  json from_point = json::parse(ReadText(out / "points" / "p0001.json")).at("runs").at(1);
   json stripped = run3;
   for (const char* k : {"point", "point_name", "base", "axis_values"}) stripped.erase(k);
   EXPECT_EQ(stripped, from_point);
 
-  const json agg = json::parse(Slurp(out / "aggregate.json"));
+  const json agg = json::parse(ReadText(out / "aggregate.json"));
   // Groups: (all, m=0.5, m=1.5, l=0.25, l=0.4) × 2 controllers.
   ASSERT_EQ(agg.at("groups").size(), 10u);
   const json& all = agg.at("groups").at(0);
@@ -436,7 +402,7 @@ TEST_F(SweepRun, WritesPointFilesMetricsAndAggregates) {
   EXPECT_EQ(by_mass.at("controller"), "ngo-hong-smc");
   EXPECT_EQ(by_mass.at("runs"), 2);
 
-  const std::string csv = Slurp(out / "metrics.csv");
+  const std::string csv = ReadText(out / "metrics.csv");
   EXPECT_NE(csv.find(",point,point_name,base,m,l\n"), std::string::npos);
   EXPECT_NE(csv.find(",1,p0001,c1-waves,0.5,0.4\n"), std::string::npos);
   EXPECT_NE(r.outputs.table.find("m=1.5"), std::string::npos) << r.outputs.table;
@@ -468,7 +434,7 @@ TEST_F(SweepRun, CancelKeepsFinishedPointsAndResumeCompletes) {
   EXPECT_FALSE(r.outputs.complete());
   EXPECT_TRUE(fs::exists(out / "points" / "p0000.json"));
   EXPECT_FALSE(fs::exists(out / "points" / "p0001.json"));
-  const json metrics = json::parse(Slurp(out / "metrics.json"));
+  const json metrics = json::parse(ReadText(out / "metrics.json"));
   EXPECT_FALSE(metrics.at("sweep").at("complete").get<bool>());
   EXPECT_EQ(metrics.at("runs").size(), 2u);
 
@@ -539,7 +505,7 @@ TEST_F(SweepRun, MergeRefusesATamperedPlanBeforeUsingItsIndicesOrNames) {
   // past its records, a name like '../x' would write outside --out, an unknown base would be a
   // lookup failure. Each is an input error naming the plan file and the pointer.
   Run(dir_ / "good");
-  const json plan = json::parse(Slurp(dir_ / "good" / "sweep.json"));
+  const json plan = json::parse(ReadText(dir_ / "good" / "sweep.json"));
   const std::string plan_file = (dir_ / "bad" / "sweep.json").string();
   const auto merge_with = [&](const std::string& pointer, const json& value) {
     json tampered = plan;
