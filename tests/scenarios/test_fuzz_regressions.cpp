@@ -3,36 +3,21 @@
 // fuzzer saw.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
-#include <exception>
-#include <filesystem>
-#include <fstream>
 #include <string>
-#include <typeinfo>
 
 #include "core/error.hpp"
 #include "scenarios/reader/json_document.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "scenarios/reader/sweep_file.hpp"
+#include "support/errors.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
 
 using nlohmann::json;
 
-// The what() of the InputError `f` throws; "<no error>" or the foreign exception otherwise.
-template <typename F>
-std::string InputErrorOf(F&& f) {
-  try {
-    f();
-    return "<no error>";
-  } catch (const InputError& error) {
-    return error.what();
-  } catch (const std::exception& error) {
-    return std::string("<") + typeid(error).name() + ": " + error.what() + ">";
-  }
-}
+using test_support::ErrorOf;
 
 // fuzz_set_override, crash-793e027d: a --set value that does not parse as JSON is taken as a
 // plain string, raw bytes included. Bytes that are not UTF-8 made a document nlohmann::json cannot
@@ -40,11 +25,11 @@ std::string InputErrorOf(F&& f) {
 // the trace attributes, and a sweep when it hashed its bases, instead of refusing the input.
 TEST(FuzzRegressions, SetValueThatIsNotUtf8IsRefused) {
   json doc = {{"a", 1}};
-  EXPECT_EQ(InputErrorOf([&] { ApplySetOverride(doc, "/a=x\xF0("); }),
+  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/a=x\xF0("); }),
             "--set:/a: the value is not valid UTF-8 (byte 0xF0 at offset 1)");
-  EXPECT_EQ(InputErrorOf([&] { ApplySetOverride(doc, "/a=\xC0\xAF"); }),  // overlong '/'
+  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/a=\xC0\xAF"); }),  // overlong '/'
             "--set:/a: the value is not valid UTF-8 (byte 0xC0 at offset 0)");
-  EXPECT_EQ(InputErrorOf([&] { ApplySetOverride(doc, "/a=\xED\xA0\x80"); }),  // surrogate
+  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/a=\xED\xA0\x80"); }),  // surrogate
             "--set:/a: the value is not valid UTF-8 (byte 0xED at offset 0)");
   EXPECT_EQ(doc, json({{"a", 1}}));
   // Valid UTF-8 still passes as a plain string, and the document serializes.
@@ -55,7 +40,7 @@ TEST(FuzzRegressions, SetValueThatIsNotUtf8IsRefused) {
 // The same bytes in the pointer would become an object key.
 TEST(FuzzRegressions, SetPointerThatIsNotUtf8IsRefused) {
   json doc = json::object();
-  EXPECT_EQ(InputErrorOf([&] { ApplySetOverride(doc, "/k\xFF=1"); }),
+  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/k\xFF=1"); }),
             "--set:/: the JSON pointer is not valid UTF-8 (byte 0xFF at offset 2)");
   EXPECT_EQ(doc, json::object());
 }
@@ -63,7 +48,7 @@ TEST(FuzzRegressions, SetPointerThatIsNotUtf8IsRefused) {
 // Through the loader, as `cranebench run --set` reaches it.
 TEST(FuzzRegressions, ScenarioSetOverrideThatIsNotUtf8IsRefused) {
   const std::string c1 = (ShippedDataDir() / "c1-waves.json").string();
-  EXPECT_EQ(InputErrorOf([&] { (void)LoadScenario(c1, {"/description=\xF0"}); }),
+  EXPECT_EQ(ErrorOf([&] { (void)LoadScenario(c1, {"/description=\xF0"}); }),
             "--set:/description: the value is not valid UTF-8 (byte 0xF0 at offset 0)");
 }
 
@@ -71,38 +56,23 @@ TEST(FuzzRegressions, ScenarioSetOverrideThatIsNotUtf8IsRefused) {
 // a "scale" axis whose pointer holds an array index beyond size_t made json::contains throw
 // out_of_range 404 out of LoadSweep instead of the loader's "does not exist" error.
 TEST(FuzzRegressions, ScaleAxisWithHugeArrayIndexIsAnInputError) {
-  const std::filesystem::path file =
-      std::filesystem::temp_directory_path() /
-      ("cranebench_fuzz_regression_" + std::to_string(::getpid()) + ".json");
-  std::ofstream(file) << R"({"base": "c1-waves", "axes": [{"pointer": )"
-                      << R"("/controllers/99999999999999999999", "operation": "scale", )"
-                      << R"("values": [2]}]})";
-  const std::string message = InputErrorOf([&] { (void)LoadSweep(file); });
-  std::filesystem::remove(file);
-  EXPECT_EQ(message, file.string() +
-                         ":/axes/0/pointer: '/controllers/99999999999999999999' does not exist in "
-                         "base 'c1-waves' (a 'scale' axis multiplies the base's value)");
+  const test_support::ScratchDir dir;
+  const std::string file =
+      dir.Write("sweep.json", R"({"base": "c1-waves", "axes": [{"pointer": )"
+                              R"("/controllers/99999999999999999999", "operation": "scale", )"
+                              R"("values": [2]}]})");
+  EXPECT_EQ(ErrorOf([&] { (void)LoadSweep(file); }),
+            file +
+                ":/axes/0/pointer: '/controllers/99999999999999999999' does not exist in "
+                "base 'c1-waves' (a 'scale' axis multiplies the base's value)");
 }
 
 // fuzz_gain_set, crash-a50d6fc8: a bare extends name (no '/', no ".json") longer than NAME_MAX
 // made the shipped-name lookup throw std::filesystem::filesystem_error ("File name too long") out
 // of the loader. It is an unknown name like any other; the same lookup serves scenarios, and a bare
 // gain-set name is checked the same way.
-class LongNames : public ::testing::Test {
+class LongNames : public test_support::ScratchTest {
  protected:
-  void SetUp() override {
-    dir_ = std::filesystem::temp_directory_path() /
-           ("cranebench_fuzz_regression_" + std::to_string(::getpid()) + "_" +
-            ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    std::filesystem::create_directories(dir_);
-  }
-  void TearDown() override { std::filesystem::remove_all(dir_); }
-  std::string Write(const std::string& name, const std::string& text) {
-    const std::filesystem::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
-
   // The message may shorten a long name; its start, the pointer and the reason are what matter.
   void ExpectUnknownName(const std::string& file, const std::string& message) const {
     const std::string start = file + ":/extends: unknown name '" + name_.substr(0, 40);
@@ -114,21 +84,20 @@ class LongNames : public ::testing::Test {
   }
 
   const std::string name_ = std::string(300, 'n');  // NAME_MAX is 255 on Linux
-  std::filesystem::path dir_;
 };
 
 TEST_F(LongNames, GainSetExtendsIsAnUnknownName) {
   const std::string file = Write("g.json", R"({"extends": ")" + name_ + R"("})");
-  ExpectUnknownName(file, InputErrorOf([&] { (void)LoadGainSet(file); }));
+  ExpectUnknownName(file, ErrorOf([&] { (void)LoadGainSet(file); }));
 }
 
 TEST_F(LongNames, ScenarioExtendsIsAnUnknownName) {
   const std::string file = Write("s.json", R"({"extends": ")" + name_ + R"("})");
-  ExpectUnknownName(file, InputErrorOf([&] { (void)LoadScenario(file); }));
+  ExpectUnknownName(file, ErrorOf([&] { (void)LoadScenario(file); }));
 }
 
 TEST_F(LongNames, BareGainSetIsUnknown) {
-  const std::string message = InputErrorOf([&] { (void)LoadGainSet(name_); });
+  const std::string message = ErrorOf([&] { (void)LoadGainSet(name_); });
   EXPECT_EQ(message.rfind("<input>:/: unknown gain set '" + name_.substr(0, 40), 0), 0u) << message;
 }
 

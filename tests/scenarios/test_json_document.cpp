@@ -5,14 +5,14 @@
 
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
-#include <fstream>
 #include <map>
 #include <string>
+
+#include "support/errors.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
@@ -20,42 +20,10 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Runs `f` and returns the InputError's what(), or a marker when nothing (or something else) threw.
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& error) {
-    return error.what();
-  } catch (const std::exception& error) {
-    return std::string("<not an InputError: ") + error.what() + ">";
-  }
-  return "<no error>";
-}
+using test_support::ErrorOf;
+using test_support::kNoError;
 
-// A fresh directory per test, removed afterwards.
-class JsonFiles : public ::testing::Test {
- protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() / ("cranebench_json_" + std::to_string(::getpid()) + "_" +
-                                        info->test_suite_name() + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // Writes `text` to dir/name and returns the path as a string.
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    fs::create_directories(path.parent_path());
-    std::ofstream(path, std::ios::binary) << text;
-    return path.string();
-  }
-  std::string PathOf(const std::string& name) const { return (dir_ / name).string(); }
-
-  fs::path dir_;
-};
+class JsonFiles : public test_support::ScratchTest {};
 
 // ---------------------------------------------------------------------------------------------
 // Helpers
@@ -76,7 +44,7 @@ TEST_F(JsonFiles, LoadsAFile) {
 }
 
 TEST_F(JsonFiles, MissingFileNamesTheFileAndTheSystemError) {
-  const std::string path = PathOf("missing.json");
+  const std::string path = Path("missing.json");
   EXPECT_EQ(ErrorOf([&] { LoadJsonFile(path); }),
             path + ":/: cannot open file: No such file or directory");
   EXPECT_EQ(ErrorOf([&] { LoadJsonDocument(path); }),
@@ -364,12 +332,11 @@ TEST_F(JsonFiles, ExtendsChainDepthIsLimited) {
     }
   };
   make_chain(kMaxExtendsDepth + 1);
-  EXPECT_EQ(LoadJsonDocument(PathOf("f0.json")).root, json::parse(R"({"v": 0})"));
-  fs::remove_all(dir_);
-  fs::create_directories(dir_);
+  EXPECT_EQ(LoadJsonDocument(Path("f0.json")).root, json::parse(R"({"v": 0})"));
+  scratch_.Clear();
   make_chain(kMaxExtendsDepth + 2);
-  EXPECT_EQ(ErrorOf([&] { LoadJsonDocument(PathOf("f0.json")); }),
-            PathOf("f32.json") + ":/extends: extends chain deeper than 32 files");
+  EXPECT_EQ(ErrorOf([&] { LoadJsonDocument(Path("f0.json")); }),
+            Path("f32.json") + ":/extends: extends chain deeper than 32 files");
 }
 
 // 200 files: refused at the documented limit, named at the file that would go one deeper, with
@@ -384,8 +351,8 @@ TEST_F(JsonFiles, LongExtendsChainIsRefusedAtTheLimit) {
     name += ".json";
     Write(name, text);
   }
-  EXPECT_EQ(ErrorOf([&] { LoadJsonDocument(PathOf("f0.json")); }),
-            PathOf("f32.json") + ":/extends: extends chain deeper than 32 files");
+  EXPECT_EQ(ErrorOf([&] { LoadJsonDocument(Path("f0.json")); }),
+            Path("f32.json") + ":/extends: extends chain deeper than 32 files");
 }
 
 // A cycle closed through a list entry deeper down names every file on it, in order.
@@ -754,7 +721,7 @@ TEST(JsonReader, WrongTypes) {
             "harsh.json:/plant/mixed/1: expected a number, got string");
   EXPECT_EQ(ErrorOf([&] { plant.Strings("vector"); }),
             "harsh.json:/plant/vector/0: expected a string, got number");
-  EXPECT_EQ(ErrorOf([&] { root.Object("a/b").Number("~"); }), "<no error>");
+  EXPECT_EQ(ErrorOf([&] { root.Object("a/b").Number("~"); }), kNoError);
   EXPECT_EQ(ErrorOf([&] { root.Object("a/b").String("~"); }),
             "harsh.json:/a~1b/~0: expected a string, got number");
 }
@@ -908,7 +875,7 @@ TEST_F(JsonFiles, NullForAKeyTheReaderDoesNotKnowIsAnUnknownKey) {
   JsonReader inherited_root(inherited);
   EXPECT_EQ(inherited_root.Object("plant").Number("rope_length_m", 0.5), 0.5);
   EXPECT_EQ(ErrorOf([&] { inherited_root.Finish(); }),
-            PathOf("parent.json") + ":/plant/zz: unknown key 'zz'");
+            Path("parent.json") + ":/plant/zz: unknown key 'zz'");
 
   // --set: the pointer of the assignment.
   JsonDocument set = LoadJsonDocument(base);

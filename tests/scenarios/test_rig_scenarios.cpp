@@ -3,11 +3,8 @@
 // by its full message (file, JSON pointer, reason, and for a CSV its line and column).
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <numbers>
 #include <string>
 #include <vector>
@@ -15,42 +12,19 @@
 #include "core/error.hpp"
 #include "plant/ship_table.hpp"
 #include "scenarios/reader/scenario.hpp"
+#include "support/errors.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
 
 namespace fs = std::filesystem;
 
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& error) {
-    return error.what();
-  } catch (const std::exception& error) {
-    return std::string("<not an InputError: ") + error.what() + ">";
-  }
-  return "<no error>";
-}
+using test_support::ErrorOf;
+using test_support::kNoError;
 
-class RigScenarioFiles : public ::testing::Test {
+class RigScenarioFiles : public test_support::ScratchTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("cranebench_rig_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    fs::create_directories(path.parent_path());
-    std::ofstream(path, std::ios::binary) << text;
-    return path.string();
-  }
-  std::string PathOf(const std::string& name) const { return (dir_ / name).string(); }
   std::string ScenarioError(const std::string& text, const std::vector<std::string>& sets = {}) {
     const std::string path = Write("s.json", text);
     return ErrorOf([&] { (void)LoadScenario(path, sets); });
@@ -63,8 +37,6 @@ class RigScenarioFiles : public ::testing::Test {
     }
     return text;
   }
-
-  fs::path dir_;
 };
 
 const fs::path kShipped = fs::path(CRANEBENCH_SOURCE_DIR) / "scenarios";
@@ -140,7 +112,7 @@ TEST_F(RigScenarioFiles, ExamplesCarryWhatTheySay) {
 }
 
 TEST_F(RigScenarioFiles, SpectrumKeysAndTheirRefusals) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   // Everything has a default: "model": "spectrum" alone is the sea state 3 JONSWAP with no
   // response, a still ship.
   {
@@ -200,36 +172,35 @@ TEST_F(RigScenarioFiles, TableFileIsRelativeToTheFileThatNamesItAndCoversTheRun)
   const std::string child = Write("child.json", R"({ "extends": "records/parent.json" })");
   const Scenario s = LoadScenario(child);
   ASSERT_NE(s.ship.table(), nullptr);
-  EXPECT_EQ(s.ship_table_file, PathOf("records/rec.csv"));
+  EXPECT_EQ(s.ship_table_file, Path("records/rec.csv"));
   EXPECT_FALSE(s.ship.still());
 
   // Too short for the run: the file, the last line, the duration. Named at the pointer of "file"
   // in the file that set it.
   EXPECT_EQ(ErrorOf([&] { (void)LoadScenario(child, {"/simulation/duration_s=20"}); }),
-            PathOf("records/parent.json") + ":/ship/table/file: '" + PathOf("records/rec.csv") +
+            Path("records/parent.json") + ":/ship/table/file: '" + Path("records/rec.csv") +
                 "' ends at t = 10 s (line 107), before the end of the run (simulation/duration_s "
                 "= 20 s)");
   Write("records/late.csv", StillRecord(1.0, 20.0));
-  EXPECT_EQ(ErrorOf([&] {
-              (void)LoadScenario(child, {"/ship/table/file=" + PathOf("records/late.csv")});
-            }),
-            "--set:/ship/table/file: '" + PathOf("records/late.csv") +
-                "' starts at t = 1 s (line 2), after the start of the run (t = 0)");
+  EXPECT_EQ(
+      ErrorOf([&] { (void)LoadScenario(child, {"/ship/table/file=" + Path("records/late.csv")}); }),
+      "--set:/ship/table/file: '" + Path("records/late.csv") +
+          "' starts at t = 1 s (line 2), after the start of the run (t = 0)");
   // A --set path is relative to the working directory: here an absolute one.
   EXPECT_EQ(ErrorOf([&] { (void)LoadScenario(child, {"/ship/table/file=nowhere.csv"}); }),
             "--set:/ship/table/file: cannot open 'nowhere.csv': No such file or directory");
 }
 
 TEST_F(RigScenarioFiles, TableRefusalsNameTheCsvLineAndColumn) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   const std::string scenario = R"({ "ship": { "model": "table",
       "table": { "file": "r.csv", "units": "rad" } }, "simulation": { "duration_s": 0.3 } })";
-  const std::string csv = PathOf("r.csv");
+  const std::string csv = Path("r.csv");
   auto with_csv = [&](const std::string& text) {
     Write("r.csv", text);
     return ScenarioError(scenario);
   };
-  EXPECT_EQ(with_csv("0,0,0\n0.1,0,0\n0.2,0,0\n0.3,0,0\n"), "<no error>");
+  EXPECT_EQ(with_csv("0,0,0\n0.1,0,0\n0.2,0,0\n0.3,0,0\n"), kNoError);
   EXPECT_EQ(with_csv("0,0,0\n0.1,0,0\n0.1,0,0\n0.2,0,0\n0.3,0,0\n"),
             p + ":/ship/table/file: '" + csv +
                 "' line 3, column 1 (t): duplicate time 0.1 s (also on line 2)");
@@ -255,7 +226,7 @@ TEST_F(RigScenarioFiles, TableRefusalsNameTheCsvLineAndColumn) {
   EXPECT_EQ(ScenarioError(R"({ "ship": { "model": "table",
       "table": { "file": "r.csv", "units": "rad", "max_gap_s": 0.25 } },
       "simulation": { "duration_s": 0.3 } })"),
-            "<no error>");
+            kNoError);
   EXPECT_EQ(ScenarioError(R"({ "ship": { "model": "table", "table": { "file": "r.csv" } } })"),
             p + ":/ship/table: missing required key 'units'");
   EXPECT_EQ(ScenarioError(R"({ "ship": { "model": "table" } })"),
@@ -267,7 +238,7 @@ TEST_F(RigScenarioFiles, TableRefusalsNameTheCsvLineAndColumn) {
 }
 
 TEST_F(RigScenarioFiles, SensorAndActuatorKeysAndTheirRefusals) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   {
     const std::string path = Write("s.json", R"({ "sensors": {
         "quantization": { "theta_rad": 0.001 }, "noise_std": { "y_m": 1e-5 },

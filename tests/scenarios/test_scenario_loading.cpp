@@ -3,16 +3,15 @@
 // reason), since the message is what a user sees.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
 #include "scenarios/reader/scenario.hpp"
+#include "support/errors.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
@@ -20,18 +19,8 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-// Runs `f` and returns the InputError's what(), or a marker when nothing (or something else) threw.
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& error) {
-    return error.what();
-  } catch (const std::exception& error) {
-    return std::string("<not an InputError: ") + error.what() + ">";
-  }
-  return "<no error>";
-}
+using test_support::ErrorOf;
+using test_support::kNoError;
 
 const std::string kKnownControllers =
     " (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)";
@@ -43,27 +32,9 @@ std::string ShippedGainList() {
   return " (shipped: " + known + ")";
 }
 
-// A fresh directory per test, removed afterwards.
-class ScenarioFiles : public ::testing::Test {
+// Each test in a fresh scratch directory (Write, Path, dir_).
+class ScenarioFiles : public test_support::ScratchTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("cranebench_scenario_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  // Writes `text` to dir/name and returns the path as a string.
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    fs::create_directories(path.parent_path());
-    std::ofstream(path, std::ios::binary) << text;
-    return path.string();
-  }
-  std::string PathOf(const std::string& name) const { return (dir_ / name).string(); }
-
   // The error of loading `text` as the scenario dir/s.json (with its gain set, as `validate`).
   std::string ScenarioError(const std::string& text, const std::vector<std::string>& sets = {}) {
     const std::string path = Write("s.json", text);
@@ -76,8 +47,6 @@ class ScenarioFiles : public ::testing::Test {
     const std::string path = Write("g.json", text);
     return ErrorOf([&] { (void)LoadGainSet(path); });
   }
-
-  fs::path dir_;
 };
 
 // ---------------------------------------------------------------------------------------------
@@ -270,15 +239,15 @@ TEST_F(ScenarioFiles, ExtendsCycleIsReported) {
 }
 
 TEST_F(ScenarioFiles, MissingScenarioFile) {
-  EXPECT_EQ(ErrorOf([&] { LoadScenario(PathOf("none.json")); }),
-            PathOf("none.json") + ":/: cannot open file: No such file or directory");
+  EXPECT_EQ(ErrorOf([&] { LoadScenario(Path("none.json")); }),
+            Path("none.json") + ":/: cannot open file: No such file or directory");
 }
 
 // ---------------------------------------------------------------------------------------------
 // Validation messages
 
 TEST_F(ScenarioFiles, UnknownKeyWithSuggestion) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mas_kg": 1.0 } })"),
             p + ":/plant/payload_mas_kg: unknown key 'payload_mas_kg' (did you mean "
                 "'payload_mass_kg'?)");
@@ -296,7 +265,7 @@ TEST_F(ScenarioFiles, UnknownKeyWithSuggestion) {
 }
 
 TEST_F(ScenarioFiles, WrongType) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mass_kg": "heavy" } })"),
             p + ":/plant/payload_mass_kg: expected a number, got string");
   EXPECT_EQ(ScenarioError(R"({ "plant": [1] })"), p + ":/plant: expected an object, got array");
@@ -319,7 +288,7 @@ TEST_F(ScenarioFiles, WrongType) {
 }
 
 TEST_F(ScenarioFiles, OutOfRange) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mass_kg": -1 } })"),
             p + ":/plant/payload_mass_kg: must be > 0, got -1");
   EXPECT_EQ(ScenarioError(R"({ "nominal": { "trolley_mass_kg": 0 } })"),
@@ -357,7 +326,7 @@ TEST_F(ScenarioFiles, OutOfRange) {
 }
 
 TEST_F(ScenarioFiles, NonPhysical) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   EXPECT_EQ(ScenarioError(R"({ "plant": { "rope_length_m": 0 } })"),
             p + ":/plant/rope_length_m: must be > 0, got 0");
   EXPECT_EQ(ScenarioError(R"({ "simulation": { "sample_period_s": 0 } })"),
@@ -374,7 +343,7 @@ TEST_F(ScenarioFiles, NonPhysical) {
 }
 
 TEST_F(ScenarioFiles, MalformedJsonGivesLineAndColumn) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   EXPECT_EQ(ScenarioError("{\n  \"plant\": { \"payload_mass_kg\": 1.0, }\n}\n"),
             p + ":/: malformed JSON at line 2, column 38: syntax error while parsing object key - "
                 "unexpected '}'; expected string literal");
@@ -394,11 +363,11 @@ TEST_F(ScenarioFiles, MalformedJsonGivesLineAndColumn) {
 
 TEST_F(ScenarioFiles, UnknownControllerName) {
   EXPECT_EQ(ScenarioError(R"({ "controllers": ["proposed-asmc", "pid"] })"),
-            PathOf("s.json") + ":/controllers: unknown controller 'pid'" + kKnownControllers);
+            Path("s.json") + ":/controllers: unknown controller 'pid'" + kKnownControllers);
   EXPECT_EQ(ScenarioError(R"({ "controllers": [] })"),
-            PathOf("s.json") + ":/controllers: must name at least one controller");
+            Path("s.json") + ":/controllers: must name at least one controller");
   EXPECT_EQ(ScenarioError(R"({ "controllers": ["passive", 3] })"),
-            PathOf("s.json") + ":/controllers/1: expected a string, got number");
+            Path("s.json") + ":/controllers/1: expected a string, got number");
 }
 
 TEST_F(ScenarioFiles, UnknownGainSetName) {
@@ -407,7 +376,7 @@ TEST_F(ScenarioFiles, UnknownGainSetName) {
             "<input>:/: unknown gain set 'nope'" + ShippedGainList());
   // From a scenario: the file and the pointer that hold it (the parent that set it, or --set).
   EXPECT_EQ(ScenarioError(R"({ "gains": "nope" })"),
-            PathOf("s.json") + ":/gains: unknown gain set 'nope'" + ShippedGainList());
+            Path("s.json") + ":/gains: unknown gain set 'nope'" + ShippedGainList());
   const std::string parent = Write("parent.json", R"({ "gains": "paper-saturate" })");
   EXPECT_EQ(ScenarioError(R"({ "extends": "parent.json" })"),
             parent + ":/gains: unknown gain set 'paper-saturate'" + ShippedGainList());
@@ -419,7 +388,7 @@ TEST_F(ScenarioFiles, UnknownGainSetName) {
             "<input>:/: unknown gain set 'nope'" + ShippedGainList());
   // A path that does not exist.
   EXPECT_EQ(ScenarioError(R"({ "gains": "mine.json" })"),
-            PathOf("mine.json") + ":/: cannot open file: No such file or directory");
+            Path("mine.json") + ":/: cannot open file: No such file or directory");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -434,7 +403,7 @@ std::string Zeros(std::size_t n) {
 }
 
 TEST_F(ScenarioFiles, HugeArraysWhereNumbersOrPairsAreExpected) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   const std::string million = Zeros(999'990);  // just under kMaxJsonValues with the objects
   EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mass_kg": )" + million + "} }"),
             p + ":/plant/payload_mass_kg: expected a number, got array");
@@ -464,7 +433,7 @@ TEST_F(ScenarioFiles, HugeArraysWhereNumbersOrPairsAreExpected) {
 }
 
 TEST_F(ScenarioFiles, NumbersBeyondADoubleNegativeZeroAndNanLiterals) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   EXPECT_EQ(ScenarioError(R"({ "simulation": { "duration_s": 1e999 } })"),
             p + ":/simulation/duration_s: number out of range at line 1, column 37: number "
                 "overflow parsing '1e999'");
@@ -494,7 +463,7 @@ TEST_F(ScenarioFiles, DeepNestingAnywhereIsRefusedBeforeAnyRecursion) {
   deep += "1" + std::string(100'000, '}');
   std::string at_limit;  // "/a/a/...": the 63 levels below the key that holds it
   for (int i = 0; i < 63; ++i) at_limit += "/a";
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   EXPECT_EQ(ScenarioError(R"({"plant": )" + deep + "}"),
             p + ":/plant" + at_limit + ": JSON nested deeper than 64 levels at line 1, column 326");
   const std::string parent = Write("parent.json", R"({"gain_overrides": )" + deep + "}");
@@ -573,11 +542,11 @@ TEST_F(ScenarioFiles, NullInGainOverridesDeletesConsistentlyWithExtends) {
   EXPECT_EQ(LoadGainSet(plain).resolved, LoadGainSet("paper-saturated").resolved);
 
   // --set is the last patch: a null deletes in the gain set, a value over a null sets it.
-  const std::string parent = PathOf("parent.json");
+  const std::string parent = Path("parent.json");
   const Scenario set = LoadScenario(parent, {"/gain_overrides/k_star_min_N=null"});
   EXPECT_TRUE(set.gain_overrides["k_star_min_N"].is_null());
   EXPECT_TRUE(std::isinf(LoadGainSet(set).gains.k_star_min_N));
-  const Scenario reset = LoadScenario(PathOf("child.json"), {"/gain_overrides/force_limit_N=40"});
+  const Scenario reset = LoadScenario(Path("child.json"), {"/gain_overrides/force_limit_N=40"});
   EXPECT_EQ(LoadGainSet(reset).gains.force_limit_N, 40.0);
   // Outside gain_overrides --set null still deletes the member.
   const Scenario dropped = LoadScenario(parent, {"/gain_overrides=null"});
@@ -586,7 +555,7 @@ TEST_F(ScenarioFiles, NullInGainOverridesDeletesConsistentlyWithExtends) {
 
 // Errors in an override are the scenario's: the file that set it and its /gain_overrides pointer.
 TEST_F(ScenarioFiles, GainOverrideErrorsNameTheScenarioAndPointer) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   const std::string parent = Write("parent.json", R"({ "gain_overrides": { "alpha": -3 } })");
   struct Case {
     std::string scenario;
@@ -635,7 +604,7 @@ TEST_F(ScenarioFiles, GainsPathIsRelativeToTheFileThatNamesIt) {
 }
 
 TEST_F(ScenarioFiles, BadGainsNameThePointer) {
-  const std::string p = PathOf("g.json");
+  const std::string p = Path("g.json");
   EXPECT_EQ(GainError(R"({ "extends": "paper", "lambda1": [-1, 150] })"),
             p + ":/lambda1/0: must be > 0, got -1");
   EXPECT_EQ(GainError(R"({ "lambda1": [220, 0] })"), p + ":/lambda1/1: must be > 0, got 0");
@@ -644,7 +613,7 @@ TEST_F(ScenarioFiles, BadGainsNameThePointer) {
             p + ":/lambda3/0: must have the sign of lambda2/0 (condition (14)), got -21");
   EXPECT_EQ(GainError(R"({ "extends": "paper", "lambda3": [21, 16] })"),
             p + ":/lambda3/1: must have the sign of lambda2/1 (condition (14)), got 16");
-  EXPECT_EQ(GainError(R"({ "lambda2": [0, -1e-4], "lambda3": [-5, -16] })"), "<no error>");
+  EXPECT_EQ(GainError(R"({ "lambda2": [0, -1e-4], "lambda3": [-5, -16] })"), kNoError);
   EXPECT_EQ(GainError(R"({ "k_smc_N": [80, -1] })"), p + ":/k_smc_N/1: must be >= 0, got -1");
   EXPECT_EQ(GainError(R"({ "boundary_layer": [0, 0.5] })"),
             p + ":/boundary_layer/0: must be > 0, got 0");
@@ -742,12 +711,12 @@ TEST_F(ScenarioFiles, ValidateFailureNamesTheFileThatSetTheValue) {
 
 TEST_F(ScenarioFiles, GainOverrideErrorsNameTheScenario) {
   EXPECT_EQ(ScenarioError(R"({ "gains": "paper", "gain_overrides": {"alpha": -3} })"),
-            PathOf("s.json") + ":/gain_overrides/alpha: must be > 0, got -3");
+            Path("s.json") + ":/gain_overrides/alpha: must be > 0, got -3");
 }
 
 TEST_F(ScenarioFiles, UnknownGainSetNamesTheScenario) {
   EXPECT_EQ(ScenarioError(R"({ "gains": "nope" })"),
-            PathOf("s.json") + ":/gains: unknown gain set 'nope'" + ShippedGainList());
+            Path("s.json") + ":/gains: unknown gain set 'nope'" + ShippedGainList());
 }
 
 // A file that sets another ship model replaces the inherited ship section: the keys of the
@@ -789,7 +758,7 @@ TEST_F(ScenarioFiles, ChangingTheShipModelDropsTheInheritedModelKeys) {
 
 // A key of another model in the file (or --set) that chose the model is an error saying so.
 TEST_F(ScenarioFiles, AKeyOfAnotherShipModelIsNamedAsSuch) {
-  const std::string p = PathOf("s.json");
+  const std::string p = Path("s.json");
   EXPECT_EQ(ScenarioError(R"({ "ship": { "model": "still", "roll_deg": { "offset": 1 } } })"),
             p + ":/ship/roll_deg: is a key of ship model 'harmonics', not of 'still' (a model set "
                 "in a file drops the inherited keys of the previous one)");

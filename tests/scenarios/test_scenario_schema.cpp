@@ -7,8 +7,6 @@
 // the loader (`cranebench validate`) agree on a corpus of accepted and refused documents.
 #include <gtest/gtest.h>
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -21,6 +19,7 @@
 #include "plant/ship_table.hpp"
 #include "scenarios/reader/json_document.hpp"
 #include "scenarios/reader/scenario.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
@@ -325,14 +324,9 @@ json GainsFingerprint(const GainSet& set) {
   };
 }
 
-class ScenarioSchema : public ::testing::Test {
+class ScenarioSchema : public test_support::ScratchTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("cranebench_schema_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
+  ScenarioSchema() {
     // A ship record that covers the default 100 s, for a schema example naming "record.csv":
     // t [s], roll, pitch [deg] every 0.05 s.
     std::ofstream csv(dir_ / "record.csv");
@@ -343,19 +337,15 @@ class ScenarioSchema : public ::testing::Test {
           << "\n";
     }
   }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  fs::path Write(const std::string& name, const json& document) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << document.dump(2);
-    return path;
+  std::string WriteJson(const std::string& name, const json& document) {
+    return Write(name, document.dump(2));
   }
 
   // Loads the document as a scenario file and its gain set; "" on success, else the error.
   std::string LoadScenarioError(const json& document, json* fingerprint = nullptr) {
     try {
       // As `cranebench validate` does: the scenario, then the gain set it names.
-      const Scenario s = LoadScenario(Write("case.json", document));
+      const Scenario s = LoadScenario(WriteJson("case.json", document));
       (void)LoadGainSet(s);
       if (fingerprint != nullptr) *fingerprint = ScenarioFingerprint(s);
     } catch (const InputError& e) {
@@ -365,7 +355,7 @@ class ScenarioSchema : public ::testing::Test {
   }
   std::string LoadGainsError(const json& document, json* fingerprint = nullptr) {
     try {
-      const GainSet g = LoadGainSet(Write("case.json", document).string());
+      const GainSet g = LoadGainSet(WriteJson("case.json", document));
       if (fingerprint != nullptr) *fingerprint = GainsFingerprint(g);
     } catch (const InputError& e) {
       return e.what();
@@ -373,8 +363,21 @@ class ScenarioSchema : public ::testing::Test {
     return "";
   }
 
+  // Every property set alone loads (load(document, &fingerprint) is "") and, where the schema
+  // states a default, the loaded result equals that of the key left out.
+  template <typename Load>
+  void ExpectEveryPropertyLoadsWithTheLoadersDefault(const SchemaWalker& walker, Load load) {
+    for (const PropertyCase& c : walker.properties) {
+      SCOPED_TRACE(c.pointer + " = " + c.value.dump());
+      json with, without;
+      ASSERT_EQ(load(c.with, &with), "") << c.with.dump();
+      if (!c.is_default) continue;
+      ASSERT_EQ(load(c.without, &without), "") << c.without.dump();
+      EXPECT_EQ(with, without) << "the schema default differs from the loader's";
+    }
+  }
+
   SchemaSet schemas_;
-  fs::path dir_;
 };
 
 TEST_F(ScenarioSchema, EveryScenarioPropertyLoadsAndItsDefaultIsTheLoadersDefault) {
@@ -383,28 +386,17 @@ TEST_F(ScenarioSchema, EveryScenarioPropertyLoadsAndItsDefaultIsTheLoadersDefaul
   EXPECT_GE(walker.properties.size(), 80u);
   // The ship model rules name the keys of each model.
   EXPECT_EQ(walker.ship_model_of_.size(), 8u);
-  for (const PropertyCase& c : walker.properties) {
-    SCOPED_TRACE(c.pointer + " = " + c.value.dump());
-    json with, without;
-    ASSERT_EQ(LoadScenarioError(c.with, &with), "") << c.with.dump();
-    if (!c.is_default) continue;
-    ASSERT_EQ(LoadScenarioError(c.without, &without), "") << c.without.dump();
-    EXPECT_EQ(with, without) << "the schema default differs from the loader's";
-  }
+  ExpectEveryPropertyLoadsWithTheLoadersDefault(walker, [&](const json& document, json* result) {
+    return LoadScenarioError(document, result);
+  });
 }
 
 TEST_F(ScenarioSchema, EveryGainSetPropertyLoadsAndItsDefaultIsTheLoadersDefault) {
   SchemaWalker walker(schemas_, "gain-set.schema.json");
   walker.Walk();
   EXPECT_EQ(walker.properties.size(), 18u);
-  for (const PropertyCase& c : walker.properties) {
-    SCOPED_TRACE(c.pointer + " = " + c.value.dump());
-    json with, without;
-    ASSERT_EQ(LoadGainsError(c.with, &with), "") << c.with.dump();
-    if (!c.is_default) continue;
-    ASSERT_EQ(LoadGainsError(c.without, &without), "") << c.without.dump();
-    EXPECT_EQ(with, without) << "the schema default differs from the loader's";
-  }
+  ExpectEveryPropertyLoadsWithTheLoadersDefault(
+      walker, [&](const json& document, json* result) { return LoadGainsError(document, result); });
 }
 
 }  // namespace
