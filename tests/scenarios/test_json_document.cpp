@@ -8,8 +8,11 @@
 #include <cmath>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "support/errors.hpp"
 #include "support/scratch_dir.hpp"
@@ -74,55 +77,74 @@ TEST(JsonParse, LineAndColumnAgreeWithTheParserOwnCount) {
   }
 }
 
-TEST(JsonParse, ColumnsCountCharactersNotBytes) {
-  // "é" is two bytes in UTF-8 but one column.
-  EXPECT_EQ(ErrorOf([] { ParseJson("{\"é\": x}", "u.json"); }),
-            "u.json:/: malformed JSON at line 1, column 7: syntax error while parsing value - "
-            "invalid literal; last read: '\"é\": x'");
+// Documents the parser refuses, each with its whole message: a table, one case a document.
+struct ParseCase {
+  std::string name;  // <what is refused>_<how>
+  std::string text;
+  std::string file;
+  std::string expected;
+};
+
+std::vector<ParseCase> ParseCases() {
+  const std::string digits = "1" + std::string(400, '0');
+  return {
+      // "é" is two bytes in UTF-8 but one column.
+      {"ColumnsCountCharactersNotBytes", "{\"é\": x}", "u.json",
+       "u.json:/: malformed JSON at line 1, column 7: syntax error while parsing value - "
+       "invalid literal; last read: '\"é\": x'"},
+      {"TruncatedDocumentPointsPastTheEnd_object", "{\"a\": 1", "t.json",
+       "t.json:/: malformed JSON at line 1, column 8: syntax error while parsing object - "
+       "unexpected end of input; expected '}'"},
+      {"TruncatedDocumentPointsPastTheEnd_empty", "", "e.json",
+       "e.json:/: malformed JSON at line 1, column 1: syntax error while parsing value - "
+       "unexpected end of input; expected '[', '{', or a literal"},
+      {"TrailingContentIsRefused", "{} x", "g.json",
+       "g.json:/: malformed JSON at line 1, column 4: syntax error while parsing value - "
+       "invalid literal; last read: '{} x'; expected end of input"},
+      {"NanAndInfinityLiteralsAreRefused_nan", "{\"a\": NaN}", "n.json",
+       "n.json:/: malformed JSON at line 1, column 7: syntax error while parsing value - "
+       "invalid literal; last read: '\"a\": N'"},
+      {"NanAndInfinityLiteralsAreRefused_minus_infinity", "{\"a\": -Infinity}", "i.json",
+       "i.json:/: malformed JSON at line 1, column 8: syntax error while parsing value - "
+       "invalid number; expected digit after '-'; last read: '-I'"},
+      {"CommentsAreRefused", "{\"a\": 1 // note\n}", "c.json",
+       "c.json:/: malformed JSON at line 1, column 9: syntax error while parsing object - "
+       "invalid literal; last read: '1 /'; expected '}'"},
+      {"NumberOverflowingADoubleIsRefused_1e400", "{\"plant\": {\"m\": 1e400}}", "o.json",
+       "o.json:/plant/m: number out of range at line 1, column 21: number overflow parsing "
+       "'1e400'"},
+      {"NumberOverflowingADoubleIsRefused_minus_1e999", "[0, -1e999]", "o.json",
+       "o.json:/1: number out of range at line 1, column 10: number overflow parsing '-1e999'"},
+      // An integer literal of 400 digits is no double either.
+      {"NumberOverflowingADoubleIsRefused_400_digits", "{\"n\": " + digits + "}", "o.json",
+       "o.json:/n: number out of range at line 1, column 407: number overflow parsing '" + digits +
+           "'"},
+      {"DuplicateKeyNamesPointerLineAndColumn_nested",
+       "{\n  \"plant\": {\"m\": 1,\n    \"m\": 2}\n}", "d.json",
+       "d.json:/plant/m: duplicate key 'm' at line 3, column 5"},
+      // Keys inside strings and arrays before the duplicate must not confuse the location.
+      {"DuplicateKeyNamesPointerLineAndColumn_after_strings",
+       R"({"a": [{"k": "x\"y:"}, {"k": 1}], "b": {"c": 1, "c": 2}})", "d.json",
+       "d.json:/b/c: duplicate key 'c' at line 1, column 49"},
+      {"DuplicateKeyNamesPointerLineAndColumn_in_an_array", R"([1, {"x": 0, "x": 0}])", "d.json",
+       "d.json:/1/x: duplicate key 'x' at line 1, column 14"},
+  };
 }
 
-TEST(JsonParse, TruncatedDocumentPointsPastTheEnd) {
-  EXPECT_EQ(ErrorOf([] { ParseJson("{\"a\": 1", "t.json"); }),
-            "t.json:/: malformed JSON at line 1, column 8: syntax error while parsing object - "
-            "unexpected end of input; expected '}'");
-  EXPECT_EQ(ErrorOf([] { ParseJson("", "e.json"); }),
-            "e.json:/: malformed JSON at line 1, column 1: syntax error while parsing value - "
-            "unexpected end of input; expected '[', '{', or a literal");
+class JsonParseRefusal : public ::testing::TestWithParam<ParseCase> {};
+
+TEST_P(JsonParseRefusal, NamesTheFilePointerLineAndColumn) {
+  const ParseCase& c = GetParam();
+  EXPECT_EQ(ErrorOf([&] { ParseJson(c.text, c.file); }), c.expected);
 }
 
-TEST(JsonParse, TrailingContentIsRefused) {
-  EXPECT_EQ(ErrorOf([] { ParseJson("{} x", "g.json"); }),
-            "g.json:/: malformed JSON at line 1, column 4: syntax error while parsing value - "
-            "invalid literal; last read: '{} x'; expected end of input");
-}
-
-TEST(JsonParse, NanAndInfinityLiteralsAreRefused) {
-  EXPECT_EQ(ErrorOf([] { ParseJson("{\"a\": NaN}", "n.json"); }),
-            "n.json:/: malformed JSON at line 1, column 7: syntax error while parsing value - "
-            "invalid literal; last read: '\"a\": N'");
-  EXPECT_EQ(ErrorOf([] { ParseJson("{\"a\": -Infinity}", "i.json"); }),
-            "i.json:/: malformed JSON at line 1, column 8: syntax error while parsing value - "
-            "invalid number; expected digit after '-'; last read: '-I'");
-}
-
-TEST(JsonParse, CommentsAreRefused) {
-  EXPECT_EQ(ErrorOf([] { ParseJson("{\"a\": 1 // note\n}", "c.json"); }),
-            "c.json:/: malformed JSON at line 1, column 9: syntax error while parsing object - "
-            "invalid literal; last read: '1 /'; expected '}'");
-}
+INSTANTIATE_TEST_SUITE_P(Table, JsonParseRefusal, ::testing::ValuesIn(ParseCases()),
+                         [](const ::testing::TestParamInfo<ParseCase>& param_info) {
+                           return param_info.param.name;
+                         });
 
 TEST(JsonParse, NumberOverflowingADoubleIsRefused) {
-  EXPECT_EQ(ErrorOf([] { ParseJson("{\"plant\": {\"m\": 1e400}}", "o.json"); }),
-            "o.json:/plant/m: number out of range at line 1, column 21: number overflow parsing "
-            "'1e400'");
-  EXPECT_EQ(
-      ErrorOf([] { ParseJson("[0, -1e999]", "o.json"); }),
-      "o.json:/1: number out of range at line 1, column 10: number overflow parsing '-1e999'");
-  // An integer literal of 400 digits is no double either; 2^64 is (rounded).
-  const std::string digits = "1" + std::string(400, '0');
-  EXPECT_EQ(ErrorOf([&] { ParseJson("{\"n\": " + digits + "}", "o.json"); }),
-            "o.json:/n: number out of range at line 1, column 407: number overflow parsing '" +
-                digits + "'");
+  // Refused: the ParseCases above. 2^64 is a double (rounded).
   EXPECT_EQ(ParseJson("[18446744073709551616]", "o.json")[0].get<double>(), 18446744073709551616.0);
   // The smallest subnormal and below: underflow to a (signed) zero is no error.
   EXPECT_EQ(ParseJson("[4.9e-324]", "o.json")[0].get<double>(), 4.9e-324);
@@ -142,16 +164,7 @@ TEST(JsonParse, NegativeZero) {
 }
 
 TEST(JsonParse, DuplicateKeyNamesPointerLineAndColumn) {
-  EXPECT_EQ(ErrorOf([] { ParseJson("{\n  \"plant\": {\"m\": 1,\n    \"m\": 2}\n}", "d.json"); }),
-            "d.json:/plant/m: duplicate key 'm' at line 3, column 5");
-  // Keys inside strings and arrays before the duplicate must not confuse the location.
-  EXPECT_EQ(ErrorOf([] {
-              ParseJson(R"({"a": [{"k": "x\"y:"}, {"k": 1}], "b": {"c": 1, "c": 2}})", "d.json");
-            }),
-            "d.json:/b/c: duplicate key 'c' at line 1, column 49");
-  EXPECT_EQ(ErrorOf([] { ParseJson(R"([1, {"x": 0, "x": 0}])", "d.json"); }),
-            "d.json:/1/x: duplicate key 'x' at line 1, column 14");
-  // Same key in different objects is fine.
+  // Refused: the ParseCases above. The same key in different objects is fine.
   EXPECT_NO_THROW(ParseJson(R"({"a": {"k": 1}, "b": {"k": 2}})", "d.json"));
 }
 
@@ -442,34 +455,32 @@ TEST(SetOverride, ArraysEscapesAndNull) {
 
 TEST(SetOverride, BadAssignmentsAreReported) {
   json doc = SetBase();
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "plant"); }),
-            "--set:/: expected /json/pointer=value, got 'plant'");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "=1"); }),
-            "--set:/: empty JSON pointer: expected /json/pointer=value, e.g. "
-            "/plant/payload_mass_kg=1.4");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "plant/m=1"); }),
-            "--set:plant/m: a JSON pointer must start with '/'");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/a~2b=1"); }),
-            "--set:/a~2b: invalid escape '~2' in JSON pointer (use ~0 for '~' and ~1 for '/')");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/a~=1"); }),
-            "--set:/a~: invalid escape '~' in JSON pointer (use ~0 for '~' and ~1 for '/')");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/plnt/m=1"); }),
-            "--set:/plnt/m: '/plnt' does not exist (did you mean '/plant'?)");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/plant/new/m=1"); }),
-            "--set:/plant/new/m: '/plant/new' does not exist");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/plant/m/x=1"); }),
-            "--set:/plant/m/x: '/plant/m' is a number, not an object or an array");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/list/x=1"); }),
-            "--set:/list/x: '/list' is an array and 'x' is not an index");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/list/01=1"); }),
-            "--set:/list/01: '/list' is an array and '01' is not an index");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/list/3=1"); }),
-            "--set:/list/3: index 3 is out of range for '/list' (size 3)");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, R"(/plant={"k": 1, "k": 2})"); }),
-            "--set:/plant/k: in the value: duplicate key 'k' at line 1, column 10");
-  EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, "/plant/m=1e400"); }),
-            "--set:/plant/m: in the value: number out of range at line 1, column 5: number "
-            "overflow parsing '1e400'");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      // assignment, message
+      {"plant", "--set:/: expected /json/pointer=value, got 'plant'"},
+      {"=1",
+       "--set:/: empty JSON pointer: expected /json/pointer=value, e.g. "
+       "/plant/payload_mass_kg=1.4"},
+      {"plant/m=1", "--set:plant/m: a JSON pointer must start with '/'"},
+      {"/a~2b=1",
+       "--set:/a~2b: invalid escape '~2' in JSON pointer (use ~0 for '~' and ~1 for '/')"},
+      {"/a~=1", "--set:/a~: invalid escape '~' in JSON pointer (use ~0 for '~' and ~1 for '/')"},
+      {"/plnt/m=1", "--set:/plnt/m: '/plnt' does not exist (did you mean '/plant'?)"},
+      {"/plant/new/m=1", "--set:/plant/new/m: '/plant/new' does not exist"},
+      {"/plant/m/x=1", "--set:/plant/m/x: '/plant/m' is a number, not an object or an array"},
+      {"/list/x=1", "--set:/list/x: '/list' is an array and 'x' is not an index"},
+      {"/list/01=1", "--set:/list/01: '/list' is an array and '01' is not an index"},
+      {"/list/3=1", "--set:/list/3: index 3 is out of range for '/list' (size 3)"},
+      {R"(/plant={"k": 1, "k": 2})",
+       "--set:/plant/k: in the value: duplicate key 'k' at line 1, column 10"},
+      {"/plant/m=1e400",
+       "--set:/plant/m: in the value: number out of range at line 1, column 5: number "
+       "overflow parsing '1e400'"},
+  };
+  for (const auto& [assignment, message] : cases) {
+    SCOPED_TRACE(assignment);
+    EXPECT_EQ(ErrorOf([&] { ApplySetOverride(doc, assignment); }), message);
+  }
   json scalar = 3;
   EXPECT_EQ(ErrorOf([&] { ApplySetOverride(scalar, "/a=1"); }),
             "--set:/a: the document is a number, not an object or an array");
@@ -701,29 +712,31 @@ TEST(JsonReader, MissingRequiredKey) {
 TEST(JsonReader, WrongTypes) {
   JsonReader root(PlantDoc(), "harsh.json");
   JsonReader plant = root.Object("plant");
-  EXPECT_EQ(ErrorOf([&] { plant.Number("name"); }),
-            "harsh.json:/plant/name: expected a number, got string");
-  EXPECT_EQ(ErrorOf([&] { plant.Number("nothing", 1.0); }),
-            "harsh.json:/plant/nothing: expected a number, got null");
-  EXPECT_EQ(ErrorOf([&] { plant.Bool("name"); }),
-            "harsh.json:/plant/name: expected a boolean, got string");
-  EXPECT_EQ(ErrorOf([&] { plant.String("flag"); }),
-            "harsh.json:/plant/flag: expected a string, got boolean");
-  EXPECT_EQ(ErrorOf([&] { plant.Object("vector"); }),
-            "harsh.json:/plant/vector: expected an object, got array");
-  EXPECT_EQ(ErrorOf([&] { root.Objects("plant"); }),
-            "harsh.json:/plant: expected an array of objects, got object");
-  EXPECT_EQ(ErrorOf([&] { root.Objects("bad_impacts"); }),
-            "harsh.json:/bad_impacts/1: expected an object, got number");
-  EXPECT_EQ(ErrorOf([&] { plant.Numbers("name"); }),
-            "harsh.json:/plant/name: expected an array of numbers, got string");
-  EXPECT_EQ(ErrorOf([&] { plant.Numbers("mixed"); }),
-            "harsh.json:/plant/mixed/1: expected a number, got string");
-  EXPECT_EQ(ErrorOf([&] { plant.Strings("vector"); }),
-            "harsh.json:/plant/vector/0: expected a string, got number");
-  EXPECT_EQ(ErrorOf([&] { root.Object("a/b").Number("~"); }), kNoError);
-  EXPECT_EQ(ErrorOf([&] { root.Object("a/b").String("~"); }),
-            "harsh.json:/a~1b/~0: expected a string, got number");
+  // In this order, on the same two readers: each read, and the message it gives.
+  const std::vector<std::pair<std::function<void()>, std::string>> cases = {
+      {[&] { plant.Number("name"); }, "harsh.json:/plant/name: expected a number, got string"},
+      {[&] { plant.Number("nothing", 1.0); },
+       "harsh.json:/plant/nothing: expected a number, got null"},
+      {[&] { plant.Bool("name"); }, "harsh.json:/plant/name: expected a boolean, got string"},
+      {[&] { plant.String("flag"); }, "harsh.json:/plant/flag: expected a string, got boolean"},
+      {[&] { plant.Object("vector"); }, "harsh.json:/plant/vector: expected an object, got array"},
+      {[&] { root.Objects("plant"); },
+       "harsh.json:/plant: expected an array of objects, got object"},
+      {[&] { root.Objects("bad_impacts"); },
+       "harsh.json:/bad_impacts/1: expected an object, got number"},
+      {[&] { plant.Numbers("name"); },
+       "harsh.json:/plant/name: expected an array of numbers, got string"},
+      {[&] { plant.Numbers("mixed"); }, "harsh.json:/plant/mixed/1: expected a number, got string"},
+      {[&] { plant.Strings("vector"); },
+       "harsh.json:/plant/vector/0: expected a string, got number"},
+      {[&] { root.Object("a/b").Number("~"); }, kNoError},
+      {[&] { root.Object("a/b").String("~"); },
+       "harsh.json:/a~1b/~0: expected a string, got number"},
+  };
+  for (std::size_t i = 0; i < cases.size(); ++i) {
+    SCOPED_TRACE("read " + std::to_string(i));
+    EXPECT_EQ(ErrorOf(cases[i].first), cases[i].second);
+  }
 }
 
 TEST(JsonReader, ArraySizes) {

@@ -244,130 +244,285 @@ TEST_F(ScenarioFiles, MissingScenarioFile) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Validation messages
+// Validation messages: a table of refused documents, each with its whole message. A case loads
+// the scenario s.json and its gain set (as `validate` does), the gain set g.json, or the shipped
+// c1-waves with --set overrides; the case's name starts with the group it belongs to.
+
+enum class Loads { kScenario, kGainSet, kShippedC1 };
+
+struct MessageCase {
+  std::string name;
+  std::string document;  // s.json or g.json ("" for kShippedC1)
+  // ":/pointer: reason": the message names the loaded file (its path goes in front); any other
+  // message ("--set:...", kNoError) is the whole expected text.
+  std::string expected;
+  Loads loads = Loads::kScenario;
+  std::vector<std::string> sets = {};  // --set overrides
+};
+
+std::vector<MessageCase> MessageCases() {
+  return {
+      {"UnknownKeyWithSuggestion_plant_payload_mas_kg", R"({ "plant": { "payload_mas_kg": 1.0 } })",
+       ":/plant/payload_mas_kg: unknown key 'payload_mas_kg' (did you mean 'payload_mass_kg'?)"},
+      {"UnknownKeyWithSuggestion_simulaton", R"({ "simulaton": { "duration_s": 1 } })",
+       ":/simulaton: unknown key 'simulaton' (did you mean 'simulation'?)"},
+      {"UnknownKeyWithSuggestion_simulation_integrator_rtol",
+       R"({ "simulation": { "integrator": { "rtol": 1e-6 } } })",
+       ":/simulation/integrator/rtol: unknown key 'rtol'"},
+      {"UnknownKeyWithSuggestion_disturbances_payload_pulses_0",
+       R"({ "disturbances": { "payload_pulses": [
+              { "start_s": 1, "duration_s": 0.1, "peak": [1, 2, 3] } ] } })",
+       ":/disturbances/payload_pulses/0: missing required key 'peak_N'"},
+      {"WrongType_plant_payload_mass_kg", R"({ "plant": { "payload_mass_kg": "heavy" } })",
+       ":/plant/payload_mass_kg: expected a number, got string"},
+      {"WrongType_plant", R"({ "plant": [1] })", ":/plant: expected an object, got array"},
+      {"WrongType_reference_center_m", R"({ "reference": { "center_m": [0.3] } })",
+       ":/reference/center_m: expected an array of 2 numbers, got 1 element"},
+      {"WrongType_simulation_integrator_rk4_substeps",
+       R"({ "simulation": { "integrator": { "rk4_substeps": 2.5 } } })",
+       ":/simulation/integrator/rk4_substeps: expected an integer, got 2.5"},
+      {"WrongType_simulation_integrator_reinit_on_input_change",
+       R"({ "simulation": { "integrator": { "reinit_on_input_change": 1 } } })",
+       ":/simulation/integrator/reinit_on_input_change: expected a boolean, got number"},
+      {"WrongType_controllers", R"({ "controllers": "passive" })",
+       ":/controllers: expected an array of strings, got string"},
+      {"WrongType_reference_kind", R"({ "reference": { "kind": "square" } })",
+       ":/reference/kind: expected one of 'circle', 'constant', 'move', got 'square'"},
+      {"WrongType_simulation_integrator_method",
+       R"({ "simulation": { "integrator": { "method": "adam" } } })",
+       ":/simulation/integrator/method: expected one of 'adams', 'bdf', 'rk4', 'erk', "
+       "'arkode-erk', got 'adam' (did you mean 'adams'?)"},
+      {"WrongType_gain_overrides", R"({ "gain_overrides": [] })",
+       ":/gain_overrides: must be an object"},
+      {"OutOfRange_plant_payload_mass_kg", R"({ "plant": { "payload_mass_kg": -1 } })",
+       ":/plant/payload_mass_kg: must be > 0, got -1"},
+      {"OutOfRange_nominal_trolley_mass_kg", R"({ "nominal": { "trolley_mass_kg": 0 } })",
+       ":/nominal/trolley_mass_kg: must be > 0, got 0"},
+      {"OutOfRange_plant_payload_mass_kg_case2", R"({ "plant": { "payload_mass_kg": 2e6 } })",
+       ":/plant/payload_mass_kg: must be <= 1e+06 (a heavy-lift container), got 2e+06"},
+      {"OutOfRange_plant_swing_damping_Nmsprad",
+       R"({ "plant": { "swing_damping_Nmsprad": -0.5 } })",
+       ":/plant/swing_damping_Nmsprad: must be >= 0, got -0.5"},
+      {"OutOfRange_initial_delta_rad", R"({ "initial": { "delta_rad": 2 } })",
+       ":/initial/delta_rad: must be in [-1.45, 1.45], got 2"},
+      {"OutOfRange_simulation_max_swing_rad", R"({ "simulation": { "max_swing_rad": 2 } })",
+       ":/simulation/max_swing_rad: must be in [1e-06, 1.5], got 2"},
+      {"OutOfRange_simulation_integrator_rk4_substeps",
+       R"({ "simulation": { "integrator": { "rk4_substeps": 0 } } })",
+       ":/simulation/integrator/rk4_substeps: must be in [1, 100000], got 0"},
+      {"OutOfRange_simulation_integrator_relative_tolerance",
+       R"({ "simulation": { "integrator": { "relative_tolerance": 1e-20 } } })",
+       ":/simulation/integrator/relative_tolerance: must be >= 1e-15 (below double precision), got "
+       "1e-20"},
+      {"OutOfRange_reference_radius_m", R"({ "reference": { "radius_m": -0.1 } })",
+       ":/reference/radius_m: must be >= 0, got -0.1"},
+      {"OutOfRange_ship_roll_deg_harmonics_0_frequency_hz",
+       R"({ "ship": { "model": "harmonics", "roll_deg": { "harmonics": [
+              { "amplitude": 1, "frequency_hz": 2000 } ] } } })",
+       ":/ship/roll_deg/harmonics/0/frequency_hz: must be <= 1000 Hz (the controller samples at 1 "
+       "kHz), got 2000"},
+      {"OutOfRange_ship_pitch_deg",
+       R"({ "ship": { "model": "harmonics", "pitch_deg": { "offset": 70 } } })",
+       ":/ship/pitch_deg: pitch amplitude must stay below 60 deg"},
+      {"OutOfRange_disturbances_payload_pulses_0_start_s",
+       R"({ "disturbances": { "payload_pulses": [
+              { "start_s": -1, "duration_s": 0.1, "peak_N": [1, 2, 3] } ] } })",
+       ":/disturbances/payload_pulses/0/start_s: must be >= 0, got -1"},
+      {"OutOfRange_metrics_window_starts_s", R"({ "metrics": { "window_starts_s": [1, 2] } })",
+       ":/metrics/window_starts_s: must start with 0"},
+      {"OutOfRange_metrics_window_starts_s_case2",
+       R"({ "metrics": { "window_starts_s": [0, 5, 5] } })",
+       ":/metrics/window_starts_s: must be strictly increasing"},
+      {"OutOfRange_metrics_window_starts_s_case3",
+       R"({ "metrics": { "window_starts_s": [0, 100] } })",
+       ":/metrics/window_starts_s: must lie inside the run (duration_s = 100)"},
+      {"NonPhysical_plant_rope_length_m", R"({ "plant": { "rope_length_m": 0 } })",
+       ":/plant/rope_length_m: must be > 0, got 0"},
+      {"NonPhysical_simulation_sample_period_s", R"({ "simulation": { "sample_period_s": 0 } })",
+       ":/simulation/sample_period_s: must be > 0, got 0"},
+      {"NonPhysical_simulation_duration_s", R"({ "simulation": { "duration_s": -5 } })",
+       ":/simulation/duration_s: must be > 0, got -5"},
+      {"NonPhysical_simulation_sample_period_s_case2",
+       R"({ "simulation": { "duration_s": 0.5, "sample_period_s": 1 } })",
+       ":/simulation/sample_period_s: must not exceed duration_s (0.5 s), got 1"},
+      {"NonPhysical_simulation_duration_s_case2",
+       R"({ "simulation": { "duration_s": 1e6, "sample_period_s": 1e-6 } })",
+       ":/simulation/duration_s: more than 1e8 samples (1e+06 s at 1e-06 s): refused"},
+      {"NonPhysical_disturbances_payload_pulses_0_duration_s",
+       R"({ "disturbances": { "payload_pulses": [
+              { "start_s": 1, "duration_s": 0, "peak_N": [1, 2, 3] } ] } })",
+       ":/disturbances/payload_pulses/0/duration_s: must be > 0, got 0"},
+      {"MalformedJsonGivesLineAndColumn_root", "{\n  \"plant\": { \"payload_mass_kg\": 1.0, }\n}\n",
+       ":/: malformed JSON at line 2, column 38: syntax error while parsing object key - "
+       "unexpected '}'; expected string literal"},
+      {"MalformedJsonGivesLineAndColumn_root_case2",
+       "{\n  \"plant\": {\n    \"payload_mass_kg\": 1.0 // comment\n  }\n}\n",
+       ":/: malformed JSON at line 3, column 28: syntax error while parsing object - invalid "
+       "literal; last read: '1.0 /'; expected '}'"},
+      {"MalformedJsonGivesLineAndColumn_a", "{ \"a\": 1, \"a\": 2 }",
+       ":/a: duplicate key 'a' at line 1, column 11"},
+      {"MalformedJsonGivesLineAndColumn_root_case3", "[]", ":/: expected an object, got array"},
+      {"UnknownControllerName_controllers", R"({ "controllers": ["proposed-asmc", "pid"] })",
+       ":/controllers: unknown controller 'pid'" + kKnownControllers},
+      {"UnknownControllerName_controllers_case2", R"({ "controllers": [] })",
+       ":/controllers: must name at least one controller"},
+      {"UnknownControllerName_controllers_1", R"({ "controllers": ["passive", 3] })",
+       ":/controllers/1: expected a string, got number"},
+      {"NumbersBeyondADoubleNegativeZeroAndNanLiterals_simulation_duration_s",
+       R"({ "simulation": { "duration_s": 1e999 } })",
+       ":/simulation/duration_s: number out of range at line 1, column 37: number overflow parsing "
+       "'1e999'"},
+      {"NumbersBeyondADoubleNegativeZeroAndNanLiterals_plant_payload_mass_kg",
+       R"({ "plant": { "payload_mass_kg": -0.0 } })",
+       ":/plant/payload_mass_kg: must be > 0, got -0"},
+      {"NumbersBeyondADoubleNegativeZeroAndNanLiterals_root",
+       R"({ "plant": { "payload_mass_kg": NaN } })",
+       ":/: malformed JSON at line 1, column 33: syntax error while parsing value - invalid "
+       "literal; last read: '\"payload_mass_kg\": N'"},
+      {"NumbersBeyondADoubleNegativeZeroAndNanLiterals_simulation_duration_s_case2",
+       "{}",
+       "--set:/simulation/duration_s: expected a number, got string",
+       Loads::kScenario,
+       {"/plant=null", "/simulation={}", "/simulation/duration_s=NaN"}},
+      {"NumbersBeyondADoubleNegativeZeroAndNanLiterals_controllers",
+       "{}",
+       "--set:/controllers: in the value: number out of range at line 1, column 5: number overflow "
+       "parsing '1e999'",
+       Loads::kScenario,
+       {"/controllers=1e999"}},
+      {"NumbersBeyondADoubleNegativeZeroAndNanLiterals_simulation_integrator_rk4_substeps",
+       R"({ "simulation": { "integrator": { "rk4_substeps": 1e300 } } })",
+       ":/simulation/integrator/rk4_substeps: expected an integer in [-2147483648, 2147483647], "
+       "got 1e+300"},
+      {"BadGainsNameThePointer_lambda1_0", R"({ "extends": "paper", "lambda1": [-1, 150] })",
+       ":/lambda1/0: must be > 0, got -1", Loads::kGainSet},
+      {"BadGainsNameThePointer_lambda1_1", R"({ "lambda1": [220, 0] })",
+       ":/lambda1/1: must be > 0, got 0", Loads::kGainSet},
+      // Condition (14): λ3i/λ2i > 0.
+      {"BadGainsNameThePointer_lambda3_0", R"({ "extends": "paper", "lambda3": [-21, -16] })",
+       ":/lambda3/0: must have the sign of lambda2/0 (condition (14)), got -21", Loads::kGainSet},
+      {"BadGainsNameThePointer_lambda3_1", R"({ "extends": "paper", "lambda3": [21, 16] })",
+       ":/lambda3/1: must have the sign of lambda2/1 (condition (14)), got 16", Loads::kGainSet},
+      {"BadGainsNameThePointer_accepted", R"({ "lambda2": [0, -1e-4], "lambda3": [-5, -16] })",
+       kNoError, Loads::kGainSet},
+      {"BadGainsNameThePointer_k_smc_N_1", R"({ "k_smc_N": [80, -1] })",
+       ":/k_smc_N/1: must be >= 0, got -1", Loads::kGainSet},
+      {"BadGainsNameThePointer_boundary_layer_0", R"({ "boundary_layer": [0, 0.5] })",
+       ":/boundary_layer/0: must be > 0, got 0", Loads::kGainSet},
+      {"BadGainsNameThePointer_alpha", R"({ "alpha": 0 })", ":/alpha: must be > 0, got 0",
+       Loads::kGainSet},
+      {"BadGainsNameThePointer_kappa_0", R"({ "kappa": [-4, 1.5] })",
+       ":/kappa/0: must be >= 0, got -4", Loads::kGainSet},
+      {"BadGainsNameThePointer_force_limit_N", R"({ "force_limit_N": 0 })",
+       ":/force_limit_N: must be > 0 (inf = no limit), got 0", Loads::kGainSet},
+      {"BadGainsNameThePointer_exp_sigma_cap", R"({ "exp_sigma_cap": -1 })",
+       ":/exp_sigma_cap: must be > 0 (inf = no cap), got -1", Loads::kGainSet},
+      {"BadGainsNameThePointer_k_star_initial_N", R"({ "k_star_min_N": 1 })",
+       ":/k_star_initial_N: must be >= k_star_min_N (1), got 0.1", Loads::kGainSet},
+      {"BadGainsNameThePointer_delay_samples", R"({ "delay_samples": 20000 })",
+       ":/delay_samples: must be in [0, 10000], got 20000", Loads::kGainSet},
+      {"BadGainsNameThePointer_delay_samples_case2", R"({ "delay_samples": 1.5 })",
+       ":/delay_samples: expected an integer, got 1.5", Loads::kGainSet},
+      {"BadGainsNameThePointer_lamda1", R"({ "lamda1": [1, 1] })",
+       ":/lamda1: unknown key 'lamda1' (did you mean 'lambda1'?)", Loads::kGainSet},
+      {"BadGainsNameThePointer_anti_windup", R"({ "anti_windup": "yes" })",
+       ":/anti_windup: expected a boolean, got string", Loads::kGainSet},
+      {"SetOverrideErrors_plnt_payload_mass_kg",
+       "",
+       "--set:/plnt/payload_mass_kg: '/plnt' does not exist (did you mean '/plant'?)",
+       Loads::kShippedC1,
+       {"/plnt/payload_mass_kg=1"}},
+      {"SetOverrideErrors_disturbances_payload_pulses_0_start_s",
+       "",
+       "--set:/disturbances/payload_pulses/0/start_s: '/disturbances' does not exist",
+       Loads::kShippedC1,
+       {"/disturbances/payload_pulses/0/start_s=1"}},
+      {"SetOverrideErrors_plant_payload_mass_kg",
+       "",
+       "--set:plant/payload_mass_kg: a JSON pointer must start with '/'",
+       Loads::kShippedC1,
+       {"plant/payload_mass_kg=1"}},
+      {"SetOverrideErrors_root",
+       "",
+       "--set:/: expected /json/pointer=value, got '/plant/payload_mass_kg'",
+       Loads::kShippedC1,
+       {"/plant/payload_mass_kg"}},
+      {"SetOverrideErrors_controllers_7",
+       "",
+       "--set:/controllers/7: index 7 is out of range for '/controllers' (size 3)",
+       Loads::kShippedC1,
+       {"/controllers/7=passive"}},
+      // The value is checked like any other, and the message names --set as its source.
+      {"SetOverrideErrors_simulation_sample_period_s",
+       "",
+       "--set:/simulation/sample_period_s: must be > 0, got 0",
+       Loads::kShippedC1,
+       {"/simulation/sample_period_s=0"}},
+      {"SetOverrideErrors_plant_payload_mas_kg",
+       "",
+       "--set:/plant/payload_mas_kg: unknown key 'payload_mas_kg' (did you mean "
+       "'payload_mass_kg'?)",
+       Loads::kShippedC1,
+       {"/plant/payload_mas_kg=1"}},
+      {"SetOverrideErrors_simulation_duration_s",
+       "",
+       "--set:/simulation/duration_s: expected a number, got string",
+       Loads::kShippedC1,
+       {"/simulation/duration_s=long"}},
+      {"AKeyOfAnotherShipModelIsNamedAsSuch_ship_roll_deg",
+       R"({ "ship": { "model": "still", "roll_deg": { "offset": 1 } } })",
+       ":/ship/roll_deg: is a key of ship model 'harmonics', not of 'still' (a model set in a file "
+       "drops the inherited keys of the previous one)"},
+      {"AKeyOfAnotherShipModelIsNamedAsSuch_ship_table",
+       R"({ "ship": { "model": "harmonics", "table": { "file": "x.csv" } } })",
+       ":/ship/table: is a key of ship model 'table', not of 'harmonics' (a model set in a file "
+       "drops the inherited keys of the previous one)"},
+      {"AKeyOfAnotherShipModelIsNamedAsSuch_ship_roll", R"({ "ship": { "roll": {} } })",
+       ":/ship/roll: is a key of ship model 'spectrum', not of 'still' (a model set in a file "
+       "drops the inherited keys of the previous one)"},
+  };
+}
+
+class ScenarioMessages : public ScenarioFiles, public ::testing::WithParamInterface<MessageCase> {};
+
+TEST_P(ScenarioMessages, NameTheFilePointerAndReason) {
+  const MessageCase& c = GetParam();
+  std::string error, file;
+  switch (c.loads) {
+    case Loads::kScenario:
+      error = ScenarioError(c.document, c.sets);
+      file = Path("s.json");
+      break;
+    case Loads::kGainSet:
+      error = GainError(c.document);
+      file = Path("g.json");
+      break;
+    case Loads::kShippedC1:
+      error = ErrorOf([&] { LoadScenario(ShippedDataDir() / "c1-waves.json", c.sets); });
+      break;
+  }
+  EXPECT_EQ(error, c.expected.starts_with(':') ? file + c.expected : c.expected);
+}
+
+INSTANTIATE_TEST_SUITE_P(Table, ScenarioMessages, ::testing::ValuesIn(MessageCases()),
+                         [](const ::testing::TestParamInfo<MessageCase>& param_info) {
+                           return param_info.param.name;
+                         });
 
 TEST_F(ScenarioFiles, UnknownKeyWithSuggestion) {
-  const std::string p = Path("s.json");
-  EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mas_kg": 1.0 } })"),
-            p + ":/plant/payload_mas_kg: unknown key 'payload_mas_kg' (did you mean "
-                "'payload_mass_kg'?)");
-  EXPECT_EQ(ScenarioError(R"({ "simulaton": { "duration_s": 1 } })"),
-            p + ":/simulaton: unknown key 'simulaton' (did you mean 'simulation'?)");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "integrator": { "rtol": 1e-6 } } })"),
-            p + ":/simulation/integrator/rtol: unknown key 'rtol'");
-  EXPECT_EQ(ScenarioError(R"({ "disturbances": { "payload_pulses": [
-              { "start_s": 1, "duration_s": 0.1, "peak": [1, 2, 3] } ] } })"),
-            p + ":/disturbances/payload_pulses/0: missing required key 'peak_N'");
   // An unknown key in an inherited section is named in the parent that holds it.
   const std::string parent = Write("parent.json", R"({ "reference": { "radius": 0.1 } })");
   EXPECT_EQ(ScenarioError(R"({ "extends": "parent.json" })"),
             parent + ":/reference/radius: unknown key 'radius' (did you mean 'radius_m'?)");
 }
 
-TEST_F(ScenarioFiles, WrongType) {
-  const std::string p = Path("s.json");
-  EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mass_kg": "heavy" } })"),
-            p + ":/plant/payload_mass_kg: expected a number, got string");
-  EXPECT_EQ(ScenarioError(R"({ "plant": [1] })"), p + ":/plant: expected an object, got array");
-  EXPECT_EQ(ScenarioError(R"({ "reference": { "center_m": [0.3] } })"),
-            p + ":/reference/center_m: expected an array of 2 numbers, got 1 element");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "integrator": { "rk4_substeps": 2.5 } } })"),
-            p + ":/simulation/integrator/rk4_substeps: expected an integer, got 2.5");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "integrator": { "reinit_on_input_change": 1 } } })"),
-            p + ":/simulation/integrator/reinit_on_input_change: expected a boolean, got number");
-  EXPECT_EQ(ScenarioError(R"({ "controllers": "passive" })"),
-            p + ":/controllers: expected an array of strings, got string");
-  EXPECT_EQ(ScenarioError(R"({ "reference": { "kind": "square" } })"),
-            p + ":/reference/kind: expected one of 'circle', 'constant', 'move', got 'square'");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "integrator": { "method": "adam" } } })"),
-            p + ":/simulation/integrator/method: expected one of 'adams', 'bdf', 'rk4', 'erk', "
-                "'arkode-erk', got "
-                "'adam' (did you mean 'adams'?)");
-  EXPECT_EQ(ScenarioError(R"({ "gain_overrides": [] })"),
-            p + ":/gain_overrides: must be an object");
-}
-
-TEST_F(ScenarioFiles, OutOfRange) {
-  const std::string p = Path("s.json");
-  EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mass_kg": -1 } })"),
-            p + ":/plant/payload_mass_kg: must be > 0, got -1");
-  EXPECT_EQ(ScenarioError(R"({ "nominal": { "trolley_mass_kg": 0 } })"),
-            p + ":/nominal/trolley_mass_kg: must be > 0, got 0");
-  EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mass_kg": 2e6 } })"),
-            p + ":/plant/payload_mass_kg: must be <= 1e+06 (a heavy-lift container), got 2e+06");
-  EXPECT_EQ(ScenarioError(R"({ "plant": { "swing_damping_Nmsprad": -0.5 } })"),
-            p + ":/plant/swing_damping_Nmsprad: must be >= 0, got -0.5");
-  EXPECT_EQ(ScenarioError(R"({ "initial": { "delta_rad": 2 } })"),
-            p + ":/initial/delta_rad: must be in [-1.45, 1.45], got 2");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "max_swing_rad": 2 } })"),
-            p + ":/simulation/max_swing_rad: must be in [1e-06, 1.5], got 2");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "integrator": { "rk4_substeps": 0 } } })"),
-            p + ":/simulation/integrator/rk4_substeps: must be in [1, 100000], got 0");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "integrator": { "relative_tolerance": 1e-20 } } })"),
-            p + ":/simulation/integrator/relative_tolerance: must be >= 1e-15 (below double "
-                "precision), got 1e-20");
-  EXPECT_EQ(ScenarioError(R"({ "reference": { "radius_m": -0.1 } })"),
-            p + ":/reference/radius_m: must be >= 0, got -0.1");
-  EXPECT_EQ(ScenarioError(R"({ "ship": { "model": "harmonics", "roll_deg": { "harmonics": [
-              { "amplitude": 1, "frequency_hz": 2000 } ] } } })"),
-            p + ":/ship/roll_deg/harmonics/0/frequency_hz: must be <= 1000 Hz (the controller "
-                "samples at 1 kHz), got 2000");
-  EXPECT_EQ(ScenarioError(R"({ "ship": { "model": "harmonics", "pitch_deg": { "offset": 70 } } })"),
-            p + ":/ship/pitch_deg: pitch amplitude must stay below 60 deg");
-  EXPECT_EQ(ScenarioError(R"({ "disturbances": { "payload_pulses": [
-              { "start_s": -1, "duration_s": 0.1, "peak_N": [1, 2, 3] } ] } })"),
-            p + ":/disturbances/payload_pulses/0/start_s: must be >= 0, got -1");
-  EXPECT_EQ(ScenarioError(R"({ "metrics": { "window_starts_s": [1, 2] } })"),
-            p + ":/metrics/window_starts_s: must start with 0");
-  EXPECT_EQ(ScenarioError(R"({ "metrics": { "window_starts_s": [0, 5, 5] } })"),
-            p + ":/metrics/window_starts_s: must be strictly increasing");
-  EXPECT_EQ(ScenarioError(R"({ "metrics": { "window_starts_s": [0, 100] } })"),
-            p + ":/metrics/window_starts_s: must lie inside the run (duration_s = 100)");
-}
-
-TEST_F(ScenarioFiles, NonPhysical) {
-  const std::string p = Path("s.json");
-  EXPECT_EQ(ScenarioError(R"({ "plant": { "rope_length_m": 0 } })"),
-            p + ":/plant/rope_length_m: must be > 0, got 0");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "sample_period_s": 0 } })"),
-            p + ":/simulation/sample_period_s: must be > 0, got 0");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "duration_s": -5 } })"),
-            p + ":/simulation/duration_s: must be > 0, got -5");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "duration_s": 0.5, "sample_period_s": 1 } })"),
-            p + ":/simulation/sample_period_s: must not exceed duration_s (0.5 s), got 1");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "duration_s": 1e6, "sample_period_s": 1e-6 } })"),
-            p + ":/simulation/duration_s: more than 1e8 samples (1e+06 s at 1e-06 s): refused");
-  EXPECT_EQ(ScenarioError(R"({ "disturbances": { "payload_pulses": [
-              { "start_s": 1, "duration_s": 0, "peak_N": [1, 2, 3] } ] } })"),
-            p + ":/disturbances/payload_pulses/0/duration_s: must be > 0, got 0");
-}
-
 TEST_F(ScenarioFiles, MalformedJsonGivesLineAndColumn) {
-  const std::string p = Path("s.json");
-  EXPECT_EQ(ScenarioError("{\n  \"plant\": { \"payload_mass_kg\": 1.0, }\n}\n"),
-            p + ":/: malformed JSON at line 2, column 38: syntax error while parsing object key - "
-                "unexpected '}'; expected string literal");
-  EXPECT_EQ(ScenarioError("{\n  \"plant\": {\n    \"payload_mass_kg\": 1.0 // comment\n  }\n}\n"),
-            p + ":/: malformed JSON at line 3, column 28: syntax error while parsing object - "
-                "invalid literal; last read: '1.0 /'; expected '}'");
-  EXPECT_EQ(ScenarioError("{ \"a\": 1, \"a\": 2 }"),
-            p + ":/a: duplicate key 'a' at line 1, column 11");
-  EXPECT_EQ(ScenarioError("[]"), p + ":/: expected an object, got array");
   // A malformed parent is named itself.
   const std::string parent = Write("parent.json", "{ \"plant\": }");
   EXPECT_EQ(ScenarioError(R"({ "extends": "parent.json" })"),
             parent +
                 ":/: malformed JSON at line 1, column 12: syntax error while parsing value - "
                 "unexpected '}'; expected '[', '{', or a literal");
-}
-
-TEST_F(ScenarioFiles, UnknownControllerName) {
-  EXPECT_EQ(ScenarioError(R"({ "controllers": ["proposed-asmc", "pid"] })"),
-            Path("s.json") + ":/controllers: unknown controller 'pid'" + kKnownControllers);
-  EXPECT_EQ(ScenarioError(R"({ "controllers": [] })"),
-            Path("s.json") + ":/controllers: must name at least one controller");
-  EXPECT_EQ(ScenarioError(R"({ "controllers": ["passive", 3] })"),
-            Path("s.json") + ":/controllers/1: expected a string, got number");
 }
 
 TEST_F(ScenarioFiles, UnknownGainSetName) {
@@ -433,26 +588,9 @@ TEST_F(ScenarioFiles, HugeArraysWhereNumbersOrPairsAreExpected) {
 }
 
 TEST_F(ScenarioFiles, NumbersBeyondADoubleNegativeZeroAndNanLiterals) {
-  const std::string p = Path("s.json");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "duration_s": 1e999 } })"),
-            p + ":/simulation/duration_s: number out of range at line 1, column 37: number "
-                "overflow parsing '1e999'");
-  EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mass_kg": -0.0 } })"),
-            p + ":/plant/payload_mass_kg: must be > 0, got -0");
   EXPECT_EQ(
       LoadScenario(Write("z.json", R"({ "initial": { "delta_rad": -0 } })")).initial_state[kDelta],
       0.0);
-  EXPECT_EQ(ScenarioError(R"({ "plant": { "payload_mass_kg": NaN } })"),
-            p + ":/: malformed JSON at line 1, column 33: syntax error while parsing value - "
-                "invalid literal; last read: '\"payload_mass_kg\": N'");
-  EXPECT_EQ(ScenarioError("{}", {"/plant=null", "/simulation={}", "/simulation/duration_s=NaN"}),
-            "--set:/simulation/duration_s: expected a number, got string");
-  EXPECT_EQ(ScenarioError("{}", {"/controllers=1e999"}),
-            "--set:/controllers: in the value: number out of range at line 1, column 5: number "
-            "overflow parsing '1e999'");
-  EXPECT_EQ(ScenarioError(R"({ "simulation": { "integrator": { "rk4_substeps": 1e300 } } })"),
-            p + ":/simulation/integrator/rk4_substeps: expected an integer in [-2147483648, "
-                "2147483647], got 1e+300");
 }
 
 // 100 000 levels in a scenario, a parent, a gain set and gain_overrides: refused by the parser,
@@ -603,38 +741,6 @@ TEST_F(ScenarioFiles, GainsPathIsRelativeToTheFileThatNamesIt) {
   EXPECT_EQ(LoadGainSet(s).gains.force_limit_N, 33.0);
 }
 
-TEST_F(ScenarioFiles, BadGainsNameThePointer) {
-  const std::string p = Path("g.json");
-  EXPECT_EQ(GainError(R"({ "extends": "paper", "lambda1": [-1, 150] })"),
-            p + ":/lambda1/0: must be > 0, got -1");
-  EXPECT_EQ(GainError(R"({ "lambda1": [220, 0] })"), p + ":/lambda1/1: must be > 0, got 0");
-  // Condition (14): λ3i/λ2i > 0.
-  EXPECT_EQ(GainError(R"({ "extends": "paper", "lambda3": [-21, -16] })"),
-            p + ":/lambda3/0: must have the sign of lambda2/0 (condition (14)), got -21");
-  EXPECT_EQ(GainError(R"({ "extends": "paper", "lambda3": [21, 16] })"),
-            p + ":/lambda3/1: must have the sign of lambda2/1 (condition (14)), got 16");
-  EXPECT_EQ(GainError(R"({ "lambda2": [0, -1e-4], "lambda3": [-5, -16] })"), kNoError);
-  EXPECT_EQ(GainError(R"({ "k_smc_N": [80, -1] })"), p + ":/k_smc_N/1: must be >= 0, got -1");
-  EXPECT_EQ(GainError(R"({ "boundary_layer": [0, 0.5] })"),
-            p + ":/boundary_layer/0: must be > 0, got 0");
-  EXPECT_EQ(GainError(R"({ "alpha": 0 })"), p + ":/alpha: must be > 0, got 0");
-  EXPECT_EQ(GainError(R"({ "kappa": [-4, 1.5] })"), p + ":/kappa/0: must be >= 0, got -4");
-  EXPECT_EQ(GainError(R"({ "force_limit_N": 0 })"),
-            p + ":/force_limit_N: must be > 0 (inf = no limit), got 0");
-  EXPECT_EQ(GainError(R"({ "exp_sigma_cap": -1 })"),
-            p + ":/exp_sigma_cap: must be > 0 (inf = no cap), got -1");
-  EXPECT_EQ(GainError(R"({ "k_star_min_N": 1 })"),
-            p + ":/k_star_initial_N: must be >= k_star_min_N (1), got 0.1");
-  EXPECT_EQ(GainError(R"({ "delay_samples": 20000 })"),
-            p + ":/delay_samples: must be in [0, 10000], got 20000");
-  EXPECT_EQ(GainError(R"({ "delay_samples": 1.5 })"),
-            p + ":/delay_samples: expected an integer, got 1.5");
-  EXPECT_EQ(GainError(R"({ "lamda1": [1, 1] })"),
-            p + ":/lamda1: unknown key 'lamda1' (did you mean 'lambda1'?)");
-  EXPECT_EQ(GainError(R"({ "anti_windup": "yes" })"),
-            p + ":/anti_windup: expected a boolean, got string");
-}
-
 // ---------------------------------------------------------------------------------------------
 // --set
 
@@ -659,28 +765,6 @@ TEST_F(ScenarioFiles, SetOverridesAreApplied) {
   EXPECT_TRUE(t.disturbances.payload_pulses.empty());
   EXPECT_EQ(t.window_starts_s, (std::vector<double>{0.0}));
   EXPECT_EQ(t.plant.swing_damping_Nmsprad, 0.01);
-}
-
-TEST_F(ScenarioFiles, SetOverrideErrors) {
-  const fs::path c1 = ShippedDataDir() / "c1-waves.json";
-  EXPECT_EQ(ErrorOf([&] { LoadScenario(c1, {"/plnt/payload_mass_kg=1"}); }),
-            "--set:/plnt/payload_mass_kg: '/plnt' does not exist (did you mean '/plant'?)");
-  EXPECT_EQ(ErrorOf([&] { LoadScenario(c1, {"/disturbances/payload_pulses/0/start_s=1"}); }),
-            "--set:/disturbances/payload_pulses/0/start_s: '/disturbances' does not exist");
-  EXPECT_EQ(ErrorOf([&] { LoadScenario(c1, {"plant/payload_mass_kg=1"}); }),
-            "--set:plant/payload_mass_kg: a JSON pointer must start with '/'");
-  EXPECT_EQ(ErrorOf([&] { LoadScenario(c1, {"/plant/payload_mass_kg"}); }),
-            "--set:/: expected /json/pointer=value, got '/plant/payload_mass_kg'");
-  EXPECT_EQ(ErrorOf([&] { LoadScenario(c1, {"/controllers/7=passive"}); }),
-            "--set:/controllers/7: index 7 is out of range for '/controllers' (size 3)");
-  // The value is checked like any other, and the message names --set as its source.
-  EXPECT_EQ(ErrorOf([&] { LoadScenario(c1, {"/simulation/sample_period_s=0"}); }),
-            "--set:/simulation/sample_period_s: must be > 0, got 0");
-  EXPECT_EQ(ErrorOf([&] { LoadScenario(c1, {"/plant/payload_mas_kg=1"}); }),
-            "--set:/plant/payload_mas_kg: unknown key 'payload_mas_kg' (did you mean "
-            "'payload_mass_kg'?)");
-  EXPECT_EQ(ErrorOf([&] { LoadScenario(c1, {"/simulation/duration_s=long"}); }),
-            "--set:/simulation/duration_s: expected a number, got string");
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -758,16 +842,6 @@ TEST_F(ScenarioFiles, ChangingTheShipModelDropsTheInheritedModelKeys) {
 
 // A key of another model in the file (or --set) that chose the model is an error saying so.
 TEST_F(ScenarioFiles, AKeyOfAnotherShipModelIsNamedAsSuch) {
-  const std::string p = Path("s.json");
-  EXPECT_EQ(ScenarioError(R"({ "ship": { "model": "still", "roll_deg": { "offset": 1 } } })"),
-            p + ":/ship/roll_deg: is a key of ship model 'harmonics', not of 'still' (a model set "
-                "in a file drops the inherited keys of the previous one)");
-  EXPECT_EQ(ScenarioError(R"({ "ship": { "model": "harmonics", "table": { "file": "x.csv" } } })"),
-            p + ":/ship/table: is a key of ship model 'table', not of 'harmonics' (a model set in "
-                "a file drops the inherited keys of the previous one)");
-  EXPECT_EQ(ScenarioError(R"({ "ship": { "roll": {} } })"),
-            p + ":/ship/roll: is a key of ship model 'spectrum', not of 'still' (a model set in a "
-                "file drops the inherited keys of the previous one)");
   EXPECT_EQ(ErrorOf([] {
               (void)LoadScenario(ShippedDataDir() / "c1-waves.json",
                                  {"/ship/model=still", R"(/ship/pitch_deg={"offset": 1})"});
