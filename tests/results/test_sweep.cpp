@@ -1,95 +1,31 @@
-// Sweeps (results/batch/sweep.hpp): the platform-independent random draws, the expansion of axes
-// into points, every validation path by its full message, and the output directory contract —
-// resume after deletion or cancellation writes the same bytes as an uninterrupted sweep, shards
-// merge into the unsharded outputs. Runs are 1 s long: the tests check bookkeeping, not physics.
+// Sweeps (results/batch/sweep.hpp): the expansion of axes into points (random axes drawn per point;
+// the draws themselves are tests/core/test_random.cpp's), every validation path by its full
+// message, and the output directory contract — resume after deletion or cancellation writes the
+// same bytes as an uninterrupted sweep, shards merge into the unsharded outputs. Runs are 1 s long:
+// the tests check bookkeeping, not physics.
 #include <gtest/gtest.h>
-
-#include <unistd.h>
 
 #include <atomic>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <random>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
 #include "results/batch/sweep.hpp"
+#include "support/errors.hpp"
 #include "support/output_files.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace cranebench {
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test_support::ErrorOf;
+using test_support::ReadText;
 using test_support::WithoutTiming;
-
-template <typename F>
-std::string ErrorOf(F&& f) {
-  try {
-    f();
-  } catch (const InputError& error) {
-    return error.what();
-  } catch (const std::exception& error) {
-    return std::string("<not an InputError: ") + error.what() + ">";
-  }
-  return "<no error>";
-}
-
-std::string Slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::stringstream ss;
-  ss << in.rdbuf();
-  return ss.str();
-}
-
-TEST(SweepRandomTest, TheEngineIsTheStandardOneAndUniformUsesItsTop53Bits) {
-  // [rand.predef]: the 10000th output of a default-constructed mt19937_64.
-  std::mt19937_64 reference;
-  reference.discard(9999);
-  EXPECT_EQ(reference(), 9981545732273789042ull);
-
-  std::mt19937_64 a, b;
-  for (int i = 0; i < 100; ++i) {
-    const std::uint64_t raw = a();
-    EXPECT_EQ(UniformUnit(b), static_cast<double>(raw >> 11) / 9007199254740992.0);
-  }
-}
-
-TEST(SweepRandomTest, DistributionsHaveTheirMomentsAndBounds) {
-  std::mt19937_64 rng = StreamGenerator(1, 0, 0);
-  constexpr int kN = 20000;
-  double sum = 0, sum2 = 0, log_sum = 0;
-  for (int i = 0; i < kN; ++i) {
-    const double x = DrawNormal(rng, 2.0, 0.5);
-    sum += x;
-    sum2 += x * x;
-    const double u = DrawUniform(rng, -1.0, 3.0);
-    EXPECT_GE(u, -1.0);
-    EXPECT_LT(u, 3.0);
-    const double l = DrawLogUniform(rng, 0.2, 0.5);
-    EXPECT_GE(l, 0.2);
-    EXPECT_LE(l, 0.5);
-    log_sum += std::log(l);
-  }
-  const double mean = sum / kN, var = sum2 / kN - mean * mean;
-  // 5 standard errors: σ/√n = 0.0035 for the mean, ≈ σ²·√(2/n) = 0.0025 for the variance.
-  EXPECT_NEAR(mean, 2.0, 5 * 0.5 / std::sqrt(kN));
-  EXPECT_NEAR(var, 0.25, 5 * 0.25 * std::sqrt(2.0 / kN));
-  // ln of a log-uniform draw is uniform on [ln 0.2, ln 0.5]: mean (ln 0.2 + ln 0.5)/2, sd 0.26.
-  EXPECT_NEAR(log_sum / kN, 0.5 * (std::log(0.2) + std::log(0.5)), 5 * 0.265 / std::sqrt(kN));
-}
-
-TEST(SweepRandomTest, EachPointAndAxisHasItsOwnReproducibleStream) {
-  std::mt19937_64 a = StreamGenerator(7, 3, 1), b = StreamGenerator(7, 3, 1);
-  EXPECT_EQ(a(), b());
-  EXPECT_NE(StreamGenerator(7, 3, 1)(), StreamGenerator(7, 4, 1)());
-  EXPECT_NE(StreamGenerator(7, 3, 1)(), StreamGenerator(7, 3, 0)());
-  EXPECT_NE(StreamGenerator(7, 3, 1)(), StreamGenerator(8, 3, 1)());
-  // The upper 32 bits of the seed matter too.
-  EXPECT_NE(StreamGenerator(1, 0, 0)(), StreamGenerator(1 + (1ull << 32), 0, 0)());
-}
 
 TEST(SweepStatisticsTest, PercentileInterpolatesBetweenOrderStatistics) {
   // NumPy: np.percentile([1, 2, 3, 4], [5, 50, 95, 100]) = 1.15, 2.5, 3.85, 4.
@@ -133,22 +69,8 @@ TEST(SweepExamplesTest, EveryShippedSweepLoadsWithItsPointCount) {
   }
 }
 
-class SweepFiles : public ::testing::Test {
+class SweepFiles : public test_support::ScratchTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("cranebench_sweep_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
-  std::string Write(const std::string& name, const std::string& text) {
-    const fs::path path = dir_ / name;
-    std::ofstream(path) << text;
-    return path.string();
-  }
   // A sweep file with the given axes (JSON text of the array) on c1-waves, 1 s runs.
   std::string WriteSweep(const std::string& name, const std::string& axes,
                          const std::string& extra = "") {
@@ -157,8 +79,6 @@ class SweepFiles : public ::testing::Test {
       "gains": "retuned",)" +
                            extra + R"( "axes": )" + axes + "}");
   }
-
-  fs::path dir_;
 };
 
 TEST_F(SweepFiles, GridIsTheCartesianProductWithTheLastAxisFastest) {
@@ -185,7 +105,7 @@ TEST_F(SweepFiles, ATableRecordsBytesAreInTheBaseHash) {
   // change the plan, or a resume or merge would mix points of two seas.
   const fs::path record =
       fs::path(CRANEBENCH_SOURCE_DIR) / "scenarios" / "examples" / "ss3-record.csv";
-  std::string csv = Slurp(record);
+  std::string csv = ReadText(record);
   Write("record.csv", csv);
   Write("table.json",
         R"({"extends": ")" +
@@ -426,8 +346,9 @@ class SweepRun : public SweepFiles {
   }
   // metrics.json and aggregate.json without wall times, metrics.csv and sweep.json as bytes.
   static std::string Outputs(const fs::path& out) {
-    return WithoutTiming(json::parse(Slurp(out / "metrics.json"))).dump(1) +
-           Slurp(out / "aggregate.json") + Slurp(out / "metrics.csv") + Slurp(out / "sweep.json");
+    return WithoutTiming(json::parse(ReadText(out / "metrics.json"))).dump(1) +
+           ReadText(out / "aggregate.json") + ReadText(out / "metrics.csv") +
+           ReadText(out / "sweep.json");
   }
 
   std::string file_;
@@ -446,7 +367,7 @@ TEST_F(SweepRun, WritesPointFilesMetricsAndAggregates) {
   }
   EXPECT_FALSE(fs::exists(out / ".scratch"));
 
-  const json metrics = json::parse(Slurp(out / "metrics.json"));
+  const json metrics = json::parse(ReadText(out / "metrics.json"));
   ASSERT_EQ(metrics.at("runs").size(), 8u);
   const json& run3 = metrics.at("runs").at(3);  // point 1, second controller
   EXPECT_EQ(run3.at("scenario"), "c1-waves.p0001");
@@ -457,12 +378,12 @@ TEST_F(SweepRun, WritesPointFilesMetricsAndAggregates) {
   EXPECT_EQ(run3.at("status"), "ok");
   EXPECT_TRUE(metrics.at("sweep").at("complete").get<bool>());
   // The run entry is the point file's entry (MetricsJson's schema) plus the point's fields.
-  json from_point = json::parse(Slurp(out / "points" / "p0001.json")).at("runs").at(1);
+  json from_point = json::parse(ReadText(out / "points" / "p0001.json")).at("runs").at(1);
   json stripped = run3;
   for (const char* k : {"point", "point_name", "base", "axis_values"}) stripped.erase(k);
   EXPECT_EQ(stripped, from_point);
 
-  const json agg = json::parse(Slurp(out / "aggregate.json"));
+  const json agg = json::parse(ReadText(out / "aggregate.json"));
   // Groups: (all, m=0.5, m=1.5, l=0.25, l=0.4) × 2 controllers.
   ASSERT_EQ(agg.at("groups").size(), 10u);
   const json& all = agg.at("groups").at(0);
@@ -481,7 +402,7 @@ TEST_F(SweepRun, WritesPointFilesMetricsAndAggregates) {
   EXPECT_EQ(by_mass.at("controller"), "ngo-hong-smc");
   EXPECT_EQ(by_mass.at("runs"), 2);
 
-  const std::string csv = Slurp(out / "metrics.csv");
+  const std::string csv = ReadText(out / "metrics.csv");
   EXPECT_NE(csv.find(",point,point_name,base,m,l\n"), std::string::npos);
   EXPECT_NE(csv.find(",1,p0001,c1-waves,0.5,0.4\n"), std::string::npos);
   EXPECT_NE(r.outputs.table.find("m=1.5"), std::string::npos) << r.outputs.table;
@@ -513,7 +434,7 @@ TEST_F(SweepRun, CancelKeepsFinishedPointsAndResumeCompletes) {
   EXPECT_FALSE(r.outputs.complete());
   EXPECT_TRUE(fs::exists(out / "points" / "p0000.json"));
   EXPECT_FALSE(fs::exists(out / "points" / "p0001.json"));
-  const json metrics = json::parse(Slurp(out / "metrics.json"));
+  const json metrics = json::parse(ReadText(out / "metrics.json"));
   EXPECT_FALSE(metrics.at("sweep").at("complete").get<bool>());
   EXPECT_EQ(metrics.at("runs").size(), 2u);
 
@@ -584,7 +505,7 @@ TEST_F(SweepRun, MergeRefusesATamperedPlanBeforeUsingItsIndicesOrNames) {
   // past its records, a name like '../x' would write outside --out, an unknown base would be a
   // lookup failure. Each is an input error naming the plan file and the pointer.
   Run(dir_ / "good");
-  const json plan = json::parse(Slurp(dir_ / "good" / "sweep.json"));
+  const json plan = json::parse(ReadText(dir_ / "good" / "sweep.json"));
   const std::string plan_file = (dir_ / "bad" / "sweep.json").string();
   const auto merge_with = [&](const std::string& pointer, const json& value) {
     json tampered = plan;

@@ -1,8 +1,10 @@
-// Helpers shared by the end-to-end tests that read cranebench's outputs back.
+// Reading files and outputs back: the bytes of a file, the entries of a directory, a metrics
+// document without its wall times.
 #pragma once
 
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <sstream>
 #include <string>
 
@@ -10,19 +12,21 @@
 
 namespace cranebench::test_support {
 
-// Shell-quotes one argument.
-inline std::string Quote(const std::string& s) {
-  std::string out = "'";
-  for (char c : s) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return out + "'";
-}
-
 // The bytes of a file ("" when it cannot be read).
 inline std::string ReadText(const std::filesystem::path& path) {
   std::ifstream in(path, std::ios::binary);
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
+}
+
+// The names of the entries of a directory (not recursive).
+inline std::set<std::string> Entries(const std::filesystem::path& directory) {
+  std::set<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(directory)) {
+    names.insert(entry.path().filename().string());
+  }
+  return names;
 }
 
 // The document without its wall-time members ("timing"), which differ between identical runs.
