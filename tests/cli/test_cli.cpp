@@ -40,11 +40,12 @@ const std::vector<std::string> kLaws = {"proposed-asmc", "zhu-khayati-asmc", "ng
 const std::string kKnownControllers =
     "(known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)";
 
-// "unknown gain set 'NAME' (shipped: paper, paper-saturated, ...)", from the shipped folder.
+// "--gains:/: unknown gain set 'NAME' (shipped: paper, paper-saturated, ...)", from the shipped
+// folder.
 std::string UnknownGainSet(const std::string& name) {
   std::string known;
   for (const std::string& n : ShippedGainSetNames()) known += (known.empty() ? "" : ", ") + n;
-  return "<input>:/: unknown gain set '" + name + "' (shipped: " + known + ")";
+  return "--gains:/: unknown gain set '" + name + "' (shipped: " + known + ")";
 }
 
 std::vector<std::string> Lines(const std::string& text) {
@@ -758,7 +759,7 @@ TEST_F(Cli, ValidateReportsABadFile) {
   Write("t.json", R"({ "extends": "c1-waves", "gains": "nope" })");
   const CliResult t = Run("validate t.json");
   EXPECT_EQ(t.exit_code, 2);
-  const std::string no_file = "<input>:/";
+  const std::string no_file = "--gains:/";
   EXPECT_EQ(t.err, "cranebench: error: t.json:/gains" +
                        UnknownGainSet("nope").substr(no_file.size()) + "\n");
   // --set applies to validate as to run.

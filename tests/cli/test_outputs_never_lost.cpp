@@ -20,16 +20,21 @@
 
 #include <nlohmann/json.hpp>
 
+#include "support/binary.hpp"
 #include "support/output_files.hpp"
+#include "support/scratch_dir.hpp"
 
 namespace {
 
 namespace fs = std::filesystem;
+using cranebench::test_support::kCranebench;
 using cranebench::test_support::Quote;
 using cranebench::test_support::ReadText;
+using cranebench::test_support::RunCranebench;
+using cranebench::test_support::ScratchTest;
 using nlohmann::json;
 
-const std::string kBinary = CRANEBENCH_BINARY;
+const std::string& kBinary = kCranebench;
 const std::string kShort = " --set /simulation/duration_s=0.3 --controllers ngo-hong-smc --quiet";
 
 struct Result {
@@ -48,40 +53,19 @@ std::map<std::string, std::string> Snapshot(const fs::path& dir) {
   return out;
 }
 
-class OutputsNeverLost : public ::testing::Test {
+class OutputsNeverLost : public ScratchTest {
  protected:
-  void SetUp() override {
-    const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-    dir_ = fs::temp_directory_path() /
-           ("cranebench_outputs_" + std::to_string(::getpid()) + "_" + info->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
   void TearDown() override {
     for (const fs::path& p : immutable_) {
       (void)std::system(("chattr -i " + Quote(p.string()) + " 2>/dev/null").c_str());
     }
-    fs::remove_all(dir_);
   }
 
   Result Run(const std::string& args) const {
-    const std::string out = (dir_ / "stdout.txt").string(), err = (dir_ / "stderr.txt").string();
     const auto start = std::chrono::steady_clock::now();
-    const int status = std::system(("cd " + Quote(dir_.string()) + " && " + Quote(kBinary) + " " +
-                                    args + " > " + Quote(out) + " 2> " + Quote(err))
-                                       .c_str());
-    Result r;
-    r.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-    r.out = ReadText(out);
-    r.err = ReadText(err);
-    fs::remove(out);
-    fs::remove(err);
-    return r;
-  }
-
-  void Write(const std::string& name, const std::string& text) const {
-    std::ofstream(dir_ / name) << text;
+    const auto r = RunCranebench(args, dir_ / ".capture", dir_);
+    return {r.exit_code, r.out, r.err,
+            std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()};
   }
 
   // chattr +i, remembered for TearDown; false where the file system or the user cannot.
@@ -100,7 +84,6 @@ class OutputsNeverLost : public ::testing::Test {
     ASSERT_EQ(Run("sweep sweep.json --quiet --trace-every 10 --out s").exit_code, 0);
   }
 
-  fs::path dir_;
   std::vector<fs::path> immutable_;
 };
 
@@ -386,6 +369,50 @@ TEST_F(OutputsNeverLost, MergeRefusesABrokenOrMissingTraceFile) {
   EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
   EXPECT_TRUE(fs::exists(dir_ / "m" / "points" / "p0000.json"));
   EXPECT_FALSE(fs::exists(dir_ / "m" / "points" / "p0001.json"));
+}
+
+}  // namespace
+
+namespace {
+
+// Messages that name the real source (each case once wrong in the way its comment says).
+TEST_F(OutputsNeverLost, MessagesNameTheRealSource) {
+  struct Case {
+    std::string file, text, args, message;
+  };
+  const std::vector<Case> cases = {
+      // A NUL in a key used to cut the message off after the pointer.
+      {"nul.json", "{\"plant\": {\"a\\u0000b\": 1}}", "validate nul.json",
+       "nul.json:/plant/a\\u0000b: unknown key 'a\\u0000b'"},
+      // A top-level array with --set used to blame --set.
+      {"array.json", "[1, 2]", "validate array.json --set /plant/payload_mass_kg=1",
+       "array.json:/: expected an object, got array"},
+      // "gains": "nosuch.json" named neither the scenario nor /gains.
+      {"g.json", R"({"gains": "nosuch.json"})", "validate g.json",
+       "g.json:/gains: cannot open gain set 'nosuch.json': No such file or directory"},
+      // --gains nosuch said <input>.
+      {"", "", "run c1-waves --gains nosuch --out out",
+       "--gains:/: unknown gain set 'nosuch' (shipped: paper, paper-saturated, retuned)"},
+      // An unknown command said "A subcommand is required".
+      {"", "", "frobnicate",
+       "unknown command 'frobnicate' (commands: run, sweep, merge, check, validate, list, "
+       "analyze; see cranebench --help)"},
+      // A UTF-16 file said "invalid literal".
+      {"utf16.json", std::string("\xff\xfe{\0}\0", 6), "validate utf16.json",
+       "utf16.json:/: not UTF-8 text: the file looks like UTF-16 (save it as UTF-8 JSON)"},
+      // A gain set outside a gains/ folder was read as a scenario with no hint.
+      {"mygains.json", R"({"lambda1": [1, 1]})", "validate mygains.json",
+       "mygains.json:/lambda1: unknown key 'lambda1' (this looks like a gain set: `validate` reads "
+       "a file "
+       "as a gain set when it sits in a folder named gains/)"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.args);
+    if (!c.file.empty()) Write(c.file, c.text);
+    const Result r = Run(c.args);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "cranebench: error: " + c.message + "\n");
+  }
 }
 
 }  // namespace

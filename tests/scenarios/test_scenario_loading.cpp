@@ -537,13 +537,14 @@ TEST_F(ScenarioFiles, UnknownGainSetName) {
             parent + ":/gains: unknown gain set 'paper-saturate'" + ShippedGainList());
   EXPECT_EQ(ScenarioError(R"({ "gains": "paper" })", {"/gains=nope"}),
             "--set:/gains: unknown gain set 'nope'" + ShippedGainList());
-  // --gains replaces the scenario's name: it is not the scenario's fault.
+  // --gains replaces the scenario's name: it is not the scenario's fault, it is --gains'.
   const Scenario s = LoadScenario(Write("t.json", "{}"));
   EXPECT_EQ(ErrorOf([&] { (void)LoadGainSet(s, "nope"); }),
-            "<input>:/: unknown gain set 'nope'" + ShippedGainList());
-  // A path that does not exist.
+            "--gains:/: unknown gain set 'nope'" + ShippedGainList());
+  // A path that does not exist: named where it is referenced.
   EXPECT_EQ(ScenarioError(R"({ "gains": "mine.json" })"),
-            Path("mine.json") + ":/: cannot open file: No such file or directory");
+            Path("s.json") + ":/gains: cannot open gain set '" + Path("mine.json") +
+                "': No such file or directory");
 }
 
 // ---------------------------------------------------------------------------------------------
