@@ -23,13 +23,14 @@ namespace cranebench {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings,
-                     const std::function<void(const SweepProgress&)>& progress) {
-  const std::vector<SweepPoint> points = ExpandSweep(sweep);
-  // Everything checkable is checked before anything is written: every point of the shard loads
-  // (its Monte-Carlo draws included), and the memory of the in-flight window fits. The tasks load
-  // the scenarios again rather than holding every point's for the whole sweep (loading costs
-  // ~1 ms, a run ~100×).
+namespace {
+
+// Everything checkable is checked before anything is written: every point of the shard loads
+// (its Monte-Carlo draws included), and the memory of the in-flight window fits. The tasks load
+// the scenarios again rather than holding every point's for the whole sweep (loading costs ~1 ms,
+// a run ~100×).
+void CheckShardPoints(const SweepDefinition& sweep, const std::vector<SweepPoint>& points,
+                      const SweepSettings& settings) {
   std::vector<TaskMemory> memory;
   for (const SweepPoint& p : points) {
     if (!settings.shard.Contains(p.index)) continue;
@@ -54,8 +55,76 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
     }
   }
   const std::size_t window = InFlightWindow(settings.jobs, memory.size());
-  CheckInFlightMemory(memory, window, settings.trace_every, settings.memory_limit_bytes);
+  CheckInFlightMemory(std::move(memory), window, settings.trace_every, settings.memory_limit_bytes);
+}
 
+// A point in flight: its lock, its scenario, gain set and plant (the runs point into them) and
+// its runs.
+struct PointRuns {
+  std::unique_ptr<PointLock> lock;  // null: another process runs (or ran) this point
+  std::unique_ptr<Scenario> scenario;
+  std::unique_ptr<GainSet> gains;
+  std::unique_ptr<Plant> plant;
+  std::vector<RunSpec> specs;
+  std::vector<FinishedRun> runs;
+  bool cancelled() const {
+    for (const FinishedRun& f : runs) {
+      if (f.summary.outcome.status == RunStatus::kCancelled) return true;
+    }
+    return false;
+  }
+};
+
+// On a worker: the point's runs, one after the other. Two invocations in one folder share the
+// work: a point another one holds is skipped (no lock, no runs).
+PointRuns RunPoint(const SweepDefinition& sweep, const SweepPoint& p, const fs::path& out,
+                   const RunnerSettings& runner) {
+  PointRuns pr;
+  pr.lock = PointLock::TryAcquire(PointFile(out, p.name));
+  if (!pr.lock) return pr;
+  const SweepBase& base = sweep.bases[p.base];
+  pr.scenario = std::make_unique<Scenario>(LoadScenario(base.path, p.overrides));
+  pr.scenario->name = base.name + "." + p.name;
+  pr.gains = std::make_unique<GainSet>(LoadGainSet(*pr.scenario, sweep.gains));
+  pr.plant =
+      std::make_unique<Plant>(pr.scenario->plant, pr.scenario->ship, pr.scenario->disturbances);
+  for (ControlLaw law : base.controllers) {
+    pr.specs.push_back({pr.scenario.get(), pr.gains.get(), pr.plant.get(), law});
+    pr.runs.push_back(SimulateRun(pr.specs.back(), runner));
+  }
+  return pr;
+}
+
+// In point order, one at a time: the point's traces first (with --trace-every N > 0), then the
+// point file that says the point is there. Returns the point as read back from that text.
+PointRecord StorePoint(const SweepDefinition& sweep, const SweepPoint& p, const PlannedPoint& plan,
+                       const fs::path& out, int trace_every, const PointRuns& pr) {
+  std::vector<RunSummary> summaries;
+  for (const FinishedRun& f : pr.runs) summaries.push_back(f.summary);
+  if (trace_every > 0) {
+    RunOutputWriter writer(out / "traces" / p.name, true, /*lock=*/false);
+    for (std::size_t k = 0; k < pr.runs.size(); ++k) {
+      writer.Write(*pr.scenario, *pr.gains, pr.specs[k].law, pr.runs[k].summary, pr.runs[k].trace);
+    }
+    writer.Commit(summaries);
+  }
+  const std::string text = PointFileText(p, sweep.bases[p.base].name, summaries);
+  const fs::path file = PointFile(out, p.name);
+  PointRecord record = ParsePointRecord(text, file.string(), plan);
+  WriteFileAtomically(file, text);
+  return record;
+}
+
+double SecondsSince(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+}
+
+}  // namespace
+
+SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings,
+                     const std::function<void(const SweepProgress&)>& progress) {
+  const std::vector<SweepPoint> points = ExpandSweep(sweep);
+  CheckShardPoints(sweep, points, settings);
   const std::string plan_text = MakePlan(sweep, points, settings.trace_every).dump(2) + "\n";
   const json plan = json::parse(plan_text);
   const std::vector<PlannedPoint> planned = PlannedPoints(plan);
@@ -90,20 +159,11 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
       pending.push_back(p.index);
     }
   }
+  if (settings.trace_every > 0) CreateDirectory(out / "traces");
+
   OrderedRunOptions schedule;
   schedule.max_in_flight = InFlightWindow(settings.jobs, pending.size());
   schedule.stop = [&] { return settings.cancel != nullptr && settings.cancel->load(); };
-  if (settings.trace_every > 0) CreateDirectory(out / "traces");
-
-  // A point in flight: its scenario, gain set and plant (the runs point into them) and its runs.
-  struct PointRuns {
-    std::unique_ptr<PointLock> lock;  // null: another process runs (or ran) this point
-    std::unique_ptr<Scenario> scenario;
-    std::unique_ptr<GainSet> gains;
-    std::unique_ptr<Plant> plant;
-    std::vector<RunSpec> specs;
-    std::vector<FinishedRun> runs;
-  };
   RunnerSettings runner;
   runner.trace_every = settings.trace_every;
   runner.cancel = settings.cancel;
@@ -112,65 +172,29 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
   bool cancelled = false;
   RunOrdered(
       pending.size(), settings.jobs,
+      [&](std::size_t i) { in_flight[i] = RunPoint(sweep, points[pending[i]], out, runner); },
       [&](std::size_t i) {
-        const SweepPoint& p = points[pending[i]];
-        const SweepBase& base = sweep.bases[p.base];
-        PointRuns& pr = in_flight[i];
-        // Two invocations in one folder share the work: a point another one holds is skipped.
-        pr.lock = PointLock::TryAcquire(PointFile(out, p.name));
+        // An unfinished point (a run cancelled) is absent, as if it never started, and so is
+        // every point after it: the outputs hold a prefix. A point another invocation holds is
+        // read back at the end, if it finished it.
+        const PointRuns pr = std::move(in_flight[i]);
         if (!pr.lock) return;
-        pr.scenario = std::make_unique<Scenario>(LoadScenario(base.path, p.overrides));
-        pr.scenario->name = base.name + "." + p.name;
-        pr.gains = std::make_unique<GainSet>(LoadGainSet(*pr.scenario, sweep.gains));
-        pr.plant = std::make_unique<Plant>(pr.scenario->plant, pr.scenario->ship,
-                                           pr.scenario->disturbances);
-        for (ControlLaw law : base.controllers) {
-          pr.specs.push_back({pr.scenario.get(), pr.gains.get(), pr.plant.get(), law});
-          pr.runs.push_back(SimulateRun(pr.specs.back(), runner));
-        }
-      },
-      [&](std::size_t i) {
-        // In point order, one at a time. An unfinished point (a run cancelled) is absent, as if it
-        // never started, and so is every point after it: the outputs hold a prefix.
-        PointRuns pr = std::move(in_flight[i]);
-        if (!pr.lock) return;  // read back at the end, if the other invocation finished it
-        for (const FinishedRun& f : pr.runs) {
-          cancelled = cancelled || f.summary.outcome.status == RunStatus::kCancelled;
-        }
+        cancelled = cancelled || pr.cancelled();
         if (cancelled) return;
         const SweepPoint& p = points[pending[i]];
-        std::vector<RunSummary> summaries;
-        for (const FinishedRun& f : pr.runs) summaries.push_back(f.summary);
-        if (settings.trace_every > 0) {
-          // The point's traces first, then the point file that says the point is there.
-          RunOutputWriter writer(out / "traces" / p.name, true, /*lock=*/false);
-          for (std::size_t k = 0; k < pr.runs.size(); ++k) {
-            writer.Write(*pr.scenario, *pr.gains, pr.specs[k].law, pr.runs[k].summary,
-                         pr.runs[k].trace);
-          }
-          writer.Commit(summaries);
-        }
-        const std::string text = PointFileText(p, sweep.bases[p.base].name, summaries);
-        const fs::path file = PointFile(out, p.name);
-        records[p.index] = ParsePointRecord(text, file.string(), planned[p.index]);
-        WriteFileAtomically(file, text);
+        records[p.index] = StorePoint(sweep, p, planned[p.index], out, settings.trace_every, pr);
         ++result.points_run;
-        result.runs_run += summaries.size();
-        if (progress) {
-          progress(
-              {result.points_run, pending.size(),
-               std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count()});
-        }
+        result.runs_run += pr.runs.size();
+        if (progress) progress({result.points_run, pending.size(), SecondsSince(start)});
       },
       schedule);
-  result.run_wall_s =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  result.run_wall_s = SecondsSince(start);
   result.jobs = settings.jobs == 0 ? DefaultJobs() : settings.jobs;
+  std::size_t finished = 0;
   for (std::size_t i : pending) {
     if (!records[i]) (void)read_back(points[i]);  // finished by another invocation meanwhile
+    finished += records[i] ? 1 : 0;
   }
-  std::size_t finished = 0;
-  for (std::size_t i : pending) finished += records[i] ? 1 : 0;
   // Unfinished points are interrupted ones, or points another invocation is still running.
   result.interrupted =
       settings.cancel != nullptr && settings.cancel->load() && finished < pending.size();

@@ -243,7 +243,7 @@ TEST_F(OutputsNeverLost, StaleTemporariesOfDeadProcessesAreRemoved) {
   ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);
   fs::create_directories(dir_ / "out");
   const std::string d = std::to_string(dead), live = std::to_string(::getpid());
-  for (const std::string name : {"traces.h5.tmp." + d + ".0", "metrics.json.old." + d + ".3",
+  for (const std::string& name : {"traces.h5.tmp." + d + ".0", "metrics.json.old." + d + ".3",
                                  "traces.h5.tmp." + live + ".0", std::string("notes.tmp.txt")}) {
     std::ofstream(dir_ / "out" / name) << "x";
   }
