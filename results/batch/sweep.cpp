@@ -343,6 +343,9 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
                          "): run their shards, or merge with --allow-incomplete");
   }
 
+  // One merge into a folder at a time (folder_lock.hpp); an input folder may be the output.
+  const FolderLock lock(out_dir, FolderLock::Mode::kFailIfHeld);
+  RemoveStaleTemporaries(out_dir);
   CreateDirectory(out_dir / "points");
   WriteOrCheckPlan(out_dir, plan_texts[0], "'" + inputs[0].string() + "'");
   std::error_code ec;

@@ -250,6 +250,12 @@ json AxisValueAt(const SweepAxis& a, const SweepBase& base, const std::string& p
 }
 
 void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
+  // The size first, in closed form (the product of the axis lengths): a 10^10-point grid is refused
+  // before its values are tried one by one.
+  const std::size_t per_base = PointsPerBase(s);
+  if (per_base > kMaxPoints / s.bases.size()) {
+    FailAt(doc, "/axes", "the sweep has more than " + std::to_string(kMaxPoints) + " points");
+  }
   std::set<std::string> names;
   for (std::size_t i = 0; i < s.axes.size(); ++i) {
     const SweepAxis& a = s.axes[i];
@@ -334,10 +340,6 @@ void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
                    ", this one " + std::to_string(AxisLength(s.axes[i])));
       }
     }
-  }
-  const std::size_t per_base = PointsPerBase(s);
-  if (per_base > kMaxPoints / s.bases.size()) {
-    FailAt(doc, "/axes", "the sweep has more than " + std::to_string(kMaxPoints) + " points");
   }
 }
 

@@ -244,7 +244,7 @@ TEST_F(OutputsNeverLost, StaleTemporariesOfDeadProcessesAreRemoved) {
   fs::create_directories(dir_ / "out");
   const std::string d = std::to_string(dead), live = std::to_string(::getpid());
   for (const std::string& name : {"traces.h5.tmp." + d + ".0", "metrics.json.old." + d + ".3",
-                                 "traces.h5.tmp." + live + ".0", std::string("notes.tmp.txt")}) {
+                                  "traces.h5.tmp." + live + ".0", std::string("notes.tmp.txt")}) {
     std::ofstream(dir_ / "out" / name) << "x";
   }
   ASSERT_EQ(Run("run c1-waves" + kShort + " --out out").exit_code, 0);
@@ -278,6 +278,20 @@ TEST_F(OutputsNeverLost, InvalidSweepPointWritesNothing) {
   const Result r = Run("sweep sweep.json --quiet --out s");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("/axes: point p000"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "s"));
+}
+
+// A 10^10-point grid is refused from the product of its axis lengths, before its 2 × 10^5 values
+// are tried one by one (which took a minute of CPU).
+TEST_F(OutputsNeverLost, HugeGridIsRefusedAtOnce) {
+  Write("sweep.json",
+        R"({ "base": "c4-impact", "axes": [
+             { "name": "m", "pointer": "/plant/payload_mass_kg", "linspace": [0.5, 2, 100000] },
+             { "name": "l", "pointer": "/plant/rope_length_m", "linspace": [0.2, 0.4, 100000] }] })");
+  const Result r = Run("sweep sweep.json --quiet --out s");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_EQ(r.err, "cranebench: error: sweep.json:/axes: the sweep has more than 1000000 points\n");
+  EXPECT_LT(r.seconds, 10.0);
   EXPECT_FALSE(fs::exists(dir_ / "s"));
 }
 
