@@ -380,19 +380,10 @@ FileText ReadFileText(const std::filesystem::path& path, std::size_t max_bytes) 
 
 using namespace json_internal;
 
+// The escaping is nlohmann's (json_pointer: "~" -> "~0", "/" -> "~1"); the pointers built here are
+// always well formed, so they are appended to as text rather than parsed back.
 std::string EscapePointerToken(std::string_view token) {
-  std::string out;
-  out.reserve(token.size());
-  for (const char c : token) {
-    if (c == '~') {
-      out += "~0";
-    } else if (c == '/') {
-      out += "~1";
-    } else {
-      out += c;
-    }
-  }
-  return out;
+  return (json::json_pointer() / std::string(token)).to_string().substr(1);
 }
 
 std::string AppendPointer(std::string_view pointer, std::string_view key) {
