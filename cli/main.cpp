@@ -69,13 +69,14 @@ int main(int argc, char** argv) {
     return kExitBadInput;
   }
 
-  // SIGINT and SIGTERM only raise the flag: no new run starts, running ones stop within ~1000
-  // samples, and the command exits 130 with its finished runs kept.
+  // SIGINT, SIGTERM and SIGHUP (a closed terminal) only raise the flag: no new run starts, running
+  // ones stop within ~1000 samples, and the command exits 130 with its finished runs kept.
   struct sigaction action {};
   action.sa_handler = OnSignal;
   sigemptyset(&action.sa_mask);
   sigaction(SIGINT, &action, nullptr);
   sigaction(SIGTERM, &action, nullptr);
+  sigaction(SIGHUP, &action, nullptr);
   const CommandContext context{&g_interrupted};
   try {
     for (const Command& command : commands) {

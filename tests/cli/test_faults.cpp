@@ -280,7 +280,7 @@ TEST_F(Faults, MergeOnAFullFileSystemExitsTwoAndLeavesNoPartialTraceFile) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// SIGINT and SIGTERM in the middle of a `run` batch.
+// SIGINT, SIGTERM and SIGHUP in the middle of a `run` batch.
 
 // Reads from `fd` until `needle` appears, the descriptor closes, or the deadline passes.
 bool ReadUntil(int fd, const std::string& needle, std::string* seen,
@@ -467,9 +467,11 @@ TEST_F(Faults, SigtermMidSweepKeepsFinishedPointsAndExits130) {
   EXPECT_EQ(json::parse(ReadText(out / "metrics.json")).at("runs").size(), 16u);
 }
 
-INSTANTIATE_TEST_SUITE_P(Faults, Interrupt, ::testing::Values(SIGINT, SIGTERM),
+INSTANTIATE_TEST_SUITE_P(Faults, Interrupt, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
                          [](const ::testing::TestParamInfo<int>& param_info) {
-                           return std::string(param_info.param == SIGINT ? "SIGINT" : "SIGTERM");
+                           return std::string(param_info.param == SIGINT    ? "SIGINT"
+                                              : param_info.param == SIGTERM ? "SIGTERM"
+                                                                            : "SIGHUP");
                          });
 
 }  // namespace
