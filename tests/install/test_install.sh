@@ -130,14 +130,15 @@ bash "$(dirname "$0")/test_completion.sh" "$prefix/share/bash-completion/complet
 echo "ok: the installed bash completion"
 
 # User-facing text stands alone: no reference to files outside the repository (the project's
-# specification, a sibling shared/ folder, the paper's file): cite docs/design.md#section or the
-# paper's equation numbers instead. The installed tree (man page uncompressed), list and every --help.
+# specification, a folder beside the repository, the paper's file): cite docs/design.md#section or
+# the paper's equation numbers instead. The patterns are written with a bracket so that this file
+# does not itself contain what it looks for. The installed tree (man page uncompressed), list and every --help.
 {
   "$bin" --help
   for sub in run validate list sweep merge check analyze; do "$bin" "$sub" --help; done
   cat list.txt
 } > texts.txt
-patterns=(-e 'SPEC §' -e 'SPEC\.md' -e '\.\./shared' -e 'shared/paper')
+patterns=(-e 'SP[E]C §' -e 'SP[E]C\.md' -e '\.\./sh[a]red' -e 'sh[a]red/paper')
 texts=("$prefix/share" texts.txt)
 [ -f man.txt ] && texts+=(man.txt)
 if grep -rIn "${patterns[@]}" "${texts[@]}"; then
