@@ -17,6 +17,7 @@
 #include "results/output/h5_writer.hpp"
 #include "results/output/output_commit.hpp"
 #include "scenarios/reader/json_document.hpp"
+#include "scenarios/reader/json_text.hpp"
 
 namespace cranebench {
 
@@ -147,7 +148,8 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
     const fs::path file = PointFile(out, p.name);
     std::error_code ec;
     if (!fs::exists(file, ec)) return false;
-    records[p.index] = ParsePointRecord(ReadSmallFile(file), file.string(), planned[p.index]);
+    records[p.index] =
+        ParsePointRecord(ReadUserFile(file, kMaxJsonFileBytes), file.string(), planned[p.index]);
     return true;
   };
   for (const SweepPoint& p : points) {
@@ -210,37 +212,17 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
 
 namespace {
 
-// Copies the regular files below `from` into `to` (created), each through a temporary sibling
-// renamed when complete (atomic_file.hpp), so an earlier file is replaced whole or not at all.
-void CopyTreeAtomically(const fs::path& from, const fs::path& to) {
+// Links (or copies) the regular files below `from` into `to`, creating the folders on the way.
+void LinkOrCopyTree(const fs::path& from, const fs::path& to) {
+  CreateDirectory(to);
   std::error_code ec;
   for (fs::recursive_directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec)) {
     const fs::path target = to / fs::relative(it->path(), from);
     if (it->is_directory()) {
       CreateDirectory(target);
-      continue;
+    } else if (it->is_regular_file()) {
+      LinkOrCopyFile(it->path(), target);
     }
-    if (!it->is_regular_file()) continue;
-    CreateDirectory(target.parent_path());
-    std::FILE* f = std::fopen(it->path().c_str(), "rb");
-    if (f == nullptr) {
-      throw OutputError("cannot copy '" + it->path().string() +
-                        "': " + std::generic_category().message(errno));
-    }
-    try {
-      TemporaryOutputFile out(target);
-      char buffer[1 << 16];
-      std::size_t n;
-      while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) out.Write({buffer, n});
-      if (std::ferror(f)) {
-        throw OutputError("cannot copy '" + it->path().string() + "': read error");
-      }
-      out.Commit();
-    } catch (...) {
-      std::fclose(f);
-      throw;
-    }
-    std::fclose(f);
   }
   if (ec) throw OutputError("cannot copy '" + from.string() + "': " + ec.message());
 }
@@ -259,7 +241,7 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
                        "not a sweep output directory (no sweep.json; was it written by "
                        "`cranebench sweep --out`?)");
     }
-    plan_texts.push_back(ReadSmallFile(file));
+    plan_texts.push_back(ReadUserFile(file, kMaxJsonFileBytes));
   }
   const json plan = ParseJson(plan_texts[0], (inputs[0] / "sweep.json").string());
   for (std::size_t i = 1; i < inputs.size(); ++i) {
@@ -290,7 +272,7 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
       const fs::path file = PointFile(inputs[i], p.name);
       std::error_code ec;
       if (!fs::exists(file, ec)) continue;
-      PointRecord rec = ParsePointRecord(ReadSmallFile(file), file.string(), p);
+      PointRecord rec = ParsePointRecord(ReadUserFile(file, kMaxJsonFileBytes), file.string(), p);
       if (records[p.index]) {
         if (RunsWithoutTiming(*records[p.index]) != RunsWithoutTiming(rec)) {
           throw InputError(file.string(), "/runs",
@@ -344,27 +326,44 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
   }
 
   // One merge into a folder at a time (folder_lock.hpp); an input folder may be the output.
+  // Everything the merge writes is staged beside its final name and committed at once with the
+  // metrics files (output_commit.hpp): points/ and traces/ as whole folders, so the output holds
+  // exactly the merged points, and a failure anywhere (disk full, a folder in the way, a signal)
+  // leaves the earlier output as it was.
   const FolderLock lock(out_dir, FolderLock::Mode::kFailIfHeld);
+  for (const PlannedPoint& p : planned) {
+    if (PointLock::IsHeld(PointFile(out_dir, p.name))) {
+      throw OutputError("output folder '" + out_dir.string() + "' is in use by a sweep (point " +
+                        p.name + " is running): merge when it has finished");
+    }
+  }
   RemoveStaleTemporaries(out_dir);
-  CreateDirectory(out_dir / "points");
-  WriteOrCheckPlan(out_dir, plan_texts[0], "'" + inputs[0].string() + "'");
-  std::error_code ec;
-  const fs::path out_canonical = fs::weakly_canonical(out_dir, ec);
+  OutputCommit commit;
+  std::optional<TemporaryOutputFile> plan_file;
+  if (PlanNeedsWriting(out_dir, plan_texts[0], "'" + inputs[0].string() + "'")) {
+    plan_file.emplace(out_dir / "sweep.json");
+    plan_file->Write(plan_texts[0]);
+    plan_file->Finish();
+    commit.Replace(*plan_file);
+  }
+  StagingFolder points(out_dir / "points");
+  std::optional<StagingFolder> traces;
+  if (traced) {
+    traces.emplace(out_dir / "traces");
+    commit.Replace(*traces);
+  } else {
+    commit.Remove(out_dir / "traces");
+  }
+  commit.Replace(points);
   std::vector<const PointRecord*> present;
   for (const PlannedPoint& p : planned) {
     if (!records[p.index]) continue;
-    const PointRecord& rec = *records[p.index];
-    present.push_back(&rec);
+    present.push_back(&*records[p.index]);
     const fs::path& in = inputs[source[p.index]];
-    if (fs::weakly_canonical(in, ec) == out_canonical) continue;
-    // The traces first, each file atomically, then the point file that says the point is there:
-    // a failure (disk full) leaves no partial file under a final name and no point without its
-    // traces.
-    const fs::path traces = in / "traces" / p.name;
-    if (fs::is_directory(traces, ec)) CopyTreeAtomically(traces, out_dir / "traces" / p.name);
-    WriteFileAtomically(PointFile(out_dir, p.name), ReadSmallFile(PointFile(in, p.name)));
+    LinkOrCopyFile(PointFile(in, p.name), points.temp_path() / (p.name + ".json"));
+    if (traces) LinkOrCopyTree(in / "traces" / p.name, traces->temp_path() / p.name);
   }
-  return WriteOutputs(out_dir, plan, Shard{}, planned.size(), present);
+  return WriteOutputs(out_dir, plan, Shard{}, planned.size(), present, commit);
 }
 
 }  // namespace cranebench

@@ -127,6 +127,15 @@ std::unique_ptr<PointLock> PointLock::TryAcquire(const std::filesystem::path& po
   }
 }
 
+bool PointLock::IsHeld(const std::filesystem::path& point_file) {
+  const std::string file = point_file.string() + ".lock";
+  const int fd = ::open(file.c_str(), O_RDONLY | O_CLOEXEC);
+  if (fd < 0) return false;
+  const bool held = ::flock(fd, LOCK_SH | LOCK_NB) != 0 && errno == EWOULDBLOCK;
+  ::close(fd);
+  return held;
+}
+
 PointLock::~PointLock() {
   ::unlink(file_.c_str());
   ::close(fd_);

@@ -41,6 +41,8 @@ class PointLock {
   // Null when another process holds the point, or when its point file exists already (finished
   // meanwhile). Throws OutputError when the lock file cannot be created.
   static std::unique_ptr<PointLock> TryAcquire(const std::filesystem::path& point_file);
+  // Whether a live process holds the lock of `point_file` (a sweep is running that point).
+  static bool IsHeld(const std::filesystem::path& point_file);
   ~PointLock();
   PointLock(const PointLock&) = delete;
   PointLock& operator=(const PointLock&) = delete;

@@ -28,10 +28,16 @@ std::string ErrnoMessage(int error_number) {
                     " (the earlier outputs were left as they were)");
 }
 
-fs::path AsideName(const fs::path& final_path) {
+// "<final>.<kind>.<pid>.<n>": the names RemoveStaleTemporaries knows.
+fs::path TemporaryName(const fs::path& final_path, const char* kind) {
   static std::atomic<unsigned long> counter{0};
-  return fs::path(final_path.string() + ".old." + std::to_string(static_cast<long>(::getpid())) +
-                  "." + std::to_string(counter.fetch_add(1)));
+  return fs::path(final_path.string() + "." + kind + "." +
+                  std::to_string(static_cast<long>(::getpid())) + "." +
+                  std::to_string(counter.fetch_add(1)));
+}
+
+fs::path AsideName(const fs::path& final_path) {
+  return TemporaryName(final_path, "old");
 }
 
 // A step of the commit and how to undo it.
@@ -62,8 +68,52 @@ void RequireReplaceable(const fs::path& final_path) {
   }
 }
 
+StagingFolder::StagingFolder(fs::path final_path)
+    : final_path_(std::move(final_path)), temp_path_(TemporaryName(final_path_, "tmp")) {
+  std::error_code ec;
+  if (!final_path_.parent_path().empty()) fs::create_directories(final_path_.parent_path(), ec);
+  if (!ec && !fs::create_directory(temp_path_, ec) && !ec)
+    ec = std::make_error_code(std::errc::file_exists);
+  if (ec) {
+    throw OutputError("cannot create output directory '" + final_path_.string() +
+                      "': " + ec.message());
+  }
+}
+
+StagingFolder::~StagingFolder() {
+  if (committed_) return;
+  std::error_code ec;
+  fs::remove_all(temp_path_, ec);
+}
+
+void LinkOrCopyFile(const fs::path& from, const fs::path& to) {
+  if (::link(from.c_str(), to.c_str()) == 0) return;
+  const int link_error = errno;
+  if (link_error != EXDEV && link_error != EPERM && link_error != EMLINK && link_error != ENOTSUP) {
+    Fail(to, "link from '" + from.string() + "': " + ErrnoMessage(link_error));
+  }
+  std::FILE* in = std::fopen(from.c_str(), "rb");
+  if (in == nullptr) Fail(to, "cannot read '" + from.string() + "': " + ErrnoMessage(errno));
+  try {
+    TemporaryOutputFile out(to);
+    char buffer[1 << 16];
+    std::size_t n;
+    while ((n = std::fread(buffer, 1, sizeof buffer, in)) > 0) out.Write({buffer, n});
+    if (std::ferror(in)) Fail(to, "cannot read '" + from.string() + "'");
+    out.Commit();
+  } catch (...) {
+    std::fclose(in);
+    throw;
+  }
+  std::fclose(in);
+}
+
 void OutputCommit::Replace(TemporaryOutputFile& file) {
   files_.push_back(&file);
+}
+
+void OutputCommit::Replace(StagingFolder& folder) {
+  folders_.push_back(&folder);
 }
 
 void OutputCommit::Remove(fs::path earlier_output) {
@@ -73,7 +123,18 @@ void OutputCommit::Remove(fs::path earlier_output) {
 void OutputCommit::Run() {
   // 1. Every final name is free or a regular file.
   for (TemporaryOutputFile* f : files_) RequireReplaceable(f->final_path());
-  for (const fs::path& r : removals_) RequireReplaceable(r);
+  for (StagingFolder* f : folders_) {
+    struct stat st {};
+    if (Exists(f->final_path(), &st) && !S_ISDIR(st.st_mode)) {
+      Fail(f->final_path(), "a file is in the way of the folder");
+    }
+  }
+  for (const fs::path& r : removals_) {
+    struct stat st {};
+    if (Exists(r, &st) && !S_ISREG(st.st_mode) && !S_ISDIR(st.st_mode)) {
+      Fail(r, "neither a file nor a folder");
+    }
+  }
   std::vector<Step> done;
   const auto undo = [&] {
     for (auto it = done.rbegin(); it != done.rend(); ++it) {
@@ -103,27 +164,25 @@ void OutputCommit::Run() {
       if (::rename(r.c_str(), aside.c_str()) != 0) Fail(r, "rename: " + ErrnoMessage(errno));
       done.push_back({Step::kMovedAside, r, aside, {}});
     }
-    // 3. The new files.
-    for (TemporaryOutputFile* f : files_) {
-      const fs::path& temp = f->temp_path();
-      const fs::path& final_path = f->final_path();
+    // 3. The new files and folders.
+    const auto put_in_place = [&](const fs::path& temp, const fs::path& final_path) {
       struct stat st {};
       if (!Exists(final_path, &st)) {
         if (::rename(temp.c_str(), final_path.c_str()) != 0) {
           Fail(final_path, "rename: " + ErrnoMessage(errno));
         }
         done.push_back({Step::kRenamed, temp, final_path, {}});
-        continue;
+        return;
       }
       if (::renameat2(AT_FDCWD, temp.c_str(), AT_FDCWD, final_path.c_str(), RENAME_EXCHANGE) == 0) {
         done.push_back({Step::kExchanged, temp, final_path, {}});
-        continue;
+        return;
       }
       const int exchange_error = errno;
       if (exchange_error != EINVAL && exchange_error != ENOSYS && exchange_error != ENOTSUP) {
         Fail(final_path, "rename: " + ErrnoMessage(exchange_error));
       }
-      // No RENAME_EXCHANGE here: the earlier file aside, then the new one in place.
+      // No RENAME_EXCHANGE here: the earlier one aside, then the new one in place.
       const fs::path aside = AsideName(final_path);
       if (::rename(final_path.c_str(), aside.c_str()) != 0) {
         Fail(final_path, "rename: " + ErrnoMessage(errno));
@@ -134,7 +193,9 @@ void OutputCommit::Run() {
         Fail(final_path, "rename: " + ErrnoMessage(e));
       }
       done.push_back({Step::kTwoRenames, temp, final_path, aside});
-    }
+    };
+    for (StagingFolder* f : folders_) put_in_place(f->temp_path(), f->final_path());
+    for (TemporaryOutputFile* f : files_) put_in_place(f->temp_path(), f->final_path());
   } catch (...) {
     undo();
     throw;
@@ -142,14 +203,17 @@ void OutputCommit::Run() {
   // 4. Durable, then the earlier files go.
   std::set<fs::path> folders;
   for (TemporaryOutputFile* f : files_) folders.insert(f->final_path().parent_path());
+  for (StagingFolder* f : folders_) folders.insert(f->final_path().parent_path());
   for (const fs::path& r : removals_) folders.insert(r.parent_path());
   for (const fs::path& folder : folders) FsyncFolder(folder);
-  for (const Step& s : done) {
-    if (s.kind == Step::kExchanged) ::unlink(s.from.c_str());  // the earlier file, now there
-    if (s.kind == Step::kMovedAside) ::unlink(s.to.c_str());
-    if (s.kind == Step::kTwoRenames) ::unlink(s.aside.c_str());
-  }
   for (TemporaryOutputFile* f : files_) f->MarkCommitted();
+  for (StagingFolder* f : folders_) f->MarkCommitted();
+  std::error_code ec;
+  for (const Step& s : done) {
+    if (s.kind == Step::kExchanged) fs::remove_all(s.from, ec);  // the earlier one, now there
+    if (s.kind == Step::kMovedAside) fs::remove_all(s.to, ec);
+    if (s.kind == Step::kTwoRenames) fs::remove_all(s.aside, ec);
+  }
 }
 
 int RemoveStaleTemporaries(const fs::path& folder) {
@@ -175,7 +239,8 @@ int RemoveStaleTemporaries(const fs::path& folder) {
     if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;
     if (::kill(static_cast<pid_t>(pid), 0) == 0 || errno != ESRCH) continue;  // still running
     std::error_code remove_error;
-    if (entry.is_regular_file(remove_error) && fs::remove(entry.path(), remove_error)) ++removed;
+    if (entry.is_symlink(remove_error)) continue;
+    if (fs::remove_all(entry.path(), remove_error) > 0 && !remove_error) ++removed;
   }
   return removed;
 }

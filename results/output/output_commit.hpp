@@ -3,14 +3,15 @@
 // file, a full disk, a directory in the way).
 //
 // Every output is first written completely under its temporary name beside its final one
-// (TemporaryOutputFile, H5File, then Finish()). Run() then
-//   1. checks every final name: an existing one must be a regular file (else nothing changes);
+// (TemporaryOutputFile, H5File, then Finish(); a whole folder in a StagingFolder). Run() then
+//   1. checks every final name: an existing one must be a regular file (a folder, for a staged
+//      folder), else nothing changes;
 //   2. moves aside the earlier outputs this invocation does not write (Remove: e.g. a traces.h5
 //      when no traces are written), to "<final>.old.<pid>.<n>";
-//   3. puts each new file in place: renameat2(RENAME_EXCHANGE) of temporary and final name when
-//      the final exists (the earlier file then sits under the temporary name), a plain rename when
-//      it does not (on a file system without RENAME_EXCHANGE: two renames);
-//   4. fsyncs the folders, then deletes the earlier files.
+//   3. puts each new file and folder in place: renameat2(RENAME_EXCHANGE) of temporary and final
+//      name when the final exists (the earlier one then sits under the temporary name), a plain
+//      rename when it does not (on a file system without RENAME_EXCHANGE: two renames);
+//   4. fsyncs the folders, then deletes the earlier files and folders.
 // A failure in 2 or 3 undoes every step already taken, in reverse order (each is a rename, and
 // renames back), and throws OutputError naming the file and the reason: the folder then holds the
 // earlier outputs, byte for byte. Between two exchanges a reader can see some files new and some
@@ -25,17 +26,42 @@
 
 namespace cranebench {
 
+// A folder being filled under the temporary name "<final>.tmp.<pid>.<n>" beside its final one, to
+// replace the final folder whole in an OutputCommit. Destroying it uncommitted removes it and
+// everything in it.
+class StagingFolder {
+ public:
+  // Creates the temporary folder (and the final one's parent). Throws OutputError
+  // "cannot create output directory '<final>': <reason>".
+  explicit StagingFolder(std::filesystem::path final_path);
+  ~StagingFolder();
+  StagingFolder(const StagingFolder&) = delete;
+  StagingFolder& operator=(const StagingFolder&) = delete;
+
+  const std::filesystem::path& final_path() const { return final_path_; }
+  const std::filesystem::path& temp_path() const { return temp_path_; }
+  // Called by OutputCommit once the folder is in place under its final name.
+  void MarkCommitted() { committed_ = true; }
+
+ private:
+  std::filesystem::path final_path_, temp_path_;
+  bool committed_ = false;
+};
+
 class OutputCommit {
  public:
   // A finished temporary (TemporaryOutputFile::Finish) to put in place. Must outlive Run().
   void Replace(TemporaryOutputFile& file);
-  // An earlier output to remove in the same commit, if it exists.
+  // A filled staging folder to put in place of its final folder. Must outlive Run().
+  void Replace(StagingFolder& folder);
+  // An earlier output (file or folder) to remove in the same commit, if it exists.
   void Remove(std::filesystem::path earlier_output);
   // All or nothing (see above). Throws OutputError after restoring the earlier outputs.
   void Run();
 
  private:
   std::vector<TemporaryOutputFile*> files_;
+  std::vector<StagingFolder*> folders_;
   std::vector<std::filesystem::path> removals_;
 };
 
@@ -43,8 +69,12 @@ class OutputCommit {
 // writer calls it for each of its outputs before any run.
 void RequireReplaceable(const std::filesystem::path& final_path);
 
-// Removes the temporaries ("<name>.tmp.<pid>.<n>", "<name>.old.<pid>.<n>") that processes which
-// no longer run left in `folder` (not below it). Returns how many it removed.
+// Hard-links `from` to `to` (a new name), or copies it when the two are on different file systems
+// or the file system has no hard links. Throws OutputError naming `to` and the reason.
+void LinkOrCopyFile(const std::filesystem::path& from, const std::filesystem::path& to);
+
+// Removes the temporaries (files or folders "<name>.tmp.<pid>.<n>", "<name>.old.<pid>.<n>") that
+// processes which no longer run left in `folder` (not below it). Returns how many it removed.
 int RemoveStaleTemporaries(const std::filesystem::path& folder);
 
 }  // namespace cranebench

@@ -16,6 +16,7 @@
 #include "results/output/atomic_file.hpp"
 #include "results/output/output_commit.hpp"
 #include "scenarios/reader/json_reader.hpp"
+#include "scenarios/reader/json_text.hpp"
 
 namespace cranebench {
 
@@ -409,20 +410,6 @@ std::vector<PlannedPoint> PlannedPoints(const json& plan) {
   return out;
 }
 
-// Reads a file's bytes (point files and plans are small).
-std::string ReadSmallFile(const fs::path& path) {
-  const json probe = LoadJsonFile(path);  // the size limit and a clear error for unreadable files
-  (void)probe;
-  std::FILE* f = std::fopen(path.c_str(), "rb");
-  if (f == nullptr) throw InputError(path.string(), "", "cannot open file");
-  std::string text;
-  char buffer[65536];
-  std::size_t n;
-  while ((n = std::fread(buffer, 1, sizeof buffer, f)) > 0) text.append(buffer, n);
-  std::fclose(f);
-  return text;
-}
-
 ordered_json MakePlan(const SweepDefinition& s, const std::vector<SweepPoint>& points,
                       int trace_every) {
   ordered_json plan;
@@ -511,25 +498,29 @@ void CreateDirectory(const fs::path& dir) {
     throw OutputError("cannot create output directory '" + dir.string() + "': " + ec.message());
 }
 
-// Writes out/sweep.json, or checks that an existing one is the same sweep.
-void WriteOrCheckPlan(const fs::path& out, const std::string& plan_text, const std::string& what) {
+bool PlanNeedsWriting(const fs::path& out, const std::string& plan_text, const std::string& what) {
   const fs::path file = out / "sweep.json";
   std::error_code ec;
-  if (fs::exists(file, ec)) {
-    const json existing = LoadJsonFile(file);
-    const json wanted = json::parse(plan_text);
-    if (existing != wanted) {
-      throw InputError(file.string(), FirstDifference(existing, wanted),
-                       "the output directory holds a different sweep than " + what +
-                           " (it differs here): use another --out, or delete it to start over");
-    }
-    if (ReadSmallFile(file) == plan_text) return;
+  if (!fs::exists(file, ec)) return true;
+  const std::string text = ReadUserFile(file, kMaxJsonFileBytes);
+  if (text == plan_text) return false;
+  const json existing = ParseJson(text, file.string());
+  const json wanted = json::parse(plan_text);
+  if (existing != wanted) {
+    throw InputError(file.string(), FirstDifference(existing, wanted),
+                     "the output directory holds a different sweep than " + what +
+                         " (it differs here): use another --out, or delete it to start over");
   }
-  WriteFileAtomically(file, plan_text);
+  return true;
+}
+
+void WriteOrCheckPlan(const fs::path& out, const std::string& plan_text, const std::string& what) {
+  if (PlanNeedsWriting(out, plan_text, what)) WriteFileAtomically(out / "sweep.json", plan_text);
 }
 
 SweepOutputs WriteOutputs(const fs::path& out, const json& plan, const Shard& shard,
-                          std::size_t expected, const std::vector<const PointRecord*>& records) {
+                          std::size_t expected, const std::vector<const PointRecord*>& records,
+                          OutputCommit commit) {
   SweepOutputs o;
   o.metrics_json = out / "metrics.json";
   o.metrics_csv = out / "metrics.csv";
@@ -610,13 +601,13 @@ SweepOutputs WriteOutputs(const fs::path& out, const json& plan, const Shard& sh
     csv += "\n";
   }
   const ordered_json aggregate = Aggregate(plan, shard, expected, records);
-  // The three files together or not at all (output_commit.hpp).
+  // The three files, with what `commit` already holds, together or not at all
+  // (output_commit.hpp).
   TemporaryOutputFile json_file(o.metrics_json), csv_file(o.metrics_csv),
       aggregate_file(o.aggregate_json);
   json_file.Write(metrics_json_text);
   csv_file.Write(csv);
   aggregate_file.Write(aggregate.dump(2) + "\n");
-  OutputCommit commit;
   for (TemporaryOutputFile* f : {&json_file, &csv_file, &aggregate_file}) {
     f->Finish();
     commit.Replace(*f);

@@ -22,6 +22,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "results/output/output_commit.hpp"
 #include "results/output/run_outputs.hpp"
 #include "scenarios/reader/sweep_file.hpp"
 
@@ -68,8 +69,12 @@ nlohmann::ordered_json MakePlan(const SweepDefinition& sweep, const std::vector<
                                 int trace_every);
 // The plan's points, checked (throws PlanError).
 std::vector<PlannedPoint> PlannedPoints(const nlohmann::json& plan);
-// Writes out/sweep.json, or checks that an existing one is the same sweep (InputError naming the
-// first difference; `what` names the sweep in the message).
+// Whether out/sweep.json must be written: it is missing, or it is the same sweep written
+// differently. InputError naming the first difference when it is another sweep (`what` names the
+// sweep in the message).
+bool PlanNeedsWriting(const std::filesystem::path& out, const std::string& plan_text,
+                      const std::string& what);
+// Writes out/sweep.json when PlanNeedsWriting says so.
 void WriteOrCheckPlan(const std::filesystem::path& out, const std::string& plan_text,
                       const std::string& what);
 // Where two documents first differ, as a pointer ("/points/3").
@@ -87,13 +92,13 @@ PointRecord ParsePointRecord(const std::string& text, const std::string& file,
 // The runs of a record as MetricsJson writes them, without the wall times.
 nlohmann::json RunsWithoutTiming(const PointRecord& record);
 
-// metrics.json, metrics.csv and aggregate.json of the present points (in point order).
+// metrics.json, metrics.csv and aggregate.json of the present points (in point order), committed
+// together with whatever `commit` already holds (a merge's points, traces and plan).
 SweepOutputs WriteOutputs(const std::filesystem::path& out, const nlohmann::json& plan,
                           const Shard& shard, std::size_t expected,
-                          const std::vector<const PointRecord*>& records);
+                          const std::vector<const PointRecord*>& records,
+                          OutputCommit commit = OutputCommit());
 
-// The bytes of a small file (plans, point files), with LoadJsonFile's size limit and messages.
-std::string ReadSmallFile(const std::filesystem::path& path);
 // create_directories, or OutputError naming the directory.
 void CreateDirectory(const std::filesystem::path& dir);
 

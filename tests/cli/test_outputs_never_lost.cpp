@@ -4,6 +4,7 @@
 // first run, and a regression gate that cannot be fooled.
 #include <fcntl.h>
 #include <gtest/gtest.h>
+#include <sys/file.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -21,6 +22,7 @@
 #include <nlohmann/json.hpp>
 
 #include "support/binary.hpp"
+#include "support/file_size_limit.hpp"
 #include "support/output_files.hpp"
 #include "support/scratch_dir.hpp"
 
@@ -383,6 +385,68 @@ TEST_F(OutputsNeverLost, MergeRefusesABrokenOrMissingTraceFile) {
   EXPECT_EQ(allowed.exit_code, 0) << allowed.err;
   EXPECT_TRUE(fs::exists(dir_ / "m" / "points" / "p0000.json"));
   EXPECT_FALSE(fs::exists(dir_ / "m" / "points" / "p0001.json"));
+}
+
+// A merge is one commit: points/, traces/ and the metrics files replace the earlier merge's
+// together or not at all. An immutable metrics.csv, or a full disk while the metrics are written,
+// leaves the earlier output byte for byte with nothing staged left behind; a merge that succeeds
+// holds exactly the points it merged.
+TEST_F(OutputsNeverLost, MergeReplacesTheEarlierMergeWholeOrNotAtAll) {
+  TracedTwoPointSweep();
+  fs::copy(dir_ / "s", dir_ / "half", fs::copy_options::recursive);
+  fs::remove(dir_ / "half" / "points" / "p0001.json");
+  fs::remove_all(dir_ / "half" / "traces" / "p0001");
+  ASSERT_EQ(Run("merge half --out m --allow-incomplete").exit_code, 0);
+  const auto before = Snapshot(dir_ / "m");
+  ASSERT_EQ(before.count("points/p0000.json"), 1u);
+  ASSERT_EQ(before.count("traces/p0001"), 0u);
+
+  {
+    const cranebench::test_support::FileSizeLimit cap(
+        1000);  // metrics.json of two points is larger
+    ASSERT_TRUE(cap.ok());
+    const Result full = Run("merge s --out m");
+    EXPECT_EQ(full.exit_code, 2) << full.err;
+    EXPECT_NE(full.err.find("File too large"), std::string::npos) << full.err;
+  }
+  EXPECT_EQ(Snapshot(dir_ / "m"), before);
+
+  if (MakeImmutable(dir_ / "m" / "metrics.csv")) {
+    const Result blocked = Run("merge s --out m");
+    EXPECT_EQ(blocked.exit_code, 2) << blocked.err;
+    EXPECT_NE(blocked.err.find("the earlier outputs were left as they were"), std::string::npos)
+        << blocked.err;
+    EXPECT_EQ(Snapshot(dir_ / "m"), before);
+    (void)std::system(("chattr -i " + Quote((dir_ / "m" / "metrics.csv").string())).c_str());
+  }
+
+  const Result whole = Run("merge s --out m");
+  ASSERT_EQ(whole.exit_code, 0) << whole.err;
+  const auto after = Snapshot(dir_ / "m");
+  EXPECT_EQ(after.at("points/p0001.json"), ReadText(dir_ / "s" / "points" / "p0001.json"));
+  EXPECT_EQ(after.at("traces/p0001/traces.h5"),
+            ReadText(dir_ / "s" / "traces" / "p0001" / "traces.h5"));
+  // Again from the half: the output is that merge alone, not the union with the earlier one.
+  ASSERT_EQ(Run("merge half --out m --allow-incomplete").exit_code, 0);
+  EXPECT_EQ(Snapshot(dir_ / "m"), before);
+}
+
+// A merge into a folder where a sweep is still running a point is refused, naming the point: the
+// merge would otherwise swap points/ under the sweep's feet.
+TEST_F(OutputsNeverLost, MergeIntoAFolderWithARunningPointIsRefused) {
+  TracedTwoPointSweep();
+  const fs::path point_lock = dir_ / "s" / "points" / "p0001.json.lock";
+  const int fd = ::open(point_lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const auto before = Snapshot(dir_ / "s");
+  const Result r = Run("merge s --out s");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is in use by a sweep (point p0001 is running)"), std::string::npos)
+      << r.err;
+  EXPECT_EQ(Snapshot(dir_ / "s"), before);
+  ::close(fd);
+  EXPECT_EQ(Run("merge s --out s").exit_code, 0);
 }
 
 }  // namespace
