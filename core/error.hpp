@@ -4,6 +4,7 @@
 
 #include <stdexcept>
 #include <string>
+#include <system_error>
 
 namespace cranebench {
 
@@ -72,5 +73,10 @@ class OutputError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
 };
+
+// The OS's text for an errno value ("Operation not permitted").
+inline std::string ErrnoMessage(int error_number) {
+  return std::generic_category().message(error_number);
+}
 
 }  // namespace cranebench

@@ -135,7 +135,7 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
     const FolderLock lock(out, FolderLock::Mode::kWait, settings.cancel);
     RemoveStaleTemporaries(out);
     WriteOrCheckPlan(out, plan_text, "'" + sweep.file + "'");
-    CreateDirectory(out / "points");
+    CreateOutputDirectory(out / "points");
     RemoveStaleTemporaries(out / "points");
   }
 
@@ -161,7 +161,7 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
       pending.push_back(p.index);
     }
   }
-  if (settings.trace_every > 0) CreateDirectory(out / "traces");
+  if (settings.trace_every > 0) CreateOutputDirectory(out / "traces");
 
   OrderedRunOptions schedule;
   schedule.max_in_flight = InFlightWindow(settings.jobs, pending.size());
@@ -214,12 +214,12 @@ namespace {
 
 // Links (or copies) the regular files below `from` into `to`, creating the folders on the way.
 void LinkOrCopyTree(const fs::path& from, const fs::path& to) {
-  CreateDirectory(to);
+  CreateOutputDirectory(to);
   std::error_code ec;
   for (fs::recursive_directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec)) {
     const fs::path target = to / fs::relative(it->path(), from);
     if (it->is_directory()) {
-      CreateDirectory(target);
+      CreateOutputDirectory(target);
     } else if (it->is_regular_file()) {
       LinkOrCopyFile(it->path(), target);
     }

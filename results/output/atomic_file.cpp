@@ -14,33 +14,22 @@
 #include "core/error.hpp"
 
 namespace cranebench {
-namespace {
-
-std::string ErrnoMessage(int error_number) {
-  return std::generic_category().message(error_number);
-}
-
-// "<final>.tmp.<pid>.<n>": the pid separates concurrent processes, n separates objects of one
-// process aimed at the same final path.
-std::filesystem::path TemporarySiblingOf(const std::filesystem::path& final_path) {
+std::filesystem::path TemporarySibling(const std::filesystem::path& final_path,
+                                       std::string_view tag) {
   static std::atomic<unsigned long> counter{0};
   std::string name = final_path.string();
-  name += ".tmp.";
+  name += '.';
+  name += tag;
+  name += '.';
   name += std::to_string(static_cast<long>(::getpid()));
   name += '.';
   name += std::to_string(counter.fetch_add(1, std::memory_order_relaxed));
   return std::filesystem::path(std::move(name));
 }
 
-std::filesystem::path DirectoryOf(const std::filesystem::path& path) {
-  std::filesystem::path parent = path.parent_path();
-  return parent.empty() ? std::filesystem::path(".") : parent;
-}
-
-// Makes the rename durable. File systems that cannot fsync a directory report EINVAL; the rename
-// itself has already happened, so that case is not an error.
 int FsyncDirectory(const std::filesystem::path& directory) {
-  const int fd = ::open(directory.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
+  const std::filesystem::path target = directory.empty() ? "." : directory;
+  const int fd = ::open(target.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
   if (fd < 0) return errno;
   int result = 0;
   if (::fsync(fd) != 0 && errno != EINVAL) result = errno;
@@ -48,10 +37,17 @@ int FsyncDirectory(const std::filesystem::path& directory) {
   return result;
 }
 
-}  // namespace
+void CreateOutputDirectory(const std::filesystem::path& directory) {
+  std::error_code ec;
+  std::filesystem::create_directories(directory, ec);
+  if (ec) {
+    throw OutputError("cannot create output directory '" + directory.string() +
+                      "': " + ec.message());
+  }
+}
 
 TemporaryOutputFile::TemporaryOutputFile(std::filesystem::path final_path)
-    : final_path_(std::move(final_path)), temp_path_(TemporarySiblingOf(final_path_)) {
+    : final_path_(std::move(final_path)), temp_path_(TemporarySibling(final_path_, "tmp")) {
   do {
     fd_ = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   } while (fd_ < 0 && errno == EINTR);
@@ -145,7 +141,7 @@ void TemporaryOutputFile::Commit() {
   if (::rename(temp_path_.c_str(), final_path_.c_str()) != 0) ThrowWriteError("rename", errno);
   committed_ = true;
   temp_path_.clear();
-  if (const int error_number = FsyncDirectory(DirectoryOf(final_path_)); error_number != 0) {
+  if (const int error_number = FsyncDirectory(final_path_.parent_path()); error_number != 0) {
     ThrowWriteError("fsync of the directory", error_number);
   }
 }

@@ -20,6 +20,20 @@
 
 namespace cranebench {
 
+// "<final>.<tag>.<pid>.<n>" beside `final_path` (tag "tmp" for a new output, "old" for an earlier
+// one moved aside): the pid separates concurrent processes, n (process-wide) separates objects of
+// one process aimed at the same final path. RemoveStaleTemporaries (output_commit.hpp) knows these
+// names.
+std::filesystem::path TemporarySibling(const std::filesystem::path& final_path,
+                                       std::string_view tag);
+
+// fsync(2) of a directory (empty: the current one), so that renames in it survive a power loss.
+// Returns 0 or the errno; file systems that cannot fsync a directory (EINVAL) count as success.
+int FsyncDirectory(const std::filesystem::path& directory);
+
+// create_directories, or OutputError "cannot create output directory '<dir>': <reason>".
+void CreateOutputDirectory(const std::filesystem::path& directory);
+
 // Writes `content` to `path` atomically (steps 1-3 above). Throws OutputError:
 //   "cannot create output file '<path>': <reason>"  (directory missing, not writable, ...)
 //   "cannot write output file '<path>': <reason>"   (write, fsync or rename failed)

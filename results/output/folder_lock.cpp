@@ -12,13 +12,10 @@
 #include <thread>
 
 #include "core/error.hpp"
+#include "results/output/atomic_file.hpp"
 
 namespace cranebench {
 namespace {
-
-std::string ErrnoMessage(int error_number) {
-  return std::generic_category().message(error_number);
-}
 
 std::string HolderOf(int fd) {
   char buffer[32] = {};
@@ -28,44 +25,55 @@ std::string HolderOf(int fd) {
   return pid.empty() ? "unknown pid" : "pid " + pid;
 }
 
+// One attempt at an exclusive flock(2) on `file` (created if missing). The holder before us removes
+// the file when it releases it, so a lock counts only while the name still points at the locked
+// file: else the attempt is repeated on the new one. Returns the locked descriptor (>= 0), or -1
+// with *held_fd the open descriptor of a file another process holds (to read its pid; the caller
+// closes it, -1 when not wanted) and *error_number EWOULDBLOCK, or the OS reason of a failure.
+int TryLockFile(const std::filesystem::path& file, int* error_number, int* held_fd) {
+  for (;;) {
+    const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+    if (fd < 0) {
+      if (errno == EINTR) continue;
+      throw OutputError("cannot create output file '" + file.string() +
+                        "': " + ErrnoMessage(errno));
+    }
+    if (::flock(fd, LOCK_EX | LOCK_NB) == 0) {
+      struct stat held {
+      }, named{};
+      if (::fstat(fd, &held) == 0 && ::stat(file.c_str(), &named) == 0 &&
+          held.st_ino == named.st_ino && held.st_dev == named.st_dev) {
+        return fd;
+      }
+      ::close(fd);
+      continue;
+    }
+    *error_number = errno;
+    if (*error_number == EINTR) {
+      ::close(fd);
+      continue;
+    }
+    if (held_fd != nullptr && *error_number == EWOULDBLOCK) {
+      *held_fd = fd;
+    } else {
+      ::close(fd);
+    }
+    return -1;
+  }
+}
+
 }  // namespace
 
 FolderLock::FolderLock(const std::filesystem::path& folder, Mode mode,
                        const std::atomic<bool>* cancel) {
-  std::error_code ec;
-  std::filesystem::create_directories(folder, ec);
-  if (ec) {
-    throw OutputError("cannot create output directory '" + folder.string() + "': " + ec.message());
-  }
+  CreateOutputDirectory(folder);
   file_ = folder / ".cranebench.lock";
   for (;;) {
-    do {
-      fd_ = ::open(file_.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-    } while (fd_ < 0 && errno == EINTR);
-    if (fd_ < 0) {
-      throw OutputError("cannot create output file '" + file_.string() +
-                        "': " + ErrnoMessage(errno));
-    }
-    if (::flock(fd_, LOCK_EX | LOCK_NB) == 0) {
-      // The holder before us removes the file when it releases it: make sure ours is still the
-      // one under that name, else try again on the new one.
-      struct stat held {
-      }, named{};
-      if (::fstat(fd_, &held) == 0 && ::stat(file_.c_str(), &named) == 0 &&
-          held.st_ino == named.st_ino && held.st_dev == named.st_dev) {
-        break;
-      }
-      ::close(fd_);
-      continue;
-    }
-    const int error_number = errno;
-    if (error_number == EINTR) {
-      ::close(fd_);
-      continue;
-    }
-    const std::string holder = HolderOf(fd_);
-    ::close(fd_);
-    fd_ = -1;
+    int error_number = 0, held_fd = -1;
+    fd_ = TryLockFile(file_, &error_number, &held_fd);
+    if (fd_ >= 0) break;
+    const std::string holder = held_fd >= 0 ? HolderOf(held_fd) : "unknown pid";
+    if (held_fd >= 0) ::close(held_fd);
     if (error_number != EWOULDBLOCK) {
       throw OutputError("cannot lock output folder '" + folder.string() +
                         "': " + ErrnoMessage(error_number));
@@ -91,40 +99,22 @@ FolderLock::~FolderLock() {
   ::close(fd_);
 }
 
-}  // namespace cranebench
-
-namespace cranebench {
-
 std::unique_ptr<PointLock> PointLock::TryAcquire(const std::filesystem::path& point_file) {
   const std::filesystem::path file = point_file.string() + ".lock";
-  for (;;) {
-    const int fd = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
-    if (fd < 0) {
-      if (errno == EINTR) continue;
-      throw OutputError("cannot create output file '" + file.string() +
-                        "': " + ErrnoMessage(errno));
-    }
-    if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-      ::close(fd);
-      return nullptr;  // held by another process
-    }
-    // The holder before us removes the file when it releases it: make sure ours is still the one
-    // under that name, else try again on the new one.
-    struct stat held {
-    }, named{};
-    if (::fstat(fd, &held) != 0 || ::stat(file.c_str(), &named) != 0 ||
-        held.st_ino != named.st_ino || held.st_dev != named.st_dev) {
-      ::close(fd);
-      continue;
-    }
-    std::error_code ec;
-    if (std::filesystem::exists(point_file, ec)) {  // finished while we were getting here
-      ::unlink(file.c_str());
-      ::close(fd);
-      return nullptr;
-    }
-    return std::unique_ptr<PointLock>(new PointLock(file, fd));
+  int error_number = 0;
+  const int fd = TryLockFile(file, &error_number, nullptr);
+  if (fd < 0) {
+    if (error_number == EWOULDBLOCK) return nullptr;  // held by another process
+    throw OutputError("cannot lock output file '" + file.string() +
+                      "': " + ErrnoMessage(error_number));
   }
+  std::error_code ec;
+  if (std::filesystem::exists(point_file, ec)) {  // finished while we were getting here
+    ::unlink(file.c_str());
+    ::close(fd);
+    return nullptr;
+  }
+  return std::unique_ptr<PointLock>(new PointLock(file, fd));
 }
 
 bool PointLock::IsHeld(const std::filesystem::path& point_file) {

@@ -3,11 +3,13 @@
 // can name it; the file is removed on release, so a finished invocation leaves only its outputs.
 // `run` and `merge` take it without waiting (a second invocation into the same folder exits 2 at
 // once); a sweep takes it while it writes the files its shards share, waiting for another shard
-// that holds it (the wait polls `cancel`, so SIGINT still ends it).
+// that holds it (the wait polls `cancel`, so SIGINT still ends it). Each sweep point is locked the
+// same way while it runs (PointLock).
 #pragma once
 
 #include <atomic>
 #include <filesystem>
+#include <memory>
 
 namespace cranebench {
 
@@ -27,12 +29,6 @@ class FolderLock {
   std::filesystem::path file_;
   int fd_ = -1;
 };
-
-}  // namespace cranebench
-
-#include <memory>
-
-namespace cranebench {
 
 // A sweep point being run by this process: flock(2) on "<point file>.lock", removed on release.
 // Two invocations of one sweep in one folder (or shards sharing it) then never run the same point.

@@ -5,11 +5,12 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cerrno>
+#include <charconv>
 #include <cstdio>
 #include <set>
 #include <string>
+#include <string_view>
 #include <system_error>
 
 #include "core/error.hpp"
@@ -19,25 +20,13 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string ErrnoMessage(int error_number) {
-  return std::generic_category().message(error_number);
-}
-
 [[noreturn]] void Fail(const fs::path& path, const std::string& reason) {
   throw OutputError("cannot write output file '" + path.string() + "': " + reason +
                     " (the earlier outputs were left as they were)");
 }
 
-// "<final>.<kind>.<pid>.<n>": the names RemoveStaleTemporaries knows.
-fs::path TemporaryName(const fs::path& final_path, const char* kind) {
-  static std::atomic<unsigned long> counter{0};
-  return fs::path(final_path.string() + "." + kind + "." +
-                  std::to_string(static_cast<long>(::getpid())) + "." +
-                  std::to_string(counter.fetch_add(1)));
-}
-
 fs::path AsideName(const fs::path& final_path) {
-  return TemporaryName(final_path, "old");
+  return TemporarySibling(final_path, "old");
 }
 
 // A step of the commit and how to undo it.
@@ -52,13 +41,6 @@ bool Exists(const fs::path& path, struct stat* st) {
   return ::lstat(path.c_str(), st) == 0;
 }
 
-void FsyncFolder(const fs::path& folder) {
-  const int fd = ::open(folder.empty() ? "." : folder.c_str(), O_RDONLY | O_DIRECTORY | O_CLOEXEC);
-  if (fd < 0) return;
-  (void)::fsync(fd);
-  ::close(fd);
-}
-
 }  // namespace
 
 void RequireReplaceable(const fs::path& final_path) {
@@ -69,14 +51,12 @@ void RequireReplaceable(const fs::path& final_path) {
 }
 
 StagingFolder::StagingFolder(fs::path final_path)
-    : final_path_(std::move(final_path)), temp_path_(TemporaryName(final_path_, "tmp")) {
+    : final_path_(std::move(final_path)), temp_path_(TemporarySibling(final_path_, "tmp")) {
+  CreateOutputDirectory(final_path_.parent_path().empty() ? "." : final_path_.parent_path());
   std::error_code ec;
-  if (!final_path_.parent_path().empty()) fs::create_directories(final_path_.parent_path(), ec);
-  if (!ec && !fs::create_directory(temp_path_, ec) && !ec)
-    ec = std::make_error_code(std::errc::file_exists);
-  if (ec) {
+  if (!fs::create_directory(temp_path_, ec)) {
     throw OutputError("cannot create output directory '" + final_path_.string() +
-                      "': " + ec.message());
+                      "': " + (ec ? ec.message() : "its temporary name exists"));
   }
 }
 
@@ -205,7 +185,7 @@ void OutputCommit::Run() {
   for (TemporaryOutputFile* f : files_) folders.insert(f->final_path().parent_path());
   for (StagingFolder* f : folders_) folders.insert(f->final_path().parent_path());
   for (const fs::path& r : removals_) folders.insert(r.parent_path());
-  for (const fs::path& folder : folders) FsyncFolder(folder);
+  for (const fs::path& folder : folders) (void)FsyncDirectory(folder);
   for (TemporaryOutputFile* f : files_) f->MarkCommitted();
   for (StagingFolder* f : folders_) f->MarkCommitted();
   std::error_code ec;
@@ -225,15 +205,11 @@ int RemoveStaleTemporaries(const fs::path& folder) {
     std::size_t marker = name.rfind(".tmp.");
     if (marker == std::string::npos) marker = name.rfind(".old.");
     if (marker == std::string::npos) continue;
-    const std::string rest = name.substr(marker + 5);
-    const std::size_t dot = rest.find('.');
-    if (dot == std::string::npos || dot == 0) continue;
+    const std::string_view rest = std::string_view(name).substr(marker + 5);
     long pid = 0;
-    try {
-      std::size_t used = 0;
-      pid = std::stol(rest.substr(0, dot), &used);
-      if (used != dot) continue;
-    } catch (const std::exception&) {
+    const auto [end, error] = std::from_chars(rest.data(), rest.data() + rest.size(), pid);
+    if (error != std::errc() || end == rest.data() || end == rest.data() + rest.size() ||
+        *end != '.') {
       continue;
     }
     if (pid <= 0 || pid == static_cast<long>(::getpid())) continue;

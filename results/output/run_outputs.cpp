@@ -238,13 +238,11 @@ std::string MetricsTable(const std::vector<RunSummary>& runs) {
 
 RunOutputWriter::RunOutputWriter(std::filesystem::path out_dir, bool write_traces, bool lock)
     : out_dir_(std::move(out_dir)) {
-  std::error_code ec;
-  std::filesystem::create_directories(out_dir_, ec);
-  if (ec) {
-    throw OutputError("cannot create output directory '" + out_dir_.string() +
-                      "': " + ec.message());
+  if (lock) {
+    lock_.emplace(out_dir_, FolderLock::Mode::kFailIfHeld);  // creates the folder
+  } else {
+    CreateOutputDirectory(out_dir_);
   }
-  if (lock) lock_.emplace(out_dir_, FolderLock::Mode::kFailIfHeld);
   RemoveStaleTemporaries(out_dir_);
   for (const auto& output : {metrics_json(), metrics_csv(), traces_file()}) {
     RequireReplaceable(output);

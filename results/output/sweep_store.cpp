@@ -491,13 +491,6 @@ std::string FirstDifference(const json& a, const json& b, const std::string& poi
   return pointer.empty() ? "/" : pointer;
 }
 
-void CreateDirectory(const fs::path& dir) {
-  std::error_code ec;
-  fs::create_directories(dir, ec);
-  if (ec)
-    throw OutputError("cannot create output directory '" + dir.string() + "': " + ec.message());
-}
-
 bool PlanNeedsWriting(const fs::path& out, const std::string& plan_text, const std::string& what) {
   const fs::path file = out / "sweep.json";
   std::error_code ec;

@@ -99,9 +99,6 @@ SweepOutputs WriteOutputs(const std::filesystem::path& out, const nlohmann::json
                           const std::vector<const PointRecord*>& records,
                           OutputCommit commit = OutputCommit());
 
-// create_directories, or OutputError naming the directory.
-void CreateDirectory(const std::filesystem::path& dir);
-
 // Linear interpolation between order statistics (NumPy's default, Hyndman–Fan type 7) of sorted,
 // non-empty values; q in [0, 1].
 double Percentile(const std::vector<double>& sorted, double q);

@@ -303,10 +303,6 @@ ParseStatus RunParser(std::string_view text, json& out, std::string& pointer, st
 // ---------------------------------------------------------------------------------------------
 // Files
 
-std::string ErrnoMessage(int error) {
-  return std::generic_category().message(error);
-}
-
 class FileDescriptor {
  public:
   explicit FileDescriptor(int fd) : fd_(fd) {}
