@@ -38,19 +38,12 @@ try:
     from matplotlib.lines import Line2D
     from matplotlib.patches import Patch
     from cranebench_results import ResultsError, UnknownNameError, open_traces
+    from reportlib import controller_colours, controller_order
 except ImportError as e:  # pragma: no cover - environment problem, not a figure problem
     sys.stderr.write(f"plot_figures.py: {e}; run it with Debian's /usr/bin/python3 "
                      "(python3-matplotlib, python3-h5py, python3-numpy)\n")
     sys.exit(2)
 
-# Fixed colours per controller (the paper's Fig. 5 text calls the proposed law blue, [49] red).
-CONTROLLER_STYLE = {
-    "proposed-asmc": {"color": "#1f4fbf", "order": 0},
-    "zhu-khayati-asmc": {"color": "#d62728", "order": 1},
-    "ngo-hong-smc": {"color": "#2ca02c", "order": 2},
-    "passive": {"color": "#7f7f7f", "order": 3},
-}
-FALLBACK_COLOURS = ["#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#ff7f0e"]
 ADAPTIVE_LAWS = {"proposed-asmc", "zhu-khayati-asmc"}
 WINDOW_TINTS = ["#d9e6f5", "#fbe3cf", "#e0f0dc", "#eadcf2"]
 T_RED_LEVEL = "0.02rad"
@@ -149,14 +142,9 @@ def load_runs(path, scenario):
         if scenario not in available:
             raise InputError(f"{path}: no scenario group /runs/{scenario}; available scenarios: "
                              f"{', '.join(available) or '(none)'}")
-        selected = sorted(traces.select(scenario),
-                          key=lambda r: (CONTROLLER_STYLE.get(r.controller, {"order": 99})["order"],
-                                         r.controller))
-        runs, spare = [], iter(FALLBACK_COLOURS * 4)
-        for r in selected:
-            colour = (CONTROLLER_STYLE[r.controller]["color"] if r.controller in CONTROLLER_STYLE
-                      else next(spare))
-            runs.append(Run(r, colour))
+        selected = sorted(traces.select(scenario), key=lambda r: controller_order(r.controller))
+        colours = controller_colours(r.controller for r in selected)
+        runs = [Run(r, colours[r.controller]) for r in selected]
         if not any(r.has("t") and len(r.t) > 0 for r in runs):
             raise InputError(f"{path}: /runs/{scenario} has no trace datasets (written with "
                              "--trace-every 0?)")

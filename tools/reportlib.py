@@ -8,6 +8,8 @@
   schemas against the loader).
 - Templates: the fixed text of a report, in a template file of named snippets filled with
   string.Template (format below).
+- Figures: the fixed colour of each law, the way every figure is written (deterministic PNG bytes)
+  and the path a figure's footer names.
 
 Standard library only; the scripts put python/ (cranebench_results) on sys.path themselves.
 """
@@ -27,6 +29,17 @@ SCHEMAS = {"scenario": os.path.join(SOURCE_DIR, "scenarios", "scenario.schema.js
 # which each law has suppressed the swing [s]. Figures of the paper, not results of this project;
 # the templates name them ${paper_...}. Zhu-Khayati's ASMC: "in between".
 PAPER_SUPPRESSION_S = {"proposed-asmc": 6.0, "ngo-hong-smc": 16.0}
+
+
+# Fixed colours per controller, and their order in legends and panels, in every figure (the
+# paper's Fig. 5 text calls the proposed law blue, [49] red). Other names take FALLBACK_COLOURS.
+CONTROLLER_STYLE = {
+    "proposed-asmc": {"color": "#1f4fbf", "order": 0},
+    "zhu-khayati-asmc": {"color": "#d62728", "order": 1},
+    "ngo-hong-smc": {"color": "#2ca02c", "order": 2},
+    "passive": {"color": "#7f7f7f", "order": 3},
+}
+FALLBACK_COLOURS = ["#9467bd", "#8c564b", "#e377c2", "#17becf", "#bcbd22", "#ff7f0e"]
 
 
 class ReportError(Exception):
@@ -175,3 +188,44 @@ class Templates:
                 raise ReportError(f"{self.path}: snippet '{name}': ${key} is a "
                                   f"{type(value).__name__}, not text (format it in the script)")
         return template.substitute(values)
+
+
+# ---------------------------------------------------------------------------------------------
+# Figures
+
+
+def controller_order(name):
+    """Sort key of a controller: the laws in CONTROLLER_STYLE's order, then the others by name."""
+    return (CONTROLLER_STYLE.get(name, {"order": 99})["order"], name)
+
+
+def controller_colours(names):
+    """{name: colour} for the controllers `names`: the fixed colour of a known law, the next of
+    FALLBACK_COLOURS (in controller_order) for any other."""
+    spare = iter(FALLBACK_COLOURS * 4)
+    return {n: CONTROLLER_STYLE[n]["color"] if n in CONTROLLER_STYLE else next(spare)
+            for n in sorted(dict.fromkeys(names), key=controller_order)}
+
+
+def display_path(path):
+    """A path as a figure's footer names it: relative to the working directory when it lies
+    inside it, else absolute (never a chain of '..')."""
+    absolute = os.path.abspath(path)
+    here = os.getcwd()
+    if absolute == here or absolute.startswith(here.rstrip(os.sep) + os.sep):
+        return os.path.relpath(absolute, here)
+    return absolute
+
+
+def save_figure(fig, path, dpi):
+    """Writes a matplotlib figure as a PNG whose bytes depend only on the figure: no
+    'Software' (matplotlib version) text chunk, no date. Atomic (a temporary file renamed), the
+    folder created. Raises ReportError naming the file when it cannot be written."""
+    folder = os.path.dirname(path) or "."
+    tmp = os.path.join(folder, "." + os.path.basename(path) + ".tmp")
+    try:
+        os.makedirs(folder, exist_ok=True)
+        fig.savefig(tmp, dpi=dpi, format="png", metadata={"Software": None})
+        os.replace(tmp, path)
+    except OSError as e:
+        raise ReportError(f"{path}: cannot write the figure: {e.strerror}") from None

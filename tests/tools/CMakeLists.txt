@@ -1,4 +1,4 @@
-# Script tests of the tools in tools/ on short outputs of the real binary. Both skip (77) when
+# Script tests of the tools in tools/ on short outputs of the real binary. Each skips (77) when
 # Debian's /usr/bin/python3 lacks the packages they need (python3-matplotlib, python3-h5py,
 # python3-numpy).
 # The figure tool (tools/plot_figures.py).
@@ -13,4 +13,11 @@ add_test(NAME tools_reports
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_reports.sh $<TARGET_FILE:cranebench>
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools_reports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
+                     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+# Robustness maps and Pareto figures (tools/robustness_figures.py): synthetic sweep outputs with
+# failed and "never" runs, a tiny real sweep of the binary, determinism, every error message.
+add_test(NAME tools_robustness_figures
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_robustness_figures.sh
+                 $<TARGET_FILE:cranebench> ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_robustness_figures PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
