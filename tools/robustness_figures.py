@@ -15,7 +15,7 @@ axis values are the plan's (sweep.json). Every other dimension (the other grid a
 the repetitions of the random axes) is either one row of panels per value (--facet DIM) or
 aggregated: a cell is the --aggregate statistic (median by default) over the runs that fall in
 it, failed runs left out, a "never" counted as longer than any time (so a median is "never" when
-more than half the runs never settle); the figure says which. Cells are marked when their runs
+half the runs or more never settle); the figure says which. Cells are marked when their runs
 failed (solver error, divergence: status not ok), never fell below the threshold (null metric),
 are still missing (an incomplete sweep, with --allow-incomplete), or hold no point of the sweep
 (e.g. a zipped sweep), and the legend explains each mark.
@@ -23,7 +23,8 @@ are still missing (an incomplete sweep, with --allow-incomplete), or hold no poi
 pareto: swing-reduction time (--metric) against chattering (--chattering, default
 chattering_ux+uy_N_per_s = chattering_ux_N_per_s + chattering_uy_N_per_s, the total variation
 per second of both force commands) for labelled inputs (each a `cranebench run` or
-`cranebench sweep` output folder, or a metrics file): one colour per law, one marker per label,
+`cranebench sweep` output folder, or a metrics file; the folders given with one label are pooled,
+e.g. one run folder per law): one colour per law, one marker per label,
 and each law's Pareto front (the points no other point of the law beats on both, lower being
 better) drawn as a staircase. --per run (default) draws one marker per run, --per input the
 medians over the runs of each (label, law). Runs that never settle sit on a "never" band at the
@@ -583,27 +584,29 @@ def pareto_front(points):
 
 
 def run_pareto(args):
-    inputs = []
+    inputs = {}  # label -> {"paths": [...], "records": [...]}: folders of one label are pooled
     for spec in args.input:
         label, sep, path = spec.partition("=")
         if not sep or not label or not path:
             fail(f"--input {spec}: expected LABEL=DIR (a `cranebench run` or `cranebench sweep` "
                  "output folder, or a metrics file)")
-        if label in [i[0] for i in inputs]:
-            fail(f"--input {spec}: the label '{label}' is given twice")
+        group = inputs.setdefault(label, {"paths": [], "records": []})
+        if os.path.realpath(path) in map(os.path.realpath, group["paths"]):
+            fail(f"--input {spec}: {path} is given twice for the label '{label}'")
         table = read_table(path, f"--input {label}")
         check_metric(args.metric, table, "--metric")
         check_metric(args.chattering, table, "--chattering")
-        inputs.append((label, path, table))
-    known = sorted(dict.fromkeys(r["controller"] for _, _, t in inputs for r in t),
+        group["paths"].append(path)
+        group["records"] += list(table)
+    known = sorted(dict.fromkeys(r["controller"] for g in inputs.values() for r in g["records"]),
                    key=controller_order)
     controllers = parse_controllers(args.controllers, known, "the inputs")
 
     points, counts = [], []
-    for label, path, table in inputs:
+    for label, group in inputs.items():
         failed = {}
         for c in controllers:
-            runs = [r for r in table if r["controller"] == c]
+            runs = [r for r in group["records"] if r["controller"] == c]
             ok = [r for r in runs if r["status"] == "ok"]
             failed[c] = len(runs) - len(ok)
             xy = [(metric_value(r, args.chattering), metric_value(r, args.metric), r["name"])
@@ -614,12 +617,12 @@ def run_pareto(args):
                        aggregate([p[1] for p in xy], "median"), f"median of {len(xy)} runs")]
             points += [{"label": label, "controller": c, "run": name, "x": px, "y": py}
                        for px, py, name in xy]
-        counts.append({"label": label, "source": display_path(path),
-                       "runs": sum(1 for r in table if r["controller"] in controllers),
+        counts.append({"label": label, "source": ", ".join(map(display_path, group["paths"])),
+                       "runs": sum(1 for r in group["records"] if r["controller"] in controllers),
                        "failed": failed})
-    if not any(p["x"] != NEVER and p["y"] != NEVER for p in points):
-        fail("no run with status ok has both " + args.metric + " and " + args.chattering
-             + " to draw (inputs: " + ", ".join(f"{i[0]}={i[1]}" for i in inputs) + ")")
+    if not any(p["x"] != NEVER for p in points):
+        fail(f"no run with status ok has a {args.chattering} to draw (inputs: "
+             + ", ".join(f"{label}={', '.join(g['paths'])}" for label, g in inputs.items()) + ")")
     fronts = {}
     for c in controllers:
         drawn = [(p["x"], p["y"]) for p in points if p["controller"] == c and p["x"] != NEVER
@@ -635,17 +638,16 @@ def run_pareto(args):
             "per": args.per, "inputs": counts,
             "points": [{**p, "x": json_number(p["x"]), "y": json_number(p["y"])} for p in points],
             "fronts": {c: [list(p) for p in f] for c, f in fronts.items()}})
-    draw_pareto(args, inputs, controllers, points, fronts, counts)
+    draw_pareto(args, list(inputs), controllers, points, fronts, counts)
     return 0
 
 
-def draw_pareto(args, inputs, controllers, points, fronts, counts):
+def draw_pareto(args, labels, controllers, points, fronts, counts):
     plt = pyplot()
     from matplotlib.lines import Line2D
 
     colours = controller_colours(controllers)
-    markers = {label: LABEL_MARKERS[i % len(LABEL_MARKERS)] for i, (label, _, _) in
-               enumerate(inputs)}
+    markers = {label: LABEL_MARKERS[i % len(LABEL_MARKERS)] for i, label in enumerate(labels)}
     xs = [p["x"] for p in points if p["x"] != NEVER]
     ys = [p["y"] for p in points if p["y"] != NEVER and p["x"] != NEVER]
     log_x = args.x_scale == "log" or (args.x_scale == "auto" and min(xs) > 0
@@ -681,7 +683,7 @@ def draw_pareto(args, inputs, controllers, points, fronts, counts):
     handles = [Line2D([], [], color=colours[c], marker="s", linestyle="-", markersize=6,
                       label=f"{c} (line: its Pareto front)") for c in controllers]
     handles += [Line2D([], [], color="0.3", marker=markers[label], linestyle="none",
-                       markerfacecolor="0.6", label=label) for label, _, _ in inputs]
+                       markerfacecolor="0.6", label=label) for label in labels]
     handles.append(Line2D([], [], color="black", marker="o", linestyle="none",
                           markerfacecolor="white", label="black edge: on the front"))
     ax.legend(handles=handles, fontsize=7, loc="upper left", bbox_to_anchor=(1.02, 1.0),

@@ -186,6 +186,9 @@ grep -qF "warning: grid-incomplete: incomplete sweep: 1 of 16 points missing" ma
   fail "--allow-incomplete: no warning: $(cat map-allow.err)"
 expect_ok pareto pareto --input tuned=tuned --input untuned=untuned --out pareto.png \
   --dump pareto.json
+# Two folders under one label are pooled (e.g. one run folder per law).
+expect_ok pareto-pooled pareto --input all=tuned --input all=untuned --out pooled.png \
+  --dump pooled.json
 expect_ok pareto-input pareto --input tuned=tuned --input untuned=untuned --per input \
   --out pareto-input.png --dump pareto-input.json
 
@@ -283,6 +286,12 @@ check(never["y"] is None and never["x"] == 40.0 and never["on_front"] is False,
       f"the never run: {never}")
 check([i["failed"] for i in p["inputs"]] == [{P: 0, S: 1}, {P: 0, S: 0}],
       f"pareto failed counts: {[i['failed'] for i in p['inputs']]}")
+
+o = load("pooled.json")
+check([(i["label"], i["source"], i["runs"]) for i in o["inputs"]] == [("all", "tuned, untuned", 8)],
+      f"pooled inputs: {o['inputs']}")
+check(o["fronts"] == p["fronts"] and len(o["points"]) == 7,
+      f"pooled: fronts {o['fronts']}, {len(o['points'])} points")
 
 q = load("pareto-input.json")
 med = {(r["label"], r["controller"]): (r["x"], r["y"]) for r in q["points"]}
@@ -400,7 +409,8 @@ expect_error "--x, --y and --facet must be different dimensions, got m, m" map g
 expect_error "--controllers passive: grid/sweep.json has no controller passive; controllers: proposed-asmc, ngo-hong-smc" \
   map grid --controllers passive
 expect_error "--input tuned: expected LABEL=DIR" pareto --input tuned --out x.png
-expect_error "--input a=tuned: the label 'a' is given twice" pareto --input a=tuned --input a=tuned --out x.png
+expect_error "--input a=tuned/: tuned/ is given twice for the label 'a'" \
+  pareto --input a=tuned --input a=tuned/ --out x.png
 expect_error "nowhere: no such file" pareto --input a=nowhere --out x.png
 expect_error "--chattering chatter: tuned/metrics.json has no such metric" \
   pareto --input a=tuned --chattering chatter --out x.png
