@@ -3,6 +3,7 @@
 
     /usr/bin/python3 tools/robustness_figures.py map SWEEP_DIR [--metric NAME] [--x AXIS] [--y AXIS]
         [--facet DIM] [--aggregate median|mean|min|max] [--controllers LIST] [--vmin V] [--vmax V]
+        [--colour-scale linear|log]
         [--allow-incomplete] [--no-values] [--out FILE.png] [--dump FILE.json|-] [--dpi N]
     /usr/bin/python3 tools/robustness_figures.py pareto --input LABEL=DIR [--input LABEL=DIR ...]
         --out FILE.png [--metric NAME] [--chattering NAME] [--per run|input] [--controllers LIST]
@@ -416,10 +417,18 @@ def run_map(args):
     agg_text, aggregated = aggregation_text(sweep, x, y, facet, args.aggregate, most)
     finite = [c["value"] for cells in panels.values() for c in cells.values()
               if c["state"] == "ok"]
-    vmin = args.vmin if args.vmin is not None else (min(finite) if finite else 0.0)
-    vmax = args.vmax if args.vmax is not None else (max(finite) if finite else 1.0)
+    vmin = args.vmin if args.vmin is not None else (min(finite) if finite else None)
+    vmax = args.vmax if args.vmax is not None else (max(finite) if finite else None)
+    log = args.colour_scale == "log"
+    if log and vmin is not None and vmin <= 0:
+        fail(f"--colour-scale log: the scale would start at {vmin:g} "
+             f"({'--vmin' if args.vmin is not None else 'the lowest cell'}); a log scale needs "
+             "values > 0 (give --vmin)")
+    if vmin is None or vmax is None:  # no cell has a value: any range
+        vmin, vmax = (1.0, 10.0) if log else (0.0, 1.0)
     if vmax <= vmin:
-        vmin, vmax = (vmin - 0.5, vmax + 0.5) if vmin == vmax else (vmax, vmin)
+        vmin, vmax = ((vmin / 2, vmin * 2) if log else (vmin - 0.5, vmin + 0.5)) \
+            if vmin == vmax else (vmax, vmin)
     source = display_path(sweep.folder)
 
     if args.dump:
@@ -428,7 +437,7 @@ def run_map(args):
             "x": {"name": x.name, "values": x.values}, "y": {"name": y.name, "values": y.values},
             "facet": {"name": facet.name, "values": facet.values} if facet else None,
             "aggregate": args.aggregate, "aggregated_over": aggregated, "cell": agg_text,
-            "colour_scale": {"vmin": vmin, "vmax": vmax},
+            "colour_scale": {"vmin": vmin, "vmax": vmax, "kind": args.colour_scale},
             "points_expected": len(sweep.points), "points_missing": len(sweep.missing),
             "panels": [{"controller": c, "facet_value": facet_values[fi],
                         "cells": [{"x": x.values[ix], "y": y.values[iy], **cell}
@@ -454,7 +463,7 @@ def cell_notes(cell):
 def draw_map(args, sweep, x, y, facet, facet_values, controllers, panels, scale, agg_text,
              source):
     plt = pyplot()
-    from matplotlib.colors import Normalize
+    from matplotlib.colors import LogNorm, Normalize
     from matplotlib.patches import Patch, Rectangle
 
     states = {c["state"] for cells in panels.values() for c in cells.values()}
@@ -485,7 +494,7 @@ def draw_map(args, sweep, x, y, facet, facet_values, controllers, panels, scale,
     foot_in = 0.45 + 0.17 * math.ceil(len(handles) / legend_cols) + x_tick_in + 0.35
     height = head_in + rows * axes_h + (rows - 1) * gap_h + foot_in
     fig, axes = plt.subplots(rows, cols, squeeze=False, figsize=(width, height))
-    norm = Normalize(*scale)
+    norm = (LogNorm if args.colour_scale == "log" else Normalize)(*scale)
     cmap = plt.get_cmap("viridis")
     annotate = not args.no_values and nx <= 14 and ny <= 14
     colours = controller_colours(controllers)
@@ -724,6 +733,8 @@ def main():
     m.add_argument("--controllers", help="comma-separated laws, in panel order (default all)")
     m.add_argument("--vmin", type=float, help="colour scale low end (default the lowest cell)")
     m.add_argument("--vmax", type=float, help="colour scale high end (default the highest cell)")
+    m.add_argument("--colour-scale", choices=("linear", "log"), default="linear",
+                   help="log: for metrics that span decades (chattering); needs values > 0")
     m.add_argument("--allow-incomplete", action="store_true",
                    help="plot an incomplete sweep (missing cells marked)")
     m.add_argument("--no-values", action="store_true", help="no numbers in the cells")

@@ -173,6 +173,7 @@ expect_ok map-grid map grid --x m --y l --out grid.png --dump grid.json
 expect_ok map-csv map grid-csv --x m --y l --out grid-csv.png --dump grid-csv.json
 expect_ok map-facet map grid --x m --y l --facet base --out facet.png --dump facet.json
 expect_ok map-max map grid --x m --y l --aggregate max --out max.png --dump max.json
+expect_ok map-log map grid --x m --y l --colour-scale log --out log.png --dump log.json
 expect_ok map-zip map zip --out zip.png --dump zip.json
 runs map-incomplete map grid-incomplete --x m --y l --out incomplete.png
 [[ $rc -eq 2 ]] || fail "incomplete sweep: exit $rc, expected 2"
@@ -240,6 +241,9 @@ check_cell(g, S, 1, 0.2, "ok", 1.85, runs=4)
 check_cell(g, S, 2, 0.4, "ok", 3.05, runs=4)
 check(same(g["colour_scale"]["vmin"], 1.6) and same(g["colour_scale"]["vmax"], 3.35),
       f"colour scale: {g['colour_scale']} (expected 1.6 .. 3.35, the lowest and highest cell)")
+
+lg = load("log.json")
+check(lg["colour_scale"] == {**g["colour_scale"], "kind": "log"}, f"log scale: {lg['colour_scale']}")
 
 c = load("grid-csv.json")
 check([p["cells"] for p in c["panels"]] == [p["cells"] for p in g["panels"]],
@@ -406,6 +410,8 @@ expect_error "--facet kk: grid/sweep.json has no axis 'kk'" map grid --facet kk
 expect_error "--metric w0.t_red_1rad_s: grid/metrics.json has no such metric; metrics: w0.t_red_0.02rad_s," \
   map grid --metric w0.t_red_1rad_s
 expect_error "--x, --y and --facet must be different dimensions, got m, m" map grid --x m --y m
+expect_error "--colour-scale log: the scale would start at 0 (--vmin); a log scale needs values > 0" \
+  map grid --colour-scale log --vmin 0
 expect_error "--controllers passive: grid/sweep.json has no controller passive; controllers: proposed-asmc, ngo-hong-smc" \
   map grid --controllers passive
 expect_error "--input tuned: expected LABEL=DIR" pareto --input tuned --out x.png
