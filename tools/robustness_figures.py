@@ -3,8 +3,8 @@
 
     /usr/bin/python3 tools/robustness_figures.py map SWEEP_DIR [--metric NAME] [--x AXIS] [--y AXIS]
         [--facet DIM] [--aggregate median|mean|min|max] [--controllers LIST] [--vmin V] [--vmax V]
-        [--colour-scale linear|log]
-        [--allow-incomplete] [--no-values] [--out FILE.png] [--dump FILE.json|-] [--dpi N]
+        [--colour-scale linear|log] [--allow-incomplete] [--no-values] [--out FILE.png]
+        [--dump FILE.json|-] [--dpi N]
     /usr/bin/python3 tools/robustness_figures.py pareto --input LABEL=DIR [--input LABEL=DIR ...]
         --out FILE.png [--metric NAME] [--chattering NAME] [--per run|input] [--controllers LIST]
         [--x-scale auto|linear|log] [--dump FILE.json|-] [--dpi N]
@@ -111,7 +111,7 @@ def pyplot():
 
 def metric_label(name):
     """'w0.t_red_0.02rad_s' -> 't_red(0.02 rad), window w0 [s]'; other names with their unit."""
-    window, _, rest = name.partition(".") if name.startswith("w") and "." in name else ("", "", name)
+    window, rest = name.split(".", 1) if name.startswith("w") and "." in name else ("", name)
     unit = metric_unit(name)
     text = rest
     if rest.startswith("t_red_") and rest.endswith("_s"):
@@ -291,9 +291,9 @@ class Sweep:
                  + (f", and '{BASE_DIM}' (its {bases} bases)" if bases > 1 else ""))
         d = self.dims[name]
         if d.kind == "random":
+            grid = [n for n in self.axis_names if self.dims[n].kind == "grid"]
             fail(f"{option} {name}: axis '{name}' of {self.plan_path} is random (Monte-Carlo "
-                 "draws): it has no grid values to map; grid axes: "
-                 f"{', '.join(n for n in self.axis_names if self.dims[n].kind == 'grid') or '(none)'}")
+                 f"draws): it has no grid values to map; grid axes: {', '.join(grid) or '(none)'}")
         return d
 
     def coordinate(self, point, dim):
