@@ -1,6 +1,8 @@
 #include <filesystem>
 #include <iostream>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
@@ -15,7 +17,7 @@ struct CheckOptions {
   std::string metrics;
   std::string baseline;
   bool update = false;
-  std::string description = "cranebench regression baseline";
+  std::optional<std::string> description;  // default: the earlier baseline's, else a generic one
   std::string command;
   CheckPolicy policy;
 };
@@ -24,13 +26,13 @@ int RunCheck(const CheckOptions& o) {
   const nlohmann::json metrics = LoadJsonFile(o.metrics);
   if (o.update) {
     // Keep the tolerances of an existing baseline; defaults otherwise.
-    nlohmann::json tolerances = {{"default", {{"abs", 1e-9}, {"rel", 1e-3}}},
-                                 {"rules", nlohmann::json::array()}};
-    std::string description = o.description, command = o.command;
+    nlohmann::json tolerances = DefaultTolerances();
+    std::string description = o.description.value_or("cranebench regression baseline");
+    std::string command = o.command;
     if (std::filesystem::exists(o.baseline)) {
       const nlohmann::json old = LoadJsonFile(o.baseline);
       if (old.contains("tolerances")) tolerances = old.at("tolerances");
-      if (old.contains("description") && o.description == "cranebench regression baseline") {
+      if (old.contains("description") && !o.description) {
         description = old.at("description").get<std::string>();
       }
       if (old.contains("command") && command.empty())
@@ -38,13 +40,13 @@ int RunCheck(const CheckOptions& o) {
     }
     WriteFileAtomically(o.baseline, MakeBaseline(metrics, tolerances, description, command));
     std::cout << "wrote baseline " << o.baseline << "\n";
-    return 0;
+    return kExitOk;
   }
   const nlohmann::json baseline = LoadJsonFile(o.baseline);
   const CheckReport report =
       CheckAgainstBaseline(metrics, o.metrics, baseline, o.baseline, o.policy);
   std::cout << FormatCheckReport(report);
-  return report.regressions == 0 ? 0 : 1;
+  return report.regressions == 0 ? kExitOk : kExitRunFailed;
 }
 
 }  // namespace

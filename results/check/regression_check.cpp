@@ -69,7 +69,7 @@ std::string Show(const nlohmann::json& v) {
 CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::string& cfile,
                                  const nlohmann::json& baseline, const std::string& bfile,
                                  const CheckPolicy& policy) {
-  Tolerance def{1e-9, 0.01};
+  Tolerance def{kDefaultAbsTolerance, kDefaultRelTolerance};
   std::vector<Rule> rules;
   if (baseline.is_object() && baseline.contains("tolerances")) {
     const nlohmann::json& t = baseline.at("tolerances");
@@ -214,6 +214,11 @@ std::string FormatCheckReport(const CheckReport& r) {
   out << r.runs_checked << " runs, " << r.metrics_checked << " metrics checked: " << r.regressions
       << (r.regressions == 1 ? " regression\n" : " regressions\n");
   return out.str();
+}
+
+nlohmann::json DefaultTolerances() {
+  return {{"default", {{"abs", kDefaultAbsTolerance}, {"rel", kDefaultRelTolerance}}},
+          {"rules", nlohmann::json::array()}};
 }
 
 std::string MakeBaseline(const nlohmann::json& metrics, const nlohmann::json& tolerances,

@@ -3,7 +3,7 @@
 //
 // Baseline file (results/baseline.json):
 //   { "description": "...", "command": "how it was made",
-//     "tolerances": { "default": {"abs": 1e-9, "rel": 0.01},
+//     "tolerances": { "default": {"abs": 1e-9, "rel": 1e-3},
 //                     "rules": [ {"match": "chattering_", "abs": 0, "rel": 0.5}, ... ] },
 //     "runs": [ {"scenario", "controller", "gains", "status", "metrics": {name: number|null}} ] }
 // A rule applies when `match` is a substring of "<scenario>/<controller>/<gains>:<metric>" (first
@@ -20,6 +20,13 @@
 #include <nlohmann/json.hpp>
 
 namespace cranebench {
+
+// The default tolerance of a baseline that names none, and the one `check --update` writes into a
+// new baseline: |a − b| ≤ 1e-9 + 1e-3·|b|.
+inline constexpr double kDefaultAbsTolerance = 1e-9;
+inline constexpr double kDefaultRelTolerance = 1e-3;
+// {"default": {"abs": 1e-9, "rel": 1e-3}, "rules": []}
+nlohmann::json DefaultTolerances();
 
 struct MetricDiff {
   std::string run;     // "scenario/controller"

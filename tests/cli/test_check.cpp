@@ -4,8 +4,12 @@
 
 #include <filesystem>
 #include <string>
+#include <utility>
+
+#include <nlohmann/json.hpp>
 
 #include "support/binary.hpp"
+#include "support/output_files.hpp"
 #include "support/scratch_dir.hpp"
 
 namespace {
@@ -73,6 +77,34 @@ TEST_F(CheckGate, NullVersusValueIsARegressionBothWays) {
   const CliResult r = Check(base);
   EXPECT_EQ(r.exit_code, 1) << r.out;
   EXPECT_NE(r.out.find("never"), std::string::npos) << r.out;
+}
+
+// `check --update` writes into a new baseline the tolerance `check` applies to a baseline that
+// names none (|a − b| ≤ 1e-9 + 1e-3·|b|): a value 0.05 % off passes, 0.2 % off is a regression.
+TEST_F(CheckGate, UpdateWritesTheDefaultToleranceCheckApplies) {
+  RunCiSet("--controllers ngo-hong-smc --set /simulation/duration_s=1");
+  const std::string fresh = (dir_ / "fresh.json").string();
+  ASSERT_EQ(RunCranebench("check " + (dir_ / "out" / "metrics.json").string() + " --baseline " +
+                              fresh + " --update",
+                          dir_)
+                .exit_code,
+            0);
+  const nlohmann::json written = nlohmann::json::parse(cranebench::test_support::ReadText(fresh));
+  EXPECT_EQ(written.at("tolerances"),
+            nlohmann::json::parse(R"({"default": {"abs": 1e-9, "rel": 1e-3}, "rules": []})"));
+  EXPECT_EQ(written.at("description"), "cranebench regression baseline");
+  for (const auto& [factor, exit_code] : {std::pair{1.0005, 0}, std::pair{1.002, 1}}) {
+    SCOPED_TRACE(factor);
+    nlohmann::json baseline = written;
+    baseline.erase("tolerances");
+    for (auto& run : baseline.at("runs")) {
+      for (auto& [name, value] : run.at("metrics").items()) {
+        if (value.is_number() && value.get<double>() != 0.0) value = value.get<double>() * factor;
+      }
+    }
+    const CliResult r = Check(Write("scaled.json", baseline.dump()));
+    EXPECT_EQ(r.exit_code, exit_code) << r.out << r.err;
+  }
 }
 
 }  // namespace
