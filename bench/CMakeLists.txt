@@ -1,5 +1,5 @@
 # What the benchmarks and the integrator study share: harsh.json and the gain sets loaded through
-# the io layer, and the integrator candidates as JSON (harsh_setup.hpp).
+# scenarios/reader, and the integrator candidates as JSON (harsh_setup.hpp).
 add_library(cranebench_bench_support STATIC harsh_setup.cpp)
 target_link_libraries(cranebench_bench_support PUBLIC cranebench_scenarios PRIVATE cranebench_options)
 

@@ -1,5 +1,6 @@
 // Per-run metrics of docs/design.md#metrics: pure functions over the full-rate sampled signals of one run. No I/O,
-// no state; the io layer writes the list of ListMetrics() to JSON (null for std::nullopt) and CSV.
+// no state; results/output/run_outputs writes the list of ListMetrics() to JSON (null for
+// std::nullopt) and CSV.
 //
 // Definitions (samples t_k strictly increasing; all windows and the run use the samples themselves,
 // no interpolation; inputs are expected finite, non-finite values propagate):

@@ -12,7 +12,7 @@
 // commanded force becomes non-finite or exceeds 1e9 N, or a swing angle leaves ±1.45 rad. A
 // failure is data, never an exception.
 //
-// Each sample is handed to a SampleSink (the io layer traces and computes metrics from it); the
+// Each sample is handed to a SampleSink (sim/run_recorder traces and computes metrics from it); the
 // loop itself neither allocates per sample nor does I/O.
 #pragma once
 

@@ -47,7 +47,7 @@ from ._common import (FormatError, HasStatus, Records, ResultsError, RunInfo, Un
                       UnknownRunError, _listing, existing_file, finite_or_none, parse_json_text,
                       require_pandas, seeds_of, text)
 
-#: The datasets of a run in the order cranebench writes them (run_trace.cpp, TraceDatasets()).
+#: The datasets of a run in the order cranebench writes them (sim/run_recorder.cpp, TraceDatasets()).
 DATASET_ORDER = ("t", "q", "qd", "u_cmd", "u", "u_eq", "u_sw", "sigma", "K", "K_star", "epsilon",
                  "psi", "psi_hat", "target", "target_inertial", "ship", "payload_position",
                  "disturbance")

@@ -1,7 +1,7 @@
 // The outputs of `cranebench run` (and of each traced sweep point): one HDF5 trace file with a
 // group per run (README "HDF5 layout"), metrics.json and metrics.csv. Written under temporary names
-// and renamed when complete (atomic_file.hpp), so a reader sees the previous outputs or the new
-// ones, never a partial file.
+// and put in place together by one OutputCommit (output_commit.hpp), so a reader sees the previous
+// outputs or the new ones, never a partial file.
 #pragma once
 
 #include <filesystem>
