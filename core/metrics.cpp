@@ -152,13 +152,6 @@ WindowMetrics ComputeWindow(Span t, Span swing, Span abs_delta, Span abs_theta, 
   return w;
 }
 
-std::string ThresholdName(std::size_t j) {
-  // Fixed spellings: the names are part of the output format.
-  static constexpr std::array<const char*, 2> kNames = {"0.02rad", "0.05rad"};
-  static_assert(kNames.size() == kSwingThresholdsRad.size());
-  return kNames[j];
-}
-
 }  // namespace
 
 void MetricsOptions::Validate() const {
@@ -281,43 +274,19 @@ RunMetrics ComputeRunMetrics(const MetricsInput& in, const MetricsOptions& optio
   return out;
 }
 
+std::string ThresholdName(std::size_t j) {
+  // Fixed spellings: the names are part of the output format.
+  static constexpr std::array<const char*, 2> kNames = {"0.02rad", "0.05rad"};
+  static_assert(kNames.size() == kSwingThresholdsRad.size());
+  return kNames[j];
+}
+
 std::vector<NamedMetric> ListMetrics(const RunMetrics& m) {
   std::vector<NamedMetric> list;
   list.reserve(12 * m.windows.size() + 12);
-  for (std::size_t i = 0; i < m.windows.size(); ++i) {
-    const WindowMetrics& w = m.windows[i];
-    // Built by appends: GCC 12 warns falsely (-Wrestrict) on "w" + std::to_string(i).
-    std::string p = "w";
-    p += std::to_string(i);
-    p += '.';
-    list.push_back({p + "start_s", w.start_s});
-    list.push_back({p + "end_s", w.end_s});
-    list.push_back({p + "peak_swing_rad", w.peak_swing_rad});
-    list.push_back({p + "rms_swing_rad", w.rms_swing_rad});
-    list.push_back({p + "decay_time_constant_s", w.decay_time_constant_s});
-    for (std::size_t j = 0; j < kSwingThresholdsRad.size(); ++j) {
-      list.push_back({p + "t_red_" + ThresholdName(j) + "_s", w.t_red_swing_s[j]});
-    }
-    list.push_back({p + "t_red_10pct_s", w.t_red_peak_fraction_s});
-    for (std::size_t j = 0; j < kSwingThresholdsRad.size(); ++j) {
-      list.push_back({p + "t_red_delta_" + ThresholdName(j) + "_s", w.t_red_delta_s[j]});
-    }
-    for (std::size_t j = 0; j < kSwingThresholdsRad.size(); ++j) {
-      list.push_back({p + "t_red_theta_" + ThresholdName(j) + "_s", w.t_red_theta_s[j]});
-    }
-  }
-  list.push_back({"rms_tracking_error_m", m.rms_tracking_error_m});
-  list.push_back({"max_tracking_error_m", m.max_tracking_error_m});
-  list.push_back({"rms_tracking_error_after_5s_m", m.rms_tracking_error_after_5s_m});
-  list.push_back({"max_tracking_error_after_5s_m", m.max_tracking_error_after_5s_m});
-  list.push_back({"rms_ux_N", m.rms_ux_N});
-  list.push_back({"rms_uy_N", m.rms_uy_N});
-  list.push_back({"max_abs_ux_N", m.max_abs_ux_N});
-  list.push_back({"max_abs_uy_N", m.max_abs_uy_N});
-  list.push_back({"chattering_ux_N_per_s", m.chattering_ux_N_per_s});
-  list.push_back({"chattering_uy_N_per_s", m.chattering_uy_N_per_s});
-  list.push_back({"final_k_star_N", m.final_k_star_N});
-  list.push_back({"max_k_N", m.max_k_N});
+  VisitMetrics(m, [&](std::string name, const auto& value) {
+    list.push_back({std::move(name), std::optional<double>(value)});
+  });
   return list;
 }
 

@@ -1,6 +1,6 @@
-// Per-run metrics of docs/design.md#metrics: pure functions over the full-rate sampled signals of one run. No I/O,
-// no state; results/output/run_outputs writes the list of ListMetrics() to JSON (null for
-// std::nullopt) and CSV.
+// Per-run metrics of docs/design.md#metrics: pure functions over the full-rate sampled signals of
+// one run. No I/O, no state; results/output/run_outputs writes the list of ListMetrics() to JSON
+// (null for std::nullopt) and CSV.
 //
 // Definitions (samples t_k strictly increasing; all windows and the run use the samples themselves,
 // no interpolation; inputs are expected finite, non-finite values propagate):
@@ -59,9 +59,9 @@ inline constexpr double kPeakFractionThreshold = 0.10;
 // Tracking-error metrics "after 5 s" skip the samples with t − t_0 < this [s].
 inline constexpr double kTrackingErrorSkipS = 5.0;
 
-// One run's samples at the full rate (docs/design.md#outputs: metrics always at the full rate, never decimated).
-// Every span except k_star_N and k_N must have time_s.size() elements; k_star_N and k_N are empty
-// for controllers without adaptation.
+// One run's samples at the full rate (docs/design.md#outputs: metrics always at the full rate,
+// never decimated). Every span except k_star_N and k_N must have time_s.size() elements; k_star_N
+// and k_N are empty for controllers without adaptation.
 struct MetricsInput {
   std::span<const double> time_s;              // strictly increasing
   std::span<const double> delta_rad;           // δ
@@ -141,6 +141,66 @@ struct NamedMetric {
 // The number of windows varies between scenarios (1 without an impact, 2 with one), so CSV
 // writers take the union of the names over the runs.
 std::vector<NamedMetric> ListMetrics(const RunMetrics& metrics);
+
+// "w<i>.": the prefix of window i's metric names.
+inline std::string WindowPrefix(std::size_t i) {
+  std::string p = "w";  // built by appends: GCC 12 warns falsely (-Wrestrict) on "w" + to_string
+  p += std::to_string(i);
+  p += '.';
+  return p;
+}
+
+// "0.02rad", "0.05rad": the spelling of kSwingThresholdsRad[j] in metric names.
+std::string ThresholdName(std::size_t j);
+
+// The one table of metric names: calls visit(name, member) for every member of one window (prefix
+// "w<i>."), in ListMetrics' order; `member` is a double (start_s, end_s) or an optional<double>,
+// const or not as `Window` is. ListMetrics writes through it and the readers of metrics.json read
+// through it, so the two directions cannot drift apart.
+template <typename Window, typename Visit>
+void VisitWindowMetrics(Window& w, const std::string& p, Visit&& visit) {
+  visit(p + "start_s", w.start_s);
+  visit(p + "end_s", w.end_s);
+  visit(p + "peak_swing_rad", w.peak_swing_rad);
+  visit(p + "rms_swing_rad", w.rms_swing_rad);
+  visit(p + "decay_time_constant_s", w.decay_time_constant_s);
+  for (std::size_t j = 0; j < kSwingThresholdsRad.size(); ++j) {
+    visit(p + "t_red_" + ThresholdName(j) + "_s", w.t_red_swing_s[j]);
+  }
+  visit(p + "t_red_10pct_s", w.t_red_peak_fraction_s);
+  for (std::size_t j = 0; j < kSwingThresholdsRad.size(); ++j) {
+    visit(p + "t_red_delta_" + ThresholdName(j) + "_s", w.t_red_delta_s[j]);
+  }
+  for (std::size_t j = 0; j < kSwingThresholdsRad.size(); ++j) {
+    visit(p + "t_red_theta_" + ThresholdName(j) + "_s", w.t_red_theta_s[j]);
+  }
+}
+
+// The run-wide members, after the windows' (see VisitWindowMetrics).
+template <typename Metrics, typename Visit>
+void VisitRunWideMetrics(Metrics& m, Visit&& visit) {
+  visit("rms_tracking_error_m", m.rms_tracking_error_m);
+  visit("max_tracking_error_m", m.max_tracking_error_m);
+  visit("rms_tracking_error_after_5s_m", m.rms_tracking_error_after_5s_m);
+  visit("max_tracking_error_after_5s_m", m.max_tracking_error_after_5s_m);
+  visit("rms_ux_N", m.rms_ux_N);
+  visit("rms_uy_N", m.rms_uy_N);
+  visit("max_abs_ux_N", m.max_abs_ux_N);
+  visit("max_abs_uy_N", m.max_abs_uy_N);
+  visit("chattering_ux_N_per_s", m.chattering_ux_N_per_s);
+  visit("chattering_uy_N_per_s", m.chattering_uy_N_per_s);
+  visit("final_k_star_N", m.final_k_star_N);
+  visit("max_k_N", m.max_k_N);
+}
+
+// Every window's members, then the run-wide ones.
+template <typename Metrics, typename Visit>
+void VisitMetrics(Metrics& m, Visit&& visit) {
+  for (std::size_t i = 0; i < m.windows.size(); ++i) {
+    VisitWindowMetrics(m.windows[i], WindowPrefix(i), visit);
+  }
+  VisitRunWideMetrics(m, visit);
+}
 
 // Building blocks, exposed for reuse and tests. Each takes the samples of ONE window (or run),
 // throws ParameterError when the spans differ in length or time_s is not strictly increasing.

@@ -9,6 +9,7 @@
 #include <set>
 #include <stdexcept>
 #include <system_error>
+#include <type_traits>
 #include <utility>
 
 #include "core/error.hpp"
@@ -37,37 +38,17 @@ std::optional<double> OptionalNumber(JsonReader& r, const std::string& key) {
 // one it writes that is missing, is an error.
 RunMetrics MetricsFromJson(JsonReader m) {
   RunMetrics out;
-  static const std::array<std::string, 2> kThreshold = {"0.02rad", "0.05rad"};
-  static_assert(kSwingThresholdsRad.size() == 2, "metric names below list two thresholds");
-  for (std::size_t i = 0;; ++i) {
-    const std::string p = "w" + std::to_string(i) + ".";
-    if (!m.Has(p + "start_s")) break;
-    WindowMetrics w;
-    w.start_s = m.Number(p + "start_s");
-    w.end_s = m.Number(p + "end_s");
-    w.peak_swing_rad = OptionalNumber(m, p + "peak_swing_rad");
-    w.rms_swing_rad = OptionalNumber(m, p + "rms_swing_rad");
-    w.decay_time_constant_s = OptionalNumber(m, p + "decay_time_constant_s");
-    for (std::size_t j = 0; j < 2; ++j) {
-      w.t_red_swing_s[j] = OptionalNumber(m, p + "t_red_" + kThreshold[j] + "_s");
-      w.t_red_delta_s[j] = OptionalNumber(m, p + "t_red_delta_" + kThreshold[j] + "_s");
-      w.t_red_theta_s[j] = OptionalNumber(m, p + "t_red_theta_" + kThreshold[j] + "_s");
+  const auto read = [&](const std::string& name, auto& member) {
+    if constexpr (std::is_same_v<std::decay_t<decltype(member)>, double>) {
+      member = m.Number(name);
+    } else {
+      member = OptionalNumber(m, name);
     }
-    w.t_red_peak_fraction_s = OptionalNumber(m, p + "t_red_10pct_s");
-    out.windows.push_back(w);
+  };
+  for (std::size_t i = 0; m.Has(WindowPrefix(i) + "start_s"); ++i) {
+    VisitWindowMetrics(out.windows.emplace_back(), WindowPrefix(i), read);
   }
-  out.rms_tracking_error_m = OptionalNumber(m, "rms_tracking_error_m");
-  out.max_tracking_error_m = OptionalNumber(m, "max_tracking_error_m");
-  out.rms_tracking_error_after_5s_m = OptionalNumber(m, "rms_tracking_error_after_5s_m");
-  out.max_tracking_error_after_5s_m = OptionalNumber(m, "max_tracking_error_after_5s_m");
-  out.rms_ux_N = OptionalNumber(m, "rms_ux_N");
-  out.rms_uy_N = OptionalNumber(m, "rms_uy_N");
-  out.max_abs_ux_N = OptionalNumber(m, "max_abs_ux_N");
-  out.max_abs_uy_N = OptionalNumber(m, "max_abs_uy_N");
-  out.chattering_ux_N_per_s = OptionalNumber(m, "chattering_ux_N_per_s");
-  out.chattering_uy_N_per_s = OptionalNumber(m, "chattering_uy_N_per_s");
-  out.final_k_star_N = OptionalNumber(m, "final_k_star_N");
-  out.max_k_N = OptionalNumber(m, "max_k_N");
+  VisitRunWideMetrics(out, read);
   return out;
 }
 
