@@ -13,7 +13,7 @@ cranebench_library(cranebench_output SOURCES ${output_sources}
 
 file(GLOB check_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/check/*.cpp)
 cranebench_library(cranebench_check SOURCES ${check_sources}
-  PUBLIC_LIBS cranebench_core nlohmann_json::nlohmann_json)
+  PUBLIC_LIBS cranebench_scenarios nlohmann_json::nlohmann_json)
 
 file(GLOB batch_sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/batch/*.cpp)
 cranebench_library(cranebench_batch SOURCES ${batch_sources}

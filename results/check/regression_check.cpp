@@ -7,6 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "scenarios/reader/json_text.hpp"
 
 namespace cranebench {
 namespace {
@@ -110,7 +111,7 @@ CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::str
       if (!metrics.is_object()) throw InputError(file, ptr + "/metrics", "expected an object");
       for (const auto& [name, value] : metrics.items()) {
         if (!value.is_null() && !value.is_number()) {
-          throw InputError(file, ptr + "/metrics/" + name,
+          throw InputError(file, AppendPointer(ptr + "/metrics", name),
                            "expected a number or null, got " + std::string(value.type_name()));
         }
       }

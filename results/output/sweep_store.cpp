@@ -27,13 +27,6 @@ using nlohmann::ordered_json;
 
 namespace {
 
-std::optional<double> OptionalNumber(JsonReader& r, const std::string& key) {
-  const json& v = r.Raw(key);
-  if (v.is_null()) return std::nullopt;
-  if (!v.is_number()) r.Fail(key, "expected a number or null, got " + std::string(v.type_name()));
-  return v.get<double>();
-}
-
 // The inverse of ListMetrics (core/metrics.hpp): strict, so a name this build does not write, or
 // one it writes that is missing, is an error.
 RunMetrics MetricsFromJson(JsonReader m) {
@@ -42,7 +35,7 @@ RunMetrics MetricsFromJson(JsonReader m) {
     if constexpr (std::is_same_v<std::decay_t<decltype(member)>, double>) {
       member = m.Number(name);
     } else {
-      member = OptionalNumber(m, name);
+      member = m.NumberOrNull(name);
     }
   };
   for (std::size_t i = 0; m.Has(WindowPrefix(i) + "start_s"); ++i) {
@@ -62,12 +55,8 @@ RunSummary RunSummaryFromJson(JsonReader run) {
   s.outcome.status = status == "ok"       ? RunStatus::kOk
                      : status == "failed" ? RunStatus::kFailed
                                           : RunStatus::kCancelled;
-  const json& reason = run.Raw("reason");
-  if (!reason.is_null() && !reason.is_string()) {
-    run.Fail("reason", "expected a string or null, got " + std::string(reason.type_name()));
-  }
-  s.outcome.reason = reason.is_string() ? reason.get<std::string>() : "";
-  s.outcome.failure_time_s = OptionalNumber(run, "failure_time_s").value_or(0.0);
+  s.outcome.reason = run.StringOrNull("reason").value_or("");
+  s.outcome.failure_time_s = run.NumberOrNull("failure_time_s").value_or(0.0);
   s.outcome.samples = run.Integer<long>("samples");
   JsonReader solver = run.Object("solver");
   SolverStats& st = s.outcome.solver;
@@ -79,8 +68,8 @@ RunSummary RunSummaryFromJson(JsonReader run) {
   st.reinits = solver.Integer<long>("reinits");
   st.recovery_reinits = solver.Integer<long>("recovery_reinits");
   st.model_evaluations = solver.Integer<long>("model_evaluations", 0L);
-  st.local_error_max = OptionalNumber(solver, "local_error_max").value_or(NAN);
-  st.local_error_mean = OptionalNumber(solver, "local_error_mean").value_or(NAN);
+  st.local_error_max = solver.NumberOrNull("local_error_max").value_or(NAN);
+  st.local_error_mean = solver.NumberOrNull("local_error_mean").value_or(NAN);
   s.metrics = MetricsFromJson(run.Object("metrics"));
   s.outcome.wall_time_s = run.Object("timing").Number("wall_time_s");
   return s;

@@ -214,6 +214,26 @@ bool JsonReader::Bool(std::string_view key, bool default_value) {
   return Has(key) ? Bool(key) : (Known(key), default_value);
 }
 
+std::optional<double> JsonReader::NumberOrNull(std::string_view key) {
+  const json& value = TakeRequired(key);
+  if (value.is_null()) return std::nullopt;
+  if (!value.is_number()) {
+    throw ErrorAt(PointerTo(key),
+                  "expected a number or null, got " + std::string(value.type_name()));
+  }
+  return value.get<double>();
+}
+
+std::optional<std::string> JsonReader::StringOrNull(std::string_view key) {
+  const json& value = TakeRequired(key);
+  if (value.is_null()) return std::nullopt;
+  if (!value.is_string()) {
+    throw ErrorAt(PointerTo(key),
+                  "expected a string or null, got " + std::string(value.type_name()));
+  }
+  return value.get<std::string>();
+}
+
 std::string JsonReader::String(std::string_view key) {
   const json& value = TakeRequired(key);
   if (!value.is_string()) {

@@ -74,6 +74,9 @@ class JsonReader {
   }
   bool Bool(std::string_view key);
   bool Bool(std::string_view key, bool default_value);
+  // Required members that may be null (written by cranebench for "never" / "none"): nullopt then.
+  std::optional<double> NumberOrNull(std::string_view key);       // "expected a number or null"
+  std::optional<std::string> StringOrNull(std::string_view key);  // "expected a string or null"
   std::string String(std::string_view key);
   std::string String(std::string_view key, std::string default_value);
   // A string from `allowed`: "expected one of 'a', 'b', got 'c'".

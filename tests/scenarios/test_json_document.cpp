@@ -667,6 +667,19 @@ const json& PlantDoc() {
   return doc;
 }
 
+TEST(JsonReader, NullableMembersAreNulloptOrTheirValue) {
+  JsonReader plant = JsonReader(PlantDoc(), "harsh.json").Object("plant");
+  EXPECT_EQ(plant.NumberOrNull("payload_mass_kg"), 0.73);
+  EXPECT_EQ(plant.NumberOrNull("nothing"), std::nullopt);
+  EXPECT_EQ(plant.StringOrNull("name"), "smc");
+  EXPECT_EQ(ErrorOf([&] { (void)plant.NumberOrNull("name"); }),
+            "harsh.json:/plant/name: expected a number or null, got string");
+  EXPECT_EQ(ErrorOf([&] { (void)plant.StringOrNull("flag"); }),
+            "harsh.json:/plant/flag: expected a string or null, got boolean");
+  EXPECT_EQ(ErrorOf([&] { (void)plant.NumberOrNull("absent"); }),
+            "harsh.json:/plant: missing required key 'absent'");
+}
+
 TEST(JsonReader, ReadsTypedValuesAndDefaults) {
   JsonReader root(PlantDoc(), "harsh.json");
   JsonReader plant = root.Object("plant");
