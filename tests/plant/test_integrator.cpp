@@ -96,10 +96,7 @@ TEST(Integrator, SmallAnglePendulumFrequency) {
 
 TEST(Integrator, CvodeAndFineRk4AgreeOnShipExcitedSwing) {
   const Plant plant(CraneParameters{}, ShipMotion::SeaState3(), Disturbances{});
-  IntegratorSettings cvode;
-  cvode.relative_tolerance = 1e-10;
-  cvode.absolute_tolerance = 1e-12;
-  cvode.max_order = 0;
+  const IntegratorSettings cvode = ReferenceSettings(1e-10, 1e-12);
   IntegratorSettings rk4;
   rk4.method = IntegrationMethod::kRk4;
   rk4.rk4_substeps = 4;  // h = 0.25 ms: RK4 error ~ (h ω)^4 ≪ 1e-9 at ω ≈ 6 rad/s
@@ -119,10 +116,8 @@ TEST(Integrator, CvodeAndFineRk4AgreeOnShipExcitedSwing) {
 
 TEST(Integrator, BdfAgreesWithAdams) {
   const Plant plant(CraneParameters{}, ShipMotion::SeaState3(), Disturbances{});
-  IntegratorSettings adams, bdf;
-  adams.relative_tolerance = bdf.relative_tolerance = 1e-10;
-  adams.absolute_tolerance = bdf.absolute_tolerance = 1e-12;
-  adams.max_order = bdf.max_order = 0;
+  const IntegratorSettings adams = ReferenceSettings(1e-10, 1e-12);
+  IntegratorSettings bdf = adams;
   bdf.method = IntegrationMethod::kBdf;
   Vec8 ya, yb;
   RunPassive(plant, adams, InitialState(0.2, 0.1), 5.0, [&](double, const Vec8& y) { ya = y; });
@@ -147,11 +142,8 @@ TEST(Integrator, ForcePulseBetweenSamplesIsIntegratedFromItsTrueStart) {
   for (IntegrationMethod method : {IntegrationMethod::kAdams, IntegrationMethod::kRk4,
                                    IntegrationMethod::kErk, IntegrationMethod::kArkodeErk}) {
     const Plant plant(CraneParameters{}, ShipMotion{}, d);
-    IntegratorSettings s;
+    IntegratorSettings s = ReferenceSettings(1e-8, 1e-10);  // the figures below: at this tolerance
     s.method = method;
-    s.relative_tolerance = 1e-8;  // the tolerance the figures below were measured at
-    s.absolute_tolerance = 1e-10;
-    s.max_order = 0;
     const Vec8 y0 = InitialState(0.0, 0.0);
     Vec8 y_end;
     RunPassive(plant, s, y0, 0.03, [&](double, const Vec8& y) { y_end = y; });
@@ -169,10 +161,7 @@ TEST(Integrator, HalfSinePulseImpulse) {
       CraneParameters{}, ShipMotion{},
       test_support::OnePayloadPulse(0.0505, 0.1, PulseShape::kHalfSine, Vec3(6.0, 0.0, 0.0)));
   Vec8 y_end;
-  IntegratorSettings s;
-  s.relative_tolerance = 1e-8;
-  s.absolute_tolerance = 1e-10;
-  s.max_order = 0;
+  const IntegratorSettings s = ReferenceSettings(1e-8, 1e-10);
   RunPassive(plant, s, InitialState(0.0, 0.0), 0.2, [&](double, const Vec8& y) { y_end = y; });
   const double impulse = MomentumX(plant, 0.2, y_end) - MomentumX(plant, 0.0, InitialState(0, 0));
   EXPECT_NEAR(impulse / (2.0 / std::numbers::pi * 6.0 * 0.1), 1.0, 1e-6);

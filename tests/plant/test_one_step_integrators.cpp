@@ -10,6 +10,7 @@
 #include "core/error.hpp"
 #include "plant/integrator.hpp"
 #include "support/disturbance_fixtures.hpp"
+#include "support/passive_plant.hpp"
 
 namespace cranebench {
 namespace {
@@ -43,10 +44,8 @@ Vec8 RunTo(const Plant& plant, const IntegratorSettings& s, const Vec8& y0, doub
 }
 
 Vec8 Reference(const Plant& plant, const Vec8& y0, double period, double duration) {
-  IntegratorSettings tight;
-  tight.relative_tolerance = 1e-13;
-  tight.absolute_tolerance = 1e-15;
-  tight.max_order = 0;  // CVODE's own order selection (up to 12): the reference grade
+  // CVODE's own order selection (up to 12): the reference grade.
+  const IntegratorSettings tight = test_support::ReferenceSettings(1e-13, 1e-15);
   return RunTo(plant, tight, y0, period, duration);
 }
 
@@ -214,10 +213,7 @@ TEST(CvodeOptions, MaxOrderAndInitialStepReachCvode) {
   // than the default (order up to 12). initial_step_s changes the restarts after each ReInit.
   const Plant plant(CraneParameters{}, ShipMotion::SeaState3(), Disturbances{});
   const Vec8 y0 = SwingState(0.3, -0.2);
-  IntegratorSettings base;
-  base.relative_tolerance = 1e-8;
-  base.absolute_tolerance = 1e-10;
-  base.max_order = 0;  // CVODE's own (up to 12)
+  const IntegratorSettings base = test_support::ReferenceSettings(1e-8, 1e-10);  // order up to 12
   SolverStats free_order, order1, order2;
   RunTo(plant, base, y0, 1e-3, 1.0, Vec2(2.0, -1.0), &free_order);
   IntegratorSettings capped = base;
