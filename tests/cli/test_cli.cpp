@@ -34,6 +34,7 @@ using nlohmann::json;
 using test_support::CliResult;
 using test_support::Quote;
 using test_support::ReadText;
+using test_support::TreeNames;
 
 const fs::path kSource = CRANEBENCH_SOURCE_DIR;
 const std::vector<std::string> kLaws = {"proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc"};
@@ -55,19 +56,8 @@ std::vector<std::string> Lines(const std::string& text) {
   return lines;
 }
 
-// Every file and directory below `dir`, relative, sorted.
-std::vector<std::string> Tree(const fs::path& dir) {
-  std::vector<std::string> out;
-  if (!fs::exists(dir)) return out;
-  for (const auto& entry : fs::recursive_directory_iterator(dir)) {
-    out.push_back(fs::relative(entry.path(), dir).string());
-  }
-  std::sort(out.begin(), out.end());
-  return out;
-}
-
 bool HasTemporary(const fs::path& dir) {
-  for (const std::string& name : Tree(dir)) {
+  for (const std::string& name : TreeNames(dir)) {
     if (name.find(".tmp") != std::string::npos) return true;
   }
   return false;
@@ -289,7 +279,8 @@ void ExpectRunOutputs(const CliResult& r, const fs::path& out_dir,
   }
 
   EXPECT_TRUE(fs::is_regular_file(out_dir / "traces.h5"));
-  EXPECT_EQ(Tree(out_dir), (std::vector<std::string>{"metrics.csv", "metrics.json", "traces.h5"}));
+  EXPECT_EQ(TreeNames(out_dir),
+            (std::vector<std::string>{"metrics.csv", "metrics.json", "traces.h5"}));
   EXPECT_FALSE(HasTemporary(out_dir));
   EXPECT_NE(r.out.find("wrote "), std::string::npos);
 }
@@ -447,7 +438,7 @@ TEST_F(Cli, TraceEveryControlsTheRowsAndZeroWritesNoTraceFile) {
 
   const CliResult none = Run(args + "--trace-every 0 --out none");
   ASSERT_EQ(none.exit_code, 0) << none.err;
-  EXPECT_EQ(Tree(work_ / "none"), (std::vector<std::string>{"metrics.csv", "metrics.json"}));
+  EXPECT_EQ(TreeNames(work_ / "none"), (std::vector<std::string>{"metrics.csv", "metrics.json"}));
   EXPECT_EQ(none.out.find("traces.h5"), std::string::npos);
   EXPECT_EQ(Metrics("none")["runs"][0]["metrics"], full["runs"][0]["metrics"]);
 }
@@ -660,7 +651,7 @@ TEST_F(Cli, BadInputExitsTwoWithTheMessageAndWritesNothing) {
     EXPECT_EQ(r.err, "cranebench: error: " + c.message + "\n");
     EXPECT_EQ(r.out, "");
     // Nothing appeared: no out/ directory, no metrics, no traces, no temporaries.
-    EXPECT_EQ(Tree(work_), written);
+    EXPECT_EQ(TreeNames(work_), written);
   }
 }
 
@@ -674,7 +665,7 @@ TEST_F(Cli, UncommittableTraceFileLeavesNoTemporary) {
   EXPECT_EQ(r.err,
             "cranebench: error: cannot write output file 'out/traces.h5': a directory or other "
             "non-file is in the way (the earlier outputs were left as they were)\n");
-  EXPECT_EQ(Tree(work_ / "out"), std::vector<std::string>{"traces.h5"});
+  EXPECT_EQ(TreeNames(work_ / "out"), std::vector<std::string>{"traces.h5"});
 }
 
 TEST_F(Cli, UsageErrorsExitTwo) {
@@ -690,7 +681,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
   const CliResult no_files = Run("validate");
   EXPECT_EQ(no_files.exit_code, 2);
   EXPECT_NE(no_files.err.find("files is required"), std::string::npos) << no_files.err;
-  EXPECT_EQ(Tree(work_), std::vector<std::string>{});
+  EXPECT_EQ(TreeNames(work_), std::vector<std::string>{});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -707,7 +698,7 @@ TEST_F(Cli, DuplicateControllerIsAnInputError) {
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_EQ(r.err.find("HDF5-DIAG"), std::string::npos) << r.err;
   EXPECT_EQ(r.err, "cranebench: error: --controllers:/: controller 'passive' listed twice\n");
-  EXPECT_EQ(Tree(work_), std::vector<std::string>{});
+  EXPECT_EQ(TreeNames(work_), std::vector<std::string>{});
 }
 
 // metrics.json cannot be committed (here a directory holds its name): traces.h5 used to be renamed
@@ -720,7 +711,7 @@ TEST_F(Cli, FailedMetricsCommitLeavesNoTraces) {
   EXPECT_EQ(r.err,
             "cranebench: error: cannot write output file 'out/metrics.json': a directory or other "
             "non-file is in the way (the earlier outputs were left as they were)\n");
-  EXPECT_EQ(Tree(work_ / "out"), std::vector<std::string>{"metrics.json"});
+  EXPECT_EQ(TreeNames(work_ / "out"), std::vector<std::string>{"metrics.json"});
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -743,7 +734,7 @@ TEST_F(Cli, ValidateAcceptsEveryShippedFile) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(Lines(r.out), expected);
   EXPECT_EQ(r.err, "");
-  EXPECT_EQ(Tree(work_), std::vector<std::string>{});  // validate writes nothing
+  EXPECT_EQ(TreeNames(work_), std::vector<std::string>{});  // validate writes nothing
 }
 
 TEST_F(Cli, ValidateReportsABadFile) {

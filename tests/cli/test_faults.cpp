@@ -44,17 +44,8 @@ using test_support::kCranebench;
 using test_support::Quote;
 using test_support::ReadText;
 using test_support::Spawn;
+using test_support::TreeContents;
 using test_support::WithoutTiming;
-
-// Every regular file below `dir` (relative path -> content).
-std::map<std::string, std::string> Files(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  if (!fs::exists(dir)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) out[fs::relative(e.path(), dir).string()] = ReadText(e.path());
-  }
-  return out;
-}
 
 std::vector<std::string> Names(const std::map<std::string, std::string>& files) {
   std::vector<std::string> names;
@@ -70,7 +61,7 @@ bool IsHdf5(const std::string& bytes) {
 // The checks every faulted output directory must pass: no temporary, every metrics or point file
 // complete JSON, every traces.h5 a complete HDF5 file (h5dump reads it when installed).
 void ExpectNothingPartial(const fs::path& dir) {
-  for (const auto& [name, content] : Files(dir)) {
+  for (const auto& [name, content] : TreeContents(dir)) {
     SCOPED_TRACE(name);
     EXPECT_EQ(name.find(".tmp"), std::string::npos) << "temporary left behind";
     if (fs::path(name).extension() == ".json") {
@@ -177,15 +168,15 @@ TEST_F(Faults, RunOnAFullFileSystemExitsTwoAndKeepsTheEarlierOutputs) {
   EXPECT_EQ(err.rfind("cranebench: error: cannot write output file 'out/traces.h5': ", 0), 0u)
       << err;
   EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
-  const auto before = Files(dir_ / "before");
+  const auto before = TreeContents(dir_ / "before");
   EXPECT_EQ(Names(before), (std::vector<std::string>{"metrics.csv", "metrics.json", "traces.h5"}));
-  EXPECT_EQ(Files(dir_ / "snapshot" / "out"), before);  // byte for byte
+  EXPECT_EQ(TreeContents(dir_ / "snapshot" / "out"), before);  // byte for byte
   ExpectNothingPartial(dir_ / "snapshot");
 }
 
 TEST_F(Faults, RunPastAFileSizeLimitExitsTwoAndKeepsTheEarlierOutputs) {
   ASSERT_EQ(Run(kSmallRun).exit_code, 0);
-  const auto before = Files(dir_ / "out");
+  const auto before = TreeContents(dir_ / "out");
   ASSERT_EQ(Names(before), (std::vector<std::string>{"metrics.csv", "metrics.json", "traces.h5"}));
   std::vector<std::string> args;
   std::istringstream words(kBigRun);
@@ -195,7 +186,7 @@ TEST_F(Faults, RunPastAFileSizeLimitExitsTwoAndKeepsTheEarlierOutputs) {
   EXPECT_EQ(r.err.rfind("cranebench: error: cannot write output file 'out/traces.h5': ", 0), 0u)
       << r.err;
   EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
-  EXPECT_EQ(Files(dir_ / "out"), before);
+  EXPECT_EQ(TreeContents(dir_ / "out"), before);
   ExpectNothingPartial(dir_);
 }
 
@@ -208,7 +199,7 @@ constexpr const char* kSweep = R"({
 TEST_F(Faults, SweepPastAFileSizeLimitExitsTwoAndLeavesOnlyCompletePoints) {
   std::ofstream(dir_ / "s.json") << kSweep;
   ASSERT_EQ(Run("sweep s.json -q --jobs 2 --out earlier").exit_code, 0);
-  const auto earlier = Files(dir_ / "earlier");
+  const auto earlier = TreeContents(dir_ / "earlier");
   const CliResult r = RunWithFileSizeLimit(
       {"sweep", "s.json", "-q", "--jobs", "2", "--trace-every", "1", "--out", "faulted"},
       128 * 1024);
@@ -217,10 +208,10 @@ TEST_F(Faults, SweepPastAFileSizeLimitExitsTwoAndLeavesOnlyCompletePoints) {
       << r.err;
   EXPECT_NE(r.err.find("/traces.h5': "), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("File too large"), std::string::npos) << r.err;
-  EXPECT_EQ(Files(dir_ / "earlier"), earlier);
+  EXPECT_EQ(TreeContents(dir_ / "earlier"), earlier);
   ExpectNothingPartial(dir_ / "faulted");
   // A point without its traces is not finished: no point file claims it.
-  for (const auto& [name, content] : Files(dir_ / "faulted")) {
+  for (const auto& [name, content] : TreeContents(dir_ / "faulted")) {
     if (name.rfind("points/", 0) != 0) continue;
     const std::string point = fs::path(name).stem().string();
     EXPECT_TRUE(fs::exists(dir_ / "faulted" / "traces" / point / "traces.h5")) << name;
@@ -246,7 +237,7 @@ TEST_F(Faults, SweepOnAFullFileSystemExitsTwoAndKeepsTheEarlierSweep) {
   const std::string err = ReadText(dir_ / "b.err");
   EXPECT_EQ(err.rfind("cranebench: error: cannot ", 0), 0u) << err;
   EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
-  EXPECT_EQ(Files(dir_ / "snapshot" / "earlier"), Files(dir_ / "before"));
+  EXPECT_EQ(TreeContents(dir_ / "snapshot" / "earlier"), TreeContents(dir_ / "before"));
   ExpectNothingPartial(dir_ / "snapshot");
 }
 
@@ -271,7 +262,7 @@ TEST_F(Faults, MergeOnAFullFileSystemExitsTwoAndLeavesNoPartialTraceFile) {
   EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
   ExpectNothingPartial(dir_ / "snapshot");
   // Whatever trace file made it is the shard's, byte for byte.
-  for (const auto& [name, content] : Files(dir_ / "snapshot" / "merged")) {
+  for (const auto& [name, content] : TreeContents(dir_ / "snapshot" / "merged")) {
     if (name.rfind("traces/", 0) != 0) continue;
     const std::string from0 = ReadText(dir_ / "shard0" / name);
     const std::string from1 = ReadText(dir_ / "shard1" / name);
@@ -385,7 +376,7 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
   }
   const std::string csv = ReadText(out / "metrics.csv");
   EXPECT_EQ(static_cast<std::size_t>(std::count(csv.begin(), csv.end(), '\n')), kept + 1) << csv;
-  const std::map<std::string, std::string> files = Files(out);
+  const std::map<std::string, std::string> files = TreeContents(out);
   EXPECT_EQ(Names(files), (std::vector<std::string>{"metrics.csv", "metrics.json", "traces.h5"}));
   ExpectNothingPartial(out);
   if (std::system("command -v h5dump > /dev/null 2>&1") == 0) {

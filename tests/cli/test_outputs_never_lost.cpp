@@ -34,6 +34,7 @@ using cranebench::test_support::Quote;
 using cranebench::test_support::ReadText;
 using cranebench::test_support::RunCranebench;
 using cranebench::test_support::ScratchTest;
+using cranebench::test_support::TreeContents;
 using nlohmann::json;
 
 const std::string& kBinary = kCranebench;
@@ -44,16 +45,6 @@ struct Result {
   std::string out, err;
   double seconds = 0.0;
 };
-
-// Every entry below `dir` (relative path -> content; directories as "<dir>").
-std::map<std::string, std::string> Snapshot(const fs::path& dir) {
-  std::map<std::string, std::string> out;
-  if (!fs::exists(dir)) return out;
-  for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    out[fs::relative(e.path(), dir).string()] = e.is_directory() ? "<dir>" : ReadText(e.path());
-  }
-  return out;
-}
 
 class OutputsNeverLost : public ScratchTest {
  protected:
@@ -96,7 +87,7 @@ TEST_F(OutputsNeverLost, ImmutableOutputLeavesTheEarlierOutputsByteIdentical) {
     SCOPED_TRACE(blocked);
     const fs::path out = dir_ / ("out-" + blocked);
     ASSERT_EQ(Run("run c1-waves" + kShort + " --out " + Quote(out.string())).exit_code, 0);
-    const auto before = Snapshot(out);
+    const auto before = TreeContents(out);
     ASSERT_EQ(before.size(), 3u);
     if (!MakeImmutable(out / blocked)) GTEST_SKIP() << "chattr +i is not available here";
     const Result r = Run("run c3-initial-swing" + kShort + " --out " + Quote(out.string()));
@@ -105,7 +96,7 @@ TEST_F(OutputsNeverLost, ImmutableOutputLeavesTheEarlierOutputsByteIdentical) {
               std::string::npos)
         << r.err;
     EXPECT_NE(r.err.find("the earlier outputs were left as they were"), std::string::npos);
-    EXPECT_EQ(Snapshot(out), before);
+    EXPECT_EQ(TreeContents(out), before);
   }
 }
 
@@ -117,7 +108,7 @@ TEST_F(OutputsNeverLost, NoTracesRemovesTheStaleTraceFileInTheSameCommit) {
   const Result r = Run("run c3-initial-swing" + kShort + " --trace-every 0 --out out");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   std::vector<std::string> names;
-  for (const auto& [name, content] : Snapshot(dir_ / "out")) names.push_back(name);
+  for (const auto& [name, content] : TreeContents(dir_ / "out")) names.push_back(name);
   EXPECT_EQ(names, (std::vector<std::string>{"metrics.csv", "metrics.json"}));
   EXPECT_NE(ReadText(dir_ / "out" / "metrics.json").find("c3-initial-swing"), std::string::npos);
 }
@@ -213,7 +204,7 @@ TEST_F(OutputsNeverLost, FifoWithoutWriterIsRefusedWithinOneSecond) {
 // 0-run files replacing them).
 TEST_F(OutputsNeverLost, InterruptBeforeAnyRunLeavesTheEarlierOutputs) {
   ASSERT_EQ(Run("run c1-waves" + kShort + " --out out").exit_code, 0);
-  const auto before = Snapshot(dir_ / "out");
+  const auto before = TreeContents(dir_ / "out");
   const std::string err = (dir_ / "err.txt").string();
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
@@ -233,7 +224,7 @@ TEST_F(OutputsNeverLost, InterruptBeforeAnyRunLeavesTheEarlierOutputs) {
   EXPECT_NE(ReadText(err).find("interrupted before any run finished: nothing written"),
             std::string::npos)
       << ReadText(err);
-  EXPECT_EQ(Snapshot(dir_ / "out"), before);
+  EXPECT_EQ(TreeContents(dir_ / "out"), before);
 }
 
 // Temporaries of processes that no longer run (SIGKILL, a power loss) are removed by the next
@@ -251,7 +242,7 @@ TEST_F(OutputsNeverLost, StaleTemporariesOfDeadProcessesAreRemoved) {
   }
   ASSERT_EQ(Run("run c1-waves" + kShort + " --out out").exit_code, 0);
   std::vector<std::string> names;
-  for (const auto& [name, content] : Snapshot(dir_ / "out")) names.push_back(name);
+  for (const auto& [name, content] : TreeContents(dir_ / "out")) names.push_back(name);
   EXPECT_EQ(names, (std::vector<std::string>{"metrics.csv", "metrics.json", "notes.tmp.txt",
                                              "traces.h5", "traces.h5.tmp." + live + ".0"}));
 }
@@ -259,13 +250,13 @@ TEST_F(OutputsNeverLost, StaleTemporariesOfDeadProcessesAreRemoved) {
 // A resumed sweep must trace as the first invocation did (the plan records --trace-every).
 TEST_F(OutputsNeverLost, SweepResumeWithAnotherTraceEveryIsRefused) {
   TracedTwoPointSweep();
-  const auto before = Snapshot(dir_ / "s");
+  const auto before = TreeContents(dir_ / "s");
   const Result r = Run("sweep sweep.json --quiet --trace-every 0 --out s");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("s/sweep.json:/trace_every: the output directory holds a different sweep"),
             std::string::npos)
       << r.err;
-  EXPECT_EQ(Snapshot(dir_ / "s"), before);
+  EXPECT_EQ(TreeContents(dir_ / "s"), before);
 }
 
 // A sweep whose Monte-Carlo draw is invalid writes nothing, so the corrected sweep can use the
@@ -397,7 +388,7 @@ TEST_F(OutputsNeverLost, MergeReplacesTheEarlierMergeWholeOrNotAtAll) {
   fs::remove(dir_ / "half" / "points" / "p0001.json");
   fs::remove_all(dir_ / "half" / "traces" / "p0001");
   ASSERT_EQ(Run("merge half --out m --allow-incomplete").exit_code, 0);
-  const auto before = Snapshot(dir_ / "m");
+  const auto before = TreeContents(dir_ / "m");
   ASSERT_EQ(before.count("points/p0000.json"), 1u);
   ASSERT_EQ(before.count("traces/p0001"), 0u);
 
@@ -409,26 +400,26 @@ TEST_F(OutputsNeverLost, MergeReplacesTheEarlierMergeWholeOrNotAtAll) {
     EXPECT_EQ(full.exit_code, 2) << full.err;
     EXPECT_NE(full.err.find("File too large"), std::string::npos) << full.err;
   }
-  EXPECT_EQ(Snapshot(dir_ / "m"), before);
+  EXPECT_EQ(TreeContents(dir_ / "m"), before);
 
   if (MakeImmutable(dir_ / "m" / "metrics.csv")) {
     const Result blocked = Run("merge s --out m");
     EXPECT_EQ(blocked.exit_code, 2) << blocked.err;
     EXPECT_NE(blocked.err.find("the earlier outputs were left as they were"), std::string::npos)
         << blocked.err;
-    EXPECT_EQ(Snapshot(dir_ / "m"), before);
+    EXPECT_EQ(TreeContents(dir_ / "m"), before);
     (void)std::system(("chattr -i " + Quote((dir_ / "m" / "metrics.csv").string())).c_str());
   }
 
   const Result whole = Run("merge s --out m");
   ASSERT_EQ(whole.exit_code, 0) << whole.err;
-  const auto after = Snapshot(dir_ / "m");
+  const auto after = TreeContents(dir_ / "m");
   EXPECT_EQ(after.at("points/p0001.json"), ReadText(dir_ / "s" / "points" / "p0001.json"));
   EXPECT_EQ(after.at("traces/p0001/traces.h5"),
             ReadText(dir_ / "s" / "traces" / "p0001" / "traces.h5"));
   // Again from the half: the output is that merge alone, not the union with the earlier one.
   ASSERT_EQ(Run("merge half --out m --allow-incomplete").exit_code, 0);
-  EXPECT_EQ(Snapshot(dir_ / "m"), before);
+  EXPECT_EQ(TreeContents(dir_ / "m"), before);
 }
 
 // A merge into a folder where a sweep is still running a point is refused, naming the point: the
@@ -439,12 +430,12 @@ TEST_F(OutputsNeverLost, MergeIntoAFolderWithARunningPointIsRefused) {
   const int fd = ::open(point_lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
   ASSERT_GE(fd, 0);
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
-  const auto before = Snapshot(dir_ / "s");
+  const auto before = TreeContents(dir_ / "s");
   const Result r = Run("merge s --out s");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("is in use by a sweep (point p0001 is running)"), std::string::npos)
       << r.err;
-  EXPECT_EQ(Snapshot(dir_ / "s"), before);
+  EXPECT_EQ(TreeContents(dir_ / "s"), before);
   ::close(fd);
   EXPECT_EQ(Run("merge s --out s").exit_code, 0);
 }

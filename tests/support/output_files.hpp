@@ -2,11 +2,14 @@
 // document without its wall times.
 #pragma once
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
+#include <map>
 #include <set>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -18,6 +21,30 @@ inline std::string ReadText(const std::filesystem::path& path) {
   std::stringstream buffer;
   buffer << in.rdbuf();
   return buffer.str();
+}
+
+// Every entry below `dir`, recursively: relative path -> the file's bytes, or "<dir>" for a folder.
+// Empty when `dir` does not exist. Two snapshots compare equal when the folders hold the same names
+// and the same bytes (a temporary or a staged folder left behind shows).
+inline std::map<std::string, std::string> TreeContents(const std::filesystem::path& dir) {
+  std::map<std::string, std::string> out;
+  if (!std::filesystem::exists(dir)) return out;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    out[std::filesystem::relative(e.path(), dir).string()] =
+        e.is_directory() ? "<dir>" : ReadText(e.path());
+  }
+  return out;
+}
+
+// The relative paths of every entry below `dir`, sorted (TreeContents' keys).
+inline std::vector<std::string> TreeNames(const std::filesystem::path& dir) {
+  std::vector<std::string> names;
+  if (!std::filesystem::exists(dir)) return names;
+  for (const auto& e : std::filesystem::recursive_directory_iterator(dir)) {
+    names.push_back(std::filesystem::relative(e.path(), dir).string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
 }
 
 // The names of the entries of a directory (not recursive).
