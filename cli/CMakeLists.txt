@@ -1,5 +1,5 @@
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 if(sources)
   add_executable(cranebench ${sources})
-  target_link_libraries(cranebench PRIVATE cranebench_batch cranebench_check CLI11::CLI11 cranebench_options)
+  target_link_libraries(cranebench PRIVATE cranebench_tune cranebench_check CLI11::CLI11 cranebench_options)
 endif()

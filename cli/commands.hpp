@@ -2,7 +2,8 @@
 // application and returns the function that runs it once the whole command line has parsed; that
 // function returns the exit code. main() parses, installs the signal handlers once, runs the chosen
 // command, and maps every error to its exit code in one place:
-//   0 every run ok, 1 a run failed (or a regression, for `check`), 2 bad input, usage or output
+//   0 every run ok, 1 a run failed (or a regression, for `check`; a training run of the best gain
+//   set, for `tune`), 2 bad input, usage or output
 //   error (InputError, OutputError, and any unexpected exception, with its message), 130
 //   interrupted (SIGINT or SIGTERM: no new run starts, finished runs are kept).
 #pragma once
@@ -35,5 +36,6 @@ Command AddSweepCommand(CLI::App& app);     // cli/sweep_command.cpp
 Command AddMergeCommand(CLI::App& app);     // cli/sweep_command.cpp
 Command AddCheckCommand(CLI::App& app);     // cli/check_command.cpp
 Command AddAnalyzeCommand(CLI::App& app);   // cli/analyze_command.cpp
+Command AddTuneCommand(CLI::App& app);      // cli/tune_command.cpp
 
 }  // namespace cranebench

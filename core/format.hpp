@@ -1,7 +1,9 @@
-// Text formatting shared by every output: shortest round-trip doubles, CSV fields.
+// Text formatting shared by every output: shortest round-trip doubles, CSV fields, content
+// hashes.
 #pragma once
 
 #include <string>
+#include <string_view>
 #include <type_traits>
 
 namespace cranebench {
@@ -17,5 +19,9 @@ requires(std::is_integral_v<T> && !std::is_same_v<T, bool>) std::string FormatNu
 // One CSV field (RFC 4180): as is, or in double quotes with inner quotes doubled when it holds a
 // comma, a quote or a newline.
 std::string CsvField(const std::string& text);
+
+// FNV-1a 64 of the bytes, as 16 lower-case hex digits: the identity of an input in the files that
+// must match it on resume (a sweep's plan, a tune's log). Not a cryptographic hash.
+std::string Fnv1a64Hex(std::string_view bytes);
 
 }  // namespace cranebench

@@ -24,8 +24,8 @@ cranebench_layer_tests(plant cranebench_plant)
 cranebench_layer_tests(controllers cranebench_controllers)
 cranebench_layer_tests(sim cranebench_sim)
 cranebench_layer_tests(scenarios cranebench_scenarios)
-cranebench_layer_tests(results cranebench_batch)
-cranebench_layer_tests(cli "cranebench_batch;cranebench_check")
+cranebench_layer_tests(results "cranebench_batch;cranebench_tune")
+cranebench_layer_tests(cli "cranebench_tune;cranebench_check")
 
 # Script tests (figure tool).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt AND TARGET cranebench)

@@ -76,6 +76,36 @@ std::string OutputTimingLine(const BatchResult& result) {
   return line;
 }
 
+std::size_t SimulateRuns(const std::vector<RunSpec>& runs, unsigned jobs,
+                         const RunnerSettings& runner,
+                         const std::function<void(std::size_t, FinishedRun&)>& on_finished) {
+  OrderedRunOptions schedule;
+  schedule.max_in_flight = InFlightWindow(jobs, runs.size());
+  // Within the in-flight window, the run with the most samples first.
+  for (const RunSpec& r : runs)
+    schedule.cost.push_back(static_cast<double>(RunSamples(*r.scenario)));
+  schedule.stop = [&] { return runner.cancel != nullptr && runner.cancel->load(); };
+  std::vector<FinishedRun> finished(runs.size());
+  std::size_t done = 0;
+  bool cancelled = false;
+  RunOrdered(
+      runs.size(), jobs, [&](std::size_t i) { finished[i] = SimulateRun(runs[i], runner); },
+      [&](std::size_t i) {
+        // In task order, one at a time. A cancelled run and everything after it is not handed
+        // over, so the caller sees a prefix of complete runs (RunOrdered itself completes a
+        // prefix: a run finished after an unfinished one is dropped).
+        FinishedRun& f = finished[i];
+        cancelled = cancelled || f.summary.outcome.status == RunStatus::kCancelled;
+        if (!cancelled) {
+          on_finished(i, f);
+          ++done;
+        }
+        f = FinishedRun{};
+      },
+      schedule);
+  return done;
+}
+
 BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings& settings,
                      const std::function<void(const BatchProgress&)>& progress) {
   const BatchPlan plan = PlanBatch(scenarios, settings);
@@ -85,12 +115,10 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
   runner.cancel = settings.cancel;
   runner.sample_hook = settings.sample_hook_for_tests;
   // Memory of the runs in flight at once (see batch.hpp), checked before anything is written.
-  OrderedRunOptions schedule;
-  schedule.max_in_flight = InFlightWindow(settings.jobs, runs.size());
   std::vector<TaskMemory> memory;
   for (const RunSpec& r : runs) memory.push_back(RunMemory(*r.scenario, r.law, runner.trace_every));
-  CheckInFlightMemory(std::move(memory), schedule.max_in_flight, runner.trace_every,
-                      settings.memory_limit_bytes);
+  CheckInFlightMemory(std::move(memory), InFlightWindow(settings.jobs, runs.size()),
+                      runner.trace_every, settings.memory_limit_bytes);
   // Opened before any run, so an unwritable directory fails at once, not after the batch.
   RunOutputWriter writer(settings.out_dir, settings.write_traces_file);
 
@@ -99,25 +127,9 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
   result.metrics_json = writer.metrics_json();
   result.metrics_csv = writer.metrics_csv();
   const auto start = std::chrono::steady_clock::now();
-  std::vector<FinishedRun> finished(runs.size());
-  std::size_t done = 0;
-  bool cancelled = false;
-  // Within the in-flight window, the run with the most samples first.
-  for (const RunSpec& r : runs)
-    schedule.cost.push_back(static_cast<double>(RunSamples(*r.scenario)));
-  schedule.stop = [&] { return settings.cancel != nullptr && settings.cancel->load(); };
-  RunOrdered(
-      runs.size(), settings.jobs,
-      [&](std::size_t i) { finished[i] = SimulateRun(runs[i], runner); },
-      [&](std::size_t i) {
-        // In task order, one at a time: the only place the outputs are touched. A cancelled run
-        // and everything after it is not written, so the outputs hold a prefix of complete runs.
-        FinishedRun& f = finished[i];
-        if (cancelled || f.summary.outcome.status == RunStatus::kCancelled) {
-          cancelled = true;
-          f.trace = EncodedRun{};
-          return;
-        }
+  std::vector<RunSummary> summaries;
+  const std::size_t done =
+      SimulateRuns(runs, settings.jobs, runner, [&](std::size_t i, FinishedRun& f) {
         const auto write_start = std::chrono::steady_clock::now();
         const double write_cpu_start = ThreadCpuSeconds();
         writer.Write(*runs[i].scenario, *runs[i].gains, runs[i].law, f.summary, f.trace);
@@ -125,15 +137,14 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
         f.trace = EncodedRun{};
         result.output.write_cpu_s += ThreadCpuSeconds() - write_cpu_start;
         result.output.write_s += SecondsSince(write_start);
-        ++done;
-        if (progress) progress({done, runs.size(), SecondsSince(start)});
-      },
-      schedule);
+        summaries.push_back(std::move(f.summary));
+        if (progress) progress({summaries.size(), runs.size(), SecondsSince(start)});
+      });
 
-  // RunOrdered completes a prefix of the task list (a run finished after an unfinished one is
-  // dropped), so an interrupted batch keeps exactly runs 0..done−1.
+  // The finished runs are a prefix of the task list, so an interrupted batch keeps exactly runs
+  // 0..done−1.
   result.interrupted = done < runs.size();
-  for (std::size_t i = 0; i < done; ++i) result.runs.push_back(std::move(finished[i].summary));
+  result.runs = std::move(summaries);
   // Interrupted before any run finished: nothing to commit, the earlier outputs stay as they were
   // (the writer's temporaries go with it).
   if (result.interrupted && result.runs.empty()) return result;

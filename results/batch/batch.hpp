@@ -81,6 +81,16 @@ struct BatchResult {
 // One line: runs, batch time, encoding CPU and writer time per written run, commit time, file size.
 std::string OutputTimingLine(const BatchResult& result);
 
+// The simulations of a batch without its outputs (RunBatch writes them; `tune` scores them): `runs`
+// on a pool of `jobs` workers (0: hardware threads) by core/parallel.hpp's RunOrdered, the most
+// samples first within an in-flight window of 2 × jobs, each finished run handed to `on_finished`
+// in task order, one at a time, on one thread. A cancelled run (runner.cancel raised) and every
+// run after it are not handed over, so the runs handed over are a prefix of `runs`; returns their
+// number. The results do not depend on `jobs`.
+std::size_t SimulateRuns(const std::vector<RunSpec>& runs, unsigned jobs,
+                         const RunnerSettings& runner,
+                         const std::function<void(std::size_t, FinishedRun&)>& on_finished);
+
 // Loads every gain set first (bad input throws InputError before any run), then runs the batch.
 // Output failures throw OutputError; nothing is left under the final names.
 BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings& settings,

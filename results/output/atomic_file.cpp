@@ -105,18 +105,25 @@ void TemporaryOutputFile::ThrowWriteError(std::string_view step, int error_numbe
   throw OutputError(message);
 }
 
-void TemporaryOutputFile::Write(std::string_view bytes) {
-  if (fd_ < 0) throw std::logic_error("TemporaryOutputFile::Write after Commit or move");
+int WriteAll(int fd, std::string_view bytes) {
   const char* cursor = bytes.data();
   std::size_t remaining = bytes.size();
   while (remaining > 0) {
-    const ssize_t written = ::write(fd_, cursor, remaining);
+    const ssize_t written = ::write(fd, cursor, remaining);
     if (written < 0) {
       if (errno == EINTR) continue;
-      ThrowWriteError("write", errno);
+      return errno;
     }
     cursor += written;
     remaining -= static_cast<std::size_t>(written);
+  }
+  return 0;
+}
+
+void TemporaryOutputFile::Write(std::string_view bytes) {
+  if (fd_ < 0) throw std::logic_error("TemporaryOutputFile::Write after Commit or move");
+  if (const int error_number = WriteAll(fd_, bytes); error_number != 0) {
+    ThrowWriteError("write", error_number);
   }
 }
 

@@ -20,6 +20,10 @@
 
 namespace cranebench {
 
+// write(2) of all of `bytes` to `fd`, short writes and EINTR retried. Returns 0, or the errno of
+// the failed write (what was written before it stays written).
+int WriteAll(int fd, std::string_view bytes);
+
 // Writes `content` to `path` atomically (steps 1-3 above). Throws OutputError:
 //   "cannot create output file '<path>': <reason>"  (directory missing, not writable, ...)
 //   "cannot write output file '<path>': <reason>"   (write, fsync or rename failed)

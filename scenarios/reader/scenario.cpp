@@ -540,6 +540,9 @@ struct GainSetRequest {
   const nlohmann::json* overrides = nullptr;
   const std::map<std::string, std::string, std::less<>>* override_sources = nullptr;
   std::string overrides_file;  // for overrides whose source is not listed
+  // Applied before the overrides (LoadPatchedGainSet), its values located at patch_pointer.
+  const nlohmann::json* patch = nullptr;
+  std::string patch_file, patch_pointer;
 };
 
 // Loads and validates the gain set of a request.
@@ -556,7 +559,11 @@ GainSet LoadGainSet(const std::string& ref, const std::filesystem::path& base_di
   return LoadRequestedGainSet(request);
 }
 
-GainSet LoadGainSet(const Scenario& scenario, const std::string& gains) {
+namespace {
+
+// The request of a scenario's gain set: its own "gains", or `gains` (`run --gains`) when not
+// empty, patched with its gain_overrides.
+GainSetRequest ScenarioRequest(const Scenario& scenario, const std::string& gains) {
   GainSetRequest request;
   if (gains.empty()) {
     request.ref = scenario.gains_ref;
@@ -573,6 +580,22 @@ GainSet LoadGainSet(const Scenario& scenario, const std::string& gains) {
   request.overrides = &scenario.gain_overrides;
   request.override_sources = &scenario.gain_override_sources;
   request.overrides_file = scenario.file;
+  return request;
+}
+
+}  // namespace
+
+GainSet LoadGainSet(const Scenario& scenario, const std::string& gains) {
+  return LoadRequestedGainSet(ScenarioRequest(scenario, gains));
+}
+
+GainSet LoadPatchedGainSet(const Scenario& scenario, const std::string& gains,
+                           const nlohmann::json& patch, const std::string& patch_file,
+                           const std::string& patch_pointer) {
+  GainSetRequest request = ScenarioRequest(scenario, gains);
+  request.patch = &patch;
+  request.patch_file = patch_file;
+  request.patch_pointer = patch_pointer;
   return LoadRequestedGainSet(request);
 }
 
@@ -598,6 +621,9 @@ GainSet LoadRequestedGainSet(const GainSetRequest& request) {
                      "cannot open gain set '" + path.string() + "': No such file or directory");
   }
   JsonDocument doc = LoadJsonDocument(path, options);
+  if (request.patch != nullptr && !request.patch->empty()) {
+    ApplyMergePatch(doc, *request.patch, {}, request.patch_pointer, request.patch_file);
+  }
   if (request.overrides != nullptr && !request.overrides->empty()) {
     // Each patched value stays located in the scenario: "s.json:/gain_overrides/alpha: ...".
     const std::map<std::string, std::string, std::less<>> none;

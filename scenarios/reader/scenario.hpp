@@ -71,6 +71,13 @@ GainSet LoadGainSet(const std::string& ref, const std::filesystem::path& base_di
 // got -3".
 GainSet LoadGainSet(const Scenario& scenario, const std::string& gains = {});
 
+// LoadGainSet(scenario, gains) with `patch` (a merge patch: the gains of a point of a tune's
+// search) applied to the gain set before the scenario's gain_overrides, as if `gains` were a file
+// holding it. Messages about a value the patch sets name `patch_file` at `patch_pointer` + its key.
+GainSet LoadPatchedGainSet(const Scenario& scenario, const std::string& gains,
+                           const nlohmann::json& patch, const std::string& patch_file,
+                           const std::string& patch_pointer);
+
 // The closed-loop problem for one (scenario, law, gains) triple. The plant must outlive it.
 ClosedLoopProblem MakeProblem(const Scenario& scenario, const Plant& plant, ControlLaw law,
                               const GainSet& gains);

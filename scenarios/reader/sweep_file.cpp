@@ -50,35 +50,8 @@ namespace {
 // Upper bound on the points of one sweep: the plan lists every point.
 constexpr std::size_t kMaxPoints = 1000000;
 
-std::string Fnv1a64(std::string_view text) {
-  std::uint64_t hash = 14695981039346656037ull;
-  for (const char c : text) {
-    hash ^= static_cast<unsigned char>(c);
-    hash *= 1099511628211ull;
-  }
-  char buffer[17];
-  std::snprintf(buffer, sizeof buffer, "%016llx", static_cast<unsigned long long>(hash));
-  return buffer;
-}
-
 [[noreturn]] void FailAt(const JsonDocument& doc, const std::string& pointer, std::string reason) {
   throw InputError(doc.SourceOf(pointer), pointer, std::move(reason));
-}
-
-// "c1-waves" → the shipped scenario; anything with a '/' or a ".json" suffix → a path relative to
-// the sweep file's folder.
-fs::path ResolveBase(const std::string& ref, const fs::path& sweep_dir, const JsonDocument& doc,
-                     const std::string& pointer) {
-  if (IsShippedName(ref)) {
-    if (const auto shipped = FindShipped(ref, ShippedKind::kScenario)) return *shipped;
-    FailAt(doc, pointer,
-           "unknown shipped scenario '" + ref + "' (shipped: " +
-               ShippedNameList(ShippedKind::kScenario) + "; a file needs a '/' or a .json suffix)");
-  }
-  std::error_code ec;
-  const fs::path path = ResolveReference(ref, sweep_dir, ShippedKind::kScenario);
-  if (!fs::exists(path, ec)) FailAt(doc, pointer, "cannot open '" + path.string() + "'");
-  return path;
 }
 
 // The values of a JSON array member that must hold values of any type, non-empty.
@@ -345,6 +318,64 @@ void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
 
 }  // namespace
 
+fs::path ResolveScenarioFile(const std::string& ref, const fs::path& dir, const JsonDocument& doc,
+                             const std::string& pointer) {
+  if (IsShippedName(ref)) {
+    if (const auto shipped = FindShipped(ref, ShippedKind::kScenario)) return *shipped;
+    FailAt(doc, pointer,
+           "unknown shipped scenario '" + ref + "' (shipped: " +
+               ShippedNameList(ShippedKind::kScenario) + "; a file needs a '/' or a .json suffix)");
+  }
+  std::error_code ec;
+  const fs::path path = ResolveReference(ref, dir, ShippedKind::kScenario);
+  if (!fs::exists(path, ec)) FailAt(doc, pointer, "cannot open '" + path.string() + "'");
+  return path;
+}
+
+IntegratorRule ReadIntegratorRule(JsonReader& root, const JsonDocument& doc,
+                                  std::string_view file_kind, std::string_view each) {
+  const std::string each_own = "each " + std::string(each) + "'s";
+  IntegratorRule rule{SweepDefaultIntegrator(),
+                      "the " + std::string(file_kind) +
+                          " default (\"integrator\": \"scenario\" keeps " + each_own + ")"};
+  if (!root.Has("integrator")) return rule;
+  const json& given = root.Raw("integrator");
+  if (given.is_string() && given.get<std::string>() == "scenario") {
+    rule.integrator = nullptr;
+    rule.note = each_own + " own (\"integrator\": \"scenario\")";
+  } else if (given.is_object()) {
+    rule.integrator = given;
+    rule.note = "the " + std::string(file_kind) + " file's";
+  } else {
+    FailAt(doc, "/integrator",
+           "expected \"scenario\" (" + each_own + " own integrator) or an integrator object, got " +
+               (given.is_string() ? "'" + given.get<std::string>() + "'"
+                                  : std::string(given.type_name())));
+  }
+  return rule;
+}
+
+Scenario LoadScenarioWithSet(const fs::path& path, const std::vector<std::string>& set,
+                             bool integrator_first, const JsonDocument& doc,
+                             const std::string& context) {
+  try {
+    return LoadScenario(path, set);
+  } catch (const InputError& e) {
+    std::string where;
+    const std::size_t first_set = integrator_first ? 1 : 0;  // after the injected one
+    for (std::size_t k = first_set; k < set.size(); ++k) {
+      if (set[k].rfind(e.pointer() + "=", 0) == 0) where = AppendPointer("/set", k - first_set);
+    }
+    if (where.empty() && integrator_first && e.pointer().rfind(kIntegratorPointer, 0) == 0) {
+      // A bad key or value in the file's integrator object.
+      FailAt(doc, "/integrator" + e.pointer().substr(std::string(kIntegratorPointer).size()),
+             e.reason() + " (" + context + ")");
+    }
+    if (where.empty() && e.file() != "--set") throw;  // the scenario itself is at fault
+    RethrowOverrideError(e, set, doc, where.empty() ? "/set" : where, context);
+  }
+}
+
 std::string OverrideErrorText(const InputError& e, const std::vector<std::string>& overrides) {
   for (const std::string& o : overrides) {
     if (!e.pointer().empty() && o.rfind(e.pointer() + "=", 0) == 0) {
@@ -396,25 +427,10 @@ SweepDefinition LoadSweep(const fs::path& path) {
                (base.is_array() ? std::string("an empty array") : std::string(base.type_name())));
   }
   if (root.Has("set")) s.set = root.Strings("set");
-  // The integrator of every point: a sweep is batch work, so by default it runs on the fast path
-  // (SweepDefaultIntegrator); "scenario" keeps each base's own, an object replaces it.
-  nlohmann::json integrator = SweepDefaultIntegrator();
-  s.integrator_note = "the sweep default (\"integrator\": \"scenario\" keeps each base's)";
-  if (root.Has("integrator")) {
-    const json& given = root.Raw("integrator");
-    if (given.is_string() && given.get<std::string>() == "scenario") {
-      integrator = nullptr;
-      s.integrator_note = "each base's own (\"integrator\": \"scenario\")";
-    } else if (given.is_object()) {
-      integrator = given;
-      s.integrator_note = "the sweep file's";
-    } else {
-      FailAt(doc, "/integrator",
-             "expected \"scenario\" (each base's own integrator) or an integrator object, got " +
-                 (given.is_string() ? "'" + given.get<std::string>() + "'"
-                                    : std::string(given.type_name())));
-    }
-  }
+  // The integrator of every point: a sweep is batch work, so by default it runs on the fast path.
+  IntegratorRule rule = ReadIntegratorRule(root, doc, "sweep", "base");
+  nlohmann::json integrator = rule.integrator;
+  s.integrator_note = std::move(rule.note);
   if (!integrator.is_null()) {
     s.set.insert(s.set.begin(), std::string(kIntegratorPointer) + "=" + integrator.dump());
   }
@@ -456,30 +472,13 @@ SweepDefinition LoadSweep(const fs::path& path) {
   for (const auto& [ref, pointer] : base_refs) {
     SweepBase b;
     b.ref = ref;
-    b.path = ResolveBase(ref, dir, doc, pointer);
+    b.path = ResolveScenarioFile(ref, dir, doc, pointer);
     b.name = b.path.stem().string();
     if (!base_names.insert(b.name).second) {
       FailAt(doc, pointer, "base '" + b.name + "' given twice (bases are named by file stem)");
     }
-    Scenario sc;
-    try {
-      sc = LoadScenario(b.path, s.set);
-    } catch (const InputError& e) {
-      std::string where;
-      const std::size_t first_set = integrator.is_null() ? 0 : 1;  // after the injected one
-      for (std::size_t k = first_set; k < s.set.size(); ++k) {
-        if (s.set[k].rfind(e.pointer() + "=", 0) == 0) {
-          where = AppendPointer("/set", k - first_set);
-        }
-      }
-      if (where.empty() && !integrator.is_null() && e.pointer().rfind(kIntegratorPointer, 0) == 0) {
-        // A bad key or value in the sweep's integrator object.
-        FailAt(doc, "/integrator" + e.pointer().substr(std::string(kIntegratorPointer).size()),
-               e.reason() + " (base '" + b.name + "')");
-      }
-      if (where.empty() && e.file() != "--set") throw;  // the base itself is at fault
-      RethrowOverrideError(e, s.set, doc, where.empty() ? "/set" : where, "base '" + b.name + "'");
-    }
+    const Scenario sc =
+        LoadScenarioWithSet(b.path, s.set, !integrator.is_null(), doc, "base '" + b.name + "'");
     b.resolved = sc.resolved;
     b.controllers = controllers.empty() ? sc.controllers : controllers;
     // A table ship's record is named, not contained, in the resolved document: its bytes go into
@@ -489,7 +488,7 @@ SweepDefinition LoadSweep(const fs::path& path) {
       hashed += '\0';
       hashed += ReadUserFile(sc.ship_table_file, std::size_t{64} << 20);  // read by the loader too
     }
-    b.scenario_hash = Fnv1a64(hashed);
+    b.scenario_hash = Fnv1a64Hex(hashed);
     GainSet gains;
     try {
       gains = LoadGainSet(sc, s.gains);
@@ -497,7 +496,7 @@ SweepDefinition LoadSweep(const fs::path& path) {
       if (s.gains.empty()) throw;
       FailAt(doc, "/gains", e.what());
     }
-    b.gains_hash = Fnv1a64(gains.resolved.dump());
+    b.gains_hash = Fnv1a64Hex(gains.resolved.dump());
     s.bases.push_back(std::move(b));
   }
   ValidateAxes(s, doc);

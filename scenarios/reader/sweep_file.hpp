@@ -47,6 +47,8 @@
 
 #include "controllers/controller.hpp"
 #include "core/error.hpp"
+#include "scenarios/reader/json_document.hpp"
+#include "scenarios/reader/json_reader.hpp"
 #include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {
@@ -105,6 +107,33 @@ inline constexpr const char* kIntegratorPointer = "/simulation/integrator";
 // The integrator a sweep runs on unless its file says "integrator": "scenario" or gives one: the
 // fast path (README "Integrator study").
 nlohmann::json SweepDefaultIntegrator();
+
+// The rule by which a file of batch work (a sweep, a tune) picks the integrator of every scenario
+// it runs, read from its "integrator" member: absent, the fast path (SweepDefaultIntegrator);
+// "scenario", each scenario's own (null); an object, that integrator section. `note` says which,
+// in words for the command's output ("the sweep default (...)", "the tune file's", "each base's
+// own (...)"); `file_kind` is "sweep" or "tune", `each` what the file runs ("base", "training
+// scenario").
+struct IntegratorRule {
+  nlohmann::json integrator;  // null: each scenario's own
+  std::string note;
+};
+IntegratorRule ReadIntegratorRule(JsonReader& root, const JsonDocument& doc,
+                                  std::string_view file_kind, std::string_view each);
+
+// A scenario named by a file of batch work at `pointer` of `doc`: a shipped name ("c1-waves"),
+// anything with a '/' or a ".json" suffix a path relative to `dir` (the file's folder), which must
+// exist. Throws InputError at that pointer.
+std::filesystem::path ResolveScenarioFile(const std::string& ref, const std::filesystem::path& dir,
+                                          const JsonDocument& doc, const std::string& pointer);
+
+// LoadScenario(path, set) for a scenario named by a file of batch work whose `set` overrides (the
+// integrator's first when `integrator_first`) apply to it: an error caused by an override is named
+// where the file writes it ("/set/1", "/integrator/relative_tolerance"), with `context` ("base
+// 'c1-waves'") in the reason; an error of the scenario itself passes through.
+Scenario LoadScenarioWithSet(const std::filesystem::path& path, const std::vector<std::string>& set,
+                             bool integrator_first, const JsonDocument& doc,
+                             const std::string& context);
 
 // Reads and validates a sweep file (every base loads with the `set` overrides, every axis pointer
 // resolves in every base, values of "scale" axes are numbers). Throws InputError.

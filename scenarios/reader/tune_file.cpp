@@ -1,0 +1,667 @@
+#include "scenarios/reader/tune_file.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <utility>
+
+#include "core/format.hpp"
+#include "scenarios/reader/json_document.hpp"
+#include "scenarios/reader/json_internal.hpp"
+#include "scenarios/reader/json_reader.hpp"
+#include "scenarios/reader/sweep_file.hpp"
+
+namespace cranebench {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+namespace {
+
+// At most this many training runs per evaluation: each evaluation is one batch of them.
+constexpr std::size_t kMaxTrainingRuns = 10000;
+constexpr std::int64_t kMaxEvaluations = 1000000;
+
+// The gain-set keys a tune may search, the laws that use them (controllers/controller.hpp) and
+// where their value is in ControllerGains (the start of the search when the tune file gives none).
+struct TunableGain {
+  const char* key;
+  bool pair;
+  std::vector<ControlLaw> laws;
+  double (*scalar)(const ControllerGains&);
+  Vec2 (*vector)(const ControllerGains&);
+};
+
+constexpr ControlLaw kSmc = ControlLaw::kNgoHongSmc;
+constexpr ControlLaw kZk = ControlLaw::kZhuKhayatiAsmc;
+constexpr ControlLaw kProposed = ControlLaw::kProposedAsmc;
+
+const std::vector<TunableGain>& TunableGains() {
+  static const std::vector<TunableGain> gains = {
+      // Sliding surface (13): every law.
+      {"lambda1",
+       true,
+       {kSmc, kZk, kProposed},
+       nullptr,
+       [](const ControllerGains& g) { return g.surface.lambda1; }},
+      {"lambda2",
+       true,
+       {kSmc, kZk, kProposed},
+       nullptr,
+       [](const ControllerGains& g) { return g.surface.lambda2; }},
+      {"lambda3",
+       true,
+       {kSmc, kZk, kProposed},
+       nullptr,
+       [](const ControllerGains& g) { return g.surface.lambda3; }},
+      // Ngo–Hong SMC (38)–(39).
+      {"k_smc_N", true, {kSmc}, nullptr, [](const ControllerGains& g) { return g.k_smc_N; }},
+      {"boundary_layer",
+       true,
+       {kSmc},
+       nullptr,
+       [](const ControllerGains& g) { return g.boundary_layer; }},
+      // Adaptive switching gain (18), both ASMCs.
+      {"k_star_initial_N",
+       false,
+       {kZk, kProposed},
+       [](const ControllerGains& g) { return g.k_star_initial_N; },
+       nullptr},
+      {"alpha", false, {kZk, kProposed}, [](const ControllerGains& g) { return g.alpha; }, nullptr},
+      {"beta_N",
+       false,
+       {kZk, kProposed},
+       [](const ControllerGains& g) { return g.beta_N; },
+       nullptr},
+      {"epsilon_factor",
+       false,
+       {kZk, kProposed},
+       [](const ControllerGains& g) { return g.epsilon_factor; },
+       nullptr},
+      {"k_star_min_N",
+       false,
+       {kZk, kProposed},
+       [](const ControllerGains& g) { return g.k_star_min_N; },
+       nullptr},
+      {"exp_sigma_cap",
+       false,
+       {kZk, kProposed},
+       [](const ControllerGains& g) { return g.exp_sigma_cap; },
+       nullptr},
+      // Proposed ASMC (21)–(22).
+      {"kappa", true, {kProposed}, nullptr, [](const ControllerGains& g) { return g.kappa; }},
+  };
+  return gains;
+}
+
+// Gain-set keys that are not gains of a law: the same for every law under comparison.
+const std::map<std::string, std::string, std::less<>>& UntunableKeys() {
+  static const std::map<std::string, std::string, std::less<>> keys = {
+      {"force_limit_N",
+       "is the actuator's limit, the same for every law: not a gain to tune (set it in the "
+       "starting gain set)"},
+      {"delay_samples",
+       "is the actuator's delay, the same for every law: not a gain to tune (set it in the "
+       "starting gain set)"},
+      {"include_reference_acceleration", "is a switch, not a number: set it in the gain set"},
+      {"anti_windup", "is a switch, not a number: set it in the gain set"},
+  };
+  return keys;
+}
+
+bool UsedBy(const TunableGain& gain, ControlLaw law) {
+  return std::find(gain.laws.begin(), gain.laws.end(), law) != gain.laws.end();
+}
+
+std::string KeysOf(ControlLaw law) {
+  std::string out;
+  for (const TunableGain& g : TunableGains()) {
+    if (UsedBy(g, law)) out += (out.empty() ? "" : ", ") + std::string(g.key);
+  }
+  return out;
+}
+
+[[noreturn]] void FailAt(const JsonDocument& doc, const std::string& pointer, std::string reason) {
+  throw InputError(doc.SourceOf(pointer), pointer, std::move(reason));
+}
+
+std::string OneOf(const std::vector<std::string>& names) {
+  std::string out;
+  for (const std::string& n : names) out += (out.empty() ? "'" : ", '") + n + "'";
+  return out;
+}
+
+std::string ReadChoice(JsonReader& r, std::string_view key, const std::vector<std::string>& allowed,
+                       const std::string& default_value) {
+  if (!r.Has(key)) return default_value;
+  const std::string value = r.String(key);
+  if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
+    r.Fail(key, "expected one of " + OneOf(allowed) + ", got '" + value + "'" +
+                    json_internal::Suggestion(value, allowed));
+  }
+  return value;
+}
+
+// A bound or start: one number (every searched axis), or for a pair searched on both axes [x, y].
+// Returns one value per parameter of the key and the pointer of each.
+std::vector<std::pair<double, std::string>> ReadPerAxis(JsonReader& r, std::string_view key,
+                                                        std::size_t parameters) {
+  const std::string pointer = r.PointerTo(key);
+  if (r.Has(key) && r.value().at(std::string(key)).is_array()) {
+    if (parameters != 2) {
+      r.Fail(key, "expected a number (one value for this key), got array");
+    }
+    const std::vector<double> v = r.Numbers(key, 2);
+    return {{v[0], AppendPointer(pointer, 0)}, {v[1], AppendPointer(pointer, 1)}};
+  }
+  const double v = r.Number(key);
+  return std::vector<std::pair<double, std::string>>(parameters, {v, pointer});
+}
+
+struct KeyEntry {
+  const TunableGain* gain;
+  std::vector<TuneParameter> parameters;
+  std::vector<std::string> min_pointers, max_pointers, start_pointers;
+  bool start_given = false;
+};
+
+KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& name, ControlLaw law,
+                 const ControllerGains& start_gains, const std::string& gains_ref) {
+  const auto& table = TunableGains();
+  const auto it =
+      std::find_if(table.begin(), table.end(), [&](const TunableGain& g) { return name == g.key; });
+  if (it == table.end()) {
+    if (const auto why = UntunableKeys().find(name); why != UntunableKeys().end()) {
+      keys.Fail(name, "'" + name + "' " + why->second);
+    }
+    std::vector<std::string> known;
+    for (const TunableGain& g : table) known.emplace_back(g.key);
+    keys.Fail(name, "unknown gain-set key '" + name + "' (tunable: " + OneOf(known) + ")" +
+                        json_internal::Suggestion(name, known));
+  }
+  if (!UsedBy(*it, law)) {
+    keys.Fail(name, "'" + name + "' is not a gain of " + std::string(ControlLawName(law)) +
+                        " (its keys: " + KeysOf(law) + ")");
+  }
+  KeyEntry entry;
+  entry.gain = &*it;
+  JsonReader k = keys.Object(name);
+  const std::string pointer = keys.PointerTo(name);
+  const std::string axes = it->pair ? k.Enum("axes", {"both", "tied", "x", "y"}, "both") : "";
+  if (!it->pair && k.Has("axes")) k.Fail("axes", "'" + name + "' is one number, not a pair");
+  const std::string scale = k.Enum("scale", {"linear", "log"}, "linear");
+  std::vector<TuneParameter> ps;
+  const auto make = [&](int axis, bool tied, std::string pname) {
+    TuneParameter p;
+    p.key = name;
+    p.axis = axis;
+    p.tied = tied;
+    p.name = std::move(pname);
+    p.pointer = pointer;
+    p.scale = scale == "log" ? TuneScale::kLog : TuneScale::kLinear;
+    ps.push_back(std::move(p));
+  };
+  if (!it->pair) {
+    make(-1, false, name);
+  } else if (axes == "both") {
+    make(0, false, name + "/0");
+    make(1, false, name + "/1");
+  } else if (axes == "tied") {
+    make(-1, true, name);
+  } else {
+    const int axis = axes == "x" ? 0 : 1;
+    make(axis, false, name + "/" + std::to_string(axis));
+  }
+  if (ps.size() == 1 && ps[0].axis >= 0) ps[0].other_axis = it->vector(start_gains)[1 - ps[0].axis];
+  const auto mins = ReadPerAxis(k, "min", ps.size());
+  const auto maxs = ReadPerAxis(k, "max", ps.size());
+  for (std::size_t j = 0; j < ps.size(); ++j) {
+    ps[j].min = mins[j].first;
+    ps[j].max = maxs[j].first;
+    entry.min_pointers.push_back(mins[j].second);
+    entry.max_pointers.push_back(maxs[j].second);
+    if (!(ps[j].max > ps[j].min)) {
+      FailAt(doc, maxs[j].second,
+             "must be > min (" + FormatNumber(ps[j].min) + "): the bounds of '" + ps[j].name +
+                 "' are empty, got " + FormatNumber(ps[j].max));
+    }
+    if (ps[j].scale == TuneScale::kLog && !(ps[j].min > 0.0)) {
+      FailAt(doc, mins[j].second,
+             "a log scale needs min > 0, got " + FormatNumber(ps[j].min) +
+                 " (use \"scale\": \"linear\" for bounds that reach 0 or below)");
+    }
+  }
+  if (k.Has("start")) {
+    entry.start_given = true;
+    const auto starts = ReadPerAxis(k, "start", ps.size());
+    for (std::size_t j = 0; j < ps.size(); ++j) {
+      ps[j].start = starts[j].first;
+      entry.start_pointers.push_back(starts[j].second);
+    }
+  } else {
+    // From the starting gain set.
+    for (TuneParameter& p : ps) {
+      entry.start_pointers.push_back(pointer);
+      double v = 0.0;
+      if (!it->pair) {
+        v = it->scalar(start_gains);
+      } else {
+        const Vec2 pair = it->vector(start_gains);
+        if (p.tied && pair[0] != pair[1]) {
+          keys.Fail(name, "tied axes search one value, and the starting gain set '" + gains_ref +
+                              "' has two (" + FormatNumber(pair[0]) + ", " + FormatNumber(pair[1]) +
+                              "): give 'start'");
+        }
+        v = pair[p.tied ? 0 : p.axis];
+      }
+      if (!std::isfinite(v)) {
+        keys.Fail(name, "the starting gain set '" + gains_ref + "' has no finite '" + name + "' (" +
+                            FormatNumber(v) + ": absent there): give 'start'");
+      }
+      p.start = v;
+    }
+  }
+  for (std::size_t j = 0; j < ps.size(); ++j) {
+    const TuneParameter& p = ps[j];
+    if (!(p.start >= p.min && p.start <= p.max)) {
+      FailAt(doc, entry.start_pointers[j],
+             "the start of '" + p.name + "' (" + FormatNumber(p.start) +
+                 (entry.start_given ? "" : ", from the starting gain set '" + gains_ref + "'") +
+                 ") is outside its bounds [" + FormatNumber(p.min) + ", " + FormatNumber(p.max) +
+                 "]" + (entry.start_given ? "" : ": give 'start' or widen the bounds"));
+    }
+  }
+  entry.parameters = std::move(ps);
+  return entry;
+}
+
+// The value of each parameter at the starting point.
+std::vector<double> StartValues(const std::vector<TuneParameter>& parameters) {
+  std::vector<double> v;
+  for (const TuneParameter& p : parameters) v.push_back(p.start);
+  return v;
+}
+
+// Every bound is a value the gain set accepts, and so is every corner of every pair of
+// parameters: the loader's Validate decides (see the top of tune_file.hpp).
+void CheckBoundsWithTheLoader(const TuneDefinition& t, const std::vector<KeyEntry>& entries,
+                              const std::string& file) {
+  struct Bound {
+    std::size_t parameter;
+    bool max;
+    std::string pointer;
+  };
+  std::vector<Bound> bounds;
+  std::size_t index = 0;
+  for (const KeyEntry& e : entries) {
+    for (std::size_t j = 0; j < e.parameters.size(); ++j, ++index) {
+      bounds.push_back({index, false, e.min_pointers[j]});
+      bounds.push_back({index, true, e.max_pointers[j]});
+    }
+  }
+  const std::vector<double> start = StartValues(t.parameters);
+  const auto reason_at = [&](const std::vector<double>& values) -> std::optional<std::string> {
+    try {
+      (void)LoadGainSet(t.gains, {}, TuneGainPatch(t, values));
+    } catch (const InputError& e) {
+      // The value sits at /gain_overrides/<key> of the patched document: name the key alone.
+      std::string key = e.pointer();
+      if (key.rfind("/gain_overrides", 0) == 0)
+        key = key.substr(std::string("/gain_overrides").size());
+      return (key.empty() ? std::string() : key.substr(1) + ": ") + e.reason();
+    }
+    return std::nullopt;
+  };
+  for (const Bound& b : bounds) {
+    const TuneParameter& p = t.parameters[b.parameter];
+    std::vector<double> values = start;
+    values[b.parameter] = b.max ? p.max : p.min;
+    if (const auto why = reason_at(values)) {
+      throw InputError(file, b.pointer,
+                       "'" + p.name + "' = " + FormatNumber(values[b.parameter]) +
+                           " is refused by the gain set: " + *why);
+    }
+  }
+  for (std::size_t a = 0; a < t.parameters.size(); ++a) {
+    for (std::size_t b = a + 1; b < t.parameters.size(); ++b) {
+      for (int corner = 0; corner < 4; ++corner) {
+        const TuneParameter& pa = t.parameters[a];
+        const TuneParameter& pb = t.parameters[b];
+        std::vector<double> values = start;
+        values[a] = (corner & 1) ? pa.max : pa.min;
+        values[b] = (corner & 2) ? pb.max : pb.min;
+        if (const auto why = reason_at(values)) {
+          throw InputError(file, pb.pointer,
+                           "the gain set is invalid at a corner of the bounds, '" + pa.name +
+                               "' = " + FormatNumber(values[a]) + " with '" + pb.name +
+                               "' = " + FormatNumber(values[b]) + ": " + *why);
+        }
+      }
+    }
+  }
+}
+
+TuneObjective ReadObjective(std::optional<JsonReader> r) {
+  TuneObjective o;
+  if (!r) return o;
+  o.threshold_name = r->Enum("threshold", {"0.02rad", "0.05rad", "10pct"}, "0.02rad");
+  o.threshold = o.threshold_name == "0.02rad"   ? TuneObjective::Threshold::k002Rad
+                : o.threshold_name == "0.05rad" ? TuneObjective::Threshold::k005Rad
+                                                : TuneObjective::Threshold::k10Pct;
+  const auto positive = [&](std::string_view key, double fallback) {
+    return r->Positive(key, r->Number(key, fallback));
+  };
+  const auto non_negative = [&](std::string_view key, double fallback) {
+    return r->NonNegative(key, r->Number(key, fallback));
+  };
+  o.chattering_limit_N_per_s = positive("chattering_limit_N_per_s", o.chattering_limit_N_per_s);
+  o.chattering_weight_s = non_negative("chattering_weight_s", o.chattering_weight_s);
+  o.tracking_limit_m = positive("tracking_limit_m", o.tracking_limit_m);
+  o.tracking_weight_s = non_negative("tracking_weight_s", o.tracking_weight_s);
+  o.failure_weight_s = non_negative("failure_weight_s", o.failure_weight_s);
+  return o;
+}
+
+// Training scenarios: names or files, or {"sweep": file}.
+void ReadTraining(JsonReader& root, const JsonDocument& doc, const fs::path& dir,
+                  TuneDefinition& t) {
+  const json& raw = root.Raw("training");
+  const bool integrator_first = !t.integrator.is_null();
+  std::vector<std::string> set = t.set;
+  if (integrator_first) {
+    set.insert(set.begin(), std::string(kIntegratorPointer) + "=" + t.integrator.dump());
+  }
+  if (raw.is_object()) {
+    JsonReader training = root.Object("training");
+    const std::string ref = training.String("sweep");
+    const fs::path path = ResolveReference(ref, dir, ShippedKind::kScenario);
+    std::error_code ec;
+    if (!fs::exists(path, ec))
+      FailAt(doc, "/training/sweep", "cannot open '" + path.string() + "'");
+    const SweepDefinition sweep = LoadSweep(path);
+    if (!sweep.gains_ref.empty()) {
+      FailAt(doc, "/training/sweep",
+             "the sweep '" + path.string() + "' sets \"gains\" ('" + sweep.gains_ref +
+                 "'): a training sweep runs the tuned gain set, remove it there");
+    }
+    t.training_sweep = path.string();
+    const std::vector<SweepPoint> points = ExpandSweep(sweep);
+    if (points.size() > kMaxTrainingRuns) {
+      FailAt(doc, "/training/sweep",
+             "the sweep has " + std::to_string(points.size()) + " points, more than " +
+                 std::to_string(kMaxTrainingRuns) + " training runs per evaluation");
+    }
+    for (const SweepPoint& p : points) {
+      std::vector<std::string> overrides = p.overrides;
+      overrides.insert(overrides.end(), set.begin(), set.end());
+      const SweepBase& base = sweep.bases[p.base];
+      try {
+        t.training.push_back(LoadScenario(base.path, overrides));
+      } catch (const InputError& e) {
+        FailAt(
+            doc, "/training/sweep",
+            "point " + p.name + " (base '" + base.name + "'): " + OverrideErrorText(e, overrides));
+      }
+      t.training.back().name = base.name + "." + p.name;
+    }
+    return;
+  }
+  std::vector<std::pair<std::string, std::string>> refs;  // ref, pointer
+  if (raw.is_string()) {
+    refs.emplace_back(raw.get<std::string>(), "/training");
+  } else if (raw.is_array() && !raw.empty()) {
+    for (std::size_t i = 0; i < raw.size(); ++i) {
+      const std::string pointer = AppendPointer("/training", i);
+      if (!raw[i].is_string()) {
+        FailAt(doc, pointer, "expected a string, got " + std::string(raw[i].type_name()));
+      }
+      refs.emplace_back(raw[i].get<std::string>(), pointer);
+    }
+  } else {
+    FailAt(doc, "/training",
+           "expected a scenario (shipped name or file), a non-empty list of them or {\"sweep\": "
+           "file}, got " +
+               (raw.is_array() ? std::string("an empty array") : std::string(raw.type_name())));
+  }
+  if (refs.size() > kMaxTrainingRuns) {
+    FailAt(doc, "/training",
+           "more than " + std::to_string(kMaxTrainingRuns) + " training runs per evaluation");
+  }
+  std::set<std::string> names;
+  for (const auto& [ref, pointer] : refs) {
+    const fs::path path = ResolveScenarioFile(ref, dir, doc, pointer);
+    const std::string name = path.stem().string();
+    if (!names.insert(name).second) {
+      FailAt(doc, pointer,
+             "training scenario '" + name + "' given twice (scenarios are named by file stem)");
+    }
+    t.training.push_back(
+        LoadScenarioWithSet(path, set, integrator_first, doc, "training scenario '" + name + "'"));
+  }
+}
+
+TuneStage ReadGlobal(std::optional<JsonReader> r, std::size_t budget, std::size_t parameters) {
+  TuneStage s;
+  const auto& algorithms = GlobalTuneAlgorithms();
+  // 60 % of the budget after the start point to the global stage, the rest to the local one.
+  s.evaluations = (budget - 1) * 3 / 5;
+  s.algorithm = algorithms.front();
+  if (!r) return s;
+  s.algorithm = ReadChoice(*r, "algorithm", algorithms, algorithms.front());
+  const auto evaluations =
+      r->Integer<std::int64_t>("evaluations", static_cast<std::int64_t>(s.evaluations));
+  r->Require(
+      evaluations >= 0 && evaluations <= static_cast<std::int64_t>(budget) - 1, "evaluations",
+      "must be in [0, " + std::to_string(budget - 1) +
+          "] (the budget less the start point's evaluation), got " + std::to_string(evaluations));
+  s.evaluations = static_cast<std::size_t>(evaluations);
+  if (r->Has("population") && s.algorithm.rfind("GN_DIRECT", 0) == 0) {
+    r->Fail("population", s.algorithm + " has no population: remove 'population'");
+  }
+  const auto population = r->Integer<std::int64_t>("population", 0);
+  r->Require(population == 0 ||
+                 (population >= static_cast<std::int64_t>(parameters) + 1 && population <= 100000),
+             "population",
+             "must be 0 (NLopt's default) or in [parameters + 1, 100000] = [" +
+                 std::to_string(parameters + 1) + ", 100000], got " + std::to_string(population));
+  s.population = static_cast<std::size_t>(population);
+  return s;
+}
+
+TuneStage ReadLocal(std::optional<JsonReader> r) {
+  TuneStage s;
+  const auto& algorithms = LocalTuneAlgorithms();
+  s.algorithm = algorithms.front();
+  if (!r) return s;
+  s.algorithm = ReadChoice(*r, "algorithm", algorithms, algorithms.front());
+  s.xtol = r->Positive("xtol", r->Number("xtol", s.xtol));
+  s.initial_step = r->InRange("initial_step", r->Number("initial_step", s.initial_step), 1e-9, 1.0);
+  return s;
+}
+
+nlohmann::ordered_json ResolvedDefinition(const TuneDefinition& t) {
+  nlohmann::ordered_json r;
+  r["law"] = ControlLawName(t.law);
+  r["gains"] = t.start_gains;
+  r["training"] = nlohmann::ordered_json::array();
+  for (const Scenario& sc : t.training) {
+    nlohmann::ordered_json s;
+    s["name"] = sc.name;
+    s["scenario"] = sc.resolved;
+    if (!sc.ship_table_file.empty()) {
+      // The record is named, not contained, in the resolved document: its bytes count too.
+      s["ship_table_hash"] = Fnv1a64Hex(ReadUserFile(sc.ship_table_file, std::size_t{64} << 20));
+    }
+    r["training"].push_back(std::move(s));
+  }
+  r["parameters"] = nlohmann::ordered_json::array();
+  for (const TuneParameter& p : t.parameters) {
+    r["parameters"].push_back({{"name", p.name},
+                               {"min", p.min},
+                               {"max", p.max},
+                               {"scale", p.scale == TuneScale::kLog ? "log" : "linear"},
+                               {"start", p.start}});
+  }
+  const TuneObjective& o = t.objective;
+  r["objective"] = {{"threshold", o.threshold_name},
+                    {"chattering_limit_N_per_s", o.chattering_limit_N_per_s},
+                    {"chattering_weight_s", o.chattering_weight_s},
+                    {"tracking_limit_m", o.tracking_limit_m},
+                    {"tracking_weight_s", o.tracking_weight_s},
+                    {"failure_weight_s", o.failure_weight_s}};
+  r["search"] = {{"seed", t.seed},
+                 {"global",
+                  {{"algorithm", t.global.algorithm},
+                   {"evaluations", t.global.evaluations},
+                   {"population", t.global.population}}},
+                 {"local",
+                  {{"algorithm", t.local.algorithm},
+                   {"xtol", t.local.xtol},
+                   {"initial_step", t.local.initial_step}}}};
+  r["budget"] = {{"evaluations", t.evaluations}};
+  return r;
+}
+
+}  // namespace
+
+double TuneParameter::ValueAt(double u) const {
+  // The start point is the start value exactly, not its image through exp and log.
+  if (u == UnitOf(start)) return start;
+  if (u <= 0.0) return min;
+  if (u >= 1.0) return max;
+  const double v = scale == TuneScale::kLog
+                       ? std::exp(std::log(min) + u * (std::log(max) - std::log(min)))
+                       : min + u * (max - min);
+  return std::clamp(v, min, max);
+}
+
+double TuneParameter::UnitOf(double value) const {
+  const double u = scale == TuneScale::kLog
+                       ? (std::log(value) - std::log(min)) / (std::log(max) - std::log(min))
+                       : (value - min) / (max - min);
+  return std::clamp(u, 0.0, 1.0);
+}
+
+const std::vector<std::string>& GlobalTuneAlgorithms() {
+  static const std::vector<std::string> names = {"GN_CRS2_LM", "GN_ESCH", "GN_DIRECT_L",
+                                                 "GN_DIRECT_L_RAND", "GN_ISRES"};
+  return names;
+}
+
+const std::vector<std::string>& LocalTuneAlgorithms() {
+  static const std::vector<std::string> names = {"LN_BOBYQA", "LN_SBPLX", "LN_NELDERMEAD",
+                                                 "LN_COBYLA"};
+  return names;
+}
+
+json TuneGainPatch(const TuneDefinition& t, const std::vector<double>& values) {
+  json patch = json::object();
+  for (std::size_t j = 0; j < t.parameters.size(); ++j) {
+    const TuneParameter& p = t.parameters[j];
+    const double v = values[j];
+    if (p.axis < 0 && !p.tied) {
+      patch[p.key] = v;
+    } else if (p.tied) {
+      patch[p.key] = json::array({v, v});
+    } else {
+      // The axis not searched keeps the starting gain set's value (a pair searched on both axes
+      // sets it with its other parameter).
+      if (!patch.contains(p.key)) patch[p.key] = json::array({p.other_axis, p.other_axis});
+      patch[p.key][static_cast<std::size_t>(p.axis)] = v;
+    }
+  }
+  return patch;
+}
+
+GainSet LoadTuneGainSet(const TuneDefinition& t, const Scenario& scenario, const json& patch) {
+  return LoadPatchedGainSet(scenario, t.gains, patch, t.file, "/keys");
+}
+
+TuneDefinition LoadTune(const fs::path& path) {
+  const JsonDocument doc = LoadJsonDocument(path);
+  JsonReader root(doc);
+  TuneDefinition t;
+  t.file = path.string();
+  const fs::path dir = path.parent_path();
+  t.description = root.String("description", "");
+  if (root.Has("law") && root.value().at("law") == "passive") {
+    root.Fail("law", "the passive crane has no gains to tune");
+  }
+  const std::string law = root.Enum("law", {"proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc"});
+  (void)ParseControlLaw(law, &t.law);
+  t.gains_ref = root.String("gains", "paper-saturated");
+  root.Require(!t.gains_ref.empty(), "gains", "must not be empty");
+  const bool bare = IsShippedName(t.gains_ref);
+  const std::string gains_path = ResolveReference(t.gains_ref, dir, ShippedKind::kGainSet).string();
+  std::error_code missing;
+  if (bare && !FindShipped(t.gains_ref, ShippedKind::kGainSet)) {
+    root.Fail("gains", "unknown gain set '" + t.gains_ref +
+                           "' (shipped: " + ShippedNameList(ShippedKind::kGainSet) + ")");
+  }
+  if (!bare && !fs::exists(gains_path, missing)) {
+    root.Fail("gains", "cannot open gain set '" + gains_path + "'");
+  }
+  t.gains = bare ? t.gains_ref : gains_path;
+  const GainSet start = LoadGainSet(t.gains);
+  t.start_gains = start.resolved;
+
+  if (root.Has("set")) t.set = root.Strings("set");
+  IntegratorRule rule = ReadIntegratorRule(root, doc, "tune", "training scenario");
+  t.integrator = std::move(rule.integrator);
+  t.integrator_note = std::move(rule.note);
+
+  // Keys, in key order (nlohmann's objects are sorted).
+  JsonReader keys = root.Object("keys");
+  const std::vector<std::string> names = keys.Keys();
+  if (names.empty()) root.Fail("keys", "must name at least one gain-set key to tune");
+  std::vector<KeyEntry> entries;
+  for (const std::string& name : names) {
+    entries.push_back(ReadKey(keys, doc, name, t.law, start.gains, t.gains_ref));
+    for (const TuneParameter& p : entries.back().parameters) t.parameters.push_back(p);
+  }
+
+  t.objective = ReadObjective(root.OptionalObject("objective"));
+  if (auto budget = root.OptionalObject("budget")) {
+    const auto evaluations = budget->Integer<std::int64_t>("evaluations", 300);
+    budget->Require(evaluations >= 1 && evaluations <= kMaxEvaluations, "evaluations",
+                    "must be in [1, " + std::to_string(kMaxEvaluations) + "], got " +
+                        std::to_string(evaluations));
+    t.evaluations = static_cast<std::size_t>(evaluations);
+    if (budget->Has("wall_time_s")) {
+      t.wall_time_s = budget->Positive("wall_time_s", budget->Number("wall_time_s"));
+    }
+  }
+  if (auto search = root.OptionalObject("search")) {
+    const std::int64_t seed = search->Integer<std::int64_t>("seed", 1);
+    search->Require(seed >= 0, "seed", "must be >= 0, got " + std::to_string(seed));
+    t.seed = static_cast<std::uint64_t>(seed);
+    t.global = ReadGlobal(search->OptionalObject("global"), t.evaluations, t.parameters.size());
+    t.local = ReadLocal(search->OptionalObject("local"));
+  } else {
+    t.global = ReadGlobal(std::nullopt, t.evaluations, t.parameters.size());
+    t.local = ReadLocal(std::nullopt);
+  }
+  t.local.evaluations = t.evaluations - 1 - t.global.evaluations;
+  // The training set last: the keys are checked against it.
+  ReadTraining(root, doc, dir, t);
+  root.Finish();
+
+  CheckBoundsWithTheLoader(t, entries, doc.SourceOf("/keys"));
+  for (const Scenario& sc : t.training) {
+    for (const KeyEntry& e : entries) {
+      const std::string key = e.gain->key;
+      if (sc.gain_overrides.contains(key)) {
+        FailAt(doc, AppendPointer("/keys", key),
+               "training scenario '" + sc.name + "' (" + sc.file + ") sets gain_overrides/" + key +
+                   ": the tuned value would not reach its runs");
+      }
+    }
+    (void)LoadTuneGainSet(t, sc, TuneGainPatch(t, StartValues(t.parameters)));
+  }
+  t.resolved = ResolvedDefinition(t);
+  t.hash = Fnv1a64Hex(t.resolved.dump());
+  return t;
+}
+
+}  // namespace cranebench
