@@ -1,0 +1,213 @@
+// `cranebench tune` through the real binary: SIGINT keeps the log (every line parses) and writes
+// the best gain set so far, exit 130, and `run --gains` takes that file; every kind of bad tune
+// file is exit 2 with one line naming the file, the JSON pointer and the reason.
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <chrono>
+#include <csignal>
+#include <filesystem>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "support/binary.hpp"
+#include "support/output_files.hpp"
+#include "support/scratch_dir.hpp"
+
+namespace {
+
+namespace fs = std::filesystem;
+namespace test_support = cranebench::test_support;
+using nlohmann::json;
+using test_support::CliResult;
+using test_support::kCranebench;
+using test_support::Quote;
+using test_support::ReadText;
+
+class TuneCli : public test_support::ScratchTest {
+ protected:
+  CliResult Run(const std::string& args) { return test_support::RunCranebench(args, dir_); }
+};
+
+std::size_t Lines(const std::string& text) {
+  std::size_t n = 0;
+  for (char c : text) n += c == '\n';
+  return n;
+}
+
+TEST_F(TuneCli, SigintKeepsTheLogWritesTheBestSoFarAndExits130) {
+  // 2000 evaluations of two 10 s runs: minutes of work, so the signal always lands mid-tune.
+  const std::string tune = Write("long.json", R"({
+    "law": "ngo-hong-smc", "training": ["c3-initial-swing", "c1-waves"], "gains": "retuned",
+    "set": ["/simulation/duration_s=10"],
+    "keys": {"k_smc_N": {"min": 1, "max": 400, "scale": "log", "axes": "tied", "start": 80}},
+    "budget": {"evaluations": 2000}})");
+  const std::string out = Path("out");
+  const pid_t pid = test_support::Spawn({kCranebench, "tune", tune, "--jobs", "1", "--out", out},
+                                        Path("stdout"), Path("stderr"));
+  ASSERT_GT(pid, 0);
+  const fs::path log = fs::path(out) / "tune-log.jsonl";
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (Lines(ReadText(log)) < 4 && std::chrono::steady_clock::now() < deadline) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  int status = 0;
+  ASSERT_EQ(::waitpid(pid, &status, 0), pid);
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
+  const std::string err = ReadText(dir_ / "stderr");
+  EXPECT_EQ(WEXITSTATUS(status), 130) << err;
+  EXPECT_NE(err.find("cranebench: interrupted: "), std::string::npos) << err;
+  EXPECT_NE(err.find("; the same command resumes"), std::string::npos) << err;
+
+  // Every line of the log is whole JSON: the header, then evaluations 1, 2, ... in order.
+  std::istringstream lines(ReadText(log));
+  std::string line;
+  std::size_t n = 0;
+  while (std::getline(lines, line)) {
+    const json j = json::parse(line);
+    if (n > 0) {
+      EXPECT_EQ(j.at("evaluation").get<std::size_t>(), n);
+    }
+    ++n;
+  }
+  EXPECT_GE(n, 4u);
+  EXPECT_LT(n, 2001u);
+  const json summary = json::parse(ReadText(fs::path(out) / "tune.json"));
+  EXPECT_EQ(summary.at("stopped_by"), "interrupted");
+  EXPECT_FALSE(summary.at("complete").get<bool>());
+  EXPECT_EQ(summary.at("evaluations").get<std::size_t>(), n - 1);
+  for (const auto& e : fs::directory_iterator(out)) {
+    EXPECT_EQ(e.path().string().find(".tmp."), std::string::npos) << e.path();
+  }
+  // The best so far is a gain set `run` takes.
+  const CliResult run =
+      Run("run c3-initial-swing --controllers ngo-hong-smc --trace-every 0 -q "
+          "--set /simulation/duration_s=1 --gains " +
+          Quote(out + "/best-gains.json") + " --out " + Quote(Path("run")));
+  EXPECT_EQ(run.exit_code, 0) << run.out << run.err;
+}
+
+TEST_F(TuneCli, ChecksAFileWithoutRunningAndNamesTheIntegrator) {
+  const std::string tune = Write("ok.json", R"({
+    "law": "zhu-khayati-asmc", "training": ["c1-waves"], "gains": "retuned",
+    "keys": {"alpha": {"min": 0.1, "max": 100, "scale": "log"}}})");
+  const CliResult r = Run("tune " + Quote(tune) + " --check --out " + Quote(Path("out")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("  alpha in [0.1, 100] log, start 3\n"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("integrator: {\"absolute_tolerance\":1e-08,\"method\":\"erk\""),
+            std::string::npos)
+      << r.out;
+  EXPECT_FALSE(fs::exists(Path("out")));
+}
+
+struct BadTune {
+  const char* name;
+  const char* text;     // the tune file
+  const char* pointer;  // of the error
+  const char* reason;   // the whole reason
+};
+
+// Valid but for one thing each (base: SMC, one tied key, the first condition).
+const std::vector<BadTune> kBadTunes = {
+    {"unknown-top-key",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves", "budjet": {},
+         "keys": {"k_smc_N": {"min": 1, "max": 400}}})",
+     "/budjet", "unknown key 'budjet' (did you mean 'budget'?)"},
+    {"unknown-law",
+     R"({"law": "ngo-hong", "training": "c1-waves", "keys": {"k_smc_N": {"min": 1, "max": 400}}})",
+     "/law",
+     "expected one of 'proposed-asmc', 'zhu-khayati-asmc', 'ngo-hong-smc', got 'ngo-hong' (did "
+     "you mean 'ngo-hong-smc'?)"},
+    {"passive",
+     R"({"law": "passive", "training": "c1-waves", "keys": {"k_smc_N": {"min": 1, "max": 400}}})",
+     "/law", "the passive crane has no gains to tune"},
+    {"unknown-gain",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves", "keys": {"k_smc": {"min": 1, "max": 4}}})",
+     "/keys/k_smc",
+     "unknown gain-set key 'k_smc' (tunable: 'lambda1', 'lambda2', 'lambda3', 'k_smc_N', "
+     "'boundary_layer', 'k_star_initial_N', 'alpha', 'beta_N', 'epsilon_factor', 'k_star_min_N', "
+     "'exp_sigma_cap', 'kappa') (did you mean 'k_smc_N'?)"},
+    {"not-this-law",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves", "keys": {"alpha": {"min": 1, "max": 4}}})",
+     "/keys/alpha",
+     "'alpha' is not a gain of ngo-hong-smc (its keys: lambda1, lambda2, lambda3, k_smc_N, "
+     "boundary_layer)"},
+    {"actuator-key",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves",
+         "keys": {"force_limit_N": {"min": 1, "max": 4}}})",
+     "/keys/force_limit_N",
+     "'force_limit_N' is the actuator's limit, the same for every law: not a gain to tune (set "
+     "it in the starting gain set)"},
+    {"bound-outside-the-gain",
+     R"({"law": "zhu-khayati-asmc", "training": "c1-waves", "keys": {"alpha": {"min": 0, "max": 4}}})",
+     "/keys/alpha/min", "'alpha' = 0 is refused by the gain set: alpha: must be > 0, got 0"},
+    {"empty-bounds",
+     R"({"law": "zhu-khayati-asmc", "training": "c1-waves", "keys": {"alpha": {"min": 2, "max": 2}}})",
+     "/keys/alpha/max", "must be > min (2): the bounds of 'alpha' are empty, got 2"},
+    {"inverted-bounds",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves",
+         "keys": {"k_smc_N": {"min": [1, 500], "max": [400, 400]}}})",
+     "/keys/k_smc_N/max/1", "must be > min (500): the bounds of 'k_smc_N/1' are empty, got 400"},
+    {"log-non-positive",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves",
+         "keys": {"lambda2": {"min": -1, "max": 1, "scale": "log", "axes": "x", "start": 0.1}}})",
+     "/keys/lambda2/min",
+     "a log scale needs min > 0, got -1 (use \"scale\": \"linear\" for bounds that reach 0 or "
+     "below)"},
+    {"start-outside",
+     R"({"law": "zhu-khayati-asmc", "training": "c1-waves", "gains": "retuned",
+         "keys": {"alpha": {"min": 5, "max": 10}}})",
+     "/keys/alpha",
+     "the start of 'alpha' (3, from the starting gain set 'retuned') is outside its bounds [5, "
+     "10]: give 'start' or widen the bounds"},
+    {"cross-field-corner",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves", "gains": "retuned",
+         "keys": {"lambda2": {"min": 0.01, "max": 1, "axes": "x"},
+                  "lambda3": {"min": -1, "max": 5, "axes": "x", "start": 2}}})",
+     "/keys/lambda3/min",
+     "'lambda3/0' = -1 is refused by the gain set: lambda3/0: must have the sign of lambda2/0 "
+     "(condition (14)), got -1"},
+    {"unknown-algorithm",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves",
+         "keys": {"k_smc_N": {"min": 1, "max": 400}},
+         "search": {"local": {"algorithm": "LN_BOBYQ"}}})",
+     "/search/local/algorithm",
+     "expected one of 'LN_BOBYQA', 'LN_SBPLX', 'LN_NELDERMEAD', 'LN_COBYLA', got 'LN_BOBYQ' (did "
+     "you mean 'LN_BOBYQA'?)"},
+    {"global-beyond-budget",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves",
+         "keys": {"k_smc_N": {"min": 1, "max": 400}},
+         "search": {"global": {"evaluations": 50}}, "budget": {"evaluations": 50}})",
+     "/search/global/evaluations",
+     "must be in [0, 49] (the budget less the start point's evaluation), got 50"},
+    {"no-keys", R"({"law": "ngo-hong-smc", "training": "c1-waves", "keys": {}})", "/keys",
+     "must name at least one gain-set key to tune"},
+    {"empty-training",
+     R"({"law": "ngo-hong-smc", "training": [], "keys": {"k_smc_N": {"min": 1, "max": 400}}})",
+     "/training",
+     "expected a scenario (shipped name or file), a non-empty list of them or {\"sweep\": file}, "
+     "got an empty array"},
+    {"unknown-training",
+     R"({"law": "ngo-hong-smc", "training": ["c1-wave"], "keys": {"k_smc_N": {"min": 1, "max": 400}}})",
+     "/training/0",
+     "unknown shipped scenario 'c1-wave' (shipped: c1-waves, c2-uncertainty, c3-initial-swing, "
+     "c4-impact, harsh; a file needs a '/' or a .json suffix)"},
+};
+
+TEST_F(TuneCli, BadTuneFilesAreExit2WithFilePointerAndReason) {
+  for (const BadTune& c : kBadTunes) {
+    const std::string file = Write(std::string(c.name) + ".json", c.text);
+    const CliResult r = Run("tune " + Quote(file) + " --out " + Quote(Path("out")));
+    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
+    EXPECT_EQ(r.err, "cranebench: error: " + file + ":" + c.pointer + ": " + c.reason + "\n")
+        << c.name;
+    EXPECT_FALSE(fs::exists(Path("out"))) << c.name;
+  }
+}
+
+}  // namespace
