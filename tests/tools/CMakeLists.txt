@@ -14,3 +14,9 @@ add_test(NAME tools_reports
                  ${PROJECT_SOURCE_DIR})
 set_tests_properties(tools_reports PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 600
                      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
+# The convergence figure of `cranebench tune` (tools/plot_tune.py) from a short tune's log.
+add_test(NAME tools_plot_tune
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_plot_tune.sh $<TARGET_FILE:cranebench>
+                 ${PROJECT_SOURCE_DIR})
+set_tests_properties(tools_plot_tune PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
+                     ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
