@@ -8,7 +8,7 @@
 # tests/install/test_completion.sh checks the option lists against `cranebench <sub> --help`.
 # shellcheck disable=SC2207  # COMPREPLY=($(compgen ...)): the completion idiom; words have no spaces
 
-_cranebench_subcommands="run validate list sweep merge check analyze"
+_cranebench_subcommands="run validate list sweep merge tune check analyze"
 
 # The options of a subcommand ("" for the top level), as `cranebench <sub> --help` lists them.
 _cranebench_options() {
@@ -19,6 +19,7 @@ _cranebench_options() {
     list) echo "-h --help" ;;
     sweep) echo "-h --help -j --jobs -o --out --shard --trace-every -q --quiet" ;;
     merge) echo "-h --help -o --out --allow-incomplete" ;;
+    tune) echo "-h --help -j --jobs -o --out --check -q --quiet" ;;
     check) echo "-h --help --baseline --update --description --command --allow-extra --allow-missing" ;;
     analyze) echo "-h --help --gains --rope-length --place --write-gains --json" ;;
   esac
@@ -144,7 +145,7 @@ _cranebench() {
       COMPREPLY=($(compgen -W "$(_cranebench_shipped "$binary" scenarios)" -- "$cur"))
       _cranebench_files
       ;;
-    sweep | check) _cranebench_files json ;;
+    sweep | tune | check) _cranebench_files json ;;
     merge) _cranebench_files -d ;;
     *) ;;  # list and analyze take no positional argument
   esac

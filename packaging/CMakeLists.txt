@@ -126,14 +126,14 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # cranebench_<version>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # The runtime dependencies: dpkg-shlibdeps (dpkg-dev) reads the libraries the binary links (SUNDIALS,
-# HDF5, libdeflate, libstdc++, libgcc, libc) and names their packages with minimal versions. Without it,
+# HDF5, libdeflate, NLopt, libstdc++, libgcc, libc) and names their packages with minimal versions. Without it,
 # the packages that provide them on Debian 12 (`ldd build/cli/cranebench` + `dpkg -S`).
 find_program(CRANEBENCH_DPKG_SHLIBDEPS dpkg-shlibdeps)
 if(CRANEBENCH_DPKG_SHLIBDEPS)
   set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 else()
   set(CPACK_DEBIAN_PACKAGE_DEPENDS
-      "libc6, libgcc-s1, libstdc++6, libhdf5-103-1, libdeflate0, libsundials-cvode6, libsundials-arkode5")
+      "libc6, libgcc-s1, libstdc++6, libhdf5-103-1, libdeflate0, libsundials-cvode6, libsundials-arkode5, libnlopt-cxx0")
 endif()
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "bash-completion")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3, python3-numpy, python3-h5py, python3-pandas")

@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""The JSON Schemas of scenarios and gain sets against the loader, with a validator from Debian.
+"""The JSON Schemas of scenarios, gain sets and tune files against the loader (Debian's validator).
 
   check_schemas.py --binary CRANEBENCH --source-dir SOURCE_DIR
 
@@ -8,7 +8,7 @@ Run with Debian's /usr/bin/python3 (python3-jsonschema >= 4.10, Draft 2020-12). 
      additionalProperties false and every number carries its [unit];
   2. every shipped file is valid under its schema and accepted by `cranebench validate`:
      scenarios/*.json and scenarios/examples/*.json (scenario), scenarios/gains/*.json (gain set),
-     as written; and as the loader resolves it (`cranebench validate FILE... --print-resolved`:
+     and by `cranebench tune FILE --check`: scenarios/tune/*.json (tune file), as written; and as the loader resolves it (`cranebench validate FILE... --print-resolved`:
      extends applied, no `extends` left): a scenario's resolved document under the scenario schema
      and its resolved gain set (gain_overrides applied) under the gain-set schema, a gain set's
      resolved document under the gain-set schema;
@@ -17,10 +17,14 @@ Run with Debian's /usr/bin/python3 (python3-jsonschema >= 4.10, Draft 2020-12). 
      file's two errors point at the same place (one pointer is the other or below it); files in
      loader-only/ break a rule the schemas say they cannot express (cross-field, inherited, a named
      file that must exist): the schema accepts them and the loader refuses them. Files in a folder
-     named gains/ are gain sets, as for `cranebench validate`;
-  4. cases generated from the schemas: every property set to its default (or first example), to
-     null, and an unknown key in every object, with the value 1 and null: the two verdicts agree;
-  5. the key tables of scenarios/README.md ("Scenario keys", "Gain-set keys"): each table's
+     named gains/ are gain sets, as for `cranebench validate`; in a folder named tune/ tune files,
+     whose loader verdict is `cranebench tune FILE --check`'s;
+  4. cases generated from the scenario and gain-set schemas: every property set to its default
+     (or first example), to null, and an unknown key in every object, with the value 1 and null:
+     the two verdicts agree. Not for tune files: whether a bound is valid depends on the key and the
+     starting gain set (the loader's rule), so their corpus covers them;
+  5. the key tables of scenarios/README.md ("Scenario keys", "Gain-set keys") and README.md
+     ("Tune-file keys"): each table's
      `<!-- schema: DOCUMENT /place ... -->` marker names where its keys live; every key in a table
      is a property there, every property of the schemas is in a table, and a default the table
      states is the schema's default.
@@ -47,7 +51,10 @@ except ImportError:
           "scripts/setup.sh)" % sys.executable)
     sys.exit(1)
 
-SCHEMAS = {"scenario": "scenario.schema.json", "gain-set": "gain-set.schema.json"}
+SCHEMAS = {"scenario": "scenario.schema.json", "gain-set": "gain-set.schema.json",
+           "tune": "tune.schema.json"}
+# The folder a file sits in says what it is, as for `cranebench validate` (gains/) and tune files.
+FOLDER_KINDS = {"gains": "gain-set", "tune": "tune"}
 
 
 class Report:
@@ -207,10 +214,10 @@ class Loader:
         self.work_dir = work_dir
         self.count = 0
 
-    def verdict(self, path):
+    def verdict(self, path, kind):
         """(accepted, stderr or stdout); raises on an exit code other than 0 and 2."""
-        r = subprocess.run([self.binary, "validate", path], capture_output=True, text=True,
-                           timeout=120)
+        command = ["tune", path, "--check"] if kind == "tune" else ["validate", path]
+        r = subprocess.run([self.binary, *command], capture_output=True, text=True, timeout=120)
         if r.returncode not in (0, 2):
             raise RuntimeError("cranebench validate %s exited %d: %s%s"
                                % (path, r.returncode, r.stdout, r.stderr))
@@ -232,7 +239,8 @@ class Loader:
     def write(self, kind, document, name):
         """Writes a generated document where validate reads it as `kind`; returns the path."""
         self.count += 1
-        folder = os.path.join(self.work_dir, "gains" if kind == "gain-set" else "", "")
+        folder = os.path.join(self.work_dir, {v: k for k, v in FOLDER_KINDS.items()}.get(kind, ""),
+                              "")
         os.makedirs(folder, exist_ok=True)
         path = os.path.join(folder, "%04d-%s.json" % (self.count, re.sub(r"[^\w.-]+", "_", name)))
         with open(path, "w", encoding="utf-8") as f:
@@ -259,7 +267,7 @@ def compare(name, kind, text, path, loader, schemas, expected):
     """(ok, message); expected: "accepted", "refused" (both, at the same place), "loader-only"
     (the schema accepts, the loader refuses) or "agree" (the same verdict)."""
     schema_verdict = schemas.verdict(kind, text)
-    loader_verdict = loader.verdict(path)
+    loader_verdict = loader.verdict(path, kind)
     if expected == "agree":
         ok = schema_verdict[0] == loader_verdict[0]
     elif expected == "loader-only":
@@ -321,7 +329,7 @@ def check_schemas_themselves(report, schemas):
 # 2. and 3. Shipped files and the corpus
 
 def kind_of(path):
-    return "gain-set" if os.path.basename(os.path.dirname(path)) == "gains" else "scenario"
+    return FOLDER_KINDS.get(os.path.basename(os.path.dirname(path)), "scenario")
 
 
 def json_files(folder, recursive=False):
@@ -343,14 +351,15 @@ def check_shipped(report, schemas, loader, source_dir):
     scenario_dir = os.path.join(source_dir, "scenarios")
     files = []
     for folder in (scenario_dir, os.path.join(scenario_dir, "examples"),
-                   os.path.join(scenario_dir, "gains")):
+                   os.path.join(scenario_dir, "gains"), os.path.join(scenario_dir, "tune")):
         found = [f for f in json_files(folder) if not f.endswith(".schema.json")]
         report.check(found, "no shipped *.json file in %s" % folder)
         files += found
     compare_all(report, [(os.path.relpath(path, source_dir) + " (shipped, as written)",
                           kind_of(path), read_text(path), path, "accepted") for path in files],
                 loader, schemas)
-    check_resolved(report, schemas, loader, files, source_dir)
+    # Tune files have no --print-resolved form.
+    check_resolved(report, schemas, loader, [f for f in files if kind_of(f) != "tune"], source_dir)
     return len(files)
 
 
@@ -486,7 +495,7 @@ class Generator:
 
 def check_generated(report, schemas, loader):
     jobs = []
-    for kind in SCHEMAS:
+    for kind in ("scenario", "gain-set"):
         for name, doc in Generator(schemas, kind).cases():
             text = json.dumps(doc, indent=2)
             jobs.append((name, kind, text, loader.write(kind, text, name), "agree"))
@@ -504,7 +513,7 @@ def check_generated(report, schemas, loader):
 # ---------------------------------------------------------------------------------------------
 # 5. The README key tables
 
-MARKER = re.compile(r"^<!-- schema: (?P<kind>scenario|gain-set)(?P<places>( /\S*)+) -->$")
+MARKER = re.compile(r"^<!-- schema: (?P<kind>scenario|gain-set|tune)(?P<places>( /\S*)+) -->$")
 NO_VALUE = ("—", "none", "see below")
 
 
@@ -584,7 +593,8 @@ def row_defaults(cells, default_column, count):
     return parts if len(parts) == count else [cell] * count
 
 
-def check_readme(report, schemas, readme_path):
+def check_readme(report, schemas, readme_path, titles, kinds):
+    """The key tables under the headings `titles` of one README, for the schemas `kinds`."""
     with open(readme_path, encoding="utf-8") as f:
         lines = f.read().split("\n")
     headings = [i for i, line in enumerate(lines) if line.startswith("## ")]
@@ -594,7 +604,7 @@ def check_readme(report, schemas, readme_path):
         sections[lines[i][3:].strip()] = (i, end)
     seen = {kind: {} for kind in SCHEMAS}  # kind -> place -> the keys the tables list there
     all_places = {kind: {p.path or "/": p for p in places(schemas, kind)} for kind in SCHEMAS}
-    for title in ("Scenario keys", "Gain-set keys"):
+    for title in titles:
         if not report.check(title in sections, "%s: no section '## %s'" % (readme_path, title)):
             continue
         for line, marker, header, rows in readme_tables(lines, *sections[title]):
@@ -625,7 +635,7 @@ def check_readme(report, schemas, readme_path):
                                                               text)
                         report.check(not wrong, "%s: README default of `%s` at %s is %s, the "
                                      "schema's is %s" % (at, key, t, text and text.strip(), wrong))
-    for kind in SCHEMAS:
+    for kind in kinds:
         for path, place in all_places[kind].items():
             for key in place.schema.get("properties", {}):
                 report.check(key in seen[kind].get(path, set()),
@@ -658,7 +668,10 @@ def main():
         corpus = os.path.join(source_dir, "tests", "schema", "corpus")
         counts = check_corpus(report, schemas, loader, corpus, source_dir)
         generated = check_generated(report, schemas, loader)
-    check_readme(report, schemas, os.path.join(scenario_dir, "README.md"))
+    check_readme(report, schemas, os.path.join(scenario_dir, "README.md"),
+                 ("Scenario keys", "Gain-set keys"), ("scenario", "gain-set"))
+    check_readme(report, schemas, os.path.join(source_dir, "README.md"), ("Tune-file keys",),
+                 ("tune",))
     for message in report.failures:
         print("FAIL: " + message)
     print("schemas checked with jsonschema %s (Draft 2020-12): %d shipped files (as written and "
