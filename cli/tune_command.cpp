@@ -86,8 +86,8 @@ class TuneProgressPrinter {
   std::size_t last_decile_ = 0;
 };
 
-std::string Cell(const std::optional<double>& v, const char* format) {
-  if (!v) return "—";
+std::string Cell(const std::optional<double>& v, const char* format, const char* none = "-") {
+  if (!v) return none;
   char buffer[32];
   std::snprintf(buffer, sizeof buffer, format, *v);
   return buffer;
@@ -125,7 +125,8 @@ void PrintResult(const TuneDefinition& t, const TuneResult& r, const std::string
               "chattering [N/s]", "tracking [m]", "max |u| [N]");
   for (const TuneRunScore& run : s.runs) {
     std::string t_red;
-    for (const auto& w : run.t_red_s) t_red += (t_red.empty() ? "" : " / ") + Cell(w, "%.3f");
+    for (const auto& w : run.t_red_s)
+      t_red += (t_red.empty() ? "" : " / ") + Cell(w, "%.3f", "never");
     std::printf("%-28s %-7s %-22s %-16s %-14s %s\n", run.scenario.c_str(), run.status.c_str(),
                 t_red.c_str(), Cell(run.chattering_N_per_s, "%.1f").c_str(),
                 Cell(run.tracking_error_m, "%.3g").c_str(), Cell(run.max_abs_u_N, "%.1f").c_str());

@@ -113,6 +113,10 @@ class Tuner {
     TuneStageResult r{stage, s.algorithm, 0, ""};
     const std::size_t before = result_.evaluations.size();
     stage_ = stage;
+    // NLopt's maxeval is not a hard cap for every algorithm (CRS2 may finish its population past
+    // it): the stage ends at its budget here, whatever the algorithm.
+    stage_limit_ = before + evaluations;
+    stage_full_ = false;
     const auto n = static_cast<unsigned>(tune_.parameters.size());
     nlopt::srand(tune_.seed);
     nlopt::opt opt(AlgorithmNamed(s.algorithm), n);
@@ -130,7 +134,7 @@ class Tuner {
     try {
       r.result = ResultName(opt.optimize(x0, f));
     } catch (const nlopt::forced_stop&) {
-      r.result = "FORCED_STOP";
+      r.result = stage_full_ ? "MAXEVAL_REACHED" : "FORCED_STOP";
     } catch (const nlopt::roundoff_limited&) {
       r.result = "ROUNDOFF_LIMITED";
     } catch (const std::runtime_error& e) {
@@ -146,6 +150,7 @@ class Tuner {
   // The start point, evaluation 1, outside NLopt.
   void RunStart(const std::vector<double>& u0) {
     stage_ = "start";
+    stage_limit_ = 1;
     try {
       (void)Evaluate(u0);
     } catch (const nlopt::forced_stop&) {
@@ -158,6 +163,10 @@ class Tuner {
  private:
   double Evaluate(const std::vector<double>& u) {
     const std::size_t index = result_.evaluations.size() + 1;
+    if (index > stage_limit_) {
+      stage_full_ = true;
+      throw nlopt::forced_stop();
+    }
     TuneEvaluation e;
     if (index <= log_.earlier().size()) {
       const TuneEvaluation& old = log_.earlier()[index - 1];
@@ -255,6 +264,8 @@ class Tuner {
   std::map<std::vector<std::uint64_t>, TuneScore> scores_;  // by the bits of the point
   RunnerSettings runner_;
   std::string stage_;
+  std::size_t stage_limit_ = 0;  // the last evaluation the running stage may ask for
+  bool stage_full_ = false;      // the running stage reached it
   std::optional<TuneStop> stopped_;
   std::exception_ptr error_;
   const std::chrono::steady_clock::time_point start_ = std::chrono::steady_clock::now();
