@@ -409,8 +409,8 @@ TEST_F(OutputsNeverLost, MessagesNameTheRealSource) {
        "--gains:/: unknown gain set 'nosuch' (shipped: paper, paper-saturated, retuned)"},
       // An unknown command said "A subcommand is required".
       {"", "", "frobnicate",
-       "unknown command 'frobnicate' (commands: run, sweep, merge, check, validate, list, "
-       "analyze; see cranebench --help)"},
+       "unknown command 'frobnicate' (commands: run, sweep, merge, tune, check, validate, "
+       "list, analyze; see cranebench --help)"},
       // A UTF-16 file said "invalid literal".
       {"utf16.json", std::string("\xff\xfe{\0}\0", 6), "validate utf16.json",
        "utf16.json:/: not UTF-8 text: the file looks like UTF-16 (save it as UTF-8 JSON)"},
