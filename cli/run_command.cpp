@@ -65,10 +65,7 @@ std::vector<ControlLaw> ParseControllers(const std::string& list) {
         list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     ControlLaw law;
     if (!ParseControlLaw(name, &law)) {
-      throw InputError("--controllers", "",
-                       "unknown controller '" + name +
-                           "' (known: proposed-asmc, zhu-khayati-asmc, "
-                           "ngo-hong-smc, passive)");
+      throw InputError("--controllers", "", UnknownControllerReason(name));
     }
     out.push_back(law);
     if (comma == std::string::npos) break;
@@ -146,13 +143,14 @@ Scenario LoadScenarioOrSayGainSet(const fs::path& path, const std::vector<std::s
     } catch (const InputError&) {
       throw e;
     }
-    const bool gain_keys = root.is_object() && (root.contains("lambda1") ||
-                                                root.contains("k_star_initial_N") ||
-                                                root.contains("force_limit_N"));
+    const bool gain_keys =
+        root.is_object() && (root.contains("lambda1") || root.contains("k_star_initial_N") ||
+                             root.contains("force_limit_N"));
     if (!gain_keys) throw;
     throw InputError(e.file(), e.pointer(),
-                     e.reason() + " (this looks like a gain set: `validate` reads a file as a gain "
-                                  "set when it sits in a folder named gains/)");
+                     e.reason() +
+                         " (this looks like a gain set: `validate` reads a file as a gain "
+                         "set when it sits in a folder named gains/)");
   }
 }
 
@@ -264,7 +262,8 @@ Command AddValidateCommand(CLI::App& app) {
 Command AddListCommand(CLI::App& app) {
   CLI::App* list = app.add_subcommand("list", "List shipped scenarios, controllers and gain sets");
   list->footer(
-      "The folder of the shipped files, printed in the headings: $CRANEBENCH_DATA_DIR if set, else\n"
+      "The folder of the shipped files, printed in the headings: $CRANEBENCH_DATA_DIR if set, "
+      "else\n"
       "../share/cranebench beside an installed binary, else the source tree's scenarios/.\n\n"
       "Examples:\n"
       "  cranebench list\n"

@@ -24,15 +24,31 @@ std::string_view ControlLawName(ControlLaw law) {
   return "unknown";
 }
 
+namespace {
+// Every law, in the order the messages list them.
+constexpr ControlLaw kControlLaws[] = {ControlLaw::kProposedAsmc, ControlLaw::kZhuKhayatiAsmc,
+                                       ControlLaw::kNgoHongSmc, ControlLaw::kPassive};
+}  // namespace
+
 bool ParseControlLaw(std::string_view name, ControlLaw* law) {
-  for (ControlLaw l : {ControlLaw::kPassive, ControlLaw::kNgoHongSmc, ControlLaw::kZhuKhayatiAsmc,
-                       ControlLaw::kProposedAsmc}) {
+  for (ControlLaw l : kControlLaws) {
     if (ControlLawName(l) == name) {
       *law = l;
       return true;
     }
   }
   return false;
+}
+
+std::string UnknownControllerReason(std::string_view name) {
+  std::string known;
+  for (ControlLaw l : kControlLaws)
+    known += (known.empty() ? "" : ", ") + std::string(ControlLawName(l));
+  return "unknown controller '" + std::string(name) + "' (known: " + known + ")";
+}
+
+std::string RepeatedControllerReason(std::string_view name) {
+  return "controller '" + std::string(name) + "' listed twice";
 }
 
 void ControllerGains::Validate() const {

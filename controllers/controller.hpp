@@ -1,7 +1,7 @@
-// The control laws of the paper and the passive baseline (docs/design.md#controllers), sampled at T_s with a
-// zero-order hold. A controller is immutable validated gains (ControllerGains) plus a small per-run
-// memory (ControllerMemory); ControllerStep is a pure function of (gains, memory, measurement,
-// reference): no heap allocation, no I/O, no virtual calls, safe on any thread.
+// The control laws of the paper and the passive baseline (docs/design.md#controllers), sampled at
+// T_s with a zero-order hold. A controller is immutable validated gains (ControllerGains) plus a
+// small per-run memory (ControllerMemory); ControllerStep is a pure function of (gains, memory,
+// measurement, reference): no heap allocation, no I/O, no virtual calls, safe on any thread.
 //
 //   ngo-hong-smc (38)–(39):   u = −Γ⁻¹Ψ − Γ⁻¹ K_smc sat(σ/Φ)         (sgn replaced by sat, as the
 //                                                                   paper did; Φ per axis)
@@ -38,6 +38,11 @@ enum class ControlLaw { kPassive, kNgoHongSmc, kZhuKhayatiAsmc, kProposedAsmc };
 // "passive", "ngo-hong-smc", "zhu-khayati-asmc", "proposed-asmc".
 std::string_view ControlLawName(ControlLaw law);
 bool ParseControlLaw(std::string_view name, ControlLaw* law);
+// "unknown controller 'pid' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)": the
+// reason every reader of a controller name gives.
+std::string UnknownControllerReason(std::string_view name);
+// "controller 'passive' listed twice": two runs would need the same output group.
+std::string RepeatedControllerReason(std::string_view name);
 
 struct ControllerGains {
   CraneParameters nominal;  // what the controller believes (paper: 3 kg, 0.73 kg, 0.32 m, 0.9 m)
@@ -47,7 +52,8 @@ struct ControllerGains {
 
   // Ngo–Hong SMC (38)–(39)
   Vec2 k_smc_N = Vec2(80.0, 150.0);
-  Vec2 boundary_layer = Vec2(0.5, 0.5);  // Φ: not given in the paper (docs/design.md#controllers default)
+  Vec2 boundary_layer =
+      Vec2(0.5, 0.5);  // Φ: not given in the paper (docs/design.md#controllers default)
 
   // Adaptive switching gain (18), (37)
   double k_star_initial_N = 0.1;

@@ -45,7 +45,7 @@ BatchPlan PlanBatch(const std::vector<Scenario>& scenarios, const BatchSettings&
     for (ControlLaw law : own ? scenarios[i].controllers : settings.controllers) {
       if (!seen.insert(law).second) {
         throw InputError(own ? scenarios[i].file : "--controllers", own ? "/controllers" : "",
-                         "controller '" + std::string(ControlLawName(law)) + "' listed twice");
+                         RepeatedControllerReason(ControlLawName(law)));
       }
       plan.runs.push_back({&scenarios[i], &plan.gain_sets[i], plan.plants[i].get(), law});
     }

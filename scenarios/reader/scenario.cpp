@@ -496,14 +496,12 @@ Scenario LoadScenario(const std::filesystem::path& path,
     sc.controllers.clear();
     for (const std::string& name : root.Strings("controllers")) {
       ControlLaw law;
-      root.Require(ParseControlLaw(name, &law), "controllers",
-                   "unknown controller '" + name +
-                       "' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)");
+      root.Require(ParseControlLaw(name, &law), "controllers", UnknownControllerReason(name));
       // The message of RunBatch, so `validate` refuses what `run` refuses: two runs would need
       // the same /runs/<scenario>/<controller> group.
       root.Require(
           std::find(sc.controllers.begin(), sc.controllers.end(), law) == sc.controllers.end(),
-          "controllers", "controller '" + name + "' listed twice");
+          "controllers", RepeatedControllerReason(name));
       sc.controllers.push_back(law);
     }
     root.Require(!sc.controllers.empty(), "controllers", "must name at least one controller");

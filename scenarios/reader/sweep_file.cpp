@@ -442,12 +442,10 @@ SweepDefinition LoadSweep(const fs::path& path) {
     for (std::size_t i = 0; i < names.size(); ++i) {
       ControlLaw law;
       if (!ParseControlLaw(names[i], &law)) {
-        FailAt(doc, AppendPointer("/controllers", i),
-               "unknown controller '" + names[i] +
-                   "' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)");
+        FailAt(doc, AppendPointer("/controllers", i), UnknownControllerReason(names[i]));
       }
       if (std::find(controllers.begin(), controllers.end(), law) != controllers.end()) {
-        FailAt(doc, AppendPointer("/controllers", i), "controller '" + names[i] + "' given twice");
+        FailAt(doc, AppendPointer("/controllers", i), RepeatedControllerReason(names[i]));
       }
       controllers.push_back(law);
     }
