@@ -43,10 +43,7 @@ std::vector<fs::path> ExpandScenarioArgs(const std::vector<std::string>& args) {
     } else if (IsShippedName(a)) {
       const auto shipped = FindShipped(a, ShippedKind::kScenario);
       if (!shipped) {
-        throw InputError(
-            a, "",
-            "unknown shipped scenario (shipped: " + ShippedNameList(ShippedKind::kScenario) +
-                "; a file needs a '/' or a .json suffix)");
+        throw InputError(a, "", UnknownShippedReason(a, ShippedKind::kScenario));
       }
       out.push_back(*shipped);
     } else {
@@ -159,10 +156,14 @@ Scenario LoadScenarioOrSayGainSet(const fs::path& path, const std::vector<std::s
 //   {"file": ..., "kind": "gain-set", "name": ..., "gains": <resolved>}
 int CommandValidate(const ValidateOptions& o) {
   for (const std::string& f : o.files) {
-    // A shipped name is a file too ("harsh"), as for `run`.
-    const fs::path path = IsShippedName(f)
-                              ? FindShipped(f, ShippedKind::kScenario).value_or(fs::path(f))
-                              : fs::path(f);
+    // A shipped name is a file too: a scenario ("harsh"), as for `run`, or a gain set ("retuned").
+    fs::path path = f;
+    if (IsShippedName(f)) {
+      auto shipped = FindShipped(f, ShippedKind::kScenario);
+      if (!shipped) shipped = FindShipped(f, ShippedKind::kGainSet);
+      if (!shipped) throw InputError(f, "", UnknownShippedReason(f, ShippedKind::kScenario));
+      path = *shipped;
+    }
     nlohmann::ordered_json line;
     line["file"] = path.string();
     if (LooksLikeGainSet(path)) {

@@ -608,9 +608,8 @@ GainSet LoadRequestedGainSet(const GainSetRequest& request) {
     return FindShipped(name, ShippedKind::kGainSet);
   };
   if (bare && !FindShipped(ref, ShippedKind::kGainSet)) {
-    throw InputError(
-        request.ref_file, request.ref_pointer,
-        "unknown gain set '" + ref + "' (shipped: " + ShippedNameList(ShippedKind::kGainSet) + ")");
+    throw InputError(request.ref_file, request.ref_pointer,
+                     UnknownShippedReason(ref, ShippedKind::kGainSet));
   }
   std::error_code missing;
   if (!bare && !request.ref_file.empty() && !std::filesystem::exists(path, missing)) {

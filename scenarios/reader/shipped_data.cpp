@@ -83,4 +83,13 @@ std::filesystem::path ResolveReference(const std::string& ref,
   return base_dir.empty() || path.is_absolute() ? path : base_dir / path;
 }
 
+std::string UnknownShippedReason(std::string_view name, ShippedKind kind) {
+  const std::string quoted = "'" + std::string(name) + "'";
+  if (kind == ShippedKind::kGainSet) {
+    return "unknown gain set " + quoted + " (shipped: " + ShippedNameList(kind) + ")";
+  }
+  return "unknown shipped scenario " + quoted + " (shipped: " + ShippedNameList(kind) +
+         "; a file needs a '/' or a .json suffix)";
+}
+
 }  // namespace cranebench

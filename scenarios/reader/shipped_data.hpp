@@ -15,8 +15,8 @@
 namespace cranebench {
 
 // The folder of the shipped files, the first of: $CRANEBENCH_DATA_DIR if set and not empty; an
-// installed binary's data folder, <executable's folder>/../share/cranebench, if it exists; the source
-// tree's scenarios/ folder (compiled in: a binary in its build tree).
+// installed binary's data folder, <executable's folder>/../share/cranebench, if it exists; the
+// source tree's scenarios/ folder (compiled in: a binary in its build tree).
 std::filesystem::path ShippedDataDir();
 // The shipped paper set, in the order of the paper's conditions: c1-waves … harsh.
 std::vector<std::string> ShippedScenarioNames();
@@ -30,6 +30,9 @@ bool IsShippedName(std::string_view ref);
 std::optional<std::filesystem::path> FindShipped(std::string_view name, ShippedKind kind);
 // "a, b, c": the shipped names of that kind, for messages.
 std::string ShippedNameList(ShippedKind kind);
+// Why a bare name is refused: "unknown shipped scenario 'x' (shipped: c1-waves, ...; a file needs
+// a '/' or a .json suffix)", "unknown gain set 'x' (shipped: paper, ...)".
+std::string UnknownShippedReason(std::string_view name, ShippedKind kind);
 // The file a reference names (see the top of this file), whether or not it exists.
 std::filesystem::path ResolveReference(const std::string& ref,
                                        const std::filesystem::path& base_dir, ShippedKind kind);

@@ -322,9 +322,7 @@ fs::path ResolveScenarioFile(const std::string& ref, const fs::path& dir, const 
                              const std::string& pointer) {
   if (IsShippedName(ref)) {
     if (const auto shipped = FindShipped(ref, ShippedKind::kScenario)) return *shipped;
-    FailAt(doc, pointer,
-           "unknown shipped scenario '" + ref + "' (shipped: " +
-               ShippedNameList(ShippedKind::kScenario) + "; a file needs a '/' or a .json suffix)");
+    FailAt(doc, pointer, UnknownShippedReason(ref, ShippedKind::kScenario));
   }
   std::error_code ec;
   const fs::path path = ResolveReference(ref, dir, ShippedKind::kScenario);

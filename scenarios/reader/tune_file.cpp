@@ -596,8 +596,7 @@ TuneDefinition LoadTune(const fs::path& path) {
   const std::string gains_path = ResolveReference(t.gains_ref, dir, ShippedKind::kGainSet).string();
   std::error_code missing;
   if (bare && !FindShipped(t.gains_ref, ShippedKind::kGainSet)) {
-    root.Fail("gains", "unknown gain set '" + t.gains_ref +
-                           "' (shipped: " + ShippedNameList(ShippedKind::kGainSet) + ")");
+    root.Fail("gains", UnknownShippedReason(t.gains_ref, ShippedKind::kGainSet));
   }
   if (!bare && !fs::exists(gains_path, missing)) {
     root.Fail("gains", "cannot open gain set '" + gains_path + "'");

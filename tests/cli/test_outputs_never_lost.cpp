@@ -445,6 +445,13 @@ TEST_F(OutputsNeverLost, MergeIntoAFolderWithARunningPointIsRefused) {
 namespace {
 
 // Messages that name the real source (each case once wrong in the way its comment says).
+// validate takes a shipped gain set by its name, as it takes a shipped scenario.
+TEST_F(OutputsNeverLost, ValidateTakesShippedNamesOfBothKinds) {
+  const Result r = Run("validate retuned harsh");
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("retuned: ok (gain set 'retuned')\nharsh: ok", 0), 0u) << r.out;
+}
+
 TEST_F(OutputsNeverLost, MessagesNameTheRealSource) {
   struct Case {
     std::string file, text, args, message;
@@ -474,6 +481,10 @@ TEST_F(OutputsNeverLost, MessagesNameTheRealSource) {
        "mygains.json:/lambda1: unknown key 'lambda1' (this looks like a gain set: `validate` reads "
        "a file "
        "as a gain set when it sits in a folder named gains/)"},
+      // validate read an unknown bare name as a file ("cannot open file").
+      {"", "", "validate c1-wave",
+       "c1-wave:/: unknown shipped scenario 'c1-wave' (shipped: c1-waves, c2-uncertainty, "
+       "c3-initial-swing, c4-impact, harsh; a file needs a '/' or a .json suffix)"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.args);
