@@ -128,29 +128,6 @@ struct ValidateOptions {
   bool print_resolved = false;
 };
 
-// A gain set outside a gains/ folder reads as a scenario with unknown keys: say so.
-Scenario LoadScenarioOrSayGainSet(const fs::path& path, const std::vector<std::string>& sets) {
-  try {
-    return LoadScenario(path, sets);
-  } catch (const InputError& e) {
-    if (e.reason().rfind("unknown key", 0) != 0 || e.file() != path.string()) throw;
-    nlohmann::json root;
-    try {
-      root = LoadJsonFile(path);
-    } catch (const InputError&) {
-      throw e;
-    }
-    const bool gain_keys =
-        root.is_object() && (root.contains("lambda1") || root.contains("k_star_initial_N") ||
-                             root.contains("force_limit_N"));
-    if (!gain_keys) throw;
-    throw InputError(e.file(), e.pointer(),
-                     e.reason() +
-                         " (this looks like a gain set: `validate` reads a file as a gain "
-                         "set when it sits in a folder named gains/)");
-  }
-}
-
 // With --print-resolved, one JSON document per line and file (JSON Lines), for scripts:
 //   {"file": ..., "kind": "scenario", "name": ..., "scenario": <resolved>, "gains": <resolved>}
 //   {"file": ..., "kind": "gain-set", "name": ..., "gains": <resolved>}
@@ -173,7 +150,7 @@ int CommandValidate(const ValidateOptions& o) {
       line["name"] = g.name;
       line["gains"] = g.resolved;
     } else {
-      const Scenario s = LoadScenarioOrSayGainSet(path, o.sets);
+      const Scenario s = LoadScenario(path, o.sets);
       const GainSet g = LoadGainSet(s);
       if (!o.print_resolved) {
         std::cout << f << ": ok (scenario '" << s.name << "', " << s.simulation.duration_s

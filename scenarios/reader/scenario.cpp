@@ -523,7 +523,19 @@ Scenario LoadScenario(const std::filesystem::path& path,
     // Not listed: inherited from an ancestor, i.e. the file that set the whole document.
     sc.gain_override_sources.emplace(kOverrides, doc.SourceOf(kOverrides));
   }
-  root.Finish();
+  try {
+    root.Finish();
+  } catch (const InputError& e) {
+    // A gain set given where a scenario belongs reads as a scenario with unknown keys: say so.
+    const nlohmann::json& v = root.value();
+    const bool gain_keys =
+        v.contains("lambda1") || v.contains("k_star_initial_N") || v.contains("force_limit_N");
+    if (!gain_keys || e.reason().rfind("unknown key", 0) != 0) throw;
+    throw InputError(e.file(), e.pointer(),
+                     e.reason() +
+                         " (this looks like a gain set: give it with --gains; `validate` reads a "
+                         "file as a gain set when it sits in a folder named gains/)");
+  }
   return sc;
 }
 
