@@ -15,3 +15,11 @@ endif()
 add_executable(cranebench_integrator_study integrator_study.cpp)
 target_link_libraries(cranebench_integrator_study PRIVATE cranebench_bench_support cranebench_output CLI11::CLI11
                       cranebench_options)
+
+# Size and CPU of the candidate trace encodings on a real traces.h5 (README "Output cost and
+# parallel scaling", bench/README.md).
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
+add_executable(cranebench_trace_encoding_study trace_encoding_study.cpp)
+target_link_libraries(cranebench_trace_encoding_study PRIVATE cranebench_output CLI11::CLI11
+                      PkgConfig::LIBDEFLATE cranebench_options)

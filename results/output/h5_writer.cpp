@@ -8,10 +8,13 @@
 #include <algorithm>
 #include <bit>
 #include <cerrno>
+#include <cmath>
+#include <cstdint>
 #include <cstring>
 #include <limits>
 #include <mutex>
 #include <new>
+#include <numbers>
 #include <stdexcept>
 #include <system_error>
 #include <type_traits>
@@ -287,9 +290,10 @@ hid_t GuardedDriverId() {
 
 // ---- Errors
 
-constexpr std::size_t kMaxChunkRows = 4096;
+// One column per chunk, at most 512 KiB (65536 rows): HDF5's default chunk cache holds one (1 MiB).
 constexpr std::size_t kMaxChunkBytes = 512 * 1024;
-// libdeflate level 1 on shuffled traces: the size of zlib level 4 at about a third of its time
+constexpr std::size_t kMaxChunkRows = kMaxChunkBytes / sizeof(double);
+// The deflate level written into the filter pipeline and used for the deflated byte planes
 // (measured: README "Output cost and parallel scaling").
 constexpr int kDeflateLevel = 1;
 
@@ -491,27 +495,108 @@ struct CompressorDeleter {
 };
 using Compressor = std::unique_ptr<libdeflate_compressor, CompressorDeleter>;
 
-// HDF5's shuffle filter for 8-byte elements: byte b of element e goes to b·n + e, so that the
-// slowly varying sign/exponent bytes of neighbouring values sit side by side for deflate.
-void Shuffle(const unsigned char* in, std::size_t elements, unsigned char* out) {
-  constexpr std::size_t kSize = sizeof(double);
-  for (std::size_t b = 0; b < kSize; ++b) {
-    unsigned char* plane = out + b * elements;
-    for (std::size_t e = 0; e < elements; ++e) plane[e] = in[e * kSize + b];
+// One compressor per thread, made on first use (about 0.5 MB of state, reused for every chunk).
+libdeflate_compressor* ThreadCompressor() {
+  thread_local const Compressor compressor(libdeflate_alloc_compressor(kDeflateLevel));
+  if (!compressor) throw std::bad_alloc();
+  return compressor.get();
+}
+
+// HDF5's shuffle filter for 8-byte elements, fused with taking column `col` of row-major data:
+// byte b of element e goes to b·n + e, so that the slowly varying sign/exponent bytes of
+// neighbouring values sit side by side for deflate. Elements [count, n) are the zero padding of
+// an edge chunk.
+void ShuffleColumn(const double* data, std::size_t cols, std::size_t col, std::size_t count,
+                   std::size_t n, unsigned char* out) {
+  for (std::size_t e = 0; e < count; ++e) {
+    const auto bits = std::bit_cast<std::uint64_t>(data[e * cols + col]);
+    for (std::size_t b = 0; b < sizeof(double); ++b) {
+      out[b * n + e] = static_cast<unsigned char>(bits >> (8 * b));
+    }
+  }
+  for (std::size_t b = 0; b < sizeof(double); ++b) {
+    std::fill(out + b * n + count, out + (b + 1) * n, static_cast<unsigned char>(0));
   }
 }
 
-// The layout's chunk rows (see the header): the fewest chunks of ≤ 4096 rows and ≤ 512 KiB, rows
-// spread evenly over them so the zero-padded tail of the last chunk is under one row per chunk.
-std::size_t RowsPerChunk(std::size_t rows, std::size_t cols) {
+// Whether deflate would gain less than ~1.3 % on a byte plane: its order-0 entropy, estimated
+// from every 4th byte with the Miller–Madow bias correction ((K − 1)/(2m ln 2) for K distinct
+// values in m samples), above 7.9 bits per byte. The low mantissa bytes of simulated doubles are
+// such planes: deflate spends most of its time on them for nothing.
+bool LooksIncompressible(const unsigned char* plane, std::size_t n) {
+  constexpr std::size_t kStride = 4;
+  std::uint32_t count[256] = {};
+  std::size_t m = 0;
+  for (std::size_t i = 0; i < n; i += kStride, ++m) ++count[plane[i]];
+  double bits = 0.0;
+  int distinct = 0;
+  for (const std::uint32_t c : count) {
+    if (c == 0) continue;
+    ++distinct;
+    const double p = static_cast<double>(c) / static_cast<double>(m);
+    bits -= p * std::log2(p);
+  }
+  bits += (distinct - 1) / (2.0 * static_cast<double>(m) * std::numbers::ln2);
+  return bits > 7.9;
+}
+
+// The layout's chunk rows (see the header): the fewest chunks of ≤ 65536 rows (one column,
+// ≤ 512 KiB), rows spread evenly over them so the zero-padded tail of the last is under one row
+// per chunk.
+std::size_t RowsPerChunk(std::size_t rows) {
   if (rows == 0) return 1;
-  const std::size_t limit =
-      std::min(kMaxChunkRows, std::max<std::size_t>(1, kMaxChunkBytes / (sizeof(double) * cols)));
-  const std::size_t chunks = (rows + limit - 1) / limit;
+  const std::size_t chunks = (rows + kMaxChunkRows - 1) / kMaxChunkRows;
   return (rows + chunks - 1) / chunks;
 }
 
 }  // namespace
+
+// One zlib stream (RFC 1950) of `bytes` shuffled bytes of n-element planes: the leading planes
+// that look incompressible as stored deflate blocks (RFC 1951 §3.2.4, BTYPE 00), the rest
+// deflated by libdeflate as the final block(s), then the Adler-32 of the whole chunk. Any
+// inflater, HDF5's deflate filter among them, decodes it; only the encoder's effort is spared.
+std::vector<unsigned char> EncodeShuffledChunk(libdeflate_compressor* compressor,
+                                               const unsigned char* in, std::size_t n) {
+  constexpr std::size_t kMaxStoredBlock = 65535;
+  const std::size_t bytes = n * sizeof(double);
+  std::size_t planes = 0;
+  while (planes < sizeof(double) && LooksIncompressible(in + planes * n, n)) ++planes;
+  const std::size_t stored = planes * n, rest = bytes - stored;
+  const std::size_t blocks = (stored + kMaxStoredBlock - 1) / kMaxStoredBlock;
+  // Assembled in a per-thread buffer that only grows, then copied out at its exact size: a
+  // zero-filled vector of the bound per chunk cost a memset and fresh pages for nothing.
+  thread_local std::vector<unsigned char> scratch;
+  const std::size_t bound =
+      2 + stored + 5 * blocks + libdeflate_deflate_compress_bound(compressor, rest) + 4;
+  if (scratch.size() < bound) scratch.resize(bound);
+  unsigned char* out = scratch.data();
+  std::size_t k = 0;
+  out[k++] = 0x78;  // CMF: deflate, 32 KiB window
+  out[k++] = 0x01;  // FLG: fastest, no dictionary; (0x78·256 + 0x01) mod 31 = 0
+  for (std::size_t first = 0; first < stored; first += kMaxStoredBlock) {
+    const std::size_t len = std::min(kMaxStoredBlock, stored - first);
+    // BFINAL (set on the last block when nothing is deflated), BTYPE 00, padded to the byte.
+    out[k++] = rest == 0 && first + len == stored ? 1 : 0;
+    out[k++] = static_cast<unsigned char>(len);
+    out[k++] = static_cast<unsigned char>(len >> 8);
+    out[k++] = static_cast<unsigned char>(~len);
+    out[k++] = static_cast<unsigned char>(~len >> 8);
+    std::memcpy(out + k, in + first, len);
+    k += len;
+  }
+  if (rest > 0) {
+    // 0 means the output did not fit, which the bound rules out; checked all the same.
+    const std::size_t size =
+        libdeflate_deflate_compress(compressor, in + stored, rest, out + k, bound - k);
+    if (size == 0)
+      throw std::runtime_error("libdeflate_deflate_compress: output exceeds its bound");
+    k += size;
+  }
+  const std::uint32_t adler = libdeflate_adler32(1, in, bytes);
+  for (int shift = 24; shift >= 0; shift -= 8)
+    out[k++] = static_cast<unsigned char>(adler >> shift);
+  return std::vector<unsigned char>(out, out + k);
+}
 
 EncodedDataset EncodedDataset::Matrix(const double* data, std::size_t rows, std::size_t cols) {
   return EncodedDataset(data, rows, cols, /*as_vector=*/false);
@@ -531,31 +616,17 @@ EncodedDataset::EncodedDataset(const double* data, std::size_t rows, std::size_t
   if (rows > std::numeric_limits<std::size_t>::max() / sizeof(double) / cols) {
     throw std::invalid_argument("rows * cols overflows");
   }
-  rows_per_chunk_ = RowsPerChunk(rows, cols);
+  rows_per_chunk_ = RowsPerChunk(rows);
   if (rows == 0) return;
-  const Compressor compressor(libdeflate_alloc_compressor(kDeflateLevel));
-  if (!compressor) throw std::bad_alloc();
-  const std::size_t chunk_values = rows_per_chunk_ * cols;
-  const std::size_t chunk_bytes = chunk_values * sizeof(double);
-  std::vector<double> padded(chunk_values, 0.0);  // the edge chunk, zero-padded like HDF5's
-  std::vector<unsigned char> shuffled(chunk_bytes);
-  const std::size_t bound = libdeflate_zlib_compress_bound(compressor.get(), chunk_bytes);
-  for (std::size_t first = 0; first < rows; first += rows_per_chunk_) {
-    const std::size_t n = std::min(rows_per_chunk_, rows - first) * cols;
-    const double* values = data + first * cols;
-    if (n < chunk_values) {
-      std::copy(values, values + n, padded.begin());
-      values = padded.data();
+  const std::size_t n = rows_per_chunk_;
+  thread_local std::vector<unsigned char> shuffled;  // grows only, like EncodeChunk's buffer
+  if (shuffled.size() < n * sizeof(double)) shuffled.resize(n * sizeof(double));
+  chunks_.reserve(((rows + n - 1) / n) * cols);
+  for (std::size_t first = 0; first < rows; first += n) {
+    for (std::size_t col = 0; col < cols; ++col) {
+      ShuffleColumn(data + first * cols, cols, col, std::min(n, rows - first), n, shuffled.data());
+      chunks_.push_back(EncodeShuffledChunk(ThreadCompressor(), shuffled.data(), n));
     }
-    Shuffle(reinterpret_cast<const unsigned char*>(values), chunk_values, shuffled.data());
-    std::vector<unsigned char> out(bound);
-    // 0 means the output did not fit, which the bound rules out; checked all the same.
-    const std::size_t size = libdeflate_zlib_compress(compressor.get(), shuffled.data(),
-                                                      chunk_bytes, out.data(), out.size());
-    if (size == 0) throw std::runtime_error("libdeflate_zlib_compress: output exceeds its bound");
-    out.resize(size);
-    out.shrink_to_fit();  // the runs in flight hold these until written
-    chunks_.push_back(std::move(out));
   }
 }
 
@@ -754,7 +825,7 @@ void H5File::WriteEncoded(std::string_view group_path, std::string_view name,
   const int rank = encoded.as_vector() ? 1 : 2;
   const hsize_t dims[2] = {rows, encoded.cols()};
   const hsize_t max_dims[2] = {rows == 0 ? H5S_UNLIMITED : rows, encoded.cols()};
-  const hsize_t chunk[2] = {encoded.rows_per_chunk(), encoded.cols()};
+  const hsize_t chunk[2] = {encoded.rows_per_chunk(), 1};
 
   H5DataspaceId space(Check(H5Screate_simple(rank, dims, max_dims), where, "H5Screate_simple"));
   H5PropertyListId dataset_create(Check(H5Pcreate(H5P_DATASET_CREATE), where, "H5Pcreate"));
@@ -770,7 +841,7 @@ void H5File::WriteEncoded(std::string_view group_path, std::string_view name,
                             where, "H5Dcreate2"));
   for (std::size_t k = 0; k < encoded.chunks().size(); ++k) {
     const std::vector<unsigned char>& bytes = encoded.chunks()[k];
-    const hsize_t offset[2] = {k * encoded.rows_per_chunk(), 0};
+    const hsize_t offset[2] = {encoded.chunk_first_row(k), encoded.chunk_column(k)};
     // Filter mask 0: every filter of the pipeline was applied to this chunk.
     Check(H5Dwrite_chunk(dataset.get(), H5P_DEFAULT, 0, offset, bytes.size(), bytes.data()), where,
           "H5Dwrite_chunk");

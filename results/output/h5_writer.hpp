@@ -7,15 +7,18 @@
 //   - datasets are IEEE little-endian doubles, row-major. WriteMatrix gives a 2-D rows×cols
 //     dataset (also when cols == 1), WriteVector a 1-D one (time vectors such as `t`): the caller
 //     chooses the shape, it is never inferred from the data;
-//   - chunks of at most 4096 rows × all columns (fewer rows for wide data, so that a chunk stays
-//     ≤ 512 KiB and fits HDF5's default 1 MiB chunk cache), the rows split evenly over the fewest
-//     such chunks (10001 rows: 3 chunks of 3334, not 4096 + 4096 + 1809 padded to 4096); filters
-//     shuffle, then deflate level 1. An empty dataset (rows == 0) gets one-row chunks and an
-//     unlimited row dimension, since HDF5 rejects zero-sized chunks;
+//   - chunks of one column × at most 65536 rows (≤ 512 KiB, which fits HDF5's default 1 MiB
+//     chunk cache), the rows split evenly over the fewest such chunks (100001 rows: 2 chunks of
+//     50001, not 65536 + 34465 padded to 65536): a chunk holds one signal, whose shuffled sign and
+//     exponent bytes deflate far better than those of several interleaved ones. Filters shuffle,
+//     then deflate level 1. An empty dataset (rows == 0) gets one-row chunks and an unlimited row
+//     dimension, since HDF5 rejects zero-sized chunks;
 //   - the chunks are encoded outside HDF5 (EncodedDataset: the same byte shuffle as HDF5's filter,
-//     then a zlib-format deflate stream from libdeflate, which HDF5's deflate filter and every
-//     other zlib inflater decode) and stored with H5Dwrite_chunk, so that the costly part runs on
-//     any thread and the serialized HDF5 work per dataset is a few small metadata writes;
+//     then a zlib-format stream, which HDF5's deflate filter and every other zlib inflater decode:
+//     the shuffled byte planes that look incompressible (the low mantissa bytes, by a sampled
+//     entropy estimate) go into stored blocks, the others are deflated by libdeflate) and stored
+//     with H5Dwrite_chunk, so that the costly part runs on any thread and the serialized HDF5 work
+//     per dataset is a few small metadata writes;
 //   - every string (attribute values, `columns` elements) is a variable-length UTF-8 string, which
 //     h5py reads as `str` (a string array as a list of `str`), of any length (the resolved scenario
 //     JSON). A string is stored up to its first NUL byte;
@@ -70,6 +73,8 @@
 #include <vector>
 
 #include "results/output/atomic_file.hpp"
+
+struct libdeflate_compressor;
 
 namespace cranebench {
 
@@ -170,9 +175,10 @@ struct IoGuard;  // the private driver's record of I/O failures, owned by H5File
 }
 
 // A dataset's values as they are stored: its chunks (see the layout above) shuffled and deflated,
-// each a complete zlib stream of a full chunk (the last one zero-padded, as HDF5 pads an edge
-// chunk). Making one calls no HDF5 function, so it is safe on any thread, concurrently with the
-// writer: RunBatch encodes each run's traces on the worker that simulated it.
+// each a complete zlib stream (stored and deflated blocks) of a full chunk (the last one
+// zero-padded, as HDF5 pads an edge chunk). Making one calls no HDF5 function, so it is safe on any
+// thread, concurrently with the writer: RunBatch encodes each run's traces on the worker that
+// simulated it.
 class EncodedDataset {
  public:
   // Row-major rows×cols doubles (cols ≥ 1; data may be null iff rows == 0), stored as a 2-D
@@ -185,8 +191,11 @@ class EncodedDataset {
   std::size_t cols() const { return cols_; }
   bool as_vector() const { return as_vector_; }
   std::size_t rows_per_chunk() const { return rows_per_chunk_; }
-  // In row order; chunk k holds rows [k·rows_per_chunk(), (k+1)·rows_per_chunk()).
+  // Every chunk is one column of rows_per_chunk() rows, in the row-major order of the chunk
+  // grid: chunk k holds rows [chunk_first_row(k), + rows_per_chunk()) of column chunk_column(k).
   const std::vector<std::vector<unsigned char>>& chunks() const { return chunks_; }
+  std::size_t chunk_first_row(std::size_t k) const { return (k / cols_) * rows_per_chunk_; }
+  std::size_t chunk_column(std::size_t k) const { return k % cols_; }
   std::size_t stored_bytes() const;
 
  private:
@@ -197,6 +206,12 @@ class EncodedDataset {
   std::size_t rows_per_chunk_ = 1;
   std::vector<std::vector<unsigned char>> chunks_;
 };
+
+// One shuffled chunk of n doubles (HDF5's shuffle: n-byte planes, lowest byte first) as the
+// layout's zlib stream, deflating with `compressor` (EncodedDataset: a level-1 one per thread;
+// bench/trace_encoding_study.cpp tries other levels). No HDF5 call.
+std::vector<unsigned char> EncodeShuffledChunk(libdeflate_compressor* compressor,
+                                               const unsigned char* shuffled, std::size_t n);
 
 // One HDF5 output file under construction. Group and object paths are absolute or relative to
 // the root ("/runs/harsh/proposed-asmc" == "runs/harsh/proposed-asmc"); "/" is the root group.

@@ -7,6 +7,7 @@
 
 #include <bit>
 #include <chrono>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -20,6 +21,7 @@
 #include <stdexcept>
 #include <string>
 #include <thread>
+#include <utility>
 #include <vector>
 
 #include "core/error.hpp"
@@ -158,7 +160,7 @@ Filters ReadFilters(hid_t dataset) {
   return out;
 }
 
-// q-like trace: 4 columns, more rows than one 4096-row chunk holds: two chunks of 2500 rows.
+// q-like trace: 4 columns of 5000 rows, one chunk of 5000 rows per column.
 constexpr std::size_t kRows = 5000;
 constexpr std::size_t kCols = 4;
 
@@ -231,7 +233,7 @@ TEST(H5WriterTest, WritesGroupsDatasetsAndAttributesReadableByTheCApi) {
   const Filters q_filters = ReadFilters(q.get());
   EXPECT_EQ(q_filters.ids, (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE}));
   EXPECT_EQ(q_filters.deflate_level, 1u);
-  EXPECT_EQ(q_filters.chunk, (std::vector<hsize_t>{2500, kCols}));
+  EXPECT_EQ(q_filters.chunk, (std::vector<hsize_t>{kRows, 1}));
   {
     H5DatatypeId type(H5Dget_type(q.get()));
     EXPECT_GT(H5Tequal(type.get(), H5T_IEEE_F64LE), 0);
@@ -245,7 +247,7 @@ TEST(H5WriterTest, WritesGroupsDatasetsAndAttributesReadableByTheCApi) {
   EXPECT_EQ(ReadStringArrayAttribute(t.get(), "columns"), std::vector<std::string>{"t"});
   EXPECT_EQ(ReadFilters(t.get()).ids,
             (std::vector<H5Z_filter_t>{H5Z_FILTER_SHUFFLE, H5Z_FILTER_DEFLATE}));
-  EXPECT_EQ(ReadFilters(t.get()).chunk, (std::vector<hsize_t>{2500}));
+  EXPECT_EQ(ReadFilters(t.get()).chunk, (std::vector<hsize_t>{kRows}));
 }
 
 TEST(H5WriterTest, CommitLeavesOnlyTheFinalFile) {
@@ -514,7 +516,7 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
 // Chunks encoded outside HDF5 (here on another thread, as the batch's workers do) and stored with
 // H5Dwrite_chunk read back bit for bit through the normal H5Dread path, i.e. HDF5's own shuffle
 // and deflate decoders, for one chunk, an exact multiple, a padded last chunk and wide data, and
-// the file holds exactly the chunks that were encoded.
+// the file holds exactly the chunks that were encoded (one column each).
 TEST(H5WriterTest, EncodedChunksReadBackBitExactlyThroughHdf5sFilters) {
   struct Shape2 {
     std::size_t rows, cols;
@@ -522,9 +524,9 @@ TEST(H5WriterTest, EncodedChunksReadBackBitExactlyThroughHdf5sFilters) {
     std::size_t rows_per_chunk, chunks;  // the layout's rule (h5_writer.hpp)
   };
   const std::vector<Shape2> shapes = {
-      {1, 1, true, 1, 1},        {1, 4, false, 1, 1},        {4096, 1, true, 4096, 1},
-      {4097, 4, false, 2049, 2}, {8192, 2, false, 4096, 2},  {10001, 9, false, 3334, 3},
-      {10001, 1, true, 3334, 3}, {3000, 100, false, 600, 5},  // 655 rows = 512 KiB / 800 B
+      {1, 1, true, 1, 1},          {1, 4, false, 1, 4},           {65536, 1, true, 65536, 1},
+      {65537, 4, false, 32769, 8}, {131072, 2, false, 65536, 4},  {10001, 9, false, 10001, 9},
+      {10001, 1, true, 10001, 1},  {3000, 100, false, 3000, 100},
   };
   std::vector<std::vector<double>> values;
   for (std::size_t k = 0; k < shapes.size(); ++k) {
@@ -577,8 +579,8 @@ TEST(H5WriterTest, EncodedChunksReadBackBitExactlyThroughHdf5sFilters) {
       H5DatatypeId type(H5Dget_type(d.get()));
       EXPECT_GT(H5Tequal(type.get(), H5T_IEEE_F64LE), 0) << k;
     }
-    // A partial read (a hyperslab across a chunk boundary) decodes too.
-    if (sh.chunks > 1 && !sh.vector) {
+    // A partial read (a hyperslab across a chunk boundary of the rows) decodes too.
+    if (sh.rows > sh.rows_per_chunk && !sh.vector) {
       const hsize_t start[2] = {sh.rows_per_chunk - 1, 0}, count[2] = {2, sh.cols};
       H5DataspaceId file_space(H5Dget_space(d.get()));
       ASSERT_GE(
@@ -601,6 +603,54 @@ TEST(H5WriterTest, EncodingIsDeterministicAcrossThreads) {
   std::vector<std::vector<unsigned char>> there;
   std::thread([&] { there = EncodedDataset::Matrix(v.data(), 10001, 4).chunks(); }).join();
   EXPECT_EQ(here.chunks(), there);
+}
+
+// The encoder stores the byte planes that look incompressible and deflates the others, in one
+// zlib stream per chunk: every mix decodes bit for bit through HDF5's filters. Random 64-bit
+// patterns (every plane stored, the stream ends on a stored block), zeros (every plane deflated),
+// a smooth signal (low planes stored, high ones deflated), and the three side by side.
+TEST(H5WriterTest, StoredAndDeflatedPlanesReadBackBitExactly) {
+  constexpr std::size_t kN = 20000;
+  std::mt19937_64 engine(11);
+  std::vector<double> random(kN), zeros(kN, 0.0), smooth(kN), mixed(3 * kN);
+  for (std::size_t i = 0; i < kN; ++i) {
+    random[i] = std::bit_cast<double>(engine());
+    smooth[i] = std::sin(1e-3 * static_cast<double>(i)) + 1e-9 * static_cast<double>(i % 7);
+    mixed[3 * i] = random[i];
+    mixed[3 * i + 1] = zeros[i];
+    mixed[3 * i + 2] = smooth[i];
+  }
+  const EncodedDataset random_encoded = EncodedDataset::Vector(random.data(), kN);
+  const EncodedDataset zeros_encoded = EncodedDataset::Vector(zeros.data(), kN);
+  const EncodedDataset smooth_encoded = EncodedDataset::Vector(smooth.data(), kN);
+  const EncodedDataset mixed_encoded = EncodedDataset::Matrix(mixed.data(), kN, 3);
+  const std::size_t raw = kN * sizeof(double);
+  // Stored blocks cost 5 bytes per 64 KiB, the zlib frame 6: random data grows by no more.
+  EXPECT_LE(random_encoded.stored_bytes(), raw + 5 * (raw / 65535 + 1) + 6 + 16);
+  EXPECT_LT(zeros_encoded.stored_bytes(), raw / 100);
+  EXPECT_LT(smooth_encoded.stored_bytes(), raw);
+  EXPECT_EQ(mixed_encoded.chunks().size(), 3u);
+  EXPECT_EQ(
+      mixed_encoded.stored_bytes(),
+      random_encoded.stored_bytes() + zeros_encoded.stored_bytes() + smooth_encoded.stored_bytes());
+  ScratchDir dir;
+  const fs::path path = dir.path() / "planes.h5";
+  {
+    H5File file(path);
+    file.WriteEncoded("/r", "random", random_encoded, "1", {"random"});
+    file.WriteEncoded("/r", "zeros", zeros_encoded, "1", {"zeros"});
+    file.WriteEncoded("/r", "smooth", smooth_encoded, "1", {"smooth"});
+    file.WriteEncoded("/r", "mixed", mixed_encoded, "1", {"random", "zeros", "smooth"});
+    file.Commit();
+  }
+  const H5FileId file = OpenForReading(path);
+  const std::pair<const char*, const std::vector<double>*> expected[] = {
+      {"/r/random", &random}, {"/r/zeros", &zeros}, {"/r/smooth", &smooth}, {"/r/mixed", &mixed}};
+  for (const auto& [name, values] : expected) {
+    H5DatasetId d(H5Dopen2(file.get(), name, H5P_DEFAULT));
+    ASSERT_TRUE(d.valid()) << name;
+    EXPECT_TRUE(SameBits(ReadDoubles(d.get()), *values)) << name;
+  }
 }
 
 // Written one second apart so that any recorded timestamp would differ.
@@ -706,7 +756,7 @@ TEST(H5WriterTest, H5dumpReadsTheLayout) {
   ASSERT_TRUE(WIFEXITED(status) && WEXITSTATUS(status) == 0) << output;
   for (const char* expected : {"GROUP \"proposed-asmc\"", "DATASET \"q\"", "H5T_IEEE_F64LE",
                                "DATASPACE  SIMPLE { ( 5000, 4 ) / ( 5000, 4 ) }",
-                               "CHUNKED ( 2500, 4 )", "SHUFFLE", "COMPRESSION DEFLATE { LEVEL 1 }",
+                               "CHUNKED ( 5000, 1 )", "SHUFFLE", "COMPRESSION DEFLATE { LEVEL 1 }",
                                "ATTRIBUTE \"columns\"", "H5T_CSET_UTF8", "H5T_VARIABLE"}) {
     EXPECT_NE(output.find(expected), std::string::npos) << "missing " << expected << "\n" << output;
   }
