@@ -11,7 +11,24 @@
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 
+#ifdef __GLIBC__
+#include <malloc.h>
+#endif
+
 namespace {
+
+// Every run allocates its sample buffers (~15 MB for 100 s: the full-rate metric channels, the
+// trace, the metrics' work arrays) and frees them when it is written. glibc hands blocks that big
+// back to the kernel (mmap above its threshold, heap trimming), so the next run on that worker
+// page-faults them in again: ~1/6 of a fast-path batch's CPU was kernel page-fault time on this
+// VM. Keeping freed memory in the process makes the later runs reuse it; the peak stays that of
+// the runs in flight.
+void KeepFreedMemoryForReuse() {
+#ifdef __GLIBC__
+  (void)mallopt(M_MMAP_THRESHOLD, 32 * 1024 * 1024);  // the largest glibc accepts
+  (void)mallopt(M_TRIM_THRESHOLD, 1024 * 1024 * 1024);
+#endif
+}
 
 std::atomic<bool> g_interrupted{false};
 extern "C" void OnSignal(int) {
@@ -22,6 +39,7 @@ extern "C" void OnSignal(int) {
 
 int main(int argc, char** argv) {
   using namespace cranebench;
+  KeepFreedMemoryForReuse();
   CLI::App app{
       "cranebench: experiments and benchmarks on anti-sway control of offshore container "
       "cranes (adaptive sliding-mode control, Ngo-Hong SMC, Zhu-Khayati ASMC)."};
