@@ -132,12 +132,17 @@ Vec2 Saturation(const Vec2& v) {
 }  // namespace
 
 ControlOutput ControllerStep(ControlLaw law, const ControllerGains& g, ControllerMemory* mem,
-                             const Measurement& m, const ReferenceSample& ref) {
+                             const Measurement& m, const ReferenceSample& ref,
+                             const CraneAngles* angles) {
   ControlOutput out;
   if (law == ControlLaw::kPassive) return out;
 
   CraneModel model;
-  ComputeCraneModel(g.nominal, m.q, m.qd, m.ship, &model);
+  if (angles != nullptr) {
+    ComputeCraneModel(g.nominal, m.q, m.qd, m.ship, *angles, &model);
+  } else {
+    ComputeCraneModel(g.nominal, m.q, m.qd, m.ship, &model);
+  }
   const DecoupledModel decoupled = Decouple(model);
   const SlidingTerms terms =
       ComputeSlidingTerms(decoupled, g.surface, m, ref, g.include_reference_acceleration);

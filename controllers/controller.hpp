@@ -1,7 +1,7 @@
-// The control laws of the paper and the passive baseline (docs/design.md#controllers), sampled at T_s with a
-// zero-order hold. A controller is immutable validated gains (ControllerGains) plus a small per-run
-// memory (ControllerMemory); ControllerStep is a pure function of (gains, memory, measurement,
-// reference): no heap allocation, no I/O, no virtual calls, safe on any thread.
+// The control laws of the paper and the passive baseline (docs/design.md#controllers), sampled at
+// T_s with a zero-order hold. A controller is immutable validated gains (ControllerGains) plus a
+// small per-run memory (ControllerMemory); ControllerStep is a pure function of (gains, memory,
+// measurement, reference): no heap allocation, no I/O, no virtual calls, safe on any thread.
 //
 //   ngo-hong-smc (38)–(39):   u = −Γ⁻¹Ψ − Γ⁻¹ K_smc sat(σ/Φ)         (sgn replaced by sat, as the
 //                                                                   paper did; Φ per axis)
@@ -47,7 +47,8 @@ struct ControllerGains {
 
   // Ngo–Hong SMC (38)–(39)
   Vec2 k_smc_N = Vec2(80.0, 150.0);
-  Vec2 boundary_layer = Vec2(0.5, 0.5);  // Φ: not given in the paper (docs/design.md#controllers default)
+  Vec2 boundary_layer =
+      Vec2(0.5, 0.5);  // Φ: not given in the paper (docs/design.md#controllers default)
 
   // Adaptive switching gain (18), (37)
   double k_star_initial_N = 0.1;
@@ -91,8 +92,12 @@ struct ControlOutput {
 
 // One control step at a sample instant: computes the output and advances the memory to the next
 // sample.
+// `angles`, when given, must be ComputeCraneAngles(measurement.q, measurement.ship) bit for bit
+// (the closed loop passes the plant's own when the measured angles are the true ones): the law's
+// model then skips its four sines and cosines, and the output is the same.
 ControlOutput ControllerStep(ControlLaw law, const ControllerGains& gains, ControllerMemory* memory,
-                             const Measurement& measurement, const ReferenceSample& reference);
+                             const Measurement& measurement, const ReferenceSample& reference,
+                             const CraneAngles* angles = nullptr);
 
 // Per-axis saturation |u_i| ≤ limit.
 inline Vec2 SaturateForce(const Vec2& u, double limit) {

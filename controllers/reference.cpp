@@ -66,12 +66,17 @@ void InertialTarget(const ReferenceSettings& s, double t, Jet* X, Jet* Y) {
 
 ReferenceSample EvaluateReference(const ReferenceSettings& s, double h, double t,
                                   const ShipState& ship) {
+  return EvaluateReference(s, h, t, ship, SinCos(ship.roll), SinCos(ship.pitch));
+}
+
+ReferenceSample EvaluateReference(const ReferenceSettings& s, double h, double t,
+                                  const ShipState& ship, const SinCosPair& sc_phi,
+                                  const SinCosPair& sc_psi) {
   Jet X, Y;
   InertialTarget(s, t, &X, &Y);
   const Jet phi(ship.roll, ship.roll_rate, ship.roll_acc);
   const Jet psi(ship.pitch, ship.pitch_rate, ship.pitch_acc);
   // Each angle's sine and cosine once (the same values the per-call sin/cos would give).
-  const SinCosPair sc_phi = SinCos(phi.v), sc_psi = SinCos(psi.v);
   const Jet sin_phi = Sin(phi, sc_phi), cos_phi = Cos(phi, sc_phi);
   const Jet sin_psi = Sin(psi, sc_psi), cos_psi = Cos(psi, sc_psi);
   const Jet y = (Y + Jet(h) * sin_phi) / cos_phi;

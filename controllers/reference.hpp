@@ -1,5 +1,6 @@
-// Reference trajectory (docs/design.md#reference). The target is given in the inertial frame and mapped to the
-// crane frame through the ship attitude, with velocities and accelerations by the chain rule.
+// Reference trajectory (docs/design.md#reference). The target is given in the inertial frame and
+// mapped to the crane frame through the ship attitude, with velocities and accelerations by the
+// chain rule.
 //
 //   circle (35):  X_d = c_X + r sin(ω t),  Y_d = c_Y + r cos(ω t)  (paper: 0.3, 0.3, 0.12, 0.07)
 //   constant:     X_d, Y_d fixed
@@ -10,6 +11,7 @@
 //   paper_eq12:        x_d uses Y_d where y_d belongs, as printed in (12)
 #pragma once
 
+#include "core/sincos.hpp"
 #include "core/types.hpp"
 
 namespace cranebench {
@@ -40,5 +42,9 @@ struct ReferenceSample {
 // The reference at time t for the (measured) ship attitude; h is the crane height.
 ReferenceSample EvaluateReference(const ReferenceSettings& settings, double crane_height_m,
                                   double t, const ShipState& ship);
+// The same with SinCos(ship.roll) and SinCos(ship.pitch) given (e.g. the plant model's).
+ReferenceSample EvaluateReference(const ReferenceSettings& settings, double crane_height_m,
+                                  double t, const ShipState& ship, const SinCosPair& roll,
+                                  const SinCosPair& pitch);
 
 }  // namespace cranebench

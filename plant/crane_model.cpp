@@ -43,7 +43,20 @@ AxisTrig Trig(double angle) {
   return {p.cos, p.sin};
 }
 
+AxisTrig Trig(const SinCosPair& p) {
+  return {p.cos, p.sin};
+}
+
 }  // namespace
+
+CraneAngles ComputeCraneAngles(const Vec4& q, const ShipState& ship) {
+  return {SinCos(ship.roll), SinCos(ship.pitch), SinCos(q[kDelta]), SinCos(q[kTheta])};
+}
+
+void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
+                       const ShipState& ship, CraneModel* out) {
+  ComputeCraneModel(p, q, qd, ship, ComputeCraneAngles(q, ship), out);
+}
 
 Mat3 ShipRotation(double roll, double pitch) {
   const AxisTrig rx = Trig(roll), ry = Trig(pitch);
@@ -53,8 +66,9 @@ Mat3 ShipRotation(double roll, double pitch) {
 }
 
 void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
-                       const ShipState& ship, CraneModel* out) {
-  const AxisTrig rx = Trig(ship.roll), ry = Trig(ship.pitch);
+                       const ShipState& ship, const CraneAngles& angles, CraneModel* out) {
+  out->angles = angles;
+  const AxisTrig rx = Trig(angles.roll), ry = Trig(angles.pitch);
   const double roll_rate = ship.roll_rate, pitch_rate = ship.pitch_rate;
 
   // The trolley in the crane frame: c = [x, y, h], ċ = [ẋ, ẏ, 0].
@@ -86,7 +100,7 @@ void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
   trolley_acc0.z() += ship.heave_acc;
 
   // Rope direction r(δ,θ) and its partial derivatives.
-  const AxisTrig delta = Trig(q[kDelta]), theta = Trig(q[kTheta]);
+  const AxisTrig delta = Trig(angles.delta), theta = Trig(angles.theta);
   const double sd = delta.s, cd = delta.c;
   const double st = theta.s, ct = theta.c;
   const Vec3 r(-ct * sd, st, -ct * cd);
@@ -157,7 +171,9 @@ Ldlt2 Ldlt2::Factor(const Mat2& m) {
   Ldlt2 f;
   f.inv_d1 = 1.0 / m(0, 0);
   f.l = m(1, 0) * f.inv_d1;
-  f.inv_d2 = 1.0 / (m(1, 1) - f.l * m(1, 0));
+  // The crane's trolley block is (m_t + m_p) I: then l·m10 is ±0, d2 = m11 exactly, and the
+  // second division would repeat the first.
+  f.inv_d2 = m(1, 0) == 0.0 && m(1, 1) == m(0, 0) ? f.inv_d1 : 1.0 / (m(1, 1) - f.l * m(1, 0));
   return f;
 }
 

@@ -14,10 +14,17 @@
 // terms); tests/plant/test_crane_model.cpp documents the errata against this derivation.
 #pragma once
 
+#include "core/sincos.hpp"
 #include "core/types.hpp"
 #include "plant/crane_parameters.hpp"
 
 namespace cranebench {
+
+// The sines and cosines the model needs: ship roll φ and pitch ψ, swing δ and θ.
+struct CraneAngles {
+  SinCosPair roll, pitch, delta, theta;
+};
+CraneAngles ComputeCraneAngles(const Vec4& q, const ShipState& ship);
 
 struct CraneModel {
   Mat4 mass;               // M(q,t), symmetric positive definite
@@ -27,11 +34,16 @@ struct CraneModel {
   Vec3 payload_position;   // p_l, inertial frame [m]
   Vec3 trolley_velocity;   // ṗ_t [m/s]
   Vec3 payload_velocity;   // ṗ_l [m/s]
+  CraneAngles angles;      // of (q, ship): whoever needs them at the same angles reuses them
 };
 
 // Fills every field of *out. No allocation; safe to call from any thread.
 void ComputeCraneModel(const CraneParameters& params, const Vec4& q, const Vec4& qd,
                        const ShipState& ship, CraneModel* out);
+// The same with the angles' sines and cosines given: `angles` must be ComputeCraneAngles(q, ship)
+// (the same values bit for bit, e.g. another model's at the same q and ship angles).
+void ComputeCraneModel(const CraneParameters& params, const Vec4& q, const Vec4& qd,
+                       const ShipState& ship, const CraneAngles& angles, CraneModel* out);
 
 // A symmetric positive definite 2×2 matrix factored as L diag(d1, d2) Lᵀ, L = [1 0; l 1], kept
 // as l and the reciprocals 1/d1, 1/d2 (two divisions per factorization, none per solve). Its

@@ -592,9 +592,12 @@ IntegrationStatus PlantIntegrator::AdvanceOneStep(double t_next) {
         error_max_ = std::max(error_max_, err);
         error_sum_ += err;
         ++error_count_;
-        const double growth = err > 0.0 ? std::min(5.0, 0.9 * std::pow(err, exponent)) : 5.0;
-        // A step cut short to land on the stop does not shrink the next one.
-        h_next_ = last ? std::max(h_next_, h * growth) : h * growth;
+        // A step cut short to land on the stop does not shrink the next one. Then, when h_next_
+        // already holds the largest growth (5 h), the pow (~3 % of a fast run) cannot change it.
+        if (!(last && h_next_ >= h * 5.0)) {
+          const double growth = err > 0.0 ? std::min(5.0, 0.9 * std::pow(err, exponent)) : 5.0;
+          h_next_ = last ? std::max(h_next_, h * growth) : h * growth;
+        }
       }
     }
   }

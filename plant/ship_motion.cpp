@@ -13,15 +13,23 @@ struct ChannelSample {
   double value, rate, acc;
 };
 
-ChannelSample Evaluate(const MotionChannel& channel, double t) {
-  ChannelSample out{channel.offset, 0.0, 0.0};
+std::vector<ShipMotion::CompiledHarmonic> Compile(const MotionChannel& channel) {
+  std::vector<ShipMotion::CompiledHarmonic> out;
   for (const Harmonic& h : channel.harmonics) {
     const double w = 2.0 * std::numbers::pi * h.frequency_hz;
-    const double arg = w * t + h.phase_rad;
-    const auto [s, c] = SinCos(arg);
+    out.push_back({w, h.phase_rad, h.amplitude, h.amplitude * w, h.amplitude * w * w});
+  }
+  return out;
+}
+
+ChannelSample Evaluate(double offset, const std::vector<ShipMotion::CompiledHarmonic>& harmonics,
+                       double t) {
+  ChannelSample out{offset, 0.0, 0.0};
+  for (const ShipMotion::CompiledHarmonic& h : harmonics) {
+    const auto [s, c] = SinCos(h.omega * t + h.phase);
     out.value += h.amplitude * s;
-    out.rate += h.amplitude * w * c;
-    out.acc -= h.amplitude * w * w * s;
+    out.rate += h.amplitude_omega * c;
+    out.acc -= h.amplitude_omega2 * s;
   }
   return out;
 }
@@ -46,6 +54,9 @@ bool SameFrequencies(const MotionChannel& a, const MotionChannel& b) {
 ShipMotion::ShipMotion(MotionChannel roll, MotionChannel pitch, MotionChannel heave)
     : roll_(std::move(roll)), pitch_(std::move(pitch)), heave_(std::move(heave)) {
   still_ = IsStill(roll_) && IsStill(pitch_) && IsStill(heave_);
+  compiled_[0] = Compile(roll_);
+  compiled_[1] = Compile(pitch_);
+  compiled_[2] = Compile(heave_);
   // The shared-frequency path when at least two channels have harmonics and all of those have
   // the same frequencies in the same order.
   const MotionChannel* channels[3] = {&roll_, &pitch_, &heave_};
@@ -103,9 +114,9 @@ ShipState ShipMotion::Sample(double t) const {
     return ShipState{value[0], rate[0],  acc[0],  value[1], rate[1],
                      acc[1],   value[2], rate[2], acc[2]};
   }
-  const ChannelSample r = Evaluate(roll_, t);
-  const ChannelSample p = Evaluate(pitch_, t);
-  const ChannelSample z = Evaluate(heave_, t);
+  const ChannelSample r = Evaluate(roll_.offset, compiled_[0], t);
+  const ChannelSample p = Evaluate(pitch_.offset, compiled_[1], t);
+  const ChannelSample z = Evaluate(heave_.offset, compiled_[2], t);
   return ShipState{r.value, r.rate, r.acc, p.value, p.rate, p.acc, z.value, z.rate, z.acc};
 }
 

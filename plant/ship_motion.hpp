@@ -1,5 +1,5 @@
-// Prescribed ship motion (docs/design.md#ship-motion): roll φ(t), pitch ψ(t), heave z(t) with analytic first and
-// second derivatives.
+// Prescribed ship motion (docs/design.md#ship-motion): roll φ(t), pitch ψ(t), heave z(t) with
+// analytic first and second derivatives.
 //
 //   `harmonics`: c(t) = offset + Σ_k A_k sin(2π f_k t + φ0_k)
 //                ċ(t) = Σ_k A_k ω_k cos(ω_k t + φ0_k),  c̈(t) = −Σ_k A_k ω_k² sin(ω_k t + φ0_k)
@@ -53,6 +53,12 @@ class ShipMotion {
   const MotionChannel& heave() const { return heave_; }
   const ShipTable* table() const { return table_.get(); }
 
+  // A harmonic's constants, computed once with the very operations a sample would repeat
+  // (ω = 2π f, then A ω and A ω ω left to right), so every sample is the same to the bit.
+  struct CompiledHarmonic {
+    double omega, phase, amplitude, amplitude_omega, amplitude_omega2;
+  };
+
  private:
   struct SharedFrequency {
     double omega;
@@ -60,7 +66,8 @@ class ShipMotion {
   };
 
   MotionChannel roll_, pitch_, heave_;
-  std::vector<SharedFrequency> shared_;  // non-empty: the shared-frequency path
+  std::vector<CompiledHarmonic> compiled_[3];  // roll, pitch, heave
+  std::vector<SharedFrequency> shared_;        // non-empty: the shared-frequency path
   std::shared_ptr<const ShipTable> table_;
   bool still_ = true;
 };

@@ -1,13 +1,22 @@
 #include "sim/closed_loop.hpp"
 
+#include <bit>
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <vector>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
 
 namespace cranebench {
+namespace {
+
+bool SameBits(double a, double b) {
+  return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
+}
+
+}  // namespace
 
 void SimulationSettings::Validate(double sample_period_s) const {
   if (!std::isfinite(duration_s) || !(duration_s > 0.0)) {
@@ -82,15 +91,23 @@ RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
 
     rec.measured = MeasureState(p.sensors, ts, &sensor_state, t, rec.q, rec.qd, snap.ship);
     const Measurement& meas = rec.measured;
+    // The plant model's sines and cosines are those of the true angles: the reference and, when
+    // the measured angles are the true ones bit for bit, the law's model reuse them.
+    const CraneAngles& angles = snap.model.angles;
     // The true crane-frame target (from the true attitude) is what the metrics and the `target`
     // trace measure the trolley against; the controller maps the inertial target with the attitude
     // it measured, which differs only when the ship angles are noisy.
-    rec.reference = EvaluateReference(p.reference, g.nominal.crane_height_m, t, snap.ship);
+    rec.reference = EvaluateReference(p.reference, g.nominal.crane_height_m, t, snap.ship,
+                                      angles.roll, angles.pitch);
     const ReferenceSample controller_reference =
         p.sensors.ship_noise_std_rad > 0.0
             ? EvaluateReference(p.reference, g.nominal.crane_height_m, t, meas.ship)
             : rec.reference;
-    rec.control = ControllerStep(p.law, g, &memory, meas, controller_reference);
+    const bool true_angles =
+        SameBits(meas.q[kDelta], rec.q[kDelta]) && SameBits(meas.q[kTheta], rec.q[kTheta]) &&
+        SameBits(meas.ship.roll, snap.ship.roll) && SameBits(meas.ship.pitch, snap.ship.pitch);
+    rec.control = ControllerStep(p.law, g, &memory, meas, controller_reference,
+                                 true_angles ? &angles : nullptr);
 
     const Vec2 limited = SaturateForce(rec.control.u_cmd, g.force_limit_N);
     if (rate_limited) {

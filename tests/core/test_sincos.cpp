@@ -3,7 +3,9 @@
 // fall-back beyond 1e5.
 #include <gtest/gtest.h>
 
+#include <bit>
 #include <cmath>
+#include <cstdint>
 #include <limits>
 #include <numbers>
 #include <random>
@@ -56,6 +58,34 @@ TEST(SinCos, QuadrantEdgesSignsAndFallBack) {
   }
   EXPECT_TRUE(std::isnan(SinCos(std::numeric_limits<double>::infinity()).sin));
   EXPECT_TRUE(std::isnan(SinCos(std::nan("")).cos));
+}
+
+// The two-lane SSE2 form must be the scalar reference to the bit (each lane does the scalar
+// operations in the same order): random angles of every range used, tiny ones, the edges.
+TEST(SinCos, TwoLaneFormIsTheScalarFormBitForBit) {
+  std::mt19937_64 rng(9);
+  long differing = 0;
+  auto same = [](const SinCosPair& a, const SinCosPair& b) {
+    return std::bit_cast<std::uint64_t>(a.sin) == std::bit_cast<std::uint64_t>(b.sin) &&
+           std::bit_cast<std::uint64_t>(a.cos) == std::bit_cast<std::uint64_t>(b.cos);
+  };
+  for (const double range : {1e-300, 1e-8, 0.05, 1.0, 10.0, 1e4, 2e5}) {
+    std::uniform_real_distribution<double> u(-range, range);
+    for (int i = 0; i < 200000; ++i) {
+      const double x = u(rng);
+      if (!same(SinCos(x), SinCosScalar(x))) ++differing;
+    }
+  }
+  for (int k = -8; k <= 8; ++k) {
+    const double x = k * std::numbers::pi / 4;
+    for (const double y : {std::nextafter(x, -10.0), x, std::nextafter(x, 10.0)}) {
+      if (!same(SinCos(y), SinCosScalar(y))) ++differing;
+    }
+  }
+  for (const double x : {0.0, -0.0, 1e5, std::numeric_limits<double>::denorm_min()}) {
+    if (!same(SinCos(x), SinCosScalar(x))) ++differing;
+  }
+  EXPECT_EQ(differing, 0);
 }
 
 }  // namespace
