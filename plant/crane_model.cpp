@@ -167,54 +167,6 @@ void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
   }
 }
 
-Ldlt2 Ldlt2::Factor(const Mat2& m) {
-  Ldlt2 f;
-  f.inv_d1 = 1.0 / m(0, 0);
-  f.l = m(1, 0) * f.inv_d1;
-  // The crane's trolley block is (m_t + m_p) I: then l·m10 is ±0, d2 = m11 exactly, and the
-  // second division would repeat the first.
-  f.inv_d2 = m(1, 0) == 0.0 && m(1, 1) == m(0, 0) ? f.inv_d1 : 1.0 / (m(1, 1) - f.l * m(1, 0));
-  return f;
-}
-
-Vec2 Ldlt2::Solve(const Vec2& v) const {
-  const double x2 = (v[1] - l * v[0]) * inv_d2;
-  return {v[0] * inv_d1 - l * x2, x2};
-}
-
-Mat2 Ldlt2::Solve(const Mat2& m) const {
-  Mat2 out;
-  out.col(0) = Solve(Vec2(m.col(0)));
-  out.col(1) = Solve(Vec2(m.col(1)));
-  return out;
-}
-
-BlockInverse InvertByBlocks(const Mat4& mass) {
-  // M = [A B; Bᵀ D] with A, D 2×2: S = D − Bᵀ A⁻¹ B (the Schur complement of A). For the crane
-  // A = (m_t + m_p) I, so this costs a few dozen flops against a 4×4 inverse.
-  const Mat2 a = mass.block<2, 2>(0, 0), b = mass.block<2, 2>(0, 2), d = mass.block<2, 2>(2, 2);
-  BlockInverse out;
-  out.a = Ldlt2::Factor(a);
-  out.a_inv_b = out.a.Solve(b);
-  out.s = Ldlt2::Factor(d - b.transpose() * out.a_inv_b);
-  return out;
-}
-
-Vec4 SolveByBlocks(const BlockInverse& inv, const Vec4& rhs) {
-  // Elimination of the trolley block, the 2×2 Schur system, back substitution:
-  //   x_u = S⁻¹ (f_u − (A⁻¹B)ᵀ f_a),  x_a = A⁻¹ f_a − A⁻¹B x_u.
-  const Vec2 fa = rhs.head<2>();
-  const Vec2 xu = inv.s.Solve(Vec2(rhs.tail<2>() - inv.a_inv_b.transpose() * fa));
-  Vec4 x;
-  x.head<2>() = inv.a.Solve(fa) - inv.a_inv_b * xu;
-  x.tail<2>() = xu;
-  return x;
-}
-
-Vec4 SolveAcceleration(const CraneModel& model, const Vec4& generalized_force) {
-  return SolveByBlocks(InvertByBlocks(model.mass), generalized_force - model.bias);
-}
-
 CraneEnergy ComputeEnergy(const CraneParameters& p, const CraneModel& model) {
   CraneEnergy e;
   e.kinetic = 0.5 * p.trolley_mass_kg * model.trolley_velocity.squaredNorm() +
