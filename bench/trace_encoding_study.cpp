@@ -12,7 +12,7 @@
 //   - chunk shape: `rows` = up to N rows × all columns of the dataset (the layout before), `cols`
 //     = up to N rows × one column (the layout now);
 //   - shuffle on or off; libdeflate level 1..6;
-//   - `planes`: the leading shuffled byte planes whose sampled entropy is above 7.9 bits/byte go
+//   - `planes`: the leading shuffled byte planes whose sampled entropy is above 7.5 bits/byte go
 //     into stored deflate blocks, the rest is deflated (the layout now);
 //   - the row `shipped encoder` is EncodedDataset itself (results/output/h5_writer.hpp).
 // A second table splits the shipped encoder's size and CPU by dataset (what is stored).

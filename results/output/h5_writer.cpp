@@ -519,10 +519,11 @@ void ShuffleColumn(const double* data, std::size_t cols, std::size_t col, std::s
   }
 }
 
-// Whether deflate would gain less than ~1.3 % on a byte plane: its order-0 entropy, estimated
-// from every 4th byte with the Miller–Madow bias correction ((K − 1)/(2m ln 2) for K distinct
-// values in m samples), above 7.9 bits per byte. The low mantissa bytes of simulated doubles are
-// such planes: deflate spends most of its time on them for nothing.
+// Whether deflate would gain less than ~6 % on a byte plane: its order-0 entropy, estimated from
+// every 4th byte with the Miller–Madow bias correction ((K − 1)/(2m ln 2) for K distinct values
+// in m samples), above 7.5 bits per byte. The low mantissa bytes of simulated doubles are such
+// planes: deflate spends most of its time on them for next to nothing (on the shipped matrix 7.5
+// instead of 7.9 costs 0.2 % of size and saves ~9 % of the encoding: README).
 bool LooksIncompressible(const unsigned char* plane, std::size_t n) {
   constexpr std::size_t kStride = 4;
   std::uint32_t count[256] = {};
@@ -537,7 +538,7 @@ bool LooksIncompressible(const unsigned char* plane, std::size_t n) {
     bits -= p * std::log2(p);
   }
   bits += (distinct - 1) / (2.0 * static_cast<double>(m) * std::numbers::ln2);
-  return bits > 7.9;
+  return bits > 7.5;
 }
 
 // The layout's chunk rows (see the header): the fewest chunks of ≤ 65536 rows (one column,
