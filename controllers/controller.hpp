@@ -97,8 +97,12 @@ struct ControlOutput {
 
 // One control step at a sample instant: computes the output and advances the memory to the next
 // sample.
+// `angles`, when given, must be ComputeCraneAngles(measurement.q, measurement.ship) bit for bit
+// (the closed loop passes the plant's own when the measured angles are the true ones): the law's
+// model then skips its four sines and cosines, and the output is the same.
 ControlOutput ControllerStep(ControlLaw law, const ControllerGains& gains, ControllerMemory* memory,
-                             const Measurement& measurement, const ReferenceSample& reference);
+                             const Measurement& measurement, const ReferenceSample& reference,
+                             const CraneAngles* angles = nullptr);
 
 // Per-axis saturation |u_i| ≤ limit.
 inline Vec2 SaturateForce(const Vec2& u, double limit) {

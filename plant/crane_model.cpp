@@ -43,7 +43,20 @@ AxisTrig Trig(double angle) {
   return {p.cos, p.sin};
 }
 
+AxisTrig Trig(const SinCosPair& p) {
+  return {p.cos, p.sin};
+}
+
 }  // namespace
+
+CraneAngles ComputeCraneAngles(const Vec4& q, const ShipState& ship) {
+  return {SinCos(ship.roll), SinCos(ship.pitch), SinCos(q[kDelta]), SinCos(q[kTheta])};
+}
+
+void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
+                       const ShipState& ship, CraneModel* out) {
+  ComputeCraneModel(p, q, qd, ship, ComputeCraneAngles(q, ship), out);
+}
 
 Mat3 ShipRotation(double roll, double pitch) {
   const AxisTrig rx = Trig(roll), ry = Trig(pitch);
@@ -53,8 +66,9 @@ Mat3 ShipRotation(double roll, double pitch) {
 }
 
 void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
-                       const ShipState& ship, CraneModel* out) {
-  const AxisTrig rx = Trig(ship.roll), ry = Trig(ship.pitch);
+                       const ShipState& ship, const CraneAngles& angles, CraneModel* out) {
+  out->angles = angles;
+  const AxisTrig rx = Trig(angles.roll), ry = Trig(angles.pitch);
   const double roll_rate = ship.roll_rate, pitch_rate = ship.pitch_rate;
 
   // The trolley in the crane frame: c = [x, y, h], ċ = [ẋ, ẏ, 0].
@@ -86,7 +100,7 @@ void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
   trolley_acc0.z() += ship.heave_acc;
 
   // Rope direction r(δ,θ) and its partial derivatives.
-  const AxisTrig delta = Trig(q[kDelta]), theta = Trig(q[kTheta]);
+  const AxisTrig delta = Trig(angles.delta), theta = Trig(angles.theta);
   const double sd = delta.s, cd = delta.c;
   const double st = theta.s, ct = theta.c;
   const Vec3 r(-ct * sd, st, -ct * cd);
@@ -151,52 +165,6 @@ void ComputeCraneModel(const CraneParameters& p, const Vec4& q, const Vec4& qd,
     n[kDelta] += p.swing_damping_Nmsprad * dd;
     n[kTheta] += p.swing_damping_Nmsprad * dt;
   }
-}
-
-Ldlt2 Ldlt2::Factor(const Mat2& m) {
-  Ldlt2 f;
-  f.inv_d1 = 1.0 / m(0, 0);
-  f.l = m(1, 0) * f.inv_d1;
-  f.inv_d2 = 1.0 / (m(1, 1) - f.l * m(1, 0));
-  return f;
-}
-
-Vec2 Ldlt2::Solve(const Vec2& v) const {
-  const double x2 = (v[1] - l * v[0]) * inv_d2;
-  return {v[0] * inv_d1 - l * x2, x2};
-}
-
-Mat2 Ldlt2::Solve(const Mat2& m) const {
-  Mat2 out;
-  out.col(0) = Solve(Vec2(m.col(0)));
-  out.col(1) = Solve(Vec2(m.col(1)));
-  return out;
-}
-
-BlockInverse InvertByBlocks(const Mat4& mass) {
-  // M = [A B; Bᵀ D] with A, D 2×2: S = D − Bᵀ A⁻¹ B (the Schur complement of A). For the crane
-  // A = (m_t + m_p) I, so this costs a few dozen flops against a 4×4 inverse.
-  const Mat2 a = mass.block<2, 2>(0, 0), b = mass.block<2, 2>(0, 2), d = mass.block<2, 2>(2, 2);
-  BlockInverse out;
-  out.a = Ldlt2::Factor(a);
-  out.a_inv_b = out.a.Solve(b);
-  out.s = Ldlt2::Factor(d - b.transpose() * out.a_inv_b);
-  return out;
-}
-
-Vec4 SolveByBlocks(const BlockInverse& inv, const Vec4& rhs) {
-  // Elimination of the trolley block, the 2×2 Schur system, back substitution:
-  //   x_u = S⁻¹ (f_u − (A⁻¹B)ᵀ f_a),  x_a = A⁻¹ f_a − A⁻¹B x_u.
-  const Vec2 fa = rhs.head<2>();
-  const Vec2 xu = inv.s.Solve(Vec2(rhs.tail<2>() - inv.a_inv_b.transpose() * fa));
-  Vec4 x;
-  x.head<2>() = inv.a.Solve(fa) - inv.a_inv_b * xu;
-  x.tail<2>() = xu;
-  return x;
-}
-
-Vec4 SolveAcceleration(const CraneModel& model, const Vec4& generalized_force) {
-  return SolveByBlocks(InvertByBlocks(model.mass), generalized_force - model.bias);
 }
 
 CraneEnergy ComputeEnergy(const CraneParameters& p, const CraneModel& model) {
