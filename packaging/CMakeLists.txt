@@ -7,8 +7,8 @@
 #                                (scenarios/reader/shipped_data.cpp)
 #   share/cranebench/python/     the Python reader of the outputs (cranebench_results)
 #   share/doc/cranebench/        README.md, ARCHITECTURE.md, LICENSE, docs/design.md, the READMEs of
-#                                scenarios/ and scenarios/sweeps/, results/REPORT.md and
-#                                RIG_EFFECTS.md with their figures: the README's relative links hold
+#                                scenarios/ and scenarios/sweeps/, results/REPORT.md,
+#                                RIG_EFFECTS.md and FAIR_COMPARISON.md with their figures: the README's relative links hold
 #   share/man/man1/cranebench.1.gz   (when help2man is found)
 #   share/bash-completion/completions/cranebench
 # The tests: tests/install (an install into a temporary prefix, the completion).
@@ -43,6 +43,7 @@ install(FILES ${PROJECT_SOURCE_DIR}/scenarios/README.md
 install(FILES ${PROJECT_SOURCE_DIR}/scenarios/sweeps/README.md
         DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/scenarios/sweeps)
 install(FILES ${PROJECT_SOURCE_DIR}/results/REPORT.md ${PROJECT_SOURCE_DIR}/results/RIG_EFFECTS.md
+              ${PROJECT_SOURCE_DIR}/results/FAIR_COMPARISON.md
         DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/results)
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/results/figures DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/results
         FILES_MATCHING PATTERN "*.png")

@@ -255,7 +255,10 @@ def read_runs(folder):
 
 
 def number(v, digits=3):
-    return "–" if v is None else f"{v:.{digits}g}"
+    """v to `digits` significant digits, in plain notation; "–" for None."""
+    if v is None:
+        return "–"
+    return f"{v:.0f}" if abs(v) >= 10 ** (digits - 1) else f"{v:.{digits}g}"
 
 
 def minutes(seconds):

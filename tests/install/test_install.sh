@@ -41,7 +41,7 @@ for f in harsh.json gains/paper-saturated.json sweeps/payload-rope.json examples
   [ -f "$share/$f" ] || fail "no $share/$f"
 done
 [ -f "$share/python/cranebench_results/__init__.py" ] || fail "no Python reader in $share/python"
-for f in README.md ARCHITECTURE.md LICENSE docs/design.md results/REPORT.md scenarios/README.md \
+for f in README.md ARCHITECTURE.md LICENSE docs/design.md results/REPORT.md results/FAIR_COMPARISON.md scenarios/README.md \
   scenarios/sweeps/README.md; do
   [ -f "$doc/$f" ] || fail "no $doc/$f"
 done
