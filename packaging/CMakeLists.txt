@@ -21,9 +21,11 @@ set(CRANEBENCH_INSTALL_DOCDIR "${CMAKE_INSTALL_DOCDIR}")
 install(TARGETS cranebench RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # The shipped data: every JSON and CSV file of scenarios/, not its reader (C++) nor its READMEs
-# (user documentation: installed with the docs below).
+# (user documentation: installed with the docs below), nor the tune files of the fair comparison
+# (tune/fair: study (b) starts from results/fair/, which only the source tree has).
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/scenarios/ DESTINATION ${CRANEBENCH_INSTALL_DATADIR}
-        FILES_MATCHING PATTERN "*.json" PATTERN "*.csv" PATTERN "reader" EXCLUDE)
+        FILES_MATCHING PATTERN "*.json" PATTERN "*.csv" PATTERN "reader" EXCLUDE
+        PATTERN "fair" EXCLUDE)
 
 # The Python reader: a pure-Python package next to the data it belongs to, outside Python's own
 # module path (like Debian's private modules in /usr/share/<package>): no clash with a pip install of

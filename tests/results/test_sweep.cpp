@@ -57,7 +57,8 @@ TEST(SweepExamplesTest, EveryShippedSweepLoadsWithItsPointCount) {
       {"impact-force.json", 5},
       {"sea-state.json", 20},
       {"lambda.json", 9},
-      {"mass-rope-monte-carlo.json", 24}};
+      {"mass-rope-monte-carlo.json", 24},
+      {"fair-held-out-monte-carlo.json", 200}};
   std::size_t files = 0;
   for (const auto& e : fs::directory_iterator(dir)) files += e.path().extension() == ".json";
   EXPECT_EQ(files, expected.size()) << "a sweep in " << dir << " is not listed here";
