@@ -32,8 +32,9 @@ doc=$prefix/share/doc/cranebench
 echo "ok: installed into $prefix ($(find "$prefix" -type f | wc -l) files)"
 
 # The data: every JSON and CSV file of scenarios/ at the same place, and nothing else (no C++, no
-# CMakeLists.txt, no README: those are documentation).
-(cd "$source_dir/scenarios" && find . -path ./reader -prune -o -type f \( -name '*.json' -o -name '*.csv' \) -print | sort) > "$tmp/want"
+# CMakeLists.txt, no README: those are documentation). Not tune/fair/: the fair comparison's study
+# (b) starts from results/fair/, which only the source tree has (scripts/fair_comparison.sh).
+(cd "$source_dir/scenarios" && find . \( -path ./reader -o -path ./tune/fair \) -prune -o -type f \( -name '*.json' -o -name '*.csv' \) -print | sort) > "$tmp/want"
 (cd "$share" && find . -path ./python -prune -o -type f -print | sort) > "$tmp/got"
 diff "$tmp/want" "$tmp/got" > "$tmp/diff" || { cat "$tmp/diff" >&2; fail "share/cranebench differs from scenarios/"; }
 for f in harsh.json gains/paper-saturated.json sweeps/payload-rope.json examples/ss3-record.csv \

@@ -329,7 +329,13 @@ def check_schemas_themselves(report, schemas):
 # 2. and 3. Shipped files and the corpus
 
 def kind_of(path):
-    return FOLDER_KINDS.get(os.path.basename(os.path.dirname(path)), "scenario")
+    """The kind of the nearest enclosing folder that names one (tune/fair/x.json is a tune file)."""
+    folder = os.path.dirname(path)
+    while folder and os.path.basename(folder) not in ("", "scenarios", "corpus"):
+        if os.path.basename(folder) in FOLDER_KINDS:
+            return FOLDER_KINDS[os.path.basename(folder)]
+        folder = os.path.dirname(folder)
+    return "scenario"
 
 
 def json_files(folder, recursive=False):
@@ -351,7 +357,8 @@ def check_shipped(report, schemas, loader, source_dir):
     scenario_dir = os.path.join(source_dir, "scenarios")
     files = []
     for folder in (scenario_dir, os.path.join(scenario_dir, "examples"),
-                   os.path.join(scenario_dir, "gains"), os.path.join(scenario_dir, "tune")):
+                   os.path.join(scenario_dir, "gains"), os.path.join(scenario_dir, "tune"),
+                   os.path.join(scenario_dir, "tune", "fair")):
         found = [f for f in json_files(folder) if not f.endswith(".schema.json")]
         report.check(found, "no shipped *.json file in %s" % folder)
         files += found
