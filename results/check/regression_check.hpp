@@ -1,5 +1,5 @@
 // `cranebench check`: compares a metrics.json against a committed baseline with per-metric
-// tolerances, for CI gating (issue: CI regression gate).
+// tolerances, for CI gating.
 //
 // Baseline file (results/baseline.json):
 //   { "description": "...", "command": "how it was made",
