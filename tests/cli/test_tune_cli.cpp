@@ -105,6 +105,37 @@ TEST_F(TuneCli, ChecksAFileWithoutRunningAndNamesTheIntegrator) {
   EXPECT_FALSE(fs::exists(Path("out")));
 }
 
+// A sweep file as the training set: each point is a training run (here 2 masses × 2 ropes), and a
+// sweep that sets its own gains is refused, since the training runs the tuned gain set.
+TEST_F(TuneCli, SweepPointsAreTheTrainingRuns) {
+  Write("train.json", R"({
+    "base": "c3-initial-swing", "controllers": ["ngo-hong-smc"],
+    "set": ["/simulation/duration_s=1"],
+    "axes": [{"name": "m", "pointer": "/plant/payload_mass_kg", "values": [0.5, 1]},
+             {"name": "l", "pointer": "/plant/rope_length_m", "values": [0.3, 0.5]}]})");
+  const std::string tune = Write("t.json", R"({
+    "law": "ngo-hong-smc", "training": {"sweep": "train.json"}, "gains": "retuned",
+    "keys": {"k_smc_N": {"min": 1, "max": 400, "scale": "log", "axes": "tied", "start": 80}},
+    "budget": {"evaluations": 3}})");
+  const CliResult check = Run("tune " + Quote(tune) + " --check");
+  ASSERT_EQ(check.exit_code, 0) << check.err;
+  EXPECT_NE(check.out.find("4 training run(s)"), std::string::npos) << check.out;
+  const CliResult r = Run("tune " + Quote(tune) + " --jobs 2 --quiet --out " + Quote(Path("out")));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json summary = json::parse(ReadText(dir_ / "out" / "tune.json"));
+  EXPECT_NE(summary.dump().find("c3-initial-swing.p0003"), std::string::npos) << summary.dump(2);
+
+  Write("train.json", R"({"base": "c3-initial-swing", "gains": "paper",
+    "axes": [{"name": "m", "pointer": "/plant/payload_mass_kg", "values": [0.5, 1]}]})");
+  const CliResult refused = Run("tune " + Quote(tune) + " --check");
+  EXPECT_EQ(refused.exit_code, 2);
+  EXPECT_NE(refused.err.find(tune + ":/training/sweep: the sweep '"), std::string::npos)
+      << refused.err;
+  EXPECT_NE(refused.err.find("sets \"gains\" ('paper'): a training sweep runs the tuned gain set"),
+            std::string::npos)
+      << refused.err;
+}
+
 struct BadTune {
   const char* name;
   const char* text;     // the tune file
