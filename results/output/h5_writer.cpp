@@ -71,7 +71,22 @@ std::recursive_mutex& Hdf5Mutex() {
   static std::recursive_mutex mutex;
   return mutex;
 }
-using Hdf5Lock = std::lock_guard<std::recursive_mutex>;
+// Held around every HDF5 call of this file. A thread's first one also switches off HDF5's automatic
+// printing of error stacks, which the thread-safe build keeps per thread: so no thread (a worker,
+// the completion thread) ever prints HDF5-DIAG; the errors are reported through TakeHdf5ErrorStack.
+class Hdf5Lock {
+ public:
+  explicit Hdf5Lock(std::recursive_mutex& mutex) : lock_(mutex) {
+    thread_local bool printing_off = false;
+    if (!printing_off) {
+      (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
+      printing_off = true;
+    }
+  }
+
+ private:
+  std::lock_guard<std::recursive_mutex> lock_;
+};
 
 // ---- The guarded driver: sec2 semantics (reads past the end give zeros, truncate sets the size to
 // the end of allocation) on a duplicate of the TemporaryOutputFile descriptor. It never returns a
@@ -477,7 +492,6 @@ void RequireFilter(const std::filesystem::path& file, H5Z_filter_t filter, std::
 // Runs before the temporary exists, so that a missing filter leaves nothing behind.
 std::filesystem::path PrepareHdf5(std::filesystem::path final_path) {
   const Hdf5Lock lock(Hdf5Mutex());
-  DisableHdf5ErrorPrinting();
   RequireFilter(final_path, H5Z_FILTER_SHUFFLE, "shuffle");
   RequireFilter(final_path, H5Z_FILTER_DEFLATE, "deflate");
   return final_path;
@@ -930,7 +944,6 @@ bool Hdf5LibraryIsThreadSafe() {
 std::string CheckTraceFile(const std::filesystem::path& path,
                            const std::vector<std::string>& groups) {
   const Hdf5Lock lock(Hdf5Mutex());
-  DisableHdf5ErrorPrinting();
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return "missing";
   H5FileId file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));

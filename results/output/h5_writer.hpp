@@ -39,7 +39,8 @@
 // every call and throws OutputError with the OS reason; all later calls on that H5File are refused.
 //
 // Errors: every HDF5 call is checked. HDF5's automatic error printing to stderr is switched off
-// (H5Eset_auto2, process-wide, on the default error stack) when an H5File is constructed. Messages
+// (H5Eset_auto2 on the default error stack) on each thread before its first HDF5 call here: the
+// thread-safe build keeps that setting per thread. Messages
 // name the final path, what was being done and why, e.g.:
 //   cannot create output file 'out/traces.h5': Permission denied
 //   cannot write output file 'out/traces.h5': writing dataset '/runs/harsh/asmc/q': write failed:
@@ -161,8 +162,9 @@ std::string CheckTraceFile(const std::filesystem::path& path,
 // What the linked libhdf5 says of itself (H5is_library_threadsafe).
 bool Hdf5LibraryIsThreadSafe();
 
-// Switches off HDF5's automatic printing of error stacks on the default stack (process-wide).
-// H5File calls it; code reading files back with the C API may call it too.
+// Switches off HDF5's automatic printing of error stacks on the default stack, for the calling
+// thread (the thread-safe build keeps it per thread). Every function of this header does it for
+// its thread; code reading files back with the C API on another thread may call it too.
 void DisableHdf5ErrorPrinting();
 
 // Summarizes the current default error stack, then clears it: the outermost entry (what the API

@@ -79,9 +79,6 @@ EncodedRun EncodeTrace(std::vector<TraceDataset> trace) {
 
 void WriteRunGroup(H5File& file, const Scenario& scenario, const GainSet& gains, ControlLaw law,
                    const RunSummary& summary, const EncodedRun& encoded) {
-  // HDF5's automatic error printing is a per-thread setting in Debian's build, and this runs on
-  // RunOrdered's completion thread: switch it off here too.
-  DisableHdf5ErrorPrinting();
   const std::string group = "/runs/" + scenario.name + "/" + std::string(ControlLawName(law));
   if (!encoded.error.empty()) {
     throw OutputError("cannot write output file '" + file.final_path().string() +

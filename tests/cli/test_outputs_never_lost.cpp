@@ -215,11 +215,15 @@ TEST_F(OutputsNeverLost, InterruptBeforeAnyRunLeavesTheEarlierOutputs) {
             "--quiet", "--out", (dir_ / "out").c_str(), static_cast<char*>(nullptr));
     std::_Exit(127);
   }
-  std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  // The lock file appears once the command runs, so its signal handlers are in place (a fixed
+  // delay lost that race under a sanitizer's slow start-up); the first 100 s run is far from done.
+  for (int i = 0; i < 2000 && !fs::exists(dir_ / "out" / ".cranebench.lock"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
   ::kill(pid, SIGINT);
   int status = 0;
   ASSERT_EQ(::waitpid(pid, &status, 0), pid);
-  ASSERT_TRUE(WIFEXITED(status));
+  ASSERT_TRUE(WIFEXITED(status)) << "killed by signal " << WTERMSIG(status);
   EXPECT_EQ(WEXITSTATUS(status), 130);
   EXPECT_NE(ReadText(err).find("interrupted before any run finished: nothing written"),
             std::string::npos)
