@@ -126,7 +126,10 @@ def sweep_seeds(c):
         # The base as a file: parent.json holding the shipped scenario it names.
         m = re.search(r'"base"\s*:\s*"([^"]*)"', text)
         if m:
-            base = read(DATA / (m.group(1) + ".json")).decode()
+            # A shipped name ("c4-impact") or a path relative to the sweep ("../examples/x.json").
+            ref = m.group(1)
+            path = (f.parent / ref) if ("/" in ref or ref.endswith(".json")) else DATA / (ref + ".json")
+            base = read(path).decode()
             c.add("sweep", text.replace(m.group(0), '"base": "parent.json"', 1), bare_extends(base))
 
 
