@@ -25,7 +25,7 @@ HarshSetup LoadHarsh(const HarshRequest& request) {
     overrides.push_back("/simulation/integrator=" + request.integrator.dump());
   }
   HarshSetup setup;
-  setup.scenario = LoadScenario(ShippedDataDir() / "harsh.json", overrides);
+  setup.scenario = LoadScenario(ShippedDataDir() / (request.scenario + ".json"), overrides);
   setup.gains = LoadGainSet(setup.scenario, request.gains);
   setup.plant = std::make_unique<Plant>(setup.scenario.plant, setup.scenario.ship,
                                         setup.scenario.disturbances);

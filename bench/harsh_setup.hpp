@@ -29,6 +29,7 @@ struct HarshSetup {
 };
 
 struct HarshRequest {
+  std::string scenario = "harsh";          // a shipped scenario name (the study's --scenario)
   std::string gains = "paper-saturated";  // a shipped gain-set name (scenarios/gains/)
   std::optional<double> duration_s;       // nullopt: the scenario's own (harsh: 100 s)
   // The whole /simulation/integrator object (a `--set` replaces it, so nothing of the scenario's
@@ -36,7 +37,7 @@ struct HarshRequest {
   nlohmann::json integrator;
 };
 
-// scenarios/harsh.json from ShippedDataDir(). Throws InputError when the loader refuses it.
+// scenarios/<scenario>.json from ShippedDataDir(). Throws InputError when the loader refuses it.
 HarshSetup LoadHarsh(const HarshRequest& request);
 
 // LoadHarsh, or the loader's reason: an integrator that today's loader does not know (a method or

@@ -6,17 +6,23 @@
 //                               [--gains NAME]... [--filter TEXT]
 //
 // For each gain set (paper-saturated, retuned) and each law (the three sliding-mode laws, and
-// passive as a control), on scenarios/harsh.json loaded through the project's loader:
-//   - a reference run at CVODE Adams rtol 1e-12, atol 1e-14;
+// passive as a control), on a shipped scenario (--scenario, default harsh) loaded through the
+// project's loader:
+//   - a reference run: the project's Dormand–Prince 5(4) pair at rtol 1e-12, atol 1e-14 (one-step:
+//     it restarts at every input jump of the zero-order hold with nothing to lose, and its
+//     trajectory agrees with CVODE Adams at rtol 1e-12 to the figures of the candidate
+//     "adams rtol=1e-12"), or CVODE Adams at rtol 1e-12 (--reference adams);
 //   - per candidate (a JSON object for /simulation/integrator, bench/harsh_setup.hpp), one recorded
 //     run for accuracy and --repeat unrecorded runs for cost;
 //   - cost: CPU seconds per 100 s run (median of the --repeat runs, CPU time of this thread, so
 //     other processes on the machine only disturb it through shared caches and frequency), steps
 //     and RHS evaluations per sample period;
-//   - accuracy against the reference: max |Δδ| and max |Δθ| over every 1 kHz sample, and the
-//     relative change of every swing metric of ListMetrics (the w<i>.* window metrics: peak and
-//     RMS swing, decay τ, every t_red); a metric that is null ("never") in one run and finite in
-//     the other is a mismatch, reported by name, and makes the maximum relative change infinite.
+//   - accuracy against the reference (sim/run_comparison.hpp): max |Δx|, |Δy|, |Δδ|, |Δθ| over
+//     every 1 kHz sample, and the relative change of every swing metric of ListMetrics (the
+//     w<i>.* window metrics: peak and RMS swing, decay τ, every t_red); a metric that is null
+//     ("never") in one run and finite in the other is a mismatch, reported by name, and makes the
+//     maximum relative change infinite.
+// tools/integrator_study_table.py applies the accuracy bar (README "Accuracy bar") to the CSV.
 // A candidate that today's loader refuses (a method or key of a branch not merged yet) is reported
 // as "unavailable (reason)" and skipped.
 #include <algorithm>
@@ -45,7 +51,7 @@
 #include "core/format.hpp"
 #include "core/metrics.hpp"
 #include "results/output/atomic_file.hpp"
-#include "sim/run_recorder.hpp"
+#include "sim/run_comparison.hpp"
 
 namespace cranebench::bench {
 namespace {
@@ -58,130 +64,54 @@ struct Candidate {
   nlohmann::json integrator;
 };
 
-// The candidates of the brief, in the order of the table. max_order 0 is CVODE's own order
-// selection (up to 12); initial_step_s = 0 leaves the key out (CVODE's own estimate).
+// The candidates, in the order of the table. max_order 0 is CVODE's own order selection (up to
+// 12); initial_step_s = 0 leaves the key out (CVODE's own estimate). "adams rtol=1e-6 maxord=2" is
+// the CVODE default before the accuracy bar, kept for the record; "adams rtol=1e-12" and "erk dp54
+// rtol=1e-11" measure the reference against an independent method and against itself.
 std::vector<Candidate> Candidates() {
   std::vector<Candidate> c;
-  const std::vector<std::pair<const char*, double>> adams_rtols = {
-      {"1e-5", 1e-5}, {"1e-6", 1e-6}, {"1e-7", 1e-7}, {"1e-8", 1e-8}, {"1e-10", 1e-10}};
-  for (const auto& [label, rtol] : adams_rtols) {
-    for (int max_order : {0, 2, 3}) {
-      if (rtol < 1e-8 && max_order != 0) continue;
+  c.push_back({"adams rtol=1e-6 maxord=2", "adams", AdamsIntegrator(1e-6, 2)});
+  const std::vector<std::tuple<const char*, double, std::vector<int>>> adams = {
+      {"1e-7", 1e-7, {0}},
+      {"1e-8", 1e-8, {0, 2, 5}},
+      {"1e-9", 1e-9, {0, 5}},
+      {"1e-10", 1e-10, {0}},
+      {"1e-12", 1e-12, {0}}};
+  for (const auto& [label, rtol, orders] : adams) {
+    for (int max_order : orders) {
       const std::string order_label =
           max_order > 0 ? " maxord=" + std::to_string(max_order) : std::string();
       c.push_back({std::string("adams rtol=") + label + order_label, "adams",
                    AdamsIntegrator(rtol, max_order)});
     }
   }
-  const std::vector<std::pair<const char*, double>> initial_steps = {
-      {"", 0.0}, {" h0=1e-4", 1e-4}, {" h0=1e-3", 1e-3}};
-  for (const auto& [rtol_label, rtol] : {std::pair{"1e-6", 1e-6}, std::pair{"1e-8", 1e-8}}) {
-    for (const auto& [h0_label, h0] : initial_steps) {
-      for (int max_order : {0, 2}) {
-        const std::string order_label =
-            max_order > 0 ? " maxord=" + std::to_string(max_order) : std::string();
-        c.push_back({std::string("adams-reinit rtol=") + rtol_label + h0_label + order_label,
-                     "adams-reinit", AdamsReinitIntegrator(rtol, h0, max_order)});
-      }
-    }
+  for (const auto& [h0_label, h0] : {std::pair{"", 0.0}, std::pair{" h0=1e-4", 1e-4}}) {
+    c.push_back({std::string("adams-reinit rtol=1e-8") + h0_label, "adams-reinit",
+                 AdamsReinitIntegrator(1e-8, h0, 0)});
   }
-  c.push_back({"bdf rtol=1e-6", "bdf", BdfIntegrator(1e-6)});
   c.push_back({"bdf rtol=1e-8", "bdf", BdfIntegrator(1e-8)});
+  c.push_back({"arkode-erk bs32 rtol=1e-6", "arkode-erk",
+               ExplicitRkIntegrator("arkode-erk", kBogackiShampine32, 1e-6)});
   const std::vector<std::pair<const char*, const char*>> tableaus = {{"bs32", kBogackiShampine32},
                                                                      {"dp54", kDormandPrince54}};
   for (const auto& [short_name, tableau] : tableaus) {
-    c.push_back({std::string("arkode-erk ") + short_name + " rtol=1e-6", "arkode-erk",
-                 ExplicitRkIntegrator("arkode-erk", tableau, 1e-6)});
-  }
-  for (const auto& [short_name, tableau] : tableaus) {
-    for (const auto& [label, rtol] : {std::pair{"1e-6", 1e-6}, std::pair{"1e-8", 1e-8}}) {
+    for (const auto& [label, rtol] :
+         {std::pair{"1e-6", 1e-6}, std::pair{"1e-7", 1e-7}, std::pair{"1e-8", 1e-8}}) {
       c.push_back({std::string("erk ") + short_name + " rtol=" + label, "erk",
                    ExplicitRkIntegrator("erk", tableau, rtol)});
     }
   }
+  c.push_back({"erk dp54 rtol=1e-11", "erk", ExplicitRkIntegrator("erk", kDormandPrince54, 1e-11)});
   for (int substeps : {1, 2}) {
     c.push_back({"rk4 x" + std::to_string(substeps), "rk4", Rk4Integrator(substeps)});
   }
   return c;
 }
 
-bool IsAdaptive(ControlLaw law) {
-  return law == ControlLaw::kZhuKhayatiAsmc || law == ControlLaw::kProposedAsmc;
-}
-
-// The project's metrics recorder (full rate, no trace) plus δ and θ of every sample, for max |Δδ|,
-// |Δθ|, and a hash of their bits, to tell when two candidates computed exactly the same run.
-class StudySink : public SampleSink {
- public:
-  StudySink(long expected_samples, bool adaptive) : recorder_(0, expected_samples, adaptive) {
-    delta_.reserve(static_cast<std::size_t>(expected_samples));
-    theta_.reserve(static_cast<std::size_t>(expected_samples));
-  }
-  void OnSample(const SampleRecord& r) override {
-    recorder_.OnSample(r);
-    delta_.push_back(r.q[kDelta]);
-    theta_.push_back(r.q[kTheta]);
-    Mix(r.q[kDelta]);
-    Mix(r.q[kTheta]);
-  }
-  const RunRecorder& recorder() const { return recorder_; }
-  const std::vector<double>& delta() const { return delta_; }
-  const std::vector<double>& theta() const { return theta_; }
-  std::uint64_t hash() const { return hash_; }
-
- private:
-  void Mix(double v) {  // FNV-1a over the bytes of the double
-    unsigned char bytes[sizeof v];
-    std::memcpy(bytes, &v, sizeof v);
-    for (unsigned char b : bytes) hash_ = (hash_ ^ b) * 1099511628211ULL;
-  }
-  RunRecorder recorder_;
-  std::vector<double> delta_, theta_;
-  std::uint64_t hash_ = 1469598103934665603ULL;
-};
-
-// One recorded run with its metrics.
-struct RecordedRun {
-  RunOutcome outcome;
-  std::unique_ptr<StudySink> sink;
-  std::vector<NamedMetric> metrics;
-};
+using RecordedRun = ComparedRun;
 
 RecordedRun RecordRun(const HarshSetup& setup, ControlLaw law) {
-  RecordedRun run;
-  const ClosedLoopProblem problem = setup.Problem(law);
-  const long expected =
-      std::lround(setup.scenario.simulation.duration_s / setup.scenario.sample_period_s) + 1;
-  run.sink = std::make_unique<StudySink>(expected, IsAdaptive(law));
-  run.outcome = RunClosedLoop(problem, run.sink.get());
-  const double end = run.outcome.status == RunStatus::kOk ? setup.scenario.simulation.duration_s
-                                                          : run.outcome.failure_time_s;
-  run.metrics =
-      ListMetrics(run.sink->recorder().ComputeMetrics(setup.scenario.window_starts_s, end));
-  return run;
-}
-
-// The window metrics of ListMetrics ("w<i>.<metric>") are the swing metrics; their start and end
-// times are not results.
-bool IsSwingMetric(const std::string& name) {
-  if (name.empty() || name[0] != 'w') return false;
-  const std::size_t dot = name.find('.');
-  if (dot == std::string::npos) return false;
-  const std::string metric = name.substr(dot + 1);
-  return metric != "start_s" && metric != "end_s";
-}
-
-// |a − r| / |r|; equal values (including 0 = 0) are 0, any change from r = 0 is infinite. nullopt
-// when exactly one of the two is null or non-finite (a mismatch); both null: 0 (both "never").
-std::optional<double> RelativeChange(const std::optional<double>& a,
-                                     const std::optional<double>& r) {
-  const bool fa = a && std::isfinite(*a);
-  const bool fr = r && std::isfinite(*r);
-  if (!fa && !fr) return 0.0;
-  if (fa != fr) return std::nullopt;
-  if (*a == *r) return 0.0;
-  if (*r == 0.0) return kInf;
-  return std::abs(*a - *r) / std::abs(*r);
+  return RecordComparedRun(setup.Problem(law), setup.scenario.window_starts_s);
 }
 
 struct Row {
@@ -195,11 +125,8 @@ struct Row {
   long samples = 0;
   SolverStats solver;
   std::optional<long> rejected_steps;  // when SolverStats has the field (a later branch)
-  double max_d_delta = 0.0, max_d_theta = 0.0;
-  std::map<std::string, std::optional<double>> rel_swing;  // nullopt: mismatch
-  std::vector<std::string> mismatches;
-  double max_rel_swing_comparable = 0.0;  // over the metrics both runs have
-  double max_rel_other = 0.0;             // the non-swing metrics (tracking, force, gains)
+  TrajectoryDifference trajectory;
+  MetricComparison metrics;
   std::string identical_to;
   double duration_s = 0.0;
 };
@@ -228,9 +155,7 @@ double Min(const std::vector<double>& v) {
   return v.empty() ? std::nan("") : *std::min_element(v.begin(), v.end());
 }
 
-double MaxRelSwing(const Row& r) {
-  return r.mismatches.empty() ? r.max_rel_swing_comparable : kInf;
-}
+double MaxRelSwing(const Row& r) { return r.metrics.max_swing(); }
 
 double CpuPer100s(const Row& r) {
   return Median(r.cpu_s) * 100.0 / r.duration_s;
@@ -303,78 +228,64 @@ std::string Num(double v, const char* format = "%.6g") {
 }
 
 struct Options {
-  double duration_s = 100.0;
+  std::optional<double> duration_s;  // nullopt: the scenario's own
   std::string out;
   int repeat = 3;
   std::vector<std::string> gains = {"paper-saturated", "retuned"};
   std::string filter;
+  std::string scenario = "harsh";
+  std::string reference = "erk-dp54";  // or "adams"
 };
+
+// The reference integrator: Dormand–Prince 5(4) or CVODE Adams at rtol 1e-12, atol 1e-14. The
+// step budget per sample is raised so that the tight tolerance never runs out of steps.
+nlohmann::json ReferenceIntegrator(const std::string& name) {
+  nlohmann::json j = name == "adams" ? AdamsIntegrator(1e-12, 0)
+                                     : ExplicitRkIntegrator("erk", kDormandPrince54, 1e-12);
+  j["absolute_tolerance"] = 1e-14;
+  j["max_steps_per_interval"] = 1000000;
+  return j;
+}
 
 // Fills the accuracy fields of `row` from the recorded run and the reference.
 void CompareWithReference(const RecordedRun& run, const RecordedRun& ref, Row* row) {
-  const std::vector<double>& d = run.sink->delta();
-  const std::vector<double>& t = run.sink->theta();
-  const std::size_t n = std::min(d.size(), ref.sink->delta().size());
-  for (std::size_t i = 0; i < n; ++i) {
-    row->max_d_delta = std::max(row->max_d_delta, std::abs(d[i] - ref.sink->delta()[i]));
-    row->max_d_theta = std::max(row->max_d_theta, std::abs(t[i] - ref.sink->theta()[i]));
-  }
-  std::map<std::string, std::optional<double>> ref_values;
-  for (const NamedMetric& m : ref.metrics) ref_values[m.name] = m.value;
-  std::set<std::string> seen;
-  for (const NamedMetric& m : run.metrics) {
-    seen.insert(m.name);
-    const auto it = ref_values.find(m.name);
-    // A window the reference has not (it failed earlier) is a mismatch of each of its metrics.
-    const std::optional<double> r = it == ref_values.end() ? std::nullopt : it->second;
-    const std::optional<double> change = RelativeChange(m.value, r);
-    if (IsSwingMetric(m.name)) {
-      row->rel_swing[m.name] = change;
-      if (!change) {
-        row->mismatches.push_back(m.name);
-      } else {
-        row->max_rel_swing_comparable = std::max(row->max_rel_swing_comparable, *change);
-      }
-    } else if (m.name.rfind("w", 0) != 0) {
-      row->max_rel_other = std::max(row->max_rel_other, change.value_or(kInf));
-    }
-  }
-  for (const auto& [name, value] : ref_values) {
-    if (seen.count(name) == 0 && IsSwingMetric(name)) {
-      row->rel_swing[name] = std::nullopt;
-      row->mismatches.push_back(name);
-    }
-  }
+  row->trajectory = CompareTrajectories(*run.trajectory, *ref.trajectory);
+  row->metrics = CompareMetrics(run.metrics, ref.metrics);
 }
 
 void PrintHeader() {
-  std::printf("%-16s %-15s %-40s %9s %9s %9s %10s %10s %10s  %s\n", "law", "gains", "candidate",
-              "cpu_s/100s", "steps/smp", "rhs/smp", "max|dδ|", "max|dθ|", "max_rel_sw", "notes");
+  std::printf("%-16s %-15s %-28s %9s %9s %9s %9s %9s %9s %9s %10s  %s\n", "law", "gains",
+              "candidate", "cpu_s/100s", "steps/smp", "rhs/smp", "max|dx|", "max|dy|", "max|dδ|",
+              "max|dθ|", "max_rel_sw", "notes");
 }
 
 void PrintRow(const Row& r) {
   std::string notes;
   if (r.status != "ok") notes = r.status + (r.reason.empty() ? "" : " (" + r.reason + ")");
-  if (!r.mismatches.empty()) {
+  if (!r.metrics.mismatches.empty()) {
     notes += (notes.empty() ? "" : "; ") + std::string("mismatch (null vs finite):");
-    for (const std::string& m : r.mismatches) notes += " " + m;
+    for (const std::string& m : r.metrics.mismatches) notes += " " + m;
   }
   if (!r.identical_to.empty()) {
     notes += std::string(notes.empty() ? "" : "; ") + "identical to " + r.identical_to;
   }
   if (r.status == "unavailable" || r.status == "reference-failed") {
-    std::printf("%-16s %-15s %-40s %9s %9s %9s %10s %10s %10s  %s\n", r.law.c_str(),
-                r.gains.c_str(), r.candidate.c_str(), "-", "-", "-", "-", "-", "-", notes.c_str());
+    std::printf("%-16s %-15s %-28s %9s %9s %9s %9s %9s %9s %9s %10s  %s\n", r.law.c_str(),
+                r.gains.c_str(), r.candidate.c_str(), "-", "-", "-", "-", "-", "-", "-", "-",
+                notes.c_str());
   } else {
     const bool accuracy = r.status == "ok";
     const std::string cpu = r.cpu_s.empty() ? "-" : Num(CpuPer100s(r), "%.3f");
-    std::printf("%-16s %-15s %-40s %9s %9.2f %9.2f %10s %10s %10s  %s\n", r.law.c_str(),
+    const auto accuracy_field = [&](double v) { return accuracy ? Num(v, "%.2e") : "-"; };
+    std::printf("%-16s %-15s %-28s %9s %9.2f %9.2f %9s %9s %9s %9s %10s  %s\n", r.law.c_str(),
                 r.gains.c_str(), r.candidate.c_str(), cpu.c_str(),
                 PerSamplePeriod(r.solver.steps, r.samples),
                 PerSamplePeriod(r.solver.rhs_evaluations, r.samples),
-                accuracy ? Num(r.max_d_delta, "%.2e").c_str() : "-",
-                accuracy ? Num(r.max_d_theta, "%.2e").c_str() : "-",
-                accuracy ? Num(MaxRelSwing(r), "%.2e").c_str() : "-", notes.c_str());
+                accuracy_field(r.trajectory.max_abs[kX]).c_str(),
+                accuracy_field(r.trajectory.max_abs[kY]).c_str(),
+                accuracy_field(r.trajectory.max_abs[kDelta]).c_str(),
+                accuracy_field(r.trajectory.max_abs[kTheta]).c_str(),
+                accuracy_field(MaxRelSwing(r)).c_str(), notes.c_str());
   }
   std::fflush(stdout);
 }
@@ -382,7 +293,7 @@ void PrintRow(const Row& r) {
 std::string Csv(const std::vector<Row>& rows, const std::vector<std::string>& header_lines) {
   std::set<std::string> swing_names;
   for (const Row& r : rows) {
-    for (const auto& [name, value] : r.rel_swing) swing_names.insert(name);
+    for (const auto& [name, value] : r.metrics.swing) swing_names.insert(name);
   }
   std::ostringstream out;
   for (const std::string& line : header_lines) out << "# " << line << "\n";
@@ -390,7 +301,8 @@ std::string Csv(const std::vector<Row>& rows, const std::vector<std::string>& he
          "cpu_s_per_100s_median,cpu_s_per_100s_min,cpu_s_per_100s_max,wall_s_per_100s_median,"
          "samples,steps_per_sample,rhs_per_sample,steps,rhs_evaluations,error_test_failures,"
          "nonlinear_convergence_failures,reinits,recovery_reinits,rejected_steps,"
-         "max_abs_d_delta_rad,max_abs_d_theta_rad,max_rel_swing_change,"
+         "max_abs_d_x_m,max_abs_d_y_m,max_abs_d_delta_rad,max_abs_d_theta_rad,"
+         "max_rel_swing_change,worst_swing_metric,"
          "max_rel_swing_change_comparable,swing_mismatches,max_rel_other_metric_change,"
          "identical_to";
   for (const std::string& name : swing_names) out << ",rel_" << name;
@@ -400,7 +312,9 @@ std::string Csv(const std::vector<Row>& rows, const std::vector<std::string>& he
     const bool accuracy = r.status == "ok";
     const double scale = 100.0 / r.duration_s;
     std::string mismatches;
-    for (const std::string& m : r.mismatches) mismatches += (mismatches.empty() ? "" : ";") + m;
+    for (const std::string& m : r.metrics.mismatches) {
+      mismatches += (mismatches.empty() ? "" : ";") + m;
+    }
     out << CsvField(r.law) << ',' << CsvField(r.gains) << ',' << CsvField(r.candidate) << ','
         << CsvField(r.family) << ',' << r.status << ',' << CsvField(r.reason) << ','
         << CsvField(r.integrator_json) << ',' << Num(r.load_1min, "%.2f") << ',' << r.repeats;
@@ -417,15 +331,17 @@ std::string Csv(const std::vector<Row>& rows, const std::vector<std::string>& he
       out << std::string(14, ',');
     }
     if (accuracy) {
-      out << ',' << Num(r.max_d_delta) << ',' << Num(r.max_d_theta) << ',' << Num(MaxRelSwing(r))
-          << ',' << Num(r.max_rel_swing_comparable) << ',' << CsvField(mismatches) << ','
-          << Num(r.max_rel_other) << ',' << CsvField(r.identical_to);
+      for (int i : {kX, kY, kDelta, kTheta}) out << ',' << Num(r.trajectory.max_abs[i]);
+      out << ',' << Num(MaxRelSwing(r)) << ',' << CsvField(r.metrics.worst_swing_metric) << ','
+          << Num(r.metrics.max_swing_comparable) << ',' << CsvField(mismatches) << ','
+          << Num(r.metrics.max_other) << ',' << CsvField(r.identical_to);
       for (const std::string& name : swing_names) {
-        const auto it = r.rel_swing.find(name);
-        out << ',' << (it == r.rel_swing.end() ? "" : it->second ? Num(*it->second) : "mismatch");
+        const auto it = r.metrics.swing.find(name);
+        out << ','
+            << (it == r.metrics.swing.end() ? "" : it->second ? Num(*it->second) : "mismatch");
       }
     } else {
-      out << std::string(7 + swing_names.size(), ',');
+      out << std::string(10 + swing_names.size(), ',');
     }
     out << "\n";
   }
@@ -464,24 +380,27 @@ int Run(const Options& options) {
     }
   }
   std::vector<std::string> header = {
-      "cranebench_integrator_study --duration " + Num(options.duration_s) + " --repeat " +
-          std::to_string(options.repeat) +
+      "cranebench_integrator_study --scenario " + options.scenario +
+          (options.duration_s ? " --duration " + Num(*options.duration_s) : "") +
+          " --reference " + options.reference + " --repeat " + std::to_string(options.repeat) +
           (options.filter.empty() ? "" : " --filter '" + options.filter + "'"),
       "source: " + SourceRevision() + ", started " + UtcNow(),
       "machine: " + Machine(),
       "load average at start: " + LoadAverageLine(),
-      "scenario: scenarios/harsh.json (" + ShippedDataDir().string() +
-          "); reference: CVODE Adams rtol 1e-12 atol 1e-14, no ReInit",
+      "scenario: scenarios/" + options.scenario + ".json (" + ShippedDataDir().string() +
+          "); reference: " + ReferenceIntegrator(options.reference).dump(),
       "cost: CPU time of the study's thread per unrecorded run (no sink), median of the repeats, "
       "scaled to a 100 s run; steps and RHS evaluations per sample period (samples - 1)",
-      "accuracy: max |d delta|, |d theta| over every sample; relative change |a-r|/|r| of each "
-      "swing metric (w<i>.*); null vs finite = mismatch (max_rel_swing_change = inf)"};
+      "accuracy: max |d x|, |d y|, |d delta|, |d theta| over every sample; relative change "
+      "|a-r|/|r| of each swing metric (w<i>.*); null vs finite = mismatch "
+      "(max_rel_swing_change = inf)"};
   for (const std::string& line : header) std::printf("# %s\n", line.c_str());
   PrintHeader();
 
   std::vector<Row> rows;
   for (const std::string& gains : options.gains) {
     HarshRequest base;
+    base.scenario = options.scenario;
     base.gains = gains;
     base.duration_s = options.duration_s;
     // Load every candidate once per gain set (outside any timing): the law does not change it.
@@ -492,10 +411,7 @@ int Run(const Options& options) {
       loaded.push_back(TryLoadHarsh(request));
     }
     HarshRequest reference_request = base;
-    reference_request.integrator = {{"method", "adams"},
-                                    {"relative_tolerance", 1e-12},
-                                    {"absolute_tolerance", 1e-14},
-                                    {"max_order", 0}};
+    reference_request.integrator = ReferenceIntegrator(options.reference);
     const HarshSetup reference_setup = LoadHarsh(reference_request);
     for (ControlLaw law : laws) {
       const std::string law_name(ControlLawName(law));
@@ -514,7 +430,7 @@ int Run(const Options& options) {
         row.candidate = c.name;
         row.family = c.family;
         row.integrator_json = c.integrator.dump();
-        row.duration_s = options.duration_s;
+        row.duration_s = reference_setup.scenario.simulation.duration_s;
         row.load_1min = LoadAverage1();
         if (!loaded[i].setup) {
           row.status = "unavailable";
@@ -531,7 +447,7 @@ int Run(const Options& options) {
           row.reason = run.outcome.reason;
           if (row.status == "ok") {
             CompareWithReference(run, ref, &row);
-            const std::uint64_t signature = run.sink->hash() ^
+            const std::uint64_t signature = run.trajectory->hash() ^
                                             static_cast<std::uint64_t>(row.solver.steps) * 31 ^
                                             static_cast<std::uint64_t>(row.solver.rhs_evaluations);
             for (const auto& [s, name] : signatures) {
@@ -564,9 +480,14 @@ int Run(const Options& options) {
 
 int main(int argc, char** argv) {
   cranebench::bench::Options options;
-  CLI::App app{"Integrator study: cost and accuracy of each integrator candidate on harsh.json"};
-  app.add_option("--duration", options.duration_s, "Simulated seconds per run")
+  CLI::App app{"Integrator study: cost and accuracy of each integrator candidate on a scenario"};
+  app.add_option("--scenario", options.scenario, "Shipped scenario name (default harsh)");
+  app.add_option("--duration", options.duration_s,
+                 "Simulated seconds per run (default: the scenario's own)")
       ->check(CLI::PositiveNumber);
+  app.add_option("--reference", options.reference,
+                 "Reference integrator at rtol 1e-12: erk-dp54 (default) or adams")
+      ->check(CLI::IsMember({"erk-dp54", "adams"}));
   app.add_option("--out", options.out, "CSV file (one row per law x gains x candidate)");
   app.add_option("--repeat", options.repeat, "Unrecorded runs per candidate for the CPU median")
       ->check(CLI::Range(1, 1000));

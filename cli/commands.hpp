@@ -11,6 +11,8 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <functional>
+#include <string>
+#include <vector>
 
 namespace cranebench {
 
@@ -37,5 +39,13 @@ Command AddMergeCommand(CLI::App& app);     // cli/sweep_command.cpp
 Command AddCheckCommand(CLI::App& app);     // cli/check_command.cpp
 Command AddAnalyzeCommand(CLI::App& app);   // cli/analyze_command.cpp
 Command AddTuneCommand(CLI::App& app);      // cli/tune_command.cpp
+
+// `--integrator NAME` (cli/integrator_option.cpp): an integrator preset
+// (scenarios/reader/integrator_presets.hpp) by name; `applies_to` says what it replaces.
+void AddIntegratorOption(CLI::App* command, std::string* name, const char* applies_to);
+// `sets` with the preset's "/simulation/integrator=..." first, so a --set can refine it; `sets`
+// itself for an empty name. Throws InputError naming --integrator for an unknown name.
+std::vector<std::string> WithIntegratorPreset(const std::string& name,
+                                              const std::vector<std::string>& sets);
 
 }  // namespace cranebench

@@ -82,7 +82,7 @@ void PrintProgress(const BatchProgress& p) {
 
 struct RunOptions {
   std::vector<std::string> scenarios, sets;
-  std::string controllers, gains, out_dir = "out";
+  std::string controllers, gains, integrator, out_dir = "out";
   unsigned jobs = 0;
   int trace_every = 10;
   bool quiet = false;
@@ -90,8 +90,9 @@ struct RunOptions {
 
 int CommandRun(const RunOptions& o, const CommandContext& context) {
   std::vector<Scenario> scenarios;
+  const std::vector<std::string> sets = WithIntegratorPreset(o.integrator, o.sets);
   for (const fs::path& p : ExpandScenarioArgs(o.scenarios))
-    scenarios.push_back(LoadScenario(p, o.sets));
+    scenarios.push_back(LoadScenario(p, sets));
   BatchSettings settings;
   if (!o.controllers.empty()) settings.controllers = ParseControllers(o.controllers);
   settings.gains = o.gains;
@@ -125,6 +126,7 @@ bool LooksLikeGainSet(const fs::path& p) {
 
 struct ValidateOptions {
   std::vector<std::string> files, sets;
+  std::string integrator;
   bool print_resolved = false;
 };
 
@@ -132,6 +134,7 @@ struct ValidateOptions {
 //   {"file": ..., "kind": "scenario", "name": ..., "scenario": <resolved>, "gains": <resolved>}
 //   {"file": ..., "kind": "gain-set", "name": ..., "gains": <resolved>}
 int CommandValidate(const ValidateOptions& o) {
+  const std::vector<std::string> sets = WithIntegratorPreset(o.integrator, o.sets);
   for (const std::string& f : o.files) {
     // A shipped name is a file too: a scenario ("harsh"), as for `run`, or a gain set ("retuned").
     fs::path path = f;
@@ -150,7 +153,7 @@ int CommandValidate(const ValidateOptions& o) {
       line["name"] = g.name;
       line["gains"] = g.resolved;
     } else {
-      const Scenario s = LoadScenario(path, o.sets);
+      const Scenario s = LoadScenario(path, sets);
       const GainSet g = LoadGainSet(s);
       if (!o.print_resolved) {
         std::cout << f << ": ok (scenario '" << s.name << "', " << s.simulation.duration_s
@@ -204,6 +207,7 @@ Command AddRunCommand(CLI::App& app) {
                   "Trace every N-th sample (1 = full 1 kHz, 0 = no HDF5 file; default 10). "
                   "Metrics always use every sample")
       ->check(CLI::Range(0, 1000000));
+  AddIntegratorOption(run, &o->integrator, "each scenario's /simulation/integrator");
   run->add_option("--set", o->sets, "Override a scenario value: /json/pointer=value (repeatable)");
   run->add_flag("--quiet,-q", o->quiet, "No progress line");
 
@@ -214,8 +218,8 @@ Command AddRunCommand(CLI::App& app) {
       "  cranebench run harsh --controllers proposed-asmc --gains paper\n"
       "  cranebench run scenarios/ --jobs 2 --out out/ --trace-every 1\n"
       "  cranebench run c2-uncertainty --set /plant/payload_mass_kg=2.0\n"
-      "  cranebench run harsh --set '/simulation/integrator={\"method\":\"erk\"}'  # the fast "
-      "path");
+      "  cranebench run harsh --integrator erk          # the fast path of sweeps\n"
+      "  cranebench run harsh --integrator adams --set /simulation/integrator/relative_tolerance=1e-10");
   return {run, [o](const CommandContext& context) { return CommandRun(*o, context); }};
 }
 
@@ -223,6 +227,7 @@ Command AddValidateCommand(CLI::App& app) {
   auto v = std::make_shared<ValidateOptions>();
   CLI::App* validate = app.add_subcommand("validate", "Check scenario or gain-set files");
   validate->add_option("files", v->files, "Files to check")->required();
+  AddIntegratorOption(validate, &v->integrator, "each scenario's /simulation/integrator");
   validate->add_option("--set", v->sets, "Override a scenario value: /json/pointer=value");
   validate->add_flag("--print-resolved", v->print_resolved,
                      "Print each file as the run would see it (extends and --set applied, with its "

@@ -16,6 +16,7 @@ namespace {
 
 struct SweepOptions {
   std::string file;
+  std::string integrator;
   unsigned jobs = 0;
   std::string out = "sweep-out";
   std::string shard = "0/1";
@@ -50,7 +51,7 @@ void PrintFiles(const SweepOutputs& o) {
 }
 
 int RunSweepCommand(const SweepOptions& o, const CommandContext& context) {
-  const SweepDefinition sweep = LoadSweep(o.file);
+  const SweepDefinition sweep = LoadSweep(o.file, o.integrator);
   SweepSettings settings;
   settings.jobs = o.jobs;
   settings.out_dir = o.out;
@@ -113,6 +114,7 @@ Command AddSweepCommand(CLI::App& app) {
                    "Also write traces (every N-th sample) per point under DIR/traces "
                    "(default 0: metrics only)")
       ->check(CLI::Range(0, 1000000));
+  AddIntegratorOption(sweep, &o->integrator, "the sweep file's integrator");
   sweep->add_flag("--quiet,-q", o->quiet, "No progress bar");
   sweep->footer(
       "Examples:\n"

@@ -17,6 +17,7 @@ namespace {
 
 struct TuneOptions {
   std::string file;
+  std::string integrator;
   unsigned jobs = 0;
   std::string out = "tune-out";
   bool check = false;
@@ -142,7 +143,7 @@ void PrintResult(const TuneDefinition& t, const TuneResult& r, const std::string
 }
 
 int RunTuneCommand(const TuneOptions& o, const CommandContext& context) {
-  const TuneDefinition tune = LoadTune(o.file);
+  const TuneDefinition tune = LoadTune(o.file, o.integrator);
   if (o.check) {
     PrintPlan(tune);
     return kExitOk;
@@ -204,6 +205,7 @@ Command AddTuneCommand(CLI::App& app) {
   tune->add_flag("--check", o->check,
                  "Load and check the tune file and its training scenarios, print the search "
                  "plan, run nothing");
+  AddIntegratorOption(tune, &o->integrator, "the tune file's integrator");
   tune->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
   tune->footer(
       "Examples:\n"

@@ -40,6 +40,10 @@ bool ParseControlLaw(std::string_view name, ControlLaw* law) {
   return false;
 }
 
+bool HasAdaptiveGain(ControlLaw law) {
+  return law == ControlLaw::kZhuKhayatiAsmc || law == ControlLaw::kProposedAsmc;
+}
+
 std::string UnknownControllerReason(std::string_view name) {
   std::string known;
   for (ControlLaw l : kControlLaws)

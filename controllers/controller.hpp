@@ -38,6 +38,9 @@ enum class ControlLaw { kPassive, kNgoHongSmc, kZhuKhayatiAsmc, kProposedAsmc };
 // "passive", "ngo-hong-smc", "zhu-khayati-asmc", "proposed-asmc".
 std::string_view ControlLawName(ControlLaw law);
 bool ParseControlLaw(std::string_view name, ControlLaw* law);
+// The laws with an adapted switching gain K (and K*): the two ASMCs. Their runs record two more
+// full-rate channels and trace K, K*.
+bool HasAdaptiveGain(ControlLaw law);
 // "unknown controller 'pid' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)": the
 // reason every reader of a controller name gives.
 std::string UnknownControllerReason(std::string_view name);

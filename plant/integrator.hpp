@@ -67,6 +67,7 @@ struct IntegratorSettings {
   double initial_step_s = 0.0;  // CVODE: first step at start and after a ReInit; 0 = estimate
 
   void Validate() const;  // throws ParameterError naming the field
+  friend bool operator==(const IntegratorSettings&, const IntegratorSettings&) = default;
 };
 
 struct SolverStats {

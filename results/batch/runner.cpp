@@ -51,10 +51,6 @@ long RunSamples(const Scenario& sc) {
   return std::lround(sc.simulation.duration_s / sc.sample_period_s) + 1;
 }
 
-bool IsAdaptive(ControlLaw law) {
-  return law == ControlLaw::kZhuKhayatiAsmc || law == ControlLaw::kProposedAsmc;
-}
-
 std::size_t EstimatedRunBytes(long samples, int trace_every, bool adaptive) {
   const auto n = static_cast<std::size_t>(std::max(samples, 0L));
   const std::size_t metric_channels = adaptive ? 9 : 7;  // RunRecorder's full-rate vectors
@@ -72,7 +68,7 @@ std::size_t InFlightWindow(unsigned jobs, std::size_t tasks) {
 
 TaskMemory RunMemory(const Scenario& scenario, ControlLaw law, int trace_every) {
   const long samples = RunSamples(scenario);
-  return {EstimatedRunBytes(samples, trace_every, IsAdaptive(law)), samples, scenario.file};
+  return {EstimatedRunBytes(samples, trace_every, HasAdaptiveGain(law)), samples, scenario.file};
 }
 
 void CheckInFlightMemory(std::vector<TaskMemory> tasks, std::size_t in_flight, int trace_every,
@@ -99,7 +95,7 @@ FinishedRun SimulateRun(const RunSpec& run, const RunnerSettings& settings) {
   r.summary.scenario = run.scenario->name;
   r.summary.controller = std::string(ControlLawName(run.law));
   r.summary.gains = run.gains->name;
-  const bool adaptive = IsAdaptive(run.law);
+  const bool adaptive = HasAdaptiveGain(run.law);
   std::unique_ptr<RunRecorder> recorder;
   SampleCount count;
   try {

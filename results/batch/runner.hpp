@@ -43,7 +43,6 @@ FinishedRun SimulateRun(const RunSpec& run, const RunnerSettings& settings);
 
 // Samples of a run of `scenario` (t = 0 included): the cost known before it runs.
 long RunSamples(const Scenario& scenario);
-bool IsAdaptive(ControlLaw law);
 
 // Bytes one run holds in memory until written: full-rate metric channels (twice: the recorder
 // and the copy the metrics are computed from) and the decimated trace.

@@ -331,7 +331,12 @@ fs::path ResolveScenarioFile(const std::string& ref, const fs::path& dir, const 
 }
 
 IntegratorRule ReadIntegratorRule(JsonReader& root, const JsonDocument& doc,
-                                  std::string_view file_kind, std::string_view each) {
+                                  std::string_view file_kind, std::string_view each,
+                                  std::string_view preset) {
+  if (!preset.empty()) {
+    (void)ReadIntegratorRule(root, doc, file_kind, each);
+    return {IntegratorPreset(preset), "--integrator " + std::string(preset)};
+  }
   const std::string each_own = "each " + std::string(each) + "'s";
   IntegratorRule rule{SweepDefaultIntegrator(),
                       "the " + std::string(file_kind) +
@@ -390,17 +395,7 @@ Scenario LoadPointScenario(const SweepDefinition& s, const SweepBase& base,
   return sc;
 }
 
-nlohmann::json SweepDefaultIntegrator() {
-  // The fast path chosen by the integrator study (README "Integrator study"): one Bogacki–Shampine
-  // step per sample, swing metrics within 0.01 % of CVODE at rtol 1e-12 for the SMC and the
-  // Zhu–Khayati ASMC on harsh, at 4 RHS evaluations per sample.
-  return {{"method", "erk"},
-          {"tableau", "bogacki-shampine-3-2"},
-          {"relative_tolerance", 1e-6},
-          {"absolute_tolerance", 1e-8}};
-}
-
-SweepDefinition LoadSweep(const fs::path& path) {
+SweepDefinition LoadSweep(const fs::path& path, std::string_view integrator_preset) {
   const JsonDocument doc = LoadJsonDocument(path);
   JsonReader root(doc);
   SweepDefinition s;
@@ -426,7 +421,7 @@ SweepDefinition LoadSweep(const fs::path& path) {
   }
   if (root.Has("set")) s.set = root.Strings("set");
   // The integrator of every point: a sweep is batch work, so by default it runs on the fast path.
-  IntegratorRule rule = ReadIntegratorRule(root, doc, "sweep", "base");
+  IntegratorRule rule = ReadIntegratorRule(root, doc, "sweep", "base", integrator_preset);
   nlohmann::json integrator = rule.integrator;
   s.integrator_note = std::move(rule.note);
   if (!integrator.is_null()) {

@@ -48,6 +48,7 @@
 #include "controllers/controller.hpp"
 #include "core/error.hpp"
 #include "scenarios/reader/json_document.hpp"
+#include "scenarios/reader/integrator_presets.hpp"
 #include "scenarios/reader/json_reader.hpp"
 #include "scenarios/reader/scenario.hpp"
 
@@ -104,10 +105,6 @@ struct SweepDefinition {
 // Where a sweep's integrator goes in every point's scenario.
 inline constexpr const char* kIntegratorPointer = "/simulation/integrator";
 
-// The integrator a sweep runs on unless its file says "integrator": "scenario" or gives one: the
-// fast path (README "Integrator study").
-nlohmann::json SweepDefaultIntegrator();
-
 // The rule by which a file of batch work (a sweep, a tune) picks the integrator of every scenario
 // it runs, read from its "integrator" member: absent, the fast path (SweepDefaultIntegrator);
 // "scenario", each scenario's own (null); an object, that integrator section. `note` says which,
@@ -118,8 +115,10 @@ struct IntegratorRule {
   nlohmann::json integrator;  // null: each scenario's own
   std::string note;
 };
+// A non-empty `preset` (`--integrator NAME`) overrides the file's choice, which is still checked.
 IntegratorRule ReadIntegratorRule(JsonReader& root, const JsonDocument& doc,
-                                  std::string_view file_kind, std::string_view each);
+                                  std::string_view file_kind, std::string_view each,
+                                  std::string_view preset = {});
 
 // A scenario named by a file of batch work at `pointer` of `doc`: a shipped name ("c1-waves"),
 // anything with a '/' or a ".json" suffix a path relative to `dir` (the file's folder), which must
@@ -137,7 +136,9 @@ Scenario LoadScenarioWithSet(const std::filesystem::path& path, const std::vecto
 
 // Reads and validates a sweep file (every base loads with the `set` overrides, every axis pointer
 // resolves in every base, values of "scale" axes are numbers). Throws InputError.
-SweepDefinition LoadSweep(const std::filesystem::path& path);
+// `integrator_preset`: `--integrator NAME`, which overrides the file's integrator.
+SweepDefinition LoadSweep(const std::filesystem::path& path,
+                          std::string_view integrator_preset = {});
 
 struct SweepPoint {
   std::size_t index = 0;

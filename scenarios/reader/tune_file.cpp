@@ -578,7 +578,7 @@ GainSet LoadTuneGainSet(const TuneDefinition& t, const Scenario& scenario, const
   return LoadPatchedGainSet(scenario, t.gains, patch, t.file, "/keys");
 }
 
-TuneDefinition LoadTune(const fs::path& path) {
+TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset) {
   const JsonDocument doc = LoadJsonDocument(path);
   JsonReader root(doc);
   TuneDefinition t;
@@ -606,7 +606,8 @@ TuneDefinition LoadTune(const fs::path& path) {
   t.start_gains = start.resolved;
 
   if (root.Has("set")) t.set = root.Strings("set");
-  IntegratorRule rule = ReadIntegratorRule(root, doc, "tune", "training scenario");
+  IntegratorRule rule =
+      ReadIntegratorRule(root, doc, "tune", "training scenario", integrator_preset);
   t.integrator = std::move(rule.integrator);
   t.integrator_note = std::move(rule.note);
 

@@ -1,0 +1,69 @@
+#include "scenarios/reader/integrator_presets.hpp"
+
+#include <utility>
+
+#include "core/error.hpp"
+#include "scenarios/reader/json_internal.hpp"
+
+namespace cranebench {
+
+using nlohmann::json;
+
+json SweepDefaultIntegrator() {
+  // The fast path chosen by the integrator study: the cheapest one-step setting that meets the
+  // accuracy bar on every shipped scenario (tests/results/test_integrator_accuracy.cpp).
+  return {{"method", "erk"},
+          {"tableau", "bogacki-shampine-3-2"},
+          {"relative_tolerance", 1e-6},
+          {"absolute_tolerance", 1e-8}};
+}
+
+namespace {
+
+json WithMember(json j, const char* key, json value) {
+  j[key] = std::move(value);
+  return j;
+}
+
+const std::vector<std::pair<std::string, json>>& Presets() {
+  static const std::vector<std::pair<std::string, json>> presets = {
+      {"adams", {{"method", "adams"}}},
+      {"bdf", {{"method", "bdf"}}},
+      {"erk", SweepDefaultIntegrator()},
+      {"erk-dp54", WithMember(SweepDefaultIntegrator(), "tableau", "dormand-prince-5-4")},
+      {"erk-bs32", WithMember(SweepDefaultIntegrator(), "tableau", "bogacki-shampine-3-2")},
+      {"arkode-erk", WithMember(SweepDefaultIntegrator(), "method", "arkode-erk")},
+      {"rk4", {{"method", "rk4"}}},
+      {"reference",
+       {{"method", "erk"},
+        {"tableau", "dormand-prince-5-4"},
+        {"relative_tolerance", 1e-12},
+        {"absolute_tolerance", 1e-14},
+        {"max_steps_per_interval", 1000000}}},
+  };
+  return presets;
+}
+
+}  // namespace
+
+const std::vector<std::string>& IntegratorPresetNames() {
+  static const std::vector<std::string> names = [] {
+    std::vector<std::string> n;
+    for (const auto& [name, integrator] : Presets()) n.push_back(name);
+    return n;
+  }();
+  return names;
+}
+
+json IntegratorPreset(std::string_view name) {
+  for (const auto& [preset, integrator] : Presets()) {
+    if (preset == name) return integrator;
+  }
+  std::string known;
+  for (const std::string& n : IntegratorPresetNames()) known += (known.empty() ? "" : ", ") + n;
+  throw InputError("--integrator", "",
+                   "unknown integrator '" + std::string(name) + "' (known: " + known + ")" +
+                       json_internal::Suggestion(name, IntegratorPresetNames()));
+}
+
+}  // namespace cranebench
