@@ -6,12 +6,18 @@
 #                                the installed binary finds it from its own location
 #                                (scenarios/reader/shipped_data.cpp)
 #   share/cranebench/python/     the Python reader of the outputs (cranebench_results)
-#   share/doc/cranebench/        README.md, ARCHITECTURE.md, LICENSE, docs/design.md, the READMEs of
-#                                scenarios/ and scenarios/sweeps/, results/REPORT.md,
-#                                RIG_EFFECTS.md and FAIR_COMPARISON.md with their figures: the README's relative links hold
+#   share/doc/cranebench/        README.md, ARCHITECTURE.md, LICENSE, copyright (Debian's
+#                                machine-readable form of LICENSE), docs/design.md, the READMEs of
+#                                scenarios/ (with links to the installed JSON Schemas) and
+#                                scenarios/sweeps/, results/REPORT.md, RIG_EFFECTS.md and
+#                                FAIR_COMPARISON.md with their figures: every relative link of
+#                                these files resolves (tests/install/check_doc_links.py)
 #   share/man/man1/cranebench.1.gz   (when help2man is found)
 #   share/bash-completion/completions/cranebench
-# The tests: tests/install (an install into a temporary prefix, the completion).
+# The Debian package adds a postinst and a prerm (deb/): byte-compile the Python reader, remove its
+# bytecode. The tests: tests/install (an install into a temporary prefix with the maintainer
+# scripts run on it, the completion, the fallback Depends), scripts/package.sh (the package
+# installed, tried and removed with apt-get).
 
 # One line on what cranebench is: the man page's NAME and the package's synopsis.
 set(CRANEBENCH_SUMMARY "simulate and benchmark anti-sway control of offshore container cranes")
@@ -36,12 +42,59 @@ install(DIRECTORY ${PROJECT_SOURCE_DIR}/python/cranebench_results
         PATTERN "__pycache__" EXCLUDE PATTERN "*.pyc" EXCLUDE)
 
 # Documentation, keeping the repository's relative layout so that the links between the files work.
+# The documents of the source tree alone (bench/, tools/, tests/: of what is not installed) are not
+# installed, and the installed ones name them as paths, not links.
 install(FILES ${PROJECT_SOURCE_DIR}/README.md ${PROJECT_SOURCE_DIR}/ARCHITECTURE.md
               ${PROJECT_SOURCE_DIR}/LICENSE
         DESTINATION ${CRANEBENCH_INSTALL_DOCDIR})
+
+# The copyright file of Debian policy 12.5, in its machine-readable form (copyright-format 1.0),
+# made from LICENSE: one Files paragraph for the whole tree (nothing is vendored), MIT.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/LICENSE)
+file(READ ${PROJECT_SOURCE_DIR}/LICENSE license_text)
+if(NOT license_text MATCHES "^MIT License\n\nCopyright \\(c\\) ([^\n]+)\n\n(.*[^\n])\n*$")
+  message(FATAL_ERROR "LICENSE is no longer the MIT License with one Copyright line: "
+                      "update the copyright file made from it in packaging/CMakeLists.txt")
+endif()
+set(license_holders "${CMAKE_MATCH_1}")
+# The licence text as a field's continuation lines: one leading space, an empty line as " .".
+string(REPLACE "\n\n" "\n.\n" license_body "${CMAKE_MATCH_2}")
+string(REPLACE "\n" "\n " license_body " ${license_body}")
+file(CONFIGURE OUTPUT ${CMAKE_CURRENT_BINARY_DIR}/copyright @ONLY CONTENT
+"Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/
+Upstream-Name: cranebench
+
+Files: *
+Copyright: @license_holders@
+License: MIT
+
+License: MIT
+@license_body@
+")
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/copyright DESTINATION ${CRANEBENCH_INSTALL_DOCDIR})
 install(FILES ${PROJECT_SOURCE_DIR}/docs/design.md DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/docs)
 install(FILES ${PROJECT_SOURCE_DIR}/scenarios/README.md
         DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/scenarios)
+# scenarios/README.md links the JSON Schemas beside it; installed, they are data (share/cranebench)
+# and the README is documentation: relative symbolic links beside the installed README, to the
+# installed schemas, keep its links working (absolute ones when a folder is given absolute).
+file(GLOB schemas RELATIVE ${PROJECT_SOURCE_DIR}/scenarios CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/scenarios/*.schema.json)
+if(IS_ABSOLUTE "${CRANEBENCH_INSTALL_DATADIR}" OR IS_ABSOLUTE "${CRANEBENCH_INSTALL_DOCDIR}")
+  cmake_path(ABSOLUTE_PATH CRANEBENCH_INSTALL_DATADIR BASE_DIRECTORY "${CMAKE_INSTALL_PREFIX}"
+             OUTPUT_VARIABLE schemas_from_doc)
+else()
+  file(RELATIVE_PATH schemas_from_doc "/${CRANEBENCH_INSTALL_DOCDIR}/scenarios"
+       "/${CRANEBENCH_INSTALL_DATADIR}")
+endif()
+set(schema_links)
+foreach(schema IN LISTS schemas)
+  set(link ${CMAKE_CURRENT_BINARY_DIR}/doc-links/${schema})
+  file(MAKE_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}/doc-links)
+  file(CREATE_LINK ${schemas_from_doc}/${schema} ${link} SYMBOLIC)
+  list(APPEND schema_links ${link})
+endforeach()
+install(FILES ${schema_links} DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/scenarios)
 install(FILES ${PROJECT_SOURCE_DIR}/scenarios/sweeps/README.md
         DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/scenarios/sweeps)
 install(FILES ${PROJECT_SOURCE_DIR}/results/REPORT.md ${PROJECT_SOURCE_DIR}/results/RIG_EFFECTS.md
@@ -129,15 +182,31 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)  # cranebench_<version>_<arch>.deb
 set(CPACK_DEBIAN_PACKAGE_SECTION science)
 set(CPACK_DEBIAN_PACKAGE_PRIORITY optional)
 # The runtime dependencies: dpkg-shlibdeps (dpkg-dev) reads the libraries the binary links (SUNDIALS,
-# HDF5, libdeflate, NLopt, libstdc++, libgcc, libc) and names their packages with minimal versions. Without it,
-# the packages that provide them on Debian 12 (`ldd build/cli/cranebench` + `dpkg -S`).
+# HDF5, libdeflate, NLopt, libstdc++, libgcc, libc) and names their packages with minimal versions.
+# Without it, the packages that provide them on Debian 12: the ctest package_fallback_depends
+# (tests/install/test_fallback_depends.sh) checks this list against the binary's NEEDED libraries
+# and `dpkg -S`.
+set(CRANEBENCH_FALLBACK_DEPENDS
+    "libc6, libgcc-s1, libstdc++6, libhdf5-103-1, libdeflate0, libsundials-cvode6, libsundials-arkode5, libnlopt0")
+set(CRANEBENCH_FALLBACK_DEPENDS "${CRANEBENCH_FALLBACK_DEPENDS}" PARENT_SCOPE)
 find_program(CRANEBENCH_DPKG_SHLIBDEPS dpkg-shlibdeps)
 if(CRANEBENCH_DPKG_SHLIBDEPS)
   set(CPACK_DEBIAN_PACKAGE_SHLIBDEPS ON)
 else()
-  set(CPACK_DEBIAN_PACKAGE_DEPENDS
-      "libc6, libgcc-s1, libstdc++6, libhdf5-103-1, libdeflate0, libsundials-cvode6, libsundials-arkode5, libnlopt-cxx0")
+  set(CPACK_DEBIAN_PACKAGE_DEPENDS "${CRANEBENCH_FALLBACK_DEPENDS}")
 endif()
+# The maintainer scripts (deb/): postinst byte-compiles the Python reader, prerm removes its bytecode,
+# so that `apt-get remove` leaves nothing (Debian's own Python modules are handled alike).
+cmake_path(ABSOLUTE_PATH CRANEBENCH_INSTALL_DATADIR BASE_DIRECTORY "${CPACK_PACKAGING_INSTALL_PREFIX}"
+           OUTPUT_VARIABLE CRANEBENCH_PACKAGE_PYTHONDIR)
+string(APPEND CRANEBENCH_PACKAGE_PYTHONDIR /python)
+foreach(script postinst prerm)
+  configure_file(deb/${script}.in deb/${script} @ONLY
+                 FILE_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                                  WORLD_READ WORLD_EXECUTE)
+  list(APPEND CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA ${CMAKE_CURRENT_BINARY_DIR}/deb/${script})
+endforeach()
+set(CPACK_DEBIAN_PACKAGE_CONTROL_STRICT_PERMISSION ON)
 set(CPACK_DEBIAN_PACKAGE_RECOMMENDS "bash-completion")
 set(CPACK_DEBIAN_PACKAGE_SUGGESTS "python3, python3-numpy, python3-h5py, python3-pandas")
 include(CPack)

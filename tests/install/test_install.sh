@@ -2,9 +2,12 @@
 # `cmake --install` into a temporary prefix, then, from an unrelated working folder, the installed
 # binary: `run harsh` (1 s), a sweep (a shortened copy of the installed payload-rope.json, by
 # shipped names), `list` showing the installed share folder, `validate` of an installed example;
-# the layout (data as the source scenarios/ folder, documentation, man page, completion, Python
-# reader); CRANEBENCH_DATA_DIR overriding; the build-tree binary still on the source tree's files;
-# and user-facing text that stands alone (no reference to files outside the repository).
+# the layout (data as the source scenarios/ folder, documentation with its Debian copyright file,
+# man page, completion, Python reader); CRANEBENCH_DATA_DIR overriding; the build-tree binary
+# still on the source tree's files; the Debian package's postinst and prerm on this tree (bytecode
+# made, then removed whatever imports added); every relative link of the installed documents; the
+# installed data folders named by the README and the man page; and user-facing text that stands
+# alone (no reference to files outside the repository).
 # Usage: test_install.sh CMAKE BUILD_DIR SOURCE_DIR BUILD_BINARY MAN_PAGE(1|0)
 set -euo pipefail
 cmake_command=$1
@@ -22,7 +25,10 @@ fail() {
 tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 tmp=$(cd "$tmp" && pwd -P)  # /proc/self/exe has the links resolved: so must the expected paths
-prefix=$tmp/prefix
+# The prefix is root/usr, as the package's /usr, so that its maintainer scripts can run on this tree
+# with DPKG_ROOT=root.
+root=$tmp/root
+prefix=$root/usr
 "$cmake_command" --install "$build_dir" --prefix "$prefix" > "$tmp/install.log" ||
   { cat "$tmp/install.log" >&2; fail "cmake --install $build_dir --prefix $prefix"; }
 bin=$prefix/bin/cranebench
@@ -48,6 +54,23 @@ for f in README.md ARCHITECTURE.md LICENSE docs/design.md results/REPORT.md resu
 done
 [ -f "$prefix/share/bash-completion/completions/cranebench" ] || fail "no bash completion"
 echo "ok: layout (data as scenarios/, docs, Python reader, completion)"
+
+# The copyright file of Debian policy 12.5, machine-readable, made from LICENSE: MIT, its text as
+# the License paragraph (one leading space a line, an empty line as " .").
+copyright=$doc/copyright
+[ -f "$copyright" ] || fail "no $copyright"
+head -1 "$copyright" | grep -Fxq 'Format: https://www.debian.org/doc/packaging-manuals/copyright-format/1.0/' ||
+  fail "$copyright: not in the machine-readable format (first line: $(head -1 "$copyright"))"
+grep -Fxq 'Files: *' "$copyright" || fail "$copyright: no 'Files: *' paragraph"
+grep -Fxq "Copyright: $(sed -n 's/^Copyright (c) //p' "$source_dir/LICENSE")" "$copyright" ||
+  fail "$copyright: not LICENSE's copyright holders"
+[ "$(grep -c '^License: MIT$' "$copyright")" = 2 ] || fail "$copyright: the licence is not named MIT"
+sed -n '/^License: MIT$/,$p' "$copyright" | sed '1,/^License: MIT$/d' | sed -e 's/^ //' -e 's/^\.$//' \
+  > "$tmp/copyright.text"
+sed '1,/^Copyright (c)/d' "$source_dir/LICENSE" | sed '/./,$!d' > "$tmp/license.text"
+diff "$tmp/license.text" "$tmp/copyright.text" > "$tmp/copyright.diff" ||
+  { cat "$tmp/copyright.diff" >&2; fail "$copyright: the licence text differs from LICENSE"; }
+echo "ok: $copyright (machine-readable, MIT, the text of LICENSE)"
 
 # From an unrelated folder: the installed binary must find its data from its own location.
 work=$tmp/work
@@ -89,9 +112,22 @@ CRANEBENCH_DATA_DIR=$source_dir/scenarios "$bin" list | grep -Fxq "scenarios ($s
   fail "the build-tree binary does not read $source_dir/scenarios"
 echo "ok: CRANEBENCH_DATA_DIR overrides; the build-tree binary reads $source_dir/scenarios"
 
-# The Python reader, from its installed place, on the run's outputs (needs python3-numpy, -h5py).
+# The Debian package's postinst (packaging/deb/), run on this tree as dpkg runs it on / (DPKG_ROOT):
+# it byte-compiles the Python reader. prerm, below, must leave exactly the installed files.
+find "$root" | sort > "$tmp/installed"
+maintainer_scripts=$build_dir/packaging/deb
+DPKG_ROOT=$root sh "$maintainer_scripts/postinst" configure || fail "postinst configure exited $?"
+for source in "$share"/python/cranebench_results/*.py; do
+  name=$(basename "$source" .py)
+  compgen -G "$share/python/cranebench_results/__pycache__/$name.cpython-*.pyc" > /dev/null ||
+    fail "postinst did not byte-compile $source"
+done
+echo "ok: postinst byte-compiles the Python reader"
+
+# The Python reader, from its installed place, on the run's outputs (needs python3-numpy, -h5py);
+# bytecode writing on, whatever the caller's environment says, as for a user who imports it.
 if /usr/bin/python3 -c 'import numpy, h5py' 2> /dev/null; then
-  PYTHONPATH=$share/python PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 - << 'EOF' || fail "Python reader"
+  env -u PYTHONDONTWRITEBYTECODE PYTHONPATH="$share/python" /usr/bin/python3 - << 'EOF' || fail "Python reader"
 from cranebench_results import open_traces, read_metrics
 m = read_metrics("o/metrics.json")
 assert "harsh/proposed-asmc" in m.run_names(), m.run_names()
@@ -102,6 +138,16 @@ EOF
 else
   echo "skip: the Python reader (no python3-numpy / python3-h5py)"
 fi
+
+# prerm: whatever bytecode there is now (postinst's, the import's, a .pyc of another Python version
+# as an import after an upgrade of python3 leaves) goes, so that dpkg can remove every folder.
+pycache=$share/python/cranebench_results/__pycache__
+cp "$(compgen -G "$pycache/__init__.cpython-*.pyc" | head -1)" "$pycache/__init__.cpython-399.pyc"
+DPKG_ROOT=$root sh "$maintainer_scripts/prerm" remove || fail "prerm remove exited $?"
+find "$root" | sort > "$tmp/after-prerm"
+diff "$tmp/installed" "$tmp/after-prerm" > "$tmp/prerm.diff" ||
+  { cat "$tmp/prerm.diff" >&2; fail "after prerm, the tree is not the installed one"; }
+echo "ok: prerm leaves exactly the installed files (no bytecode of any Python version)"
 
 # The man page: every section of packaging/cranebench.h2m and every subcommand, no build path.
 if [ "$man_page" = 1 ]; then
@@ -124,6 +170,37 @@ if [ "$man_page" = 1 ]; then
 else
   echo "skip: the man page (help2man not found at configure time)"
 fi
+
+# Every folder of the installed data is named where the README's install table and the man page
+# (ENVIRONMENT: the shipped files; FILES: one entry each) say what is installed.
+readme_row=$(grep -F '| `share/cranebench/` |' "$doc/README.md") || fail "README: no install-table row for share/cranebench/"
+environment=$(sed -n '/^\.SH ENVIRONMENT/,/^\.SH /p' man.txt 2> /dev/null || true)
+for folder in "$share"/*/; do
+  folder=$(basename "$folder")
+  [ "$folder" = python ] && continue  # a row and a FILES entry of its own, no shipped names
+  grep -Fq "\`$folder/\`" <<< "$readme_row" || fail "README: the install table omits $folder/ of share/cranebench"
+  if [ "$man_page" = 1 ]; then
+    grep -Fq "$folder/" <<< "$environment" || fail "man page: ENVIRONMENT omits $folder/"
+    grep -Fxq ".I share/cranebench/$folder/" man.txt || fail "man page: FILES omits share/cranebench/$folder/"
+  fi
+done
+echo "ok: the README's install table and the man page name every installed data folder"
+
+# Every relative link of the installed documents resolves inside the prefix (check_doc_links.py),
+# and the checker does see a broken link, image and anchor.
+links_checker=$(dirname "$0")/check_doc_links.py
+mkdir -p "$tmp/links" && printf '%s\n' '# Title' '[ok](#title) [gone](gone.md)' '![figure](figures/none.png)' \
+  '[anchor](#none)' '`[code](not-a-link.md)`' > "$tmp/links/a.md"
+if /usr/bin/python3 "$links_checker" "$tmp/links" "$tmp/links" > links-self.txt; then
+  fail "check_doc_links.py passes broken links"
+fi
+for expected in "a.md:2: broken link 'gone.md'" "a.md:3: broken link 'figures/none.png'" \
+  "a.md:4: broken link '#none': no heading or anchor 'none'" "4 relative links in 1 documents, 3 broken"; do
+  grep -Fq "$expected" links-self.txt || { cat links-self.txt >&2; fail "check_doc_links.py: no '$expected'"; }
+done
+/usr/bin/python3 "$links_checker" "$prefix" "$doc" > links.txt ||
+  { cat links.txt >&2; fail "broken links in the installed documents (above)"; }
+echo "ok: $(tail -1 links.txt) (the installed documents in $doc)"
 
 # The completion, installed, with the installed binary (names from the installed share folder).
 bash "$(dirname "$0")/test_completion.sh" "$prefix/share/bash-completion/completions/cranebench" \
