@@ -10,12 +10,18 @@
 #   off there); the .deb is written to BUILD_DIR/package/.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+repo=$PWD
 dir="${1:-build-package}"
 shift || true
 
 fail() {
   echo "package.sh: $*" >&2
   exit 1
+}
+installed() {
+  local status
+  status=$(dpkg-query -W -f='${Status}' cranebench 2> /dev/null || true)
+  [ "${status##* }" = installed ]
 }
 
 bash scripts/build.sh "$dir" -DCMAKE_BUILD_TYPE=Release -DCRANEBENCH_BUILD_TESTS=OFF \
@@ -26,17 +32,18 @@ debs=("$PWD/$dir"/package/cranebench_*.deb)
 deb=${debs[0]}
 echo "== dpkg -I $deb"
 dpkg -I "$deb"
-echo "== dpkg -c: $(dpkg -c "$deb" | wc -l) entries"
+contents=$(dpkg -c "$deb")
+echo "== dpkg -c: $(wc -l <<< "$contents") entries"
 for script in postinst prerm; do
   dpkg-deb --info "$deb" "$script" > /dev/null || fail "$deb has no $script"
 done
-dpkg -c "$deb" | grep -q ' \./usr/share/doc/cranebench/copyright$' ||
+grep -q ' \./usr/share/doc/cranebench/copyright$' <<< "$contents" ||
   fail "$deb has no /usr/share/doc/cranebench/copyright"
 
 share=/usr/share/cranebench
 python_dir=$share/python
 # The removal check below needs a clean start: what an earlier package left is not this one's.
-if ! dpkg-query -W -f='${Status}' cranebench 2> /dev/null | grep -q ' installed$' && [ -e "$share" ]; then
+if ! installed && [ -e "$share" ]; then
   fail "$share exists and no cranebench package is installed (left by an earlier one): remove it first"
 fi
 
@@ -56,6 +63,9 @@ ls -l "$work/x"
 echo "== cranebench list"
 cranebench list | tee list.txt
 grep -Fxq "scenarios ($share):" list.txt || fail "the installed binary does not read $share"
+echo "== the links of the installed documents"
+/usr/bin/python3 "$repo/tests/install/check_doc_links.py" /usr /usr/share/doc/cranebench ||
+  fail "broken links in /usr/share/doc/cranebench (above)"
 
 # The Python reader: byte-compiled by postinst; imported as root (bytecode writing on, whatever the
 # caller's environment says) on the run's outputs; and a .pyc of another Python version, as an
@@ -70,20 +80,18 @@ if /usr/bin/python3 -c 'import numpy, h5py' 2> /dev/null; then
   $SUDO env -u PYTHONDONTWRITEBYTECODE PYTHONPATH="$python_dir" /usr/bin/python3 -c \
     'from cranebench_results import read_metrics; print(read_metrics("x/metrics.json").run_names()[0])'
 fi
-$SUDO cp "$python_dir/cranebench_results/__pycache__/__init__".cpython-*.pyc \
-  "$python_dir/cranebench_results/__pycache__/__init__.cpython-399.pyc"
+compiled=("$python_dir/cranebench_results/__pycache__/__init__".cpython-*.pyc)
+$SUDO cp "${compiled[0]}" "$python_dir/cranebench_results/__pycache__/__init__.cpython-399.pyc"
 echo "package.sh: $deb built, installed and run"
 
 echo "== apt-get remove -y cranebench"
 $SUDO env DEBIAN_FRONTEND=noninteractive apt-get remove -y cranebench 2>&1 | tee remove.log
 if grep -i 'warning' remove.log; then fail "apt-get remove cranebench warned (above)"; fi
-if dpkg-query -W -f='${Status}' cranebench 2> /dev/null | grep -q ' installed$'; then
-  fail "cranebench is still installed"
-fi
+if installed; then fail "cranebench is still installed"; fi
 for path in /usr/bin/cranebench "$share" /usr/share/doc/cranebench /usr/share/man/man1/cranebench.1.gz \
   /usr/share/bash-completion/completions/cranebench; do
   if [ -e "$path" ]; then
-    find "$path" | head -20 >&2
+    find "$path" | head -20 >&2 || true
     fail "apt-get remove cranebench left $path"
   fi
 done
