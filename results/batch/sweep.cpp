@@ -132,7 +132,7 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
   const fs::path& out = settings.out_dir;
   {
     // Shards may share a folder: the plan is written (or checked) by one at a time.
-    const FolderLock lock(out, FolderLock::Mode::kWait, settings.cancel);
+    const FolderLock lock(out, OutputKind::kSweep, FolderLock::Mode::kWait, settings.cancel);
     RemoveStaleTemporaries(out);
     WriteOrCheckPlan(out, plan_text, "'" + sweep.file + "'");
     CreateOutputDirectory(out / "points");
@@ -205,29 +205,10 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
   for (const auto& r : records) {
     if (r) present.push_back(&*r);
   }
-  const FolderLock lock(out, FolderLock::Mode::kWait, settings.cancel);
+  const FolderLock lock(out, OutputKind::kSweep, FolderLock::Mode::kWait, settings.cancel);
   result.outputs = WriteOutputs(out, plan, settings.shard, expected, present);
   return result;
 }
-
-namespace {
-
-// Links (or copies) the regular files below `from` into `to`, creating the folders on the way.
-void LinkOrCopyTree(const fs::path& from, const fs::path& to) {
-  CreateOutputDirectory(to);
-  std::error_code ec;
-  for (fs::recursive_directory_iterator it(from, ec), end; !ec && it != end; it.increment(ec)) {
-    const fs::path target = to / fs::relative(it->path(), from);
-    if (it->is_directory()) {
-      CreateOutputDirectory(target);
-    } else if (it->is_regular_file()) {
-      LinkOrCopyFile(it->path(), target);
-    }
-  }
-  if (ec) throw OutputError("cannot copy '" + from.string() + "': " + ec.message());
-}
-
-}  // namespace
 
 SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& out_dir,
                          bool allow_incomplete) {
@@ -325,12 +306,13 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
                          "): run their shards, or merge with --allow-incomplete");
   }
 
-  // One merge into a folder at a time (folder_lock.hpp); an input folder may be the output.
-  // Everything the merge writes is staged beside its final name and committed at once with the
-  // metrics files (output_commit.hpp): points/ and traces/ as whole folders, so the output holds
-  // exactly the merged points, and a failure anywhere (disk full, a folder in the way, a signal)
-  // leaves the earlier output as it was.
-  const FolderLock lock(out_dir, FolderLock::Mode::kFailIfHeld);
+  // One merge into a folder at a time, and only into a sweep's folder (folder_lock.hpp); an input
+  // folder may be the output. Everything the merge writes is staged beside its final name and
+  // committed at once with the metrics files (output_commit.hpp): points/ and traces/ as whole
+  // folders, so the output holds exactly the merged points, and a failure anywhere (disk full, a
+  // folder in the way, a signal) leaves the earlier output as it was. The staged files are the
+  // inputs' content, links followed (StagingFolder::AddFile): the output is self-contained.
+  const FolderLock lock(out_dir, OutputKind::kMerge, FolderLock::Mode::kFailIfHeld);
   for (const PlannedPoint& p : planned) {
     if (PointLock::IsHeld(PointFile(out_dir, p.name))) {
       throw OutputError("output folder '" + out_dir.string() + "' is in use by a sweep (point " +
@@ -360,8 +342,8 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
     if (!records[p.index]) continue;
     present.push_back(&*records[p.index]);
     const fs::path& in = inputs[source[p.index]];
-    LinkOrCopyFile(PointFile(in, p.name), points.temp_path() / (p.name + ".json"));
-    if (traces) LinkOrCopyTree(in / "traces" / p.name, traces->temp_path() / p.name);
+    points.AddFile(PointFile(in, p.name), p.name + ".json");
+    if (traces) traces->AddTree(in / "traces" / p.name, p.name);
   }
   return WriteOutputs(out_dir, plan, Shard{}, planned.size(), present, commit);
 }

@@ -18,7 +18,7 @@ std::filesystem::path TemporarySibling(const std::filesystem::path& final_path,
                                        std::string_view tag) {
   static std::atomic<unsigned long> counter{0};
   std::string name = final_path.string();
-  name += '.';
+  name += ".cranebench.";
   name += tag;
   name += '.';
   name += std::to_string(static_cast<long>(::getpid()));
@@ -40,10 +40,21 @@ int FsyncDirectory(const std::filesystem::path& directory) {
 void CreateOutputDirectory(const std::filesystem::path& directory) {
   std::error_code ec;
   std::filesystem::create_directories(directory, ec);
-  if (ec) {
-    throw OutputError("cannot create output directory '" + directory.string() +
-                      "': " + ec.message());
+  if (!ec) return;
+  // create_directories says "File exists" for a link to nothing: name the link and its target.
+  for (std::filesystem::path p = directory; !p.empty(); p = p.parent_path()) {
+    std::error_code link_error;
+    if (std::filesystem::is_symlink(std::filesystem::symlink_status(p, link_error)) &&
+        !std::filesystem::exists(p, link_error)) {
+      throw OutputError("cannot create output directory '" + directory.string() + "': '" +
+                        p.string() + "' is a dangling symbolic link (to '" +
+                        std::filesystem::read_symlink(p, link_error).string() +
+                        "'): create its target, or remove the link");
+    }
+    if (p == p.parent_path()) break;
   }
+  throw OutputError("cannot create output directory '" + directory.string() +
+                    "': " + ec.message());
 }
 
 TemporaryOutputFile::TemporaryOutputFile(std::filesystem::path final_path)

@@ -2,14 +2,14 @@
 // complete file or the new complete file, never a partial one.
 //
 // The protocol is the usual POSIX one:
-//   1. create "<final>.tmp.<pid>.<n>" in the SAME directory (O_CREAT | O_EXCL, mode 0666 & ~umask),
+//   1. create "<final>.cranebench.tmp.<pid>.<n>" in the SAME directory (O_CREAT | O_EXCL, mode 0666 & ~umask),
 //      so that rename(2) stays within one file system and is atomic;
 //   2. write the bytes, fsync(2) the file;
 //   3. rename(2) the temporary over the final name, then fsync(2) the directory so the new entry
 //      survives a power loss.
 // Any failure removes the temporary and throws OutputError naming the final path and the OS reason;
 // an earlier file under the final name is left untouched. A crash between steps 1 and 3 can leave a
-// "*.tmp.*" file behind, but never a partial file under the final name.
+// "*.cranebench.tmp.*" file behind, but never a partial file under the final name.
 //
 // Thread safety: distinct objects may be used from distinct threads (the temporary names carry a
 // process-wide atomic counter); one object must not be shared between threads.
@@ -20,10 +20,10 @@
 
 namespace cranebench {
 
-// "<final>.<tag>.<pid>.<n>" beside `final_path` (tag "tmp" for a new output, "old" for an earlier
-// one moved aside): the pid separates concurrent processes, n (process-wide) separates objects of
-// one process aimed at the same final path. RemoveStaleTemporaries (output_commit.hpp) knows these
-// names.
+// "<final>.cranebench.<tag>.<pid>.<n>" beside `final_path` (tag "tmp" for a new output, "old" for
+// an earlier one moved aside): the pid separates concurrent processes, n (process-wide) separates
+// objects of one process aimed at the same final path. "cranebench" makes it a name no user
+// chooses: RemoveStaleTemporaries (output_commit.hpp) removes only names of exactly this form.
 std::filesystem::path TemporarySibling(const std::filesystem::path& final_path,
                                        std::string_view tag);
 
@@ -31,7 +31,9 @@ std::filesystem::path TemporarySibling(const std::filesystem::path& final_path,
 // Returns 0 or the errno; file systems that cannot fsync a directory (EINVAL) count as success.
 int FsyncDirectory(const std::filesystem::path& directory);
 
-// create_directories, or OutputError "cannot create output directory '<dir>': <reason>".
+// create_directories, or OutputError "cannot create output directory '<dir>': <reason>"; a
+// dangling symbolic link on the way is named as such ("'out' is a dangling symbolic link (to
+// 'gone')") rather than by the OS's "File exists".
 void CreateOutputDirectory(const std::filesystem::path& directory);
 
 // write(2) of all of `bytes` to `fd`, short writes and EINTR retried. Returns 0, or the errno of

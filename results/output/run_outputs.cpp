@@ -236,7 +236,7 @@ std::string MetricsTable(const std::vector<RunSummary>& runs) {
 RunOutputWriter::RunOutputWriter(std::filesystem::path out_dir, bool write_traces, bool lock)
     : out_dir_(std::move(out_dir)) {
   if (lock) {
-    lock_.emplace(out_dir_, FolderLock::Mode::kFailIfHeld);  // creates the folder
+    lock_.emplace(out_dir_, OutputKind::kRun, FolderLock::Mode::kFailIfHeld);  // creates the folder
   } else {
     CreateOutputDirectory(out_dir_);
   }

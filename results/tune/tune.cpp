@@ -400,7 +400,7 @@ TuneResult RunTune(const TuneDefinition& tune, const TuneSettings& settings,
                       settings.memory_limit_bytes);
 
   const fs::path& out = settings.out_dir;
-  const FolderLock lock(out, FolderLock::Mode::kFailIfHeld);
+  const FolderLock lock(out, OutputKind::kTune, FolderLock::Mode::kFailIfHeld);
   RemoveStaleTemporaries(out);
   TuneResult result;
   result.log_file = out / "tune-log.jsonl";

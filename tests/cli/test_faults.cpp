@@ -23,6 +23,7 @@
 #include <fstream>
 #include <map>
 #include <optional>
+#include <regex>
 #include <sstream>
 #include <string>
 #include <thread>
@@ -258,7 +259,13 @@ TEST_F(Faults, MergeOnAFullFileSystemExitsTwoAndLeavesNoPartialTraceFile) {
   if (!ran) GTEST_SKIP() << "no private mount namespace with tmpfs on this machine";
   EXPECT_EQ(ReadText(dir_ / "m.rc"), "2\n") << ReadText(dir_ / "m.out");
   const std::string err = ReadText(dir_ / "m.err");
-  EXPECT_EQ(err.rfind("cranebench: error: cannot ", 0), 0u) << err;
+  // The output the user named (below merged/points/ or merged/traces/), not the staging folder's
+  // temporary name (it used to be 'merged/traces.tmp.<pid>.<n>/p0000/metrics.json').
+  EXPECT_TRUE(std::regex_search(err, std::regex("^cranebench: error: cannot write output file "
+                                                "'merged/(points|traces)/p000[0-3][^'.]*\\.("
+                                                "json|csv|h5)': ")))
+      << err;
+  EXPECT_EQ(err.find(".tmp"), std::string::npos) << err;
   EXPECT_NE(err.find("No space left on device"), std::string::npos) << err;
   ExpectNothingPartial(dir_ / "snapshot");
   // Whatever trace file made it is the shard's, byte for byte.

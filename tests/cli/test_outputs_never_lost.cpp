@@ -15,6 +15,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <thread>
 #include <vector>
@@ -34,7 +35,9 @@ using cranebench::test_support::Quote;
 using cranebench::test_support::ReadText;
 using cranebench::test_support::RunCranebench;
 using cranebench::test_support::ScratchTest;
+using cranebench::test_support::Entries;
 using cranebench::test_support::TreeContents;
+using cranebench::test_support::TreeNames;
 using nlohmann::json;
 
 const std::string& kBinary = kCranebench;
@@ -68,13 +71,42 @@ class OutputsNeverLost : public ScratchTest {
     return true;
   }
 
-  // A two-point sweep traced every 10 samples into dir_/s.
-  void TracedTwoPointSweep() const {
+  // dir_/sweep.json: two points of one short run.
+  void TwoPointSweepFile() const {
     Write("sweep.json",
           R"({ "base": "c4-impact", "controllers": ["ngo-hong-smc"],
                "set": ["/simulation/duration_s=0.2"],
                "axes": [{ "name": "m", "pointer": "/plant/payload_mass_kg", "values": [0.5, 1] }] })");
+  }
+
+  // The two-point sweep traced every 10 samples into dir_/s.
+  void TracedTwoPointSweep() const {
+    TwoPointSweepFile();
     ASSERT_EQ(Run("sweep sweep.json --quiet --trace-every 10 --out s").exit_code, 0);
+  }
+
+  // The two-point sweep without traces into dir_/<out>.
+  void TwoPointSweep(const std::string& out) const {
+    TwoPointSweepFile();
+    ASSERT_EQ(Run("sweep sweep.json --quiet --out " + out).exit_code, 0);
+  }
+
+  // The pid of a process that has exited (its temporaries are stale).
+  static pid_t DeadPid() {
+    const pid_t dead = ::fork();
+    if (dead == 0) std::_Exit(0);
+    EXPECT_GT(dead, 0);
+    EXPECT_EQ(::waitpid(dead, nullptr, 0), dead);
+    return dead;
+  }
+
+  // A tune file of one evaluation of one short run: dir_/tune.json.
+  void OneEvaluationTune() const {
+    Write("tune.json", R"({
+      "law": "ngo-hong-smc", "training": ["c3-initial-swing"], "gains": "retuned",
+      "set": ["/simulation/duration_s=0.3"],
+      "keys": {"k_smc_N": {"min": 1, "max": 400, "scale": "log", "axes": "tied", "start": 80}},
+      "budget": {"evaluations": 1}})");
   }
 
   std::vector<fs::path> immutable_;
@@ -142,6 +174,143 @@ TEST_F(OutputsNeverLost, SecondRunIntoABusyFolderExitsTwoNamingTheHolder) {
   ASSERT_EQ(metrics.at("runs").size(), 1u);
   EXPECT_EQ(metrics.at("runs")[0].at("scenario"), "harsh");
   EXPECT_FALSE(fs::exists(dir_ / "out" / ".cranebench.lock"));
+}
+
+// A `.cranebench.lock` that is a link (symbolic or hard) to a file of the user: every command that
+// locks its folder refuses it, naming it, and leaves the file it points to as it was (it used to
+// truncate it and write a pid into it).
+TEST_F(OutputsNeverLost, LockFileThatIsALinkIsRefusedAndItsTargetKept) {
+  TwoPointSweep("s");
+  OneEvaluationTune();
+  const std::map<std::string, std::string> commands = {
+      {"run", "run c1-waves --set /simulation/duration_s=1 --jobs 1 --quiet --trace-every 0"},
+      {"sweep", "sweep sweep.json --quiet"},
+      {"merge", "merge s"},
+      {"tune", "tune tune.json --jobs 1 --quiet"}};
+  for (const auto& [name, command] : commands) {
+    for (const bool symbolic : {true, false}) {
+      SCOPED_TRACE(name + (symbolic ? " (symbolic link)" : " (hard link)"));
+      Write("important.txt", "data\n");
+      const std::string out = "out-" + name + (symbolic ? "-symlink" : "-hardlink");
+      fs::create_directories(dir_ / out);
+      if (symbolic) {
+        fs::create_symlink("../important.txt", dir_ / out / ".cranebench.lock");
+      } else {
+        fs::create_hard_link(dir_ / "important.txt", dir_ / out / ".cranebench.lock");
+      }
+      const Result r = Run(command + " --out " + out);
+      EXPECT_EQ(r.exit_code, 2) << r.err;
+      EXPECT_EQ(r.err, "cranebench: error: cannot lock output folder '" + out + "': '" + out +
+                           "/.cranebench.lock' " +
+                           (symbolic ? "is a symbolic link" : "has other hard links") +
+                           ", not a lock file of cranebench (it would write into it): remove it\n");
+      EXPECT_EQ(ReadText(dir_ / "important.txt"), "data\n");
+      EXPECT_EQ(Entries(dir_ / out), std::set<std::string>{".cranebench.lock"});
+    }
+  }
+  // A point's lock file, the same.
+  Write("important.txt", "data\n");
+  fs::create_directories(dir_ / "points-link" / "points");
+  fs::create_symlink("../../important.txt", dir_ / "points-link" / "points" / "p0001.json.lock");
+  const Result point = Run("sweep sweep.json --quiet --jobs 1 --out points-link");
+  EXPECT_EQ(point.exit_code, 2) << point.err;
+  EXPECT_EQ(point.err,
+            "cranebench: error: cannot lock output file 'points-link/points/p0001.json': "
+            "'points-link/points/p0001.json.lock' is a symbolic link, not a lock file of "
+            "cranebench (it would write into it): remove it\n");
+  EXPECT_EQ(ReadText(dir_ / "important.txt"), "data\n");
+  EXPECT_TRUE(fs::is_symlink(dir_ / "points-link" / "points" / "p0001.json.lock"));
+}
+
+// A folder is one command's output. `run`, `sweep`, `merge` and `tune` refuse (exit 2, naming what
+// the folder holds, nothing changed) a folder that holds another command's outputs, where they used
+// to write beside them: a run's metrics.json beside a sweep's points, a sweep's beside a run's
+// traces.h5.
+TEST_F(OutputsNeverLost, AFolderHoldsOneCommandsOutputs) {
+  TwoPointSweep("s");
+  ASSERT_EQ(Run("run c1-waves" + kShort + " --out r").exit_code, 0);
+  OneEvaluationTune();
+  ASSERT_EQ(Run("tune tune.json --jobs 1 --quiet --out t").exit_code, 0);
+  const std::string sweep = "a sweep's outputs (sweep.json, points/, aggregate.json)";
+  const std::string run = "a run's outputs (traces.h5, metrics.json, metrics.csv)";
+  const std::string tune = "a tune's outputs (tune-log.jsonl, tune.json, best-gains.json)";
+  struct Case {
+    std::string command, out, holds, writer;
+  };
+  const std::vector<Case> cases = {
+      {"run c1-waves" + kShort, "s", sweep, "a run"},
+      {"run c1-waves" + kShort, "t", tune, "a run"},
+      {"sweep sweep.json --quiet", "r", run, "a sweep"},
+      {"sweep sweep.json --quiet", "t", tune, "a sweep"},
+      {"merge s", "r", run, "a merge"},
+      {"merge s", "t", tune, "a merge"},
+      {"tune tune.json --jobs 1 --quiet", "r", run, "a tune"},
+      {"tune tune.json --jobs 1 --quiet", "s", sweep, "a tune"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.command + " --out " + c.out);
+    const auto before = TreeContents(dir_ / c.out);
+    const Result r = Run(c.command + " --out " + c.out);
+    EXPECT_EQ(r.exit_code, 2) << r.err;
+    EXPECT_EQ(r.err, "cranebench: error: output folder '" + c.out + "' holds " + c.holds + ": " +
+                         c.writer +
+                         " does not write into another command's folder: use another --out, or "
+                         "remove them\n");
+    EXPECT_EQ(TreeContents(dir_ / c.out), before);
+  }
+  // The same command again is not another kind: each replaces or resumes its own outputs.
+  EXPECT_EQ(Run("run c1-waves" + kShort + " --out r").exit_code, 0);
+  EXPECT_EQ(Run("sweep sweep.json --quiet --out s").exit_code, 0);
+  EXPECT_EQ(Run("merge s --out s").exit_code, 0);
+  EXPECT_EQ(Run("tune tune.json --jobs 1 --quiet --out t").exit_code, 0);
+}
+
+// A sweep waits for a shard of its sweep that holds the folder, but not for a `run`: it refuses at
+// once, naming the holder (it used to wait for the run, then write beside its outputs).
+TEST_F(OutputsNeverLost, SweepIntoAFolderARunHoldsIsRefusedAtOnce) {
+  TwoPointSweepFile();
+  fs::create_directories(dir_ / "busy");
+  const fs::path lock = dir_ / "busy" / ".cranebench.lock";
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0666);
+  ASSERT_GE(fd, 0);
+  ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
+  const std::string holder = std::to_string(::getpid()) + " run\n";  // as a `run` writes it
+  ASSERT_EQ(::write(fd, holder.data(), holder.size()), static_cast<ssize_t>(holder.size()));
+  const pid_t pid = cranebench::test_support::Spawn(
+      {kBinary, "sweep", (dir_ / "sweep.json").string(), "--quiet", "--out",
+       (dir_ / "busy").string()},
+      (dir_ / "sweep.out").string(), (dir_ / "sweep.err").string());
+  ASSERT_GT(pid, 0);
+  int status = 0;
+  pid_t waited = 0;
+  for (int i = 0; i < 1000 && (waited = ::waitpid(pid, &status, WNOHANG)) == 0; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  if (waited == 0) {
+    ::kill(pid, SIGKILL);
+    ::waitpid(pid, &status, 0);
+    ADD_FAILURE() << "the sweep waited for the run's lock";
+  }
+  ::close(fd);
+  ASSERT_TRUE(WIFEXITED(status));
+  EXPECT_EQ(WEXITSTATUS(status), 2);
+  EXPECT_EQ(ReadText(dir_ / "sweep.err"),
+            "cranebench: error: output folder '" + (dir_ / "busy").string() +
+                "' is in use by another cranebench (pid " + std::to_string(::getpid()) +
+                ", a run): wait for it to finish, or use another --out\n");
+  EXPECT_EQ(TreeNames(dir_ / "busy"), std::vector<std::string>{".cranebench.lock"});
+}
+
+// A dangling --out link is named as such (it used to be "File exists").
+TEST_F(OutputsNeverLost, DanglingOutputLinkIsNamed) {
+  fs::create_symlink("nowhere", dir_ / "out");
+  const Result r = Run("run c1-waves" + kShort + " --out out");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err,
+            "cranebench: error: cannot create output directory 'out': 'out' is a dangling "
+            "symbolic link (to 'nowhere'): create its target, or remove the link\n");
+  EXPECT_TRUE(fs::is_symlink(dir_ / "out"));
+  EXPECT_FALSE(fs::exists(dir_ / "nowhere"));
 }
 
 // Shards sharing one --out (no traces) each finish their points, 10 times out of 10, and a merge of
@@ -232,23 +401,46 @@ TEST_F(OutputsNeverLost, InterruptBeforeAnyRunLeavesTheEarlierOutputs) {
 }
 
 // Temporaries of processes that no longer run (SIGKILL, a power loss) are removed by the next
-// invocation in the folder; those of a live process are left alone.
+// invocation in the folder, a staged folder with everything in it; those of a live process are
+// left alone.
 TEST_F(OutputsNeverLost, StaleTemporariesOfDeadProcessesAreRemoved) {
-  const pid_t dead = ::fork();
-  ASSERT_GE(dead, 0);
-  if (dead == 0) std::_Exit(0);
-  ASSERT_EQ(::waitpid(dead, nullptr, 0), dead);
   fs::create_directories(dir_ / "out");
-  const std::string d = std::to_string(dead), live = std::to_string(::getpid());
-  for (const std::string& name : {"traces.h5.tmp." + d + ".0", "metrics.json.old." + d + ".3",
-                                  "traces.h5.tmp." + live + ".0", std::string("notes.tmp.txt")}) {
-    std::ofstream(dir_ / "out" / name) << "x";
+  const std::string d = std::to_string(DeadPid()), live = std::to_string(::getpid());
+  for (const std::string& name :
+       {"traces.h5.cranebench.tmp." + d + ".0", "metrics.json.cranebench.old." + d + ".3",
+        "points.cranebench.tmp." + d + ".1/.cranebench-staging",
+        "points.cranebench.tmp." + d + ".1/p0000.json", "traces.h5.cranebench.tmp." + live + ".0",
+        std::string("notes.tmp.txt")}) {
+    Write("out/" + name, "x");
   }
   ASSERT_EQ(Run("run c1-waves" + kShort + " --out out").exit_code, 0);
   std::vector<std::string> names;
   for (const auto& [name, content] : TreeContents(dir_ / "out")) names.push_back(name);
   EXPECT_EQ(names, (std::vector<std::string>{"metrics.csv", "metrics.json", "notes.tmp.txt",
-                                             "traces.h5", "traces.h5.tmp." + live + ".0"}));
+                                             "traces.h5",
+                                             "traces.h5.cranebench.tmp." + live + ".0"}));
+}
+
+// The user's own files and folders whose names merely look like temporaries are never removed (they
+// used to be, folders recursively): only a name of exactly cranebench's form, and a folder only
+// with cranebench's staging marker in it; never a link.
+TEST_F(OutputsNeverLost, UserFilesThatLookLikeTemporariesAreKept) {
+  const std::string d = std::to_string(DeadPid());
+  Write("res/photos.tmp.3999999.summer/a.jpg", "x\n");
+  Write("res/thesis.old.4000000.1", "y\n");
+  Write("res/points.tmp." + d + ".0/p0000.json", "mine");
+  Write("res/points.cranebench.tmp." + d + ".0/p0000.json", "mine too");  // no staging marker
+  Write("res/notes.cranebench.old." + d + ".1.txt", "and this");
+  Write("important.txt", "data\n");
+  fs::create_symlink("../important.txt", dir_ / "res" / ("link.cranebench.tmp." + d + ".2"));
+  const auto before = TreeContents(dir_ / "res");
+  ASSERT_EQ(Run("run c1-waves" + kShort + " --out res").exit_code, 0);
+  auto after = TreeContents(dir_ / "res");
+  for (const std::string output : {"metrics.csv", "metrics.json", "traces.h5"}) {
+    EXPECT_EQ(after.erase(output), 1u) << output;
+  }
+  EXPECT_EQ(after, before);
+  EXPECT_EQ(ReadText(dir_ / "important.txt"), "data\n");
 }
 
 // A resumed sweep must trace as the first invocation did (the plan records --trace-every).
@@ -442,6 +634,42 @@ TEST_F(OutputsNeverLost, MergeIntoAFolderWithARunningPointIsRefused) {
   EXPECT_EQ(TreeContents(dir_ / "s"), before);
   ::close(fd);
   EXPECT_EQ(Run("merge s --out s").exit_code, 0);
+}
+
+// A merge's output is self-contained: point and trace files that are links in a shard go in as
+// files with their targets' content (they used to be copied as links, which dangle once the output
+// sits at another depth or the shard is deleted; merging that output again then found points
+// missing).
+TEST_F(OutputsNeverLost, MergeOfLinkedFilesIsSelfContained) {
+  TracedTwoPointSweep();
+  const auto shard = TreeContents(dir_ / "s");
+  fs::create_directories(dir_ / "linked" / "points");
+  fs::copy_file(dir_ / "s" / "sweep.json", dir_ / "linked" / "sweep.json");
+  for (const std::string p : {"p0000", "p0001"}) {
+    fs::create_symlink("../../s/points/" + p + ".json",
+                       dir_ / "linked" / "points" / (p + ".json"));
+    fs::create_directories(dir_ / "linked" / "traces" / p);
+    for (const auto& e : fs::directory_iterator(dir_ / "s" / "traces" / p)) {
+      fs::create_symlink("../../../s/traces/" + p + "/" + e.path().filename().string(),
+                         dir_ / "linked" / "traces" / p / e.path().filename());
+    }
+  }
+  const Result merged = Run("merge linked --out deeper/down/m");
+  ASSERT_EQ(merged.exit_code, 0) << merged.err;
+  fs::remove_all(dir_ / "s");
+  fs::remove_all(dir_ / "linked");
+  for (const auto& e : fs::recursive_directory_iterator(dir_ / "deeper" / "down" / "m")) {
+    EXPECT_FALSE(e.is_symlink()) << e.path();
+  }
+  const auto m = TreeContents(dir_ / "deeper" / "down" / "m");
+  for (const std::string name : {"points/p0000.json", "points/p0001.json",
+                                 "traces/p0000/traces.h5", "traces/p0001/metrics.json"}) {
+    ASSERT_EQ(m.count(name), 1u) << name;
+    EXPECT_EQ(m.at(name), shard.at(name)) << name;
+  }
+  const Result again = Run("merge deeper/down/m --out m2");
+  EXPECT_EQ(again.exit_code, 0) << again.err;
+  EXPECT_NE(again.out.find("merged 2 of 2 points"), std::string::npos) << again.out;
 }
 
 }  // namespace

@@ -73,6 +73,22 @@ TEST(AtomicFileTest, ParentThatIsARegularFileNamesPathAndReason) {
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"plain"});
 }
 
+// A dangling symbolic link on the way to an output directory is named, with its target (the OS
+// says only "File exists").
+TEST(AtomicFileTest, DanglingLinkOnTheWayToADirectoryIsNamed) {
+  ScratchDir dir;
+  fs::create_symlink("gone", dir.path() / "out");
+  for (const fs::path& directory : {dir.path() / "out", dir.path() / "out" / "points"}) {
+    SCOPED_TRACE(directory);
+    EXPECT_EQ(ErrorOf<OutputError>([&] { CreateOutputDirectory(directory); }),
+              "cannot create output directory '" + directory.string() + "': '" +
+                  (dir.path() / "out").string() +
+                  "' is a dangling symbolic link (to 'gone'): create its target, or remove the "
+                  "link");
+  }
+  EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"out"});
+}
+
 TEST(AtomicFileTest, UnwritableDirectoryKeepsTheEarlierFile) {
   if (::geteuid() == 0) GTEST_SKIP() << "root ignores permission bits; see WriteFailure test";
   ScratchDir dir;
@@ -122,7 +138,8 @@ TEST(AtomicFileTest, TemporaryIsASiblingAndIsRemovedWithoutCommit) {
     TemporaryOutputFile file(path);
     temp = file.temp_path();
     EXPECT_EQ(temp.parent_path(), path.parent_path());
-    EXPECT_EQ(temp.filename().string().rfind("out.h5.tmp." + std::to_string(::getpid()) + ".", 0),
+    EXPECT_EQ(temp.filename().string().rfind(
+                  "out.h5.cranebench.tmp." + std::to_string(::getpid()) + ".", 0),
               0u)
         << temp;
     file.Write("partial");
