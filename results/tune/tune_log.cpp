@@ -140,6 +140,12 @@ TuneEvaluation ParseTuneLogLine(const std::string& text, const std::string& file
 
 TuneLog::TuneLog(fs::path file, const std::string& header) : file_(std::move(file)) {
   std::error_code ec;
+  // The log is appended to and may be cut short: never through a link planted in a shared --out
+  // (it would write into the file the link names).
+  if (fs::is_symlink(fs::symlink_status(file_, ec))) {
+    throw OutputError("cannot open output file '" + file_.string() +
+                      "': it is a symbolic link, not a tune log of cranebench: remove it");
+  }
   std::string text;
   if (fs::exists(file_, ec)) text = ReadUserFile(file_, kMaxLogBytes);
   // Complete lines only: a last line without its newline was cut short by a crash.
@@ -171,7 +177,7 @@ TuneLog::TuneLog(fs::path file, const std::string& header) : file_(std::move(fil
     begin = end + 1;
   }
   do {
-    fd_ = ::open(file_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC, 0666);
+    fd_ = ::open(file_.c_str(), O_RDWR | O_CREAT | O_APPEND | O_CLOEXEC | O_NOFOLLOW, 0666);
   } while (fd_ < 0 && errno == EINTR);
   if (fd_ < 0) {
     throw OutputError("cannot open output file '" + file_.string() + "': " + ErrnoText(errno));

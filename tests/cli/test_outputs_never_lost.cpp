@@ -222,6 +222,22 @@ TEST_F(OutputsNeverLost, LockFileThatIsALinkIsRefusedAndItsTargetKept) {
   EXPECT_TRUE(fs::is_symlink(dir_ / "points-link" / "points" / "p0001.json.lock"));
 }
 
+// A tune's log that is a symbolic link is refused: the tune appends to its log and cuts a torn last
+// line, and used to do both to the file the link names (here: the header written into it).
+TEST_F(OutputsNeverLost, TuneLogThatIsALinkIsRefusedAndItsTargetKept) {
+  OneEvaluationTune();
+  Write("important.txt", "");
+  fs::create_directories(dir_ / "t");
+  fs::create_symlink("../important.txt", dir_ / "t" / "tune-log.jsonl");
+  const Result r = Run("tune tune.json --jobs 1 --quiet --out t");
+  EXPECT_EQ(r.exit_code, 2) << r.err;
+  EXPECT_EQ(r.err,
+            "cranebench: error: cannot open output file 't/tune-log.jsonl': it is a symbolic "
+            "link, not a tune log of cranebench: remove it\n");
+  EXPECT_EQ(ReadText(dir_ / "important.txt"), "");
+  EXPECT_EQ(Entries(dir_ / "t"), std::set<std::string>{"tune-log.jsonl"});
+}
+
 // A folder is one command's output. `run`, `sweep`, `merge` and `tune` refuse (exit 2, naming what
 // the folder holds, nothing changed) a folder that holds another command's outputs, where they used
 // to write beside them: a run's metrics.json beside a sweep's points, a sweep's beside a run's
