@@ -50,14 +50,16 @@ struct SweepResult {
 };
 
 // Runs the points of the shard that have no point file yet and writes the outputs. Throws
-// InputError (bad sweep, output directory of another sweep, corrupt point file) and OutputError.
+// InputError (bad sweep, output directory of another sweep, corrupt point file) and OutputError
+// (among others: an output directory of another command, folder_lock.hpp).
 SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings,
                      const std::function<void(const SweepProgress&)>& progress = nullptr);
 
 // Combines the output directories of shards (or partial runs) of ONE sweep into `out_dir`, which
 // then holds what the unsharded sweep writes. Every point must be present unless
 // allow_incomplete; a point present twice must agree (timing aside). `out_dir` may be one of the
-// inputs. Throws InputError naming the directory and file at fault, OutputError.
+// inputs, not another command's folder. Its files are the inputs' content (links followed), so it
+// stands alone. Throws InputError naming the directory and file at fault, OutputError.
 SweepOutputs MergeSweeps(const std::vector<std::filesystem::path>& inputs,
                          const std::filesystem::path& out_dir, bool allow_incomplete = false);
 

@@ -53,8 +53,7 @@ void CreateOutputDirectory(const std::filesystem::path& directory) {
     }
     if (p == p.parent_path()) break;
   }
-  throw OutputError("cannot create output directory '" + directory.string() +
-                    "': " + ec.message());
+  throw OutputError("cannot create output directory '" + directory.string() + "': " + ec.message());
 }
 
 TemporaryOutputFile::TemporaryOutputFile(std::filesystem::path final_path)

@@ -2,8 +2,8 @@
 // complete file or the new complete file, never a partial one.
 //
 // The protocol is the usual POSIX one:
-//   1. create "<final>.cranebench.tmp.<pid>.<n>" in the SAME directory (O_CREAT | O_EXCL, mode 0666 & ~umask),
-//      so that rename(2) stays within one file system and is atomic;
+//   1. create "<final>.cranebench.tmp.<pid>.<n>" in the SAME directory (O_CREAT | O_EXCL, mode
+//      0666 & ~umask), so that rename(2) stays within one file system and is atomic;
 //   2. write the bytes, fsync(2) the file;
 //   3. rename(2) the temporary over the final name, then fsync(2) the directory so the new entry
 //      survives a power loss.

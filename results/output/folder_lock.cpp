@@ -170,9 +170,9 @@ FolderLock::FolderLock(const std::filesystem::path& folder, OutputKind kind, Mod
     }
     // A sweep waits for the shards of its sweep and for a merge, never for another kind: that
     // folder will not be one it can write into.
-    const bool other_kind = !holder.kind.empty() && holder.kind != ours &&
-                            !(Family(kind) == OutputKind::kSweep &&
-                              (holder.kind == "sweep" || holder.kind == "merge"));
+    const bool other_kind =
+        !holder.kind.empty() && holder.kind != ours &&
+        !(Family(kind) == OutputKind::kSweep && (holder.kind == "sweep" || holder.kind == "merge"));
     if (mode == Mode::kFailIfHeld || other_kind) {
       throw OutputError("output folder '" + folder.string() +
                         "' is in use by another cranebench (" + holder.Describe() +
@@ -209,8 +209,8 @@ FolderLock::~FolderLock() {
 std::unique_ptr<PointLock> PointLock::TryAcquire(const std::filesystem::path& point_file) {
   const std::filesystem::path file = point_file.string() + ".lock";
   int error_number = 0;
-  const int fd = TryLockFile(file, "output file '" + point_file.string() + "'", &error_number,
-                            nullptr);
+  const int fd =
+      TryLockFile(file, "output file '" + point_file.string() + "'", &error_number, nullptr);
   if (fd < 0) {
     if (error_number == EWOULDBLOCK) return nullptr;  // held by another process
     throw OutputError("cannot lock output file '" + file.string() +

@@ -16,9 +16,9 @@
 // renames back), and throws OutputError naming the file and the reason: the folder then holds the
 // earlier outputs, byte for byte. Between two exchanges a reader can see some files new and some
 // old for microseconds; a crash (SIGKILL, power loss) inside that window can leave such a mix, and
-// the temporaries, which the next invocation removes (RemoveStaleTemporaries). A folder is marked as
-// a temporary (a file kStagingMarker inside) while it sits under a temporary name: the staged ones
-// until they are put in place, the earlier ones from being moved aside until they are deleted.
+// the temporaries, which the next invocation removes (RemoveStaleTemporaries). A folder is marked
+// as a temporary (a file kStagingMarker inside) while it sits under a temporary name: the staged
+// ones until they are put in place, the earlier ones from being moved aside until they are deleted.
 #pragma once
 
 #include <filesystem>
@@ -28,8 +28,8 @@
 
 namespace cranebench {
 
-// The file that marks a folder under a temporary name as this tool's (RemoveStaleTemporaries removes
-// a folder only with it).
+// The file that marks a folder under a temporary name as this tool's (RemoveStaleTemporaries
+// removes a folder only with it).
 inline constexpr const char* kStagingMarker = ".cranebench-staging";
 
 // A folder being filled under the temporary name "<final>.cranebench.tmp.<pid>.<n>" beside its

@@ -50,8 +50,9 @@ void WriteRunGroup(H5File& file, const Scenario& scenario, const GainSet& gains,
                    const RunSummary& summary, const EncodedRun& encoded);
 
 // The output folder of one invocation: traces.h5 (optional), metrics.json, metrics.csv.
-// Construction creates the folder, takes its lock (folder_lock.hpp; `lock` false for a sweep
-// point's trace folder, which its point's lock covers), removes the temporaries of processes that
+// Construction creates the folder, takes its lock and refuses a folder of another command
+// (folder_lock.hpp; `lock` false for a sweep point's trace folder, which its point's lock covers),
+// removes the temporaries of processes that
 // no longer run, and creates every temporary, so an unwritable folder fails before any run. Write
 // stores a run (one thread at a time, in the outputs' order). Commit puts all the files in place in
 // one OutputCommit (output_commit.hpp): all of them or none, and without traces an earlier

@@ -30,12 +30,12 @@
 namespace {
 
 namespace fs = std::filesystem;
+using cranebench::test_support::Entries;
 using cranebench::test_support::kCranebench;
 using cranebench::test_support::Quote;
 using cranebench::test_support::ReadText;
 using cranebench::test_support::RunCranebench;
 using cranebench::test_support::ScratchTest;
-using cranebench::test_support::Entries;
 using cranebench::test_support::TreeContents;
 using cranebench::test_support::TreeNames;
 using nlohmann::json;
@@ -292,10 +292,10 @@ TEST_F(OutputsNeverLost, SweepIntoAFolderARunHoldsIsRefusedAtOnce) {
   ASSERT_EQ(::flock(fd, LOCK_EX | LOCK_NB), 0);
   const std::string holder = std::to_string(::getpid()) + " run\n";  // as a `run` writes it
   ASSERT_EQ(::write(fd, holder.data(), holder.size()), static_cast<ssize_t>(holder.size()));
-  const pid_t pid = cranebench::test_support::Spawn(
-      {kBinary, "sweep", (dir_ / "sweep.json").string(), "--quiet", "--out",
-       (dir_ / "busy").string()},
-      (dir_ / "sweep.out").string(), (dir_ / "sweep.err").string());
+  const pid_t pid =
+      cranebench::test_support::Spawn({kBinary, "sweep", (dir_ / "sweep.json").string(), "--quiet",
+                                       "--out", (dir_ / "busy").string()},
+                                      (dir_ / "sweep.out").string(), (dir_ / "sweep.err").string());
   ASSERT_GT(pid, 0);
   int status = 0;
   pid_t waited = 0;
@@ -432,9 +432,9 @@ TEST_F(OutputsNeverLost, StaleTemporariesOfDeadProcessesAreRemoved) {
   ASSERT_EQ(Run("run c1-waves" + kShort + " --out out").exit_code, 0);
   std::vector<std::string> names;
   for (const auto& [name, content] : TreeContents(dir_ / "out")) names.push_back(name);
-  EXPECT_EQ(names, (std::vector<std::string>{"metrics.csv", "metrics.json", "notes.tmp.txt",
-                                             "traces.h5",
-                                             "traces.h5.cranebench.tmp." + live + ".0"}));
+  EXPECT_EQ(names,
+            (std::vector<std::string>{"metrics.csv", "metrics.json", "notes.tmp.txt", "traces.h5",
+                                      "traces.h5.cranebench.tmp." + live + ".0"}));
 }
 
 // The user's own files and folders whose names merely look like temporaries are never removed (they
@@ -662,8 +662,7 @@ TEST_F(OutputsNeverLost, MergeOfLinkedFilesIsSelfContained) {
   fs::create_directories(dir_ / "linked" / "points");
   fs::copy_file(dir_ / "s" / "sweep.json", dir_ / "linked" / "sweep.json");
   for (const std::string p : {"p0000", "p0001"}) {
-    fs::create_symlink("../../s/points/" + p + ".json",
-                       dir_ / "linked" / "points" / (p + ".json"));
+    fs::create_symlink("../../s/points/" + p + ".json", dir_ / "linked" / "points" / (p + ".json"));
     fs::create_directories(dir_ / "linked" / "traces" / p);
     for (const auto& e : fs::directory_iterator(dir_ / "s" / "traces" / p)) {
       fs::create_symlink("../../../s/traces/" + p + "/" + e.path().filename().string(),
@@ -678,8 +677,8 @@ TEST_F(OutputsNeverLost, MergeOfLinkedFilesIsSelfContained) {
     EXPECT_FALSE(e.is_symlink()) << e.path();
   }
   const auto m = TreeContents(dir_ / "deeper" / "down" / "m");
-  for (const std::string name : {"points/p0000.json", "points/p0001.json",
-                                 "traces/p0000/traces.h5", "traces/p0001/metrics.json"}) {
+  for (const std::string name : {"points/p0000.json", "points/p0001.json", "traces/p0000/traces.h5",
+                                 "traces/p0001/metrics.json"}) {
     ASSERT_EQ(m.count(name), 1u) << name;
     EXPECT_EQ(m.at(name), shard.at(name)) << name;
   }
