@@ -37,7 +37,12 @@ Holder HolderOf(int fd) {
   Holder h;
   const std::size_t space = text.find(' ');
   h.pid = text.substr(0, space);
-  if (space != std::string::npos) h.kind = text.substr(space + 1);
+  if (h.pid.find_first_not_of("0123456789") != std::string::npos) h.pid.clear();
+  const std::string kind = space == std::string::npos ? "" : text.substr(space + 1);
+  for (OutputKind k :
+       {OutputKind::kRun, OutputKind::kSweep, OutputKind::kMerge, OutputKind::kTune}) {
+    if (kind == OutputKindName(k)) h.kind = kind;
+  }
   return h;
 }
 
@@ -173,10 +178,14 @@ FolderLock::FolderLock(const std::filesystem::path& folder, OutputKind kind, Mod
     const bool other_kind =
         !holder.kind.empty() && holder.kind != ours &&
         !(Family(kind) == OutputKind::kSweep && (holder.kind == "sweep" || holder.kind == "merge"));
-    if (mode == Mode::kFailIfHeld || other_kind) {
+    if (other_kind) {
+      throw OutputError("output folder '" + folder.string() + "' is in use by a cranebench " +
+                        holder.kind + " (" + holder.Describe() + "): " + Article(kind) +
+                        " does not write into another command's folder: use another --out");
+    }
+    if (mode == Mode::kFailIfHeld) {
       throw OutputError("output folder '" + folder.string() +
                         "' is in use by another cranebench (" + holder.Describe() +
-                        (other_kind ? ", a " + holder.kind : "") +
                         "): wait for it to finish, or use another --out");
     }
     if (cancel != nullptr && cancel->load()) {

@@ -312,8 +312,8 @@ TEST_F(OutputsNeverLost, SweepIntoAFolderARunHoldsIsRefusedAtOnce) {
   EXPECT_EQ(WEXITSTATUS(status), 2);
   EXPECT_EQ(ReadText(dir_ / "sweep.err"),
             "cranebench: error: output folder '" + (dir_ / "busy").string() +
-                "' is in use by another cranebench (pid " + std::to_string(::getpid()) +
-                ", a run): wait for it to finish, or use another --out\n");
+                "' is in use by a cranebench run (pid " + std::to_string(::getpid()) +
+                "): a sweep does not write into another command's folder: use another --out\n");
   EXPECT_EQ(TreeNames(dir_ / "busy"), std::vector<std::string>{".cranebench.lock"});
 }
 
