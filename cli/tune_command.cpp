@@ -131,11 +131,14 @@ void PrintResult(const TuneDefinition& t, const TuneResult& r, const std::string
                 t_red.c_str(), Cell(run.chattering_N_per_s, "%.1f").c_str(),
                 Cell(run.tracking_error_m, "%.3g").c_str(), Cell(run.max_abs_u_N, "%.1f").c_str());
   }
+  // Simulated evaluations only: a point asked for again is answered without running it.
+  const std::string cached =
+      r.cached == 0 ? "" : ", " + std::to_string(r.cached) + " repeated point(s) not run again";
   std::printf(
       "\nwrote %s, %s; log %s (%zu evaluation(s): %zu replayed, %zu run in %.1f s on %u "
-      "job%s)\n",
+      "job%s%s)\n",
       r.gains_file.c_str(), r.summary_file.c_str(), r.log_file.c_str(), r.evaluations.size(),
-      r.replayed, r.simulated, r.wall_s, r.jobs, r.jobs == 1 ? "" : "s");
+      r.replayed, r.simulated, r.wall_s, r.jobs, r.jobs == 1 ? "" : "s", cached.c_str());
   std::printf("integrator: %s\n", IntegratorText(t).c_str());
   std::printf("convergence figure: /usr/bin/python3 tools/plot_tune.py %s\n", out.c_str());
   std::fflush(stdout);

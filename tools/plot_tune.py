@@ -15,6 +15,7 @@ input (no log, not a tune log, no evaluation in it).
 """
 import argparse
 import json
+import math
 import os
 import sys
 
@@ -24,6 +25,15 @@ STAGE_COLOURS = {"start": "tab:green", "global": "tab:blue", "local": "tab:orang
 def fail(message):
     sys.stderr.write(f"plot_tune.py: error: {message}\n")
     sys.exit(2)
+
+
+def score(value):
+    """A score of the log: a number, or "inf", "-inf", "nan" for a non-finite one."""
+    if isinstance(value, bool) or not isinstance(value, (int, float, str)):
+        raise TypeError(value)
+    if isinstance(value, str) and value not in ("inf", "-inf", "nan"):
+        raise ValueError(value)
+    return float(value)
 
 
 def read_log(path):
@@ -46,6 +56,12 @@ def read_log(path):
     for i, e in enumerate(evaluations):
         if not isinstance(e, dict) or e.get("evaluation") != i + 1 or "objective_s" not in e:
             fail(f"'{path}': line {i + 2} is not evaluation {i + 1} of a tune log")
+        for key in ("objective_s", "best_s"):
+            try:
+                e[key] = score(e.get(key))
+            except (TypeError, ValueError):
+                fail(f"'{path}': line {i + 2}: /{key}: expected a number (or \"inf\"), "
+                     f"got {json.dumps(e.get(key))}")
     if not evaluations:
         fail(f"'{path}' holds no evaluation yet")
     return header, evaluations
@@ -65,14 +81,18 @@ def main():
     import matplotlib.pyplot as plt
 
     n = [e["evaluation"] for e in evaluations]
+    # A non-finite objective (an overflowing penalty) is written as "inf" (or "nan"): not drawn.
     objective = [e["objective_s"] for e in evaluations]
     best = [e["best_s"] for e in evaluations]
-    best_index = min(range(len(objective)), key=lambda i: (objective[i], i))
+    best_index = min(range(len(objective)),
+                     key=lambda i: (math.isnan(objective[i]), objective[i], i))
 
     fig, ax = plt.subplots(figsize=(8, 4.5))
     for stage, colour in STAGE_COLOURS.items():
-        xs = [x for x, e in zip(n, evaluations) if e["stage"] == stage]
-        ys = [y for y, e in zip(objective, evaluations) if e["stage"] == stage]
+        drawn = [(x, y) for x, y, e in zip(n, objective, evaluations)
+                 if e["stage"] == stage and math.isfinite(y)]
+        xs = [x for x, _ in drawn]
+        ys = [y for _, y in drawn]
         if xs:
             ax.scatter(xs, ys, s=10, color=colour, alpha=0.6, label=f"{stage} ({len(xs)})")
     ax.step(n, best, where="post", color="black", linewidth=1.5, label="best so far")
@@ -81,7 +101,7 @@ def main():
     for i in range(1, len(evaluations)):
         if evaluations[i]["stage"] != evaluations[i - 1]["stage"]:
             ax.axvline(n[i] - 0.5, color="grey", linestyle=":", linewidth=1)
-    positive = [y for y in objective if y > 0]
+    positive = [y for y in objective if y > 0 and math.isfinite(y)]
     if positive and max(positive) / min(positive) > 10:
         ax.set_yscale("log")
     ax.set_xlabel("evaluation")

@@ -44,6 +44,11 @@ double Excess(std::optional<double> value, double limit) {
   return value ? std::max(0.0, *value / limit - 1.0) : 0.0;
 }
 
+// w · sum / R, and 0 for a weight of 0 whatever the sum (0 · inf is no penalty, not NaN).
+double Penalty(double weight, double sum, double count) {
+  return weight == 0.0 ? 0.0 : weight * sum / count;
+}
+
 }  // namespace
 
 TuneScore ScoreTrainingRuns(const TuneObjective& o, const std::vector<Scenario>& training,
@@ -52,9 +57,7 @@ TuneScore ScoreTrainingRuns(const TuneObjective& o, const std::vector<Scenario>&
     throw std::logic_error("ScoreTrainingRuns: " + std::to_string(runs.size()) + " runs for " +
                            std::to_string(training.size()) + " training scenarios");
   }
-  TuneScore score;
-  double time_sum = 0.0, chattering_sum = 0.0, tracking_sum = 0.0;
-  std::size_t windows = 0, failed = 0;
+  std::vector<TuneRunScore> scores;
   for (std::size_t k = 0; k < runs.size(); ++k) {
     const RunSummary& run = runs[k];
     const RunMetrics& m = run.metrics;
@@ -63,32 +66,54 @@ TuneScore ScoreTrainingRuns(const TuneObjective& o, const std::vector<Scenario>&
     r.status = std::string(StatusName(run.outcome.status));
     r.reason = run.outcome.reason;
     const bool ok = run.outcome.status == RunStatus::kOk;
-    const std::vector<double> lengths = WindowLengths(training[k]);
-    for (std::size_t i = 0; i < lengths.size(); ++i) {
+    const std::size_t windows = training[k].window_starts_s.size();
+    for (std::size_t i = 0; i < windows; ++i) {
       std::optional<double> t;
       if (ok && i < m.windows.size()) t = Finite(ThresholdTime(m.windows[i], o.threshold));
       r.t_red_s.push_back(t);
-      time_sum += t.value_or(lengths[i]);
     }
-    windows += lengths.size();
     r.chattering_N_per_s = Sum(Finite(m.chattering_ux_N_per_s), Finite(m.chattering_uy_N_per_s));
     r.tracking_error_m = Finite(m.rms_tracking_error_after_5s_m);
     const auto ux = Finite(m.max_abs_ux_N), uy = Finite(m.max_abs_uy_N);
     if (ux || uy) r.max_abs_u_N = std::max(ux.value_or(0.0), uy.value_or(0.0));
-    if (ok) {
+    scores.push_back(std::move(r));
+  }
+  return ScoreRunScores(o, training, std::move(scores));
+}
+
+TuneScore ScoreRunScores(const TuneObjective& o, const std::vector<Scenario>& training,
+                         std::vector<TuneRunScore> runs) {
+  if (runs.size() != training.size() || runs.empty()) {
+    throw std::logic_error("ScoreRunScores: " + std::to_string(runs.size()) + " runs for " +
+                           std::to_string(training.size()) + " training scenarios");
+  }
+  TuneScore score;
+  double time_sum = 0.0, chattering_sum = 0.0, tracking_sum = 0.0;
+  std::size_t windows = 0, failed = 0;
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    const TuneRunScore& r = runs[k];
+    const std::vector<double> lengths = WindowLengths(training[k]);
+    if (r.t_red_s.size() != lengths.size()) {
+      throw std::logic_error("ScoreRunScores: " + std::to_string(r.t_red_s.size()) +
+                             " windows for the " + std::to_string(lengths.size()) + " of " +
+                             training[k].name);
+    }
+    for (std::size_t i = 0; i < lengths.size(); ++i) time_sum += r.t_red_s[i].value_or(lengths[i]);
+    windows += lengths.size();
+    if (r.status == StatusName(RunStatus::kOk)) {
       chattering_sum += Excess(r.chattering_N_per_s, o.chattering_limit_N_per_s);
       tracking_sum += Excess(r.tracking_error_m, o.tracking_limit_m);
     } else {
       ++failed;
     }
-    score.runs.push_back(std::move(r));
   }
   const auto count = static_cast<double>(runs.size());
   score.time_s = windows > 0 ? time_sum / static_cast<double>(windows) : 0.0;
-  score.chattering_s = o.chattering_weight_s * chattering_sum / count;
-  score.tracking_s = o.tracking_weight_s * tracking_sum / count;
-  score.failure_s = o.failure_weight_s * static_cast<double>(failed) / count;
+  score.chattering_s = Penalty(o.chattering_weight_s, chattering_sum, count);
+  score.tracking_s = Penalty(o.tracking_weight_s, tracking_sum, count);
+  score.failure_s = Penalty(o.failure_weight_s, static_cast<double>(failed), count);
   score.objective_s = score.time_s + score.chattering_s + score.tracking_s + score.failure_s;
+  score.runs = std::move(runs);
   return score;
 }
 

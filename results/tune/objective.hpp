@@ -16,7 +16,8 @@
 // with the limits C_lim, E_lim and the weights w_C, w_E, w_F [s] of the tune file (TuneObjective).
 // A failed run earns no credit for any window and pays w_F; its chattering and tracking error (up
 // to the failure) are not scored. A null chattering or tracking metric (a run too short to have
-// one) scores 0. Sums run in task order, so J does not depend on the number of workers.
+// one) scores 0. A weight of 0 is no penalty, whatever the excess. Sums run in task order, so J
+// does not depend on the number of workers.
 #pragma once
 
 #include <optional>
@@ -49,5 +50,11 @@ struct TuneScore {
 // J of one evaluation: `runs[k]` is the run of `training[k]` (the same order).
 TuneScore ScoreTrainingRuns(const TuneObjective& objective, const std::vector<Scenario>& training,
                             const std::vector<RunSummary>& runs);
+
+// J from what the objective saw of each run (ScoreTrainingRuns's TuneScore::runs, or a log line's):
+// the same sums in the same order, so the same bits; a resumed tune checks each logged objective
+// against it. `runs[k]` is of `training[k]`, with one t_red_s per window of it.
+TuneScore ScoreRunScores(const TuneObjective& objective, const std::vector<Scenario>& training,
+                         std::vector<TuneRunScore> runs);
 
 }  // namespace cranebench

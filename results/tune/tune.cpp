@@ -18,6 +18,7 @@
 #include "results/output/atomic_file.hpp"
 #include "results/output/folder_lock.hpp"
 #include "results/output/output_commit.hpp"
+#include "scenarios/reader/json_text.hpp"
 
 namespace cranebench {
 
@@ -94,9 +95,11 @@ class Tuner {
   }
 
   // The objective at `u` for NLopt: exceptions cannot cross NLopt, so they are kept and NLopt is
-  // stopped (nlopt::forced_stop); Run rethrows them.
+  // stopped (nlopt::forced_stop); Run rethrows them. NLopt may call again before it sees the stop
+  // (CRS2 does): the first error is the cause, so nothing is evaluated after it.
   static double Objective(unsigned n, const double* x, double* /*gradient*/, void* data) {
     auto* self = static_cast<Tuner*>(data);
+    if (self->error_) throw nlopt::forced_stop();
     try {
       return self->Evaluate(std::vector<double>(x, x + n));
     } catch (const nlopt::forced_stop&) {
@@ -179,6 +182,7 @@ class Tuner {
                              ": the log does not continue this search (another build of NLopt?): "
                              "use another --out, or delete the log to start over");
       }
+      CheckReplayed(old);
       e = old;
       ++result_.replayed;
     } else {
@@ -192,6 +196,7 @@ class Tuner {
       const auto cached = scores_.find(Bits(u));
       std::optional<TuneScore> score =
           cached != scores_.end() ? std::optional<TuneScore>(cached->second) : Simulate(u);
+      const bool simulated = cached == scores_.end();
       if (!score) {
         stopped_ = TuneStop::kInterrupted;
         throw nlopt::forced_stop();
@@ -208,8 +213,13 @@ class Tuner {
       log_.Append(line);
       // What was written, read back: a resumed tune reads the same values.
       e = ParseTuneLogLine(line, log_.file().string(), index + 1);
-      ++result_.simulated;
-      simulating_s_ += SecondsSince(started);
+      // Only what ran counts as simulated (a cached point is answered, not run).
+      if (simulated) {
+        ++result_.simulated;
+        simulating_s_ += SecondsSince(started);
+      } else {
+        ++result_.cached;
+      }
     }
     scores_.emplace(Bits(e.u), e.score);
     result_.evaluations.push_back(std::move(e));
@@ -223,6 +233,73 @@ class Tuner {
                  result_.simulated, simulating_s_});
     }
     return done.score.objective_s;
+  }
+
+  // A logged evaluation about to be replayed (its stage and point are those asked for): all but
+  // its runs' metrics follows from the point and the runs, so an edited or damaged line is
+  // refused here, naming its own line, not trusted into best-gains.json or into the search.
+  void CheckReplayed(const TuneEvaluation& old) const {
+    const std::size_t line = old.index + 1;
+    const auto fail = [&](const std::string& pointer, const std::string& why) {
+      return InputError(log_.file().string(), "",
+                        "line " + std::to_string(line) + ": " + pointer + ": " + why +
+                            ": the line was edited or damaged; use another --out, or delete the "
+                            "log to start over");
+    };
+    const json gains = TuneGainPatch(tune_, Values(old.u));
+    if (old.gains != gains) {
+      throw fail("/gains",
+                 old.gains.dump() + " are not the gains of the line's point, " + gains.dump());
+    }
+    if (old.score.runs.size() != tune_.training.size()) {
+      throw fail("/runs", std::to_string(old.score.runs.size()) + " runs, the tune has " +
+                              std::to_string(tune_.training.size()) + " training runs");
+    }
+    for (std::size_t k = 0; k < tune_.training.size(); ++k) {
+      const TuneRunScore& r = old.score.runs[k];
+      const Scenario& sc = tune_.training[k];
+      const std::string pointer = AppendPointer("/runs", k);
+      if (r.scenario != sc.name) {
+        throw fail(AppendPointer(pointer, "scenario"),
+                   "'" + r.scenario + "' where training run '" + sc.name + "' belongs");
+      }
+      if (r.status != StatusName(RunStatus::kOk) && r.status != StatusName(RunStatus::kFailed)) {
+        throw fail(AppendPointer(pointer, "status"),
+                   "expected 'ok' or 'failed', got '" + r.status + "'");
+      }
+      if (r.t_red_s.size() != sc.window_starts_s.size()) {
+        throw fail(AppendPointer(pointer, "t_red_s"),
+                   std::to_string(r.t_red_s.size()) + " windows, '" + sc.name + "' has " +
+                       std::to_string(sc.window_starts_s.size()));
+      }
+    }
+    const TuneScore score = ScoreRunScores(tune_.objective, tune_.training, old.score.runs);
+    const std::pair<const char*, std::pair<double, double>> terms[] = {
+        {"/objective_s", {old.score.objective_s, score.objective_s}},
+        {"/time_s", {old.score.time_s, score.time_s}},
+        {"/chattering_s", {old.score.chattering_s, score.chattering_s}},
+        {"/tracking_s", {old.score.tracking_s, score.tracking_s}},
+        {"/failure_s", {old.score.failure_s, score.failure_s}}};
+    for (const auto& [pointer, values] : terms) {
+      if (!SameBits(values.first, values.second)) {
+        throw fail(pointer, FormatNumber(values.first) + " is not what the line's runs score, " +
+                                FormatNumber(values.second));
+      }
+    }
+    const double best =
+        result_.best
+            ? std::min(result_.evaluations[*result_.best].score.objective_s, score.objective_s)
+            : score.objective_s;
+    if (!SameBits(old.best_s, best)) {
+      throw fail("/best_s", FormatNumber(old.best_s) +
+                                " is not the best objective up to this "
+                                "evaluation, " +
+                                FormatNumber(best));
+    }
+  }
+
+  static bool SameBits(double a, double b) {
+    return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
   }
 
   static std::vector<std::uint64_t> Bits(const std::vector<double>& u) {
@@ -350,6 +427,7 @@ std::string SummaryText(const TuneDefinition& t, const TuneResult& r, const fs::
   // The only members that differ between identical tunes.
   s["timing"] = {{"wall_time_s", r.wall_s},
                  {"evaluations_simulated", r.simulated},
+                 {"evaluations_cached", r.cached},
                  {"evaluations_replayed", r.replayed},
                  {"jobs", r.jobs}};
   return s.dump(2) + "\n";

@@ -18,7 +18,10 @@
 // same --out replays it: NLopt asks again for the same points, each answered from the log after
 // checking it is the same point bit for bit (a mismatch is an InputError: the log does not
 // continue this search), then the search goes on where the log ends. The result is exactly that of
-// an uninterrupted run.
+// an uninterrupted run. What else a line holds follows from its point and its runs' metrics, and
+// is checked as it is replayed: its gains are the point's (TuneGainPatch), its objective and terms
+// what its runs score (ScoreRunScores, bit for bit), its best_s the best so far; an edited line is
+// an InputError naming the log, the line and the member, before anything is written.
 //
 // Stops: the budget; the wall-time budget of the tune file (per invocation: the log resumes it);
 // the cancel flag (SIGINT): the evaluation in flight is dropped (its runs stop within ~1000
@@ -80,7 +83,10 @@ struct TuneResult {
   std::optional<std::size_t> best;          // into evaluations (the lowest objective, first wins)
   std::vector<TuneStageResult> stages;
   TuneStop stop = TuneStop::kBudget;
-  std::size_t replayed = 0, simulated = 0;
+  // Evaluations answered from the log, run, and answered from an earlier evaluation of the same
+  // point in this invocation (CRS2 and ESCH ask for the start point again): they add up to
+  // evaluations.size().
+  std::size_t replayed = 0, simulated = 0, cached = 0;
   bool dropped_torn_line = false;  // the log's last line was cut short and was dropped
   double wall_s = 0.0;
   unsigned jobs = 1;

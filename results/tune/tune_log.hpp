@@ -16,7 +16,12 @@
 // Everything in it is deterministic (no wall times): the same tune file gives the same bytes
 // whatever --jobs is, and a resumed tune the bytes of an uninterrupted one. Numbers are written
 // as nlohmann::json writes doubles (the shortest text that reads back to the same double), the
-// point also as hex floats, so a resumed tune compares the point NLopt asks for bit for bit.
+// point also as hex floats, so a resumed tune compares the point NLopt asks for bit for bit. A
+// non-finite objective or term (an overflowing penalty) is written as the string "inf" ("-inf",
+// "nan"), which JSON numbers cannot hold, and read back as that value. Reading checks every
+// member's type and names the line and the member's pointer ("line 7: /u/0: expected the point as
+// a C99 hex float string ..."); the replay (tune.hpp) checks that the rest of a line follows from
+// its point and its runs.
 //
 // A line is written with one write(2) of the line and its newline; a crash can still leave a last
 // line without its newline (a torn line): reading drops it, and the file is cut back to the last

@@ -385,9 +385,15 @@ bool DeeperThan(const json& value, int limit) {
   return false;
 }
 
-// Applies the override to `document`, following `doc`'s rules and recording "--set" in its
-// provenance when `doc` is given (then `document` is doc->root).
-void SetOverride(json& document, std::string_view assignment, JsonDocument* doc) {
+// An assignment split and parsed: everything ApplySetOverride checks before it looks at the
+// document.
+struct ParsedAssignment {
+  std::string pointer;
+  std::vector<std::string> tokens;
+  json value;
+};
+
+ParsedAssignment ParseAssignment(std::string_view assignment) {
   if (assignment.size() > kMaxJsonFileBytes) {
     throw InputError(
         "--set", "",
@@ -397,7 +403,9 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
   if (equals == std::string_view::npos) {
     throw InputError("--set", "", "expected /json/pointer=value, got " + Quote(assignment));
   }
-  const std::string pointer(assignment.substr(0, equals));
+  ParsedAssignment parsed;
+  parsed.pointer = std::string(assignment.substr(0, equals));
+  const std::string& pointer = parsed.pointer;
   const std::string_view text = assignment.substr(equals + 1);
   if (const std::optional<std::size_t> bad = InvalidUtf8At(pointer)) {
     throw InputError("--set", "", "the JSON pointer " + NotUtf8(pointer, *bad));
@@ -405,26 +413,35 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
   if (const std::optional<std::size_t> bad = InvalidUtf8At(text)) {
     throw InputError("--set", pointer, "the value " + NotUtf8(text, *bad));
   }
-  const std::vector<std::string> tokens = SplitPointer(pointer);
+  parsed.tokens = SplitPointer(pointer);
 
-  json value;
   std::string error_pointer;
   std::string error_reason;
-  switch (RunParser(text, value, error_pointer, error_reason)) {
+  switch (RunParser(text, parsed.value, error_pointer, error_reason)) {
     case ParseStatus::kOk:
       break;
     case ParseStatus::kMalformed:
-      value = std::string(text);
+      parsed.value = std::string(text);
       break;
     case ParseStatus::kRefused:
       throw InputError("--set", pointer + error_pointer, "in the value: " + error_reason);
   }
-  if (tokens.size() > static_cast<std::size_t>(kMaxJsonDepth) ||
-      DeeperThan(value, kMaxJsonDepth - static_cast<int>(tokens.size()))) {
+  if (parsed.tokens.size() > static_cast<std::size_t>(kMaxJsonDepth) ||
+      DeeperThan(parsed.value, kMaxJsonDepth - static_cast<int>(parsed.tokens.size()))) {
     throw InputError(
         "--set", pointer,
         "value would be nested deeper than " + std::to_string(kMaxJsonDepth) + " levels");
   }
+  return parsed;
+}
+
+// Applies the override to `document`, following `doc`'s rules and recording "--set" in its
+// provenance when `doc` is given (then `document` is doc->root).
+void SetOverride(json& document, std::string_view assignment, JsonDocument* doc) {
+  ParsedAssignment parsed = ParseAssignment(assignment);
+  const std::string& pointer = parsed.pointer;
+  const std::vector<std::string>& tokens = parsed.tokens;
+  json& value = parsed.value;
 
   const MergeRules no_rules;
   const MergeRules& rules = doc ? doc->rules : no_rules;
@@ -530,6 +547,11 @@ SourceLocation JsonDocument::LocationOf(std::string_view pointer) const {
   return Locate(sources, source_pointers, pointer, file);
 }
 
+std::filesystem::path JsonDocument::DirectoryOf(std::string_view pointer) const {
+  const std::string& source = SourceOf(pointer);
+  return source == "--set" ? std::filesystem::path() : std::filesystem::path(source).parent_path();
+}
+
 void ApplyMergePatch(JsonDocument& document, const json& patch, const Sources& patch_sources,
                      const std::string& patch_pointer, const std::string& patch_file) {
   // A patch built in code is not bounded by the parser: check its depth before recursing.
@@ -549,6 +571,10 @@ void ApplySetOverride(json& document, std::string_view assignment) {
 
 void ApplySetOverride(JsonDocument& document, std::string_view assignment) {
   SetOverride(document.root, assignment, &document);
+}
+
+void CheckSetOverride(std::string_view assignment) {
+  (void)ParseAssignment(assignment);
 }
 
 }  // namespace cranebench

@@ -72,6 +72,10 @@ struct JsonDocument {
   const std::string& SourceOf(std::string_view pointer) const;
   // The file and the pointer in it of the value at `pointer`.
   SourceLocation LocationOf(std::string_view pointer) const;
+  // The folder a relative path written at `pointer` is relative to: that of the file that set it
+  // (a parent's "gains": "start.json" is the parent's start.json, as its extends are); empty, the
+  // working directory, for a --set value.
+  std::filesystem::path DirectoryOf(std::string_view pointer) const;
 };
 
 // Maps a bare extends name (no ".json" suffix, no '/'), e.g. "c1-waves", to a shipped file; nullopt
@@ -112,5 +116,9 @@ void ApplySetOverride(nlohmann::json& document, std::string_view assignment);
 // null below a patch member is kept (it deletes in the patch's target), and a value that changes
 // a discriminator drops the other members of its object.
 void ApplySetOverride(JsonDocument& document, std::string_view assignment);
+// What ApplySetOverride checks before it looks at a document: the '=', the pointer's syntax, the
+// value's text. The same InputErrors; a file that holds overrides (a sweep's or a tune's "set")
+// checks each where it is written.
+void CheckSetOverride(std::string_view assignment);
 
 }  // namespace cranebench

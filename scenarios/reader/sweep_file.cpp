@@ -318,14 +318,14 @@ void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
 
 }  // namespace
 
-fs::path ResolveScenarioFile(const std::string& ref, const fs::path& dir, const JsonDocument& doc,
+fs::path ResolveScenarioFile(const std::string& ref, const JsonDocument& doc,
                              const std::string& pointer) {
   if (IsShippedName(ref)) {
     if (const auto shipped = FindShipped(ref, ShippedKind::kScenario)) return *shipped;
     FailAt(doc, pointer, UnknownShippedReason(ref, ShippedKind::kScenario));
   }
   std::error_code ec;
-  const fs::path path = ResolveReference(ref, dir, ShippedKind::kScenario);
+  const fs::path path = ResolveReference(ref, doc.DirectoryOf(pointer), ShippedKind::kScenario);
   if (!fs::exists(path, ec)) FailAt(doc, pointer, "cannot open '" + path.string() + "'");
   return path;
 }
@@ -351,6 +351,20 @@ IntegratorRule ReadIntegratorRule(JsonReader& root, const JsonDocument& doc,
                                   : std::string(given.type_name())));
   }
   return rule;
+}
+
+std::vector<std::string> ReadSetOverrides(JsonReader& root, const JsonDocument& doc) {
+  if (!root.Has("set")) return {};
+  std::vector<std::string> set = root.Strings("set");
+  for (std::size_t k = 0; k < set.size(); ++k) {
+    try {
+      CheckSetOverride(set[k]);
+    } catch (const InputError& e) {
+      FailAt(doc, AppendPointer("/set", k),
+             (e.pointer().empty() ? "" : e.pointer() + ": ") + e.reason());
+    }
+  }
+  return set;
 }
 
 Scenario LoadScenarioWithSet(const fs::path& path, const std::vector<std::string>& set,
@@ -405,7 +419,6 @@ SweepDefinition LoadSweep(const fs::path& path) {
   JsonReader root(doc);
   SweepDefinition s;
   s.file = path.string();
-  const fs::path dir = path.parent_path();
   s.description = root.String("description", "");
 
   std::vector<std::pair<std::string, std::string>> base_refs;  // ref, pointer
@@ -424,7 +437,7 @@ SweepDefinition LoadSweep(const fs::path& path) {
            "expected a scenario (shipped name or file) or a non-empty list of them, got " +
                (base.is_array() ? std::string("an empty array") : std::string(base.type_name())));
   }
-  if (root.Has("set")) s.set = root.Strings("set");
+  s.set = ReadSetOverrides(root, doc);
   // The integrator of every point: a sweep is batch work, so by default it runs on the fast path.
   IntegratorRule rule = ReadIntegratorRule(root, doc, "sweep", "base");
   nlohmann::json integrator = rule.integrator;
@@ -453,7 +466,8 @@ SweepDefinition LoadSweep(const fs::path& path) {
     // RunBatch resolves a bare name itself (and names it in messages as written).
     s.gains = IsShippedName(s.gains_ref)
                   ? s.gains_ref
-                  : ResolveReference(s.gains_ref, dir, ShippedKind::kGainSet).string();
+                  : ResolveReference(s.gains_ref, doc.DirectoryOf("/gains"), ShippedKind::kGainSet)
+                        .string();
   }
   const std::int64_t seed = root.Integer<std::int64_t>("seed", 1);
   root.Require(seed >= 0, "seed", "must be >= 0, got " + std::to_string(seed));
@@ -468,7 +482,7 @@ SweepDefinition LoadSweep(const fs::path& path) {
   for (const auto& [ref, pointer] : base_refs) {
     SweepBase b;
     b.ref = ref;
-    b.path = ResolveScenarioFile(ref, dir, doc, pointer);
+    b.path = ResolveScenarioFile(ref, doc, pointer);
     b.name = b.path.stem().string();
     if (!base_names.insert(b.name).second) {
       FailAt(doc, pointer, "base '" + b.name + "' given twice (bases are named by file stem)");

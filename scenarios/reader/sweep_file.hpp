@@ -121,11 +121,17 @@ struct IntegratorRule {
 IntegratorRule ReadIntegratorRule(JsonReader& root, const JsonDocument& doc,
                                   std::string_view file_kind, std::string_view each);
 
+// The "set" overrides of a file of batch work (empty when absent), each checked as an assignment
+// (CheckSetOverride): a malformed one is an InputError at its own pointer, "/set/0: expected
+// /json/pointer=value, got 'x'".
+std::vector<std::string> ReadSetOverrides(JsonReader& root, const JsonDocument& doc);
+
 // A scenario named by a file of batch work at `pointer` of `doc`: a shipped name ("c1-waves"),
-// anything with a '/' or a ".json" suffix a path relative to `dir` (the file's folder), which must
-// exist. Throws InputError at that pointer.
-std::filesystem::path ResolveScenarioFile(const std::string& ref, const std::filesystem::path& dir,
-                                          const JsonDocument& doc, const std::string& pointer);
+// anything with a '/' or a ".json" suffix a path relative to the folder of the file that set it
+// (JsonDocument::DirectoryOf: a parent's entry from the parent's folder), which must exist. Throws
+// InputError at that pointer.
+std::filesystem::path ResolveScenarioFile(const std::string& ref, const JsonDocument& doc,
+                                          const std::string& pointer);
 
 // LoadScenario(path, set) for a scenario named by a file of batch work whose `set` overrides (the
 // integrator's first when `integrator_first`) apply to it: an error caused by an override is named

@@ -22,6 +22,9 @@ namespace {
 // At most this many training runs per evaluation: each evaluation is one batch of them.
 constexpr std::size_t kMaxTrainingRuns = 10000;
 constexpr std::int64_t kMaxEvaluations = 1000000;
+// The objective's limits and weights (ReadObjective).
+constexpr double kMinObjectiveLimit = 1e-6;
+constexpr double kMaxObjectiveWeight_s = 1e6;
 
 // The gain-set keys a tune may search, the laws that use them (controllers/controller.hpp) and
 // where their value is in ControllerGains (the start of the search when the tune file gives none).
@@ -349,23 +352,29 @@ TuneObjective ReadObjective(std::optional<JsonReader> r) {
   o.threshold = o.threshold_name == "0.02rad"   ? TuneObjective::Threshold::k002Rad
                 : o.threshold_name == "0.05rad" ? TuneObjective::Threshold::k005Rad
                                                 : TuneObjective::Threshold::k10Pct;
-  const auto positive = [&](std::string_view key, double fallback) {
-    return r->Positive(key, r->Number(key, fallback));
+  // A penalty is weight × metric / limit: with limits >= kMinObjectiveLimit and weights <=
+  // kMaxObjectiveWeight_s it is at most 1e12 × the metric, finite for any metric a run has (a
+  // limit of 1e-308 made every chattering an infinite objective).
+  const auto limit = [&](std::string_view key, double fallback) {
+    const double v = r->Number(key, fallback);
+    r->Require(v >= kMinObjectiveLimit, key,
+               "must be >= " + FormatNumber(kMinObjectiveLimit) +
+                   " (a smaller limit makes the penalty overflow), got " + FormatNumber(v));
+    return v;
   };
-  const auto non_negative = [&](std::string_view key, double fallback) {
-    return r->NonNegative(key, r->Number(key, fallback));
+  const auto weight = [&](std::string_view key, double fallback) {
+    return r->InRange(key, r->Number(key, fallback), 0.0, kMaxObjectiveWeight_s);
   };
-  o.chattering_limit_N_per_s = positive("chattering_limit_N_per_s", o.chattering_limit_N_per_s);
-  o.chattering_weight_s = non_negative("chattering_weight_s", o.chattering_weight_s);
-  o.tracking_limit_m = positive("tracking_limit_m", o.tracking_limit_m);
-  o.tracking_weight_s = non_negative("tracking_weight_s", o.tracking_weight_s);
-  o.failure_weight_s = non_negative("failure_weight_s", o.failure_weight_s);
+  o.chattering_limit_N_per_s = limit("chattering_limit_N_per_s", o.chattering_limit_N_per_s);
+  o.chattering_weight_s = weight("chattering_weight_s", o.chattering_weight_s);
+  o.tracking_limit_m = limit("tracking_limit_m", o.tracking_limit_m);
+  o.tracking_weight_s = weight("tracking_weight_s", o.tracking_weight_s);
+  o.failure_weight_s = weight("failure_weight_s", o.failure_weight_s);
   return o;
 }
 
 // Training scenarios: names or files, or {"sweep": file}.
-void ReadTraining(JsonReader& root, const JsonDocument& doc, const fs::path& dir,
-                  TuneDefinition& t) {
+void ReadTraining(JsonReader& root, const JsonDocument& doc, TuneDefinition& t) {
   const json& raw = root.Raw("training");
   const bool integrator_first = !t.integrator.is_null();
   std::vector<std::string> set = t.set;
@@ -375,7 +384,8 @@ void ReadTraining(JsonReader& root, const JsonDocument& doc, const fs::path& dir
   if (raw.is_object()) {
     JsonReader training = root.Object("training");
     const std::string ref = training.String("sweep");
-    const fs::path path = ResolveReference(ref, dir, ShippedKind::kScenario);
+    const fs::path path =
+        ResolveReference(ref, doc.DirectoryOf("/training/sweep"), ShippedKind::kScenario);
     std::error_code ec;
     if (!fs::exists(path, ec))
       FailAt(doc, "/training/sweep", "cannot open '" + path.string() + "'");
@@ -430,7 +440,7 @@ void ReadTraining(JsonReader& root, const JsonDocument& doc, const fs::path& dir
   }
   std::set<std::string> names;
   for (const auto& [ref, pointer] : refs) {
-    const fs::path path = ResolveScenarioFile(ref, dir, doc, pointer);
+    const fs::path path = ResolveScenarioFile(ref, doc, pointer);
     const std::string name = path.stem().string();
     if (!names.insert(name).second) {
       FailAt(doc, pointer,
@@ -477,6 +487,11 @@ TuneStage ReadLocal(std::optional<JsonReader> r) {
   s.algorithm = ReadChoice(*r, "algorithm", algorithms, algorithms.front());
   s.xtol = r->Positive("xtol", r->Number("xtol", s.xtol));
   s.initial_step = r->InRange("initial_step", r->Number("initial_step", s.initial_step), 1e-9, 1.0);
+  // NLopt's BOBYQA refuses a first step of more than half the width of the bounds ("insufficient
+  // space between the bounds"), 1 on the unit cube; the other local algorithms take up to 1.
+  r->Require(s.algorithm != "LN_BOBYQA" || s.initial_step <= 0.5, "initial_step",
+             "LN_BOBYQA needs initial_step <= 0.5 (half the unit cube's width), got " +
+                 FormatNumber(s.initial_step));
   return s;
 }
 
@@ -583,7 +598,6 @@ TuneDefinition LoadTune(const fs::path& path) {
   JsonReader root(doc);
   TuneDefinition t;
   t.file = path.string();
-  const fs::path dir = path.parent_path();
   t.description = root.String("description", "");
   if (root.Has("law") && root.value().at("law") == "passive") {
     root.Fail("law", "the passive crane has no gains to tune");
@@ -593,7 +607,9 @@ TuneDefinition LoadTune(const fs::path& path) {
   t.gains_ref = root.String("gains", "paper-saturated");
   root.Require(!t.gains_ref.empty(), "gains", "must not be empty");
   const bool bare = IsShippedName(t.gains_ref);
-  const std::string gains_path = ResolveReference(t.gains_ref, dir, ShippedKind::kGainSet).string();
+  // From the folder of the file that set it: a parent's "gains" is the parent's file.
+  const std::string gains_path =
+      ResolveReference(t.gains_ref, doc.DirectoryOf("/gains"), ShippedKind::kGainSet).string();
   std::error_code missing;
   if (bare && !FindShipped(t.gains_ref, ShippedKind::kGainSet)) {
     root.Fail("gains", UnknownShippedReason(t.gains_ref, ShippedKind::kGainSet));
@@ -605,7 +621,7 @@ TuneDefinition LoadTune(const fs::path& path) {
   const GainSet start = LoadGainSet(t.gains);
   t.start_gains = start.resolved;
 
-  if (root.Has("set")) t.set = root.Strings("set");
+  t.set = ReadSetOverrides(root, doc);
   IntegratorRule rule = ReadIntegratorRule(root, doc, "tune", "training scenario");
   t.integrator = std::move(rule.integrator);
   t.integrator_note = std::move(rule.note);
@@ -643,7 +659,7 @@ TuneDefinition LoadTune(const fs::path& path) {
   }
   t.local.evaluations = t.evaluations - 1 - t.global.evaluations;
   // The training set last: the keys are checked against it.
-  ReadTraining(root, doc, dir, t);
+  ReadTraining(root, doc, t);
   root.Finish();
 
   CheckBoundsWithTheLoader(t, entries, doc.SourceOf("/keys"));

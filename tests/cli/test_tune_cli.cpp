@@ -216,6 +216,29 @@ const std::vector<BadTune> kBadTunes = {
          "search": {"global": {"evaluations": 50}}, "budget": {"evaluations": 50}})",
      "/search/global/evaluations",
      "must be in [0, 49] (the budget less the start point's evaluation), got 50"},
+    // NLopt's BOBYQA would fail after the global stage ("insufficient space between the bounds").
+    {"bobyqa-step-beyond-half",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves",
+         "keys": {"k_smc_N": {"min": 1, "max": 400}},
+         "search": {"local": {"initial_step": 0.75}}})",
+     "/search/local/initial_step",
+     "LN_BOBYQA needs initial_step <= 0.5 (half the unit cube's width), got 0.75"},
+    // Limits and weights that would make the objective infinite.
+    {"chattering-limit-tiny",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves",
+         "keys": {"k_smc_N": {"min": 1, "max": 400}},
+         "objective": {"chattering_limit_N_per_s": 1e-308}})",
+     "/objective/chattering_limit_N_per_s",
+     "must be >= 1e-06 (a smaller limit makes the penalty overflow), got 1e-308"},
+    {"weight-huge",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves",
+         "keys": {"k_smc_N": {"min": 1, "max": 400}},
+         "objective": {"tracking_weight_s": 1e308}})",
+     "/objective/tracking_weight_s", "must be in [0, 1e+06], got 1e+308"},
+    {"set-without-equals",
+     R"({"law": "ngo-hong-smc", "training": "c1-waves", "set": ["/simulation/duration_s"],
+         "keys": {"k_smc_N": {"min": 1, "max": 400}}})",
+     "/set/0", "expected /json/pointer=value, got '/simulation/duration_s'"},
     {"no-keys", R"({"law": "ngo-hong-smc", "training": "c1-waves", "keys": {}})", "/keys",
      "must name at least one gain-set key to tune"},
     {"empty-training",
@@ -233,11 +256,14 @@ const std::vector<BadTune> kBadTunes = {
 TEST_F(TuneCli, BadTuneFilesAreExit2WithFilePointerAndReason) {
   for (const BadTune& c : kBadTunes) {
     const std::string file = Write(std::string(c.name) + ".json", c.text);
-    const CliResult r = Run("tune " + Quote(file) + " --out " + Quote(Path("out")));
-    EXPECT_EQ(r.exit_code, 2) << c.name << ": " << r.err;
-    EXPECT_EQ(r.err, "cranebench: error: " + file + ":" + c.pointer + ": " + c.reason + "\n")
-        << c.name;
-    EXPECT_FALSE(fs::exists(Path("out"))) << c.name;
+    // --check refuses exactly what the tune refuses.
+    for (const std::string check : {"", " --check"}) {
+      const CliResult r = Run("tune " + Quote(file) + check + " --out " + Quote(Path("out")));
+      EXPECT_EQ(r.exit_code, 2) << c.name << check << ": " << r.err;
+      EXPECT_EQ(r.err, "cranebench: error: " + file + ":" + c.pointer + ": " + c.reason + "\n")
+          << c.name << check;
+      EXPECT_FALSE(fs::exists(Path("out"))) << c.name << check;
+    }
   }
 }
 

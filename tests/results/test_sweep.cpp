@@ -101,6 +101,27 @@ TEST_F(SweepFiles, GridIsTheCartesianProductWithTheLastAxisFastest) {
                                       "/plant/rope_length_m=0.3"}));
 }
 
+// A parent's relative paths (its bases, its gains) are the parent's, as its own extends are, even
+// when the extending sweep's folder holds files of the same names.
+TEST_F(SweepFiles, AParentsRelativePathsResolveFromTheParentsFolder) {
+  for (const std::string folder : {"g1", "g2"}) {
+    Write(folder + "/start.json", R"({"extends": "retuned"})");
+    Write(folder + "/s.json", R"({"extends": "c1-waves", "controllers": ["ngo-hong-smc"]})");
+  }
+  Write("g1/parent.json", R"({"base": ["s.json", "c4-impact"], "gains": "start.json",
+    "axes": [{"name": "m", "pointer": "/plant/payload_mass_kg", "values": [0.5, 1]}]})");
+  const SweepDefinition s =
+      LoadSweep(Write("g2/child.json", R"({"extends": "../g1/parent.json"})"));
+  ASSERT_EQ(s.bases.size(), 2u);
+  EXPECT_EQ(s.bases[0].path, (dir_ / "g1" / "s.json").string());
+  EXPECT_EQ(s.gains, (dir_ / "g1" / "start.json").string());
+  // What the child sets itself is the child's.
+  const SweepDefinition own =
+      LoadSweep(Write("g2/own.json", R"({"extends": "../g1/parent.json", "base": "s.json"})"));
+  EXPECT_EQ(own.bases.at(0).path, (dir_ / "g2" / "s.json").string());
+  EXPECT_EQ(own.gains, (dir_ / "g1" / "start.json").string());
+}
+
 TEST_F(SweepFiles, ATableRecordsBytesAreInTheBaseHash) {
   // The resolved scenario names the CSV record but does not contain it: editing the record must
   // change the plan, or a resume or merge would mix points of two seas.
@@ -310,6 +331,11 @@ TEST_F(SweepFiles, EveryBadInputNamesFilePointerAndReason) {
             f + ":/set/1: /plant/rope_length_m: must be > 0, got 0 (base 'c1-waves')");
   Write("bad.json", R"({"axes": []})");
   EXPECT_EQ(ErrorOf([&] { LoadSweep(f); }), f + ":/: missing required key 'base'");
+  // A malformed "set" entry is named at its own pointer, not at "/set" with an empty pointer.
+  const std::string set_file = Write(
+      "set.json", R"({"base": "c1-waves", "set": ["/simulation/duration_s=1", "/simulation"]})");
+  EXPECT_EQ(ErrorOf([&] { LoadSweep(set_file); }),
+            set_file + ":/set/1: expected /json/pointer=value, got '/simulation'");
 }
 
 TEST_F(SweepFiles, NonPhysicalRandomDrawIsNamedWithItsPoint) {

@@ -11,10 +11,13 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "results/batch/batch.hpp"
 #include "results/tune/tune.hpp"
 #include "support/errors.hpp"
@@ -243,8 +246,8 @@ TEST_F(TuneTest, ALogOfAnotherTuneOrOneThatDoesNotContinueTheSearchIsRefused) {
   const TuneDefinition t2 = Load("other.json", other);
   EXPECT_NE(t2.hash, t.hash);
   const std::string refused = ErrorOf([&] { (void)Tune(t2, "out", 1); });
-  EXPECT_EQ(refused.rfind(log_file + ":/: this log was written for another tune file or cranebench "
-                                     "version (its first line: ",
+  EXPECT_EQ(refused.rfind(log_file + ":/: line 1: this log was written for another tune file or "
+                                     "cranebench version (its first line: ",
                           0),
             0u)
       << refused;
@@ -263,9 +266,160 @@ TEST_F(TuneTest, ALogOfAnotherTuneOrOneThatDoesNotContinueTheSearchIsRefused) {
   // A complete line that is not a log line.
   Write("garbled/tune-log.jsonl", LogPrefix(log, 2) + "{\"evaluation\": 2}\n");
   EXPECT_EQ(ErrorOf([&] { (void)Tune(t, "garbled", 1); }),
-            (dir_ / "garbled" / "tune-log.jsonl").string() +
-                ":/: line 3: not a tune log line: [json.exception.out_of_range.403] key 'stage' "
-                "not found");
+            (dir_ / "garbled" / "tune-log.jsonl").string() + ":/: line 3: /stage: missing");
+}
+
+// The `n`-th line of a log (the header is line 1), and the log with it replaced.
+std::string LogLine(const std::string& log, std::size_t n) {
+  const std::size_t begin = n == 1 ? 0 : LogPrefix(log, n - 1).size();
+  return log.substr(begin, log.find('\n', begin) - begin);
+}
+std::string WithLogLine(const std::string& log, std::size_t n, const std::string& line) {
+  const std::size_t begin = n == 1 ? 0 : LogPrefix(log, n - 1).size();
+  return log.substr(0, begin) + line + log.substr(log.find('\n', begin));
+}
+
+// A line's gains, objective and terms follow from its point and its runs: an edited line is
+// refused at its own line (the file, the line, the member), before anything is written, instead
+// of being trusted into best-gains.json (gains) or steering the search until a later line no
+// longer matches ("another build of NLopt?"). Malformed members are named by their pointer.
+TEST_F(TuneTest, AnEditedOrMalformedLogLineIsRefusedAtItsOwnLine) {
+  const TuneDefinition t = Load("two.json", kTwoKeys);
+  const TuneResult full = Tune(t, "full", 1);
+  const std::string log = ReadText(dir_ / "full" / "tune-log.jsonl");
+  const std::size_t best_line = full.evaluations[*full.best].index + 1;
+  const auto refusal = [&](const std::string& name, const std::string& text) {
+    Write(name + "/tune-log.jsonl", text);
+    const std::string message = ErrorOf([&] { (void)Tune(t, name, 1); });
+    EXPECT_FALSE(fs::exists(dir_ / name / "best-gains.json")) << name;
+    EXPECT_EQ(ReadText(dir_ / name / "tune-log.jsonl"), text) << name;
+    const std::string prefix = (dir_ / name / "tune-log.jsonl").string() + ":/: ";
+    EXPECT_EQ(message.rfind(prefix, 0), 0u) << message;
+    return message.substr(std::min(prefix.size(), message.size()));
+  };
+  const std::string kEdited =
+      ": the line was edited or damaged; use another --out, or delete the "
+      "log to start over";
+
+  // The best line's gains, with a key a tune may not vary.
+  json best = json::parse(LogLine(log, best_line));
+  const std::string gains = best.at("gains").dump();
+  best["gains"]["force_limit_N"] = 1000;
+  EXPECT_EQ(refusal("gains", WithLogLine(log, best_line, best.dump())),
+            "line " + std::to_string(best_line) + ": /gains: " + best.at("gains").dump() +
+                " are not the gains of the line's point, " + gains + kEdited);
+
+  // An objective on line 6: named there, not where the search parts from the log.
+  json sixth = json::parse(LogLine(log, 6));
+  const double objective = sixth.at("objective_s").get<double>();
+  sixth["objective_s"] = objective - 0.5;
+  EXPECT_EQ(refusal("objective", WithLogLine(log, 6, sixth.dump())),
+            "line 6: /objective_s: " + FormatNumber(objective - 0.5) +
+                " is not what the line's runs score, " + FormatNumber(objective) + kEdited);
+
+  // A byte-order mark before the header, which a quote of the line would not show.
+  EXPECT_EQ(refusal("bom", "\xEF\xBB\xBF" + log),
+            "line 1: starts with a UTF-8 byte-order mark (bytes EF BB BF), which a tune log never "
+            "holds (was it saved by an editor?): remove it, or delete the log to start over");
+
+  // The point as decimals.
+  json third = json::parse(LogLine(log, 3));
+  third["u"][0] = 0.5;
+  EXPECT_EQ(refusal("decimal", WithLogLine(log, 3, third.dump())),
+            "line 3: /u/0: expected the point as a C99 hex float string (\"0x1.8p-1\", as "
+            "written), got number 0.5");
+  // A metric of the wrong type.
+  third = json::parse(LogLine(log, 3));
+  third["runs"][0]["t_red_s"][0] = "1.2";
+  EXPECT_EQ(refusal("metric", WithLogLine(log, 3, third.dump())),
+            "line 3: /runs/0/t_red_s/0: expected a number or null, got string \"1.2\"");
+}
+
+// A non-finite objective (an overflowing penalty) is data: the log holds it as "inf" and reading
+// the line gives it back, so a resume does not fail on a null where a number belongs.
+TEST(TuneLogTest, ANonFiniteObjectiveIsWrittenAndReadBack) {
+  TuneEvaluation e;
+  e.index = 1;
+  e.stage = "start";
+  e.u = {0.5};
+  e.gains = {{"alpha", 3.0}};
+  e.score.objective_s = std::numeric_limits<double>::infinity();
+  e.score.time_s = 2.0;
+  e.score.chattering_s = std::numeric_limits<double>::infinity();
+  e.score.tracking_s = std::numeric_limits<double>::quiet_NaN();
+  e.best_s = e.score.objective_s;
+  const std::string line = TuneLogLine(e);
+  EXPECT_NE(line.find(R"("objective_s":"inf","time_s":2.0,"chattering_s":"inf",)"
+                      R"("tracking_s":"nan")"),
+            std::string::npos)
+      << line;
+  const TuneEvaluation back = ParseTuneLogLine(line, "log.jsonl", 2);
+  EXPECT_EQ(back.score.objective_s, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(back.score.chattering_s, std::numeric_limits<double>::infinity());
+  EXPECT_TRUE(std::isnan(back.score.tracking_s));
+  EXPECT_EQ(back.best_s, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(back.score.time_s, 2.0);
+  // The log reads it back on a resume.
+  test_support::ScratchDir dir;
+  const std::string header = R"({"cranebench_tune_log":1})";
+  dir.Write("tune-log.jsonl", header + "\n" + line + "\n");
+  const TuneLog log(dir.path() / "tune-log.jsonl", header);
+  ASSERT_EQ(log.earlier().size(), 1u);
+  EXPECT_EQ(log.earlier()[0].score.objective_s, std::numeric_limits<double>::infinity());
+  EXPECT_EQ(ErrorOf([&] {
+              (void)ParseTuneLogLine(R"({"evaluation":1,"stage":"start","u":[],)"
+                                     R"("gains":{},"objective_s":"infinite"})",
+                                     "log.jsonl", 2);
+            }),
+            "log.jsonl:/: line 2: /objective_s: expected a number (or \"inf\", \"-inf\", "
+            "\"nan\"), got string \"infinite\"");
+}
+
+// Every local algorithm runs with the largest first step the reader accepts for it (BOBYQA's is
+// 0.5: NLopt refuses more), so what --check accepts the tune does not fail on.
+TEST_F(TuneTest, EveryLocalAlgorithmRunsWithTheLargestInitialStepTheReaderAccepts) {
+  for (const std::string& algorithm : LocalTuneAlgorithms()) {
+    const std::string step = algorithm == "LN_BOBYQA" ? "0.5" : "1";
+    const TuneDefinition t = Load(algorithm + ".json", R"({
+      "law": "ngo-hong-smc", "training": ["c3-initial-swing"], "gains": "retuned",
+      "set": ["/simulation/duration_s=1"],
+      "keys": {"k_smc_N": {"min": 1, "max": 400, "scale": "log", "start": [80, 80]}},
+      "search": {"global": {"evaluations": 2},
+                 "local": {"algorithm": ")" + algorithm + R"(", "initial_step": )" +
+                                                           step + R"(}},
+      "budget": {"evaluations": 8}})");
+    TuneResult r;
+    EXPECT_EQ(ErrorOf([&] { r = Tune(t, "out-" + algorithm); }), test_support::kNoError)
+        << algorithm;
+    ASSERT_EQ(r.stages.size(), 2u) << algorithm;
+    EXPECT_EQ(r.stages[1].stage, "local");
+    EXPECT_GT(r.stages[1].evaluations, 0u) << algorithm;
+    EXPECT_TRUE(r.committed) << algorithm;
+  }
+  const std::string bobyqa = Write("bobyqa.json", R"({
+      "law": "ngo-hong-smc", "training": ["c3-initial-swing"],
+      "keys": {"k_smc_N": {"min": 1, "max": 400}},
+      "search": {"local": {"initial_step": 0.5000001}}})");
+  EXPECT_EQ(ErrorOf([&] { (void)LoadTune(bobyqa); }),
+            bobyqa +
+                ":/search/local/initial_step: LN_BOBYQA needs initial_step <= 0.5 (half the "
+                "unit cube's width), got 0.5000001");
+}
+
+// The counts of an invocation: a point asked for again (CRS2 starts its population with the
+// start point) is answered, not run, and is not counted as simulated.
+TEST_F(TuneTest, APointAskedForAgainIsCountedAsCachedNotSimulated) {
+  const TuneDefinition t = Load("two.json", kTwoKeys);
+  const TuneResult r = Tune(t, "out", 1);
+  EXPECT_GT(r.cached, 0u);
+  EXPECT_EQ(r.simulated + r.cached + r.replayed, r.evaluations.size());
+  const json timing = json::parse(ReadText(dir_ / "out" / "tune.json")).at("timing");
+  EXPECT_EQ(timing.at("evaluations_simulated"), r.simulated);
+  EXPECT_EQ(timing.at("evaluations_cached"), r.cached);
+  // The distinct points are what ran.
+  std::set<std::vector<double>> points;
+  for (const TuneEvaluation& e : r.evaluations) points.insert(e.u);
+  EXPECT_EQ(r.simulated, points.size());
 }
 
 TEST_F(TuneTest, CancelledBeforeTheFirstEvaluationWritesOnlyTheLogHeader) {
@@ -277,6 +431,57 @@ TEST_F(TuneTest, CancelledBeforeTheFirstEvaluationWritesOnlyTheLogHeader) {
   EXPECT_TRUE(r.evaluations.empty());
   EXPECT_EQ(ReadText(dir_ / "out" / "tune-log.jsonl"), TuneLogHeader(t) + "\n");
   EXPECT_FALSE(fs::exists(dir_ / "out" / "best-gains.json"));
+}
+
+// A parent's relative paths are the parent's (as its own extends are, and as a scenario's are):
+// its "gains" and its training entries name files beside it, even when the extending file's
+// folder holds files of the same names.
+TEST_F(TuneTest, AParentsRelativePathsResolveFromTheParentsFolder) {
+  Write("g1/start.json", R"({"extends": "retuned", "k_smc_N": [70, 70]})");
+  Write("g2/start.json", R"({"extends": "retuned", "k_smc_N": [60, 60]})");
+  Write("g1/s.json", R"({"extends": "c3-initial-swing", "simulation": {"duration_s": 2}})");
+  Write("g1/sweep.json", R"({"base": "s.json",
+    "axes": [{"name": "m", "pointer": "/plant/payload_mass_kg", "values": [0.5, 1]}]})");
+  Write("g1/parent.json", R"({"law": "ngo-hong-smc", "gains": "start.json",
+    "training": ["s.json"], "keys": {"k_smc_N": {"min": 1, "max": 400, "axes": "tied"}}})");
+  const TuneDefinition t = Load("g2/child.json", R"({"extends": "../g1/parent.json"})");
+  EXPECT_EQ(t.gains, (dir_ / "g2" / ".." / "g1" / "start.json").lexically_normal().string());
+  ASSERT_EQ(t.parameters.size(), 1u);
+  EXPECT_EQ(t.parameters[0].start, 70.0);  // g1's start.json, not g2's
+  ASSERT_EQ(t.training.size(), 1u);
+  EXPECT_EQ(t.training[0].file, (dir_ / "g1" / "s.json").string());
+  EXPECT_EQ(t.training[0].simulation.duration_s, 2.0);
+
+  Write("g1/parent-sweep.json", R"({"law": "ngo-hong-smc", "gains": "start.json",
+    "training": {"sweep": "sweep.json"},
+    "keys": {"k_smc_N": {"min": 1, "max": 400, "axes": "tied"}}})");
+  const TuneDefinition from_sweep =
+      Load("g2/child-sweep.json", R"({"extends": "../g1/parent-sweep.json"})");
+  EXPECT_EQ(from_sweep.training_sweep, (dir_ / "g1" / "sweep.json").string());
+  EXPECT_EQ(from_sweep.training.size(), 2u);
+  // What the child sets itself is the child's.
+  Write("g2/s2.json", R"({"extends": "c3-initial-swing", "simulation": {"duration_s": 3}})");
+  const TuneDefinition own =
+      Load("g2/own.json", R"({"extends": "../g1/parent.json", "training": ["s2.json"]})");
+  EXPECT_EQ(own.training.at(0).file, (dir_ / "g2" / "s2.json").string());
+  EXPECT_EQ(own.parameters[0].start, 70.0);
+}
+
+// The shipped fair-comparison study (b) extended from another folder: its "gains" is still the
+// study (a) result beside the repository's results/, named from the shipped file's folder.
+TEST_F(TuneTest, AShippedTuneFileExtendedFromElsewhereKeepsItsOwnPaths) {
+  const fs::path shipped =
+      fs::path(CRANEBENCH_SOURCE_DIR) / "scenarios" / "tune" / "fair" / "b-zhu-khayati-asmc.json";
+  ASSERT_TRUE(fs::exists(shipped));
+  const std::string child =
+      Write("elsewhere/child.json", json({{"extends", fs::absolute(shipped).string()}}).dump());
+  const std::string expected =
+      (fs::absolute(shipped).parent_path() / "../../../results/fair/a-zhu-khayati-asmc.json")
+          .string();
+  ASSERT_TRUE(fs::exists(expected));
+  TuneDefinition t;
+  EXPECT_EQ(ErrorOf([&] { t = LoadTune(child); }), test_support::kNoError);
+  EXPECT_EQ(t.gains, expected);
 }
 
 TEST(TuneParameterTest, MapsTheUnitIntervalOntoTheBoundsAndTheStartExactly) {

@@ -52,6 +52,21 @@ rc=$?
 [[ $rc -eq 0 ]] || fail "plot_tune.py on a torn log exited $rc: $(cat "$tmp/torn.stderr")"
 is_png "$tmp/torn.png"
 
+# A non-finite objective (written "inf") is drawn around, not a crash.
+mkdir -p "$tmp/inf"
+"$py" - "$tmp/out/tune-log.jsonl" "$tmp/inf/tune-log.jsonl" <<'PY'
+import json, sys
+lines = open(sys.argv[1], encoding="utf-8").read().splitlines()
+second = json.loads(lines[2])
+second["objective_s"] = "inf"
+lines[2] = json.dumps(second)
+open(sys.argv[2], "w", encoding="utf-8").write("\n".join(lines) + "\n")
+PY
+"$py" "$tool" "$tmp/inf" --out "$tmp/inf.png" >/dev/null 2>"$tmp/inf.stderr"
+rc=$?
+[[ $rc -eq 0 ]] || fail "plot_tune.py on an inf objective exited $rc: $(cat "$tmp/inf.stderr")"
+is_png "$tmp/inf.png"
+
 # Bad input: exit 2 with the reason.
 mkdir -p "$tmp/none" "$tmp/other"
 echo '{"runs": []}' >"$tmp/other/tune-log.jsonl"
