@@ -11,6 +11,7 @@
 #include <CLI/CLI.hpp>
 #include <atomic>
 #include <functional>
+#include <string>
 
 namespace cranebench {
 
@@ -28,6 +29,10 @@ struct Command {
   CLI::App* app = nullptr;  // the subcommand; parsed when *app is true
   std::function<int(const CommandContext&)> run;
 };
+
+// The help of a --gains option: "Gain set: shipped name (paper, ...) or JSON file", the names
+// those of the data folder's gains/ (cli/run_command.cpp).
+std::string GainsHelp();
 
 Command AddRunCommand(CLI::App& app);       // cli/run_command.cpp
 Command AddValidateCommand(CLI::App& app);  // cli/run_command.cpp

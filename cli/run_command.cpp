@@ -20,32 +20,35 @@ namespace {
 
 namespace fs = std::filesystem;
 
-// Scenario arguments: files, or directories meaning every *.json directly inside them (sorted).
-// No argument: the shipped paper set.
+fs::path ShippedScenario(const std::string& name) {
+  const auto shipped = FindShipped(name, ShippedKind::kScenario);
+  if (!shipped) throw InputError(name, "", UnknownShippedReason(name, ShippedKind::kScenario));
+  return *shipped;
+}
+
+// Scenario arguments: files, or directories meaning every *.json entry directly inside them
+// (sorted), each read as if it were named: a FIFO, a dangling link or a folder named *.json is
+// refused as the loader refuses it, not skipped. No argument: the shipped paper set.
 std::vector<fs::path> ExpandScenarioArgs(const std::vector<std::string>& args) {
   std::vector<fs::path> out;
   if (args.empty()) {
-    for (const std::string& name : ShippedScenarioNames()) {
-      out.push_back(ShippedDataDir() / (name + ".json"));
-    }
+    for (const std::string& name : PaperScenarioNames()) out.push_back(ShippedScenario(name));
     return out;
   }
   for (const std::string& a : args) {
     std::error_code ec;
     if (fs::is_directory(a, ec)) {
       std::vector<fs::path> files;
-      for (const auto& e : fs::directory_iterator(a, ec)) {
-        if (e.is_regular_file() && e.path().extension() == ".json") files.push_back(e.path());
+      fs::directory_iterator listing(a, ec);
+      if (ec) throw InputError(a, "", "cannot read the folder: " + ec.message());
+      for (const auto& e : listing) {
+        if (e.path().extension() == ".json") files.push_back(e.path());
       }
       std::sort(files.begin(), files.end());
       if (files.empty()) throw InputError(a, "", "directory holds no *.json scenario file");
       out.insert(out.end(), files.begin(), files.end());
     } else if (IsShippedName(a)) {
-      const auto shipped = FindShipped(a, ShippedKind::kScenario);
-      if (!shipped) {
-        throw InputError(a, "", UnknownShippedReason(a, ShippedKind::kScenario));
-      }
-      out.push_back(*shipped);
+      out.push_back(ShippedScenario(a));
     } else {
       out.emplace_back(a);  // LoadScenario names the file if it cannot be opened
     }
@@ -167,9 +170,14 @@ int CommandValidate(const ValidateOptions& o) {
 }
 
 int CommandList() {
+  for (const ShippedKind kind : {ShippedKind::kScenario, ShippedKind::kGainSet}) {
+    if (const auto problem = ShippedFolderProblem(kind)) {
+      throw InputError(ShippedDataDir().string(), "", "cannot list the shipped files: " + *problem);
+    }
+  }
   std::cout << "scenarios (" << ShippedDataDir().string() << "):\n";
   for (const std::string& name : ShippedScenarioNames()) {
-    const Scenario s = LoadScenario(ShippedDataDir() / (name + ".json"));
+    const Scenario s = LoadScenario(ShippedScenario(name));
     std::cout << "  " << name << "\n      " << s.description << "\n";
   }
   std::cout << "controllers:\n";
@@ -187,6 +195,11 @@ int CommandList() {
 
 }  // namespace
 
+std::string GainsHelp() {
+  const std::string names = ShippedNameList(ShippedKind::kGainSet);
+  return "Gain set: shipped name" + (names.empty() ? "" : " (" + names + ")") + " or JSON file";
+}
+
 Command AddRunCommand(CLI::App& app) {
   auto o = std::make_shared<RunOptions>();
   CLI::App* run =
@@ -196,8 +209,7 @@ Command AddRunCommand(CLI::App& app) {
   run->add_option("--controllers", o->controllers,
                   "Comma-separated: proposed-asmc,zhu-khayati-asmc,ngo-hong-smc,passive "
                   "(default: each scenario's list)");
-  run->add_option("--gains", o->gains,
-                  "Gain set: shipped name (paper, paper-saturated) or JSON file");
+  run->add_option("--gains", o->gains, GainsHelp());
   run->add_option("--jobs,-j", o->jobs, "Parallel runs (default: hardware threads)");
   run->add_option("--out,-o", o->out_dir, "Output directory (default: out)");
   run->add_option("--trace-every", o->trace_every,

@@ -39,6 +39,50 @@ std::optional<std::size_t> ArrayIndex(const std::string& token) {
   return index;
 }
 
+// Offset of the first byte that does not begin a well-formed UTF-8 sequence (RFC 3629: no overlong
+// forms, no surrogates, nothing above U+10FFFF), or nullopt. A --set value that is not JSON is kept
+// as raw bytes, and nlohmann::json cannot serialize a string that is not UTF-8 (type_error 316).
+std::optional<std::size_t> InvalidUtf8At(std::string_view text) {
+  std::size_t i = 0;
+  while (i < text.size()) {
+    const auto lead = static_cast<unsigned char>(text[i]);
+    if (lead < 0x80) {
+      ++i;
+      continue;
+    }
+    std::size_t continuation = 0;
+    unsigned char low = 0x80, high = 0xBF;  // range of the first continuation byte
+    if (lead >= 0xC2 && lead <= 0xDF) {
+      continuation = 1;
+    } else if (lead >= 0xE0 && lead <= 0xEF) {
+      continuation = 2;
+      if (lead == 0xE0) low = 0xA0;
+      if (lead == 0xED) high = 0x9F;
+    } else if (lead >= 0xF0 && lead <= 0xF4) {
+      continuation = 3;
+      if (lead == 0xF0) low = 0x90;
+      if (lead == 0xF4) high = 0x8F;
+    } else {
+      return i;
+    }
+    if (text.size() - i <= continuation) return i;
+    for (std::size_t k = 1; k <= continuation; ++k) {
+      const auto byte = static_cast<unsigned char>(text[i + k]);
+      if (byte < (k == 1 ? low : 0x80) || byte > (k == 1 ? high : 0xBF)) return i;
+    }
+    i += continuation + 1;
+  }
+  return std::nullopt;
+}
+
+// "is not valid UTF-8 (byte 0xF0 at offset 3)".
+std::string NotUtf8(std::string_view text, std::size_t offset) {
+  const auto byte = static_cast<unsigned char>(text[offset]);
+  const char* digits = "0123456789ABCDEF";
+  return std::string("is not valid UTF-8 (byte 0x") + digits[byte >> 4] + digits[byte & 0xF] +
+         " at offset " + std::to_string(offset) + ")";
+}
+
 }  // namespace json_internal
 
 namespace {
@@ -240,9 +284,10 @@ JsonDocument Resolve(const std::string& display, std::vector<ChainEntry>& chain,
       if (bare && options.resolve_name) {
         std::optional<std::filesystem::path> named = options.resolve_name(entry.name);
         if (!named || named->empty()) {
-          throw InputError(
-              display, entry.pointer,
-              "unknown name " + Quote(entry.name) + ": not a .json path and not a shipped file");
+          throw InputError(display, entry.pointer,
+                           options.unknown_name ? options.unknown_name(entry.name, display, own)
+                                                : "unknown name " + Quote(entry.name) +
+                                                      ": not a .json path and not a shipped file");
         }
         parent_path = *named;
       } else {
@@ -327,50 +372,6 @@ std::vector<std::string> SplitPointer(const std::string& pointer) {
   return tokens;
 }
 
-// Offset of the first byte that does not begin a well-formed UTF-8 sequence (RFC 3629: no overlong
-// forms, no surrogates, nothing above U+10FFFF), or nullopt. A --set value that is not JSON is kept
-// as raw bytes, and nlohmann::json cannot serialize a string that is not UTF-8 (type_error 316).
-std::optional<std::size_t> InvalidUtf8At(std::string_view text) {
-  std::size_t i = 0;
-  while (i < text.size()) {
-    const auto lead = static_cast<unsigned char>(text[i]);
-    if (lead < 0x80) {
-      ++i;
-      continue;
-    }
-    std::size_t continuation = 0;
-    unsigned char low = 0x80, high = 0xBF;  // range of the first continuation byte
-    if (lead >= 0xC2 && lead <= 0xDF) {
-      continuation = 1;
-    } else if (lead >= 0xE0 && lead <= 0xEF) {
-      continuation = 2;
-      if (lead == 0xE0) low = 0xA0;
-      if (lead == 0xED) high = 0x9F;
-    } else if (lead >= 0xF0 && lead <= 0xF4) {
-      continuation = 3;
-      if (lead == 0xF0) low = 0x90;
-      if (lead == 0xF4) high = 0x8F;
-    } else {
-      return i;
-    }
-    if (text.size() - i <= continuation) return i;
-    for (std::size_t k = 1; k <= continuation; ++k) {
-      const auto byte = static_cast<unsigned char>(text[i + k]);
-      if (byte < (k == 1 ? low : 0x80) || byte > (k == 1 ? high : 0xBF)) return i;
-    }
-    i += continuation + 1;
-  }
-  return std::nullopt;
-}
-
-// "is not valid UTF-8 (byte 0xF0 at offset 3)".
-std::string NotUtf8(std::string_view text, std::size_t offset) {
-  const auto byte = static_cast<unsigned char>(text[offset]);
-  const char* digits = "0123456789ABCDEF";
-  return std::string("is not valid UTF-8 (byte 0x") + digits[byte >> 4] + digits[byte & 0xF] +
-         " at offset " + std::to_string(offset) + ")";
-}
-
 // Whether `value` nests more than `limit` containers, without recursion.
 bool DeeperThan(const json& value, int limit) {
   std::vector<std::pair<const json*, int>> pending{{&value, value.is_structured() ? 1 : 0}};
@@ -428,6 +429,8 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
 
   const MergeRules no_rules;
   const MergeRules& rules = doc ? doc->rules : no_rules;
+  // " in 's.json'": the document whose shape refuses the pointer (a --set error names "--set").
+  const std::string in_file = doc ? " in " + Quote(doc->file) : std::string();
   // Records "--set" as the source of everything at and below `set`, after `erased` (the subtree
   // that changed) lost its previous sources.
   auto record = [&](const std::string& erased, const std::string* set) {
@@ -471,7 +474,8 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
         for (const auto& item : parent->items()) siblings.push_back(item.key());
         std::optional<std::string> nearest = Nearest(token, siblings);
         if (nearest) nearest = AppendPointer(parent_pointer, *nearest);
-        throw InputError("--set", pointer, Quote(here) + " does not exist" + DidYouMean(nearest));
+        throw InputError("--set", pointer,
+                         Quote(here) + " does not exist" + in_file + DidYouMean(nearest));
       }
       parent = &*it;
     } else if (parent->is_array()) {
@@ -485,12 +489,13 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
       if (!index) {
         throw InputError(
             "--set", pointer,
-            Quote(parent_pointer) + " is an array and " + Quote(token) + " is not an index");
+            Quote(parent_pointer) + in_file + " is an array and " + Quote(token) +
+                " is not an index");
       }
       if (*index >= parent->size()) {
         throw InputError("--set", pointer,
                          "index " + token + " is out of range for " + Quote(parent_pointer) +
-                             " (size " + std::to_string(parent->size()) + ")");
+                             in_file + " (size " + std::to_string(parent->size()) + ")");
       }
       if (last) {
         (*parent)[*index] = std::move(value);
@@ -502,7 +507,8 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
       throw InputError(
           "--set", pointer,
           (parent_pointer.empty() ? std::string("the document") : Quote(parent_pointer)) +
-              " is a " + std::string(parent->type_name()) + ", not an object or an array");
+              in_file + " is a " + std::string(parent->type_name()) +
+              ", not an object or an array");
     }
     parent_pointer = here;
   }

@@ -79,8 +79,14 @@ struct JsonDocument {
 using NamedResourceResolver =
     std::function<std::optional<std::filesystem::path>(std::string_view name)>;
 
+// Why a bare extends name that resolve_name does not know is refused, for the file `file` holding
+// it (its own members in `own`): UnknownShippedReason, and which kind the file looks like.
+using UnknownNameReason = std::function<std::string(
+    std::string_view name, const std::string& file, const nlohmann::json& own)>;
+
 struct LoadOptions {
   NamedResourceResolver resolve_name;  // empty: bare names are plain relative paths
+  UnknownNameReason unknown_name;      // empty: "not a .json path and not a shipped file"
   MergeRules rules;                    // empty: plain RFC 7386
 };
 
@@ -110,7 +116,8 @@ void ApplyMergePatch(JsonDocument& document, const nlohmann::json& patch,
 void ApplySetOverride(nlohmann::json& document, std::string_view assignment);
 // The same, records "--set" as the source of the value, and follows the document's MergeRules: a
 // null below a patch member is kept (it deletes in the patch's target), and a value that changes
-// a discriminator drops the other members of its object.
+// a discriminator drops the other members of its object. An error about the document's shape names
+// its file: "'/plnt' does not exist in 's.json' (did you mean '/plant'?)".
 void ApplySetOverride(JsonDocument& document, std::string_view assignment);
 
 }  // namespace cranebench

@@ -82,4 +82,10 @@ bool IsSameOrBelow(std::string_view pointer, std::string_view ancestor);
 // Array index per RFC 6901: "0" or digits without a leading zero.
 std::optional<std::size_t> ArrayIndex(const std::string& token);
 
+// Offset of the first byte of `text` that does not begin a well-formed UTF-8 sequence, or nullopt;
+// NotUtf8 says it: "is not valid UTF-8 (byte 0xF0 at offset 3)". nlohmann::json cannot serialize a
+// string that is not UTF-8 (type_error 316).
+std::optional<std::size_t> InvalidUtf8At(std::string_view text);
+std::string NotUtf8(std::string_view text, std::size_t offset);
+
 }  // namespace cranebench::json_internal

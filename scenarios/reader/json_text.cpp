@@ -139,6 +139,14 @@ class StrictDomBuilder : public json::json_sax_t {
     if (!std::isfinite(value)) {
       return Fail(CurrentPointer(), "number " + literal + " is out of range for a double");
     }
+    // strtod turns a literal below the smallest double (about 4.9e-324) into 0: a nonzero digit
+    // before the exponent that reads as zero is not the number written.
+    const std::string_view mantissa = std::string_view(literal).substr(0, literal.find_first_of("eE"));
+    if (value == 0.0 && mantissa.find_first_of("123456789") != std::string_view::npos) {
+      return Fail(CurrentPointer(), "number " + literal +
+                                        " underflows: it is below the smallest double (about "
+                                        "4.9e-324) and would be read as 0");
+    }
     return Add(json(value));
   }
   bool string(string_t& value) override { return Add(json(std::move(value))); }

@@ -14,6 +14,8 @@
 #include "core/format.hpp"
 #include "plant/ship_spectrum.hpp"
 #include "plant/ship_table.hpp"
+#include "scenarios/reader/document_kind.hpp"
+#include "scenarios/reader/json_internal.hpp"
 #include "scenarios/reader/json_reader.hpp"
 
 namespace cranebench {
@@ -21,6 +23,17 @@ namespace cranebench {
 namespace {
 
 constexpr double kDeg = std::numbers::pi / 180.0;
+
+// JsonReader::Finish, its "unknown key" saying which kind the file holding the key looks like when
+// it is not `expected`: a file of another kind reads as one with unknown keys.
+void FinishWithKindHint(const JsonReader& root, const JsonDocument& doc, DocumentKind expected) {
+  try {
+    root.Finish();
+  } catch (const InputError& e) {
+    if (e.reason().rfind("unknown key", 0) != 0) throw;
+    throw WithKindHint(e, doc, expected);
+  }
+}
 
 // A ParameterError field "a/b/0" below `reader` as an InputError at the matching pointer, in the
 // file that set that value.
@@ -417,27 +430,66 @@ MergeRules ScenarioRules() {
   return MergeRules{{"/gain_overrides"}, {"/ship/model"}};
 }
 
-LoadOptions NamedScenarios() {
+// A bare extends name of a file of that kind is a shipped file of that kind; an unknown one says
+// why (UnknownShippedReason) and which kind the file holding it looks like (a copy of a shipped
+// gain set, extending "paper-saturated", given as a scenario).
+LoadOptions NamedFiles(ShippedKind kind) {
   LoadOptions o;
-  o.rules = ScenarioRules();
-  o.resolve_name = [](std::string_view name) { return FindShipped(name, ShippedKind::kScenario); };
+  o.resolve_name = [kind](std::string_view name) { return FindShipped(name, kind); };
+  o.unknown_name = [kind](std::string_view name, const std::string& file,
+                          const nlohmann::json& own) {
+    const DocumentKind expected =
+        kind == ShippedKind::kGainSet ? DocumentKind::kGainSet : DocumentKind::kScenario;
+    const std::optional<std::string> other = OtherKind(own, expected);
+    return UnknownShippedReason(name, kind) + (other ? "; " + file + " looks like " + *other : "");
+  };
   return o;
+}
+
+LoadOptions NamedScenarios() {
+  LoadOptions o = NamedFiles(ShippedKind::kScenario);
+  o.rules = ScenarioRules();
+  return o;
+}
+
+// A scenario is named by its file name without ".json", and the name labels its runs everywhere:
+// the HDF5 groups /runs/<scenario>/<controller>, metrics.json, metrics.csv. The rule for `validate`
+// and `run` (and a sweep's bases, a tune's training scenarios) alike.
+void RequireRunnableName(const std::filesystem::path& path, const std::string& name) {
+  if (name == "." || name == "..") {
+    throw InputError(path.string(), "",
+                     "the scenario name '" + name +
+                         "' (the file name without .json) cannot label runs (HDF5 groups "
+                         "/runs/<scenario>): rename the file");
+  }
+  if (const std::optional<std::size_t> bad = json_internal::InvalidUtf8At(name)) {
+    throw InputError(path.string(), "",
+                     "the scenario name (the file name without .json) " +
+                         json_internal::NotUtf8(name, *bad) + ": rename the file");
+  }
 }
 
 }  // namespace
 
 Scenario LoadScenario(const std::filesystem::path& path,
                       const std::vector<std::string>& set_overrides) {
+  const std::string scenario_name = path.stem().string();
+  RequireRunnableName(path, scenario_name);
   JsonDocument doc = LoadJsonDocument(path, NamedScenarios());
   // A document that is not an object is the file's fault, whatever --set would do to it.
   if (!doc.root.is_object()) {
     throw InputError(path.string(), "",
                      std::string("expected an object, got ") + doc.root.type_name());
   }
-  for (const std::string& s : set_overrides) ApplySetOverride(doc, s);
+  try {
+    for (const std::string& s : set_overrides) ApplySetOverride(doc, s);
+  } catch (const InputError& e) {
+    // '/simulation' does not exist in a gain set, a sweep file or an old metrics.json: say so.
+    throw WithKindHint(e, doc, DocumentKind::kScenario);
+  }
 
   Scenario sc;
-  sc.name = path.stem().string();
+  sc.name = scenario_name;
   sc.file = path.string();
   sc.resolved = doc.root;
   JsonReader root(doc);
@@ -523,19 +575,7 @@ Scenario LoadScenario(const std::filesystem::path& path,
     // Not listed: inherited from an ancestor, i.e. the file that set the whole document.
     sc.gain_override_sources.emplace(kOverrides, doc.SourceOf(kOverrides));
   }
-  try {
-    root.Finish();
-  } catch (const InputError& e) {
-    // A gain set given where a scenario belongs reads as a scenario with unknown keys: say so.
-    const nlohmann::json& v = root.value();
-    const bool gain_keys =
-        v.contains("lambda1") || v.contains("k_star_initial_N") || v.contains("force_limit_N");
-    if (!gain_keys || e.reason().rfind("unknown key", 0) != 0) throw;
-    throw InputError(e.file(), e.pointer(),
-                     e.reason() +
-                         " (this looks like a gain set: give it with --gains; `validate` reads a "
-                         "file as a gain set when it sits in a folder named gains/)");
-  }
+  FinishWithKindHint(root, doc, DocumentKind::kScenario);
   return sc;
 }
 
@@ -615,10 +655,7 @@ GainSet LoadRequestedGainSet(const GainSetRequest& request) {
   const std::string& ref = request.ref;
   const bool bare = IsShippedName(ref);
   const std::filesystem::path path = ResolveReference(ref, request.base_dir, ShippedKind::kGainSet);
-  LoadOptions options;
-  options.resolve_name = [](std::string_view name) {
-    return FindShipped(name, ShippedKind::kGainSet);
-  };
+  const LoadOptions options = NamedFiles(ShippedKind::kGainSet);
   if (bare && !FindShipped(ref, ShippedKind::kGainSet)) {
     throw InputError(request.ref_file, request.ref_pointer,
                      UnknownShippedReason(ref, ShippedKind::kGainSet));
@@ -670,7 +707,7 @@ GainSet LoadRequestedGainSet(const GainSetRequest& request) {
   } catch (const ParameterError& e) {
     FailField(r, e);
   }
-  r.Finish();
+  FinishWithKindHint(r, doc, DocumentKind::kGainSet);
   return gs;
 }
 

@@ -5,54 +5,140 @@
 #include <optional>
 #include <system_error>
 
+#include "scenarios/reader/json_internal.hpp"
+
 namespace cranebench {
 namespace {
 
-std::filesystem::path KindDir(ShippedKind kind) {
-  return kind == ShippedKind::kGainSet ? ShippedDataDir() / "gains" : ShippedDataDir();
+namespace fs = std::filesystem;
+
+// The executable, links resolved (/proc/self/exe); empty when unknown.
+const fs::path& Executable() {
+  static const fs::path exe = [] {
+    std::error_code error;
+    fs::path path = fs::read_symlink("/proc/self/exe", error);
+    return error ? fs::path() : path;
+  }();
+  return exe;
 }
 
 // The data folder of an installed binary: CRANEBENCH_INSTALL_DATA_RELATIVE (the install's data
 // folder relative to its bin folder, "../share/cranebench" with GNUInstallDirs' defaults) from the
 // folder of the running executable, when that folder exists. /proc/self/exe has the symbolic links
 // resolved, so a link to the binary finds the data of the binary it points to. Looked up once.
-const std::optional<std::filesystem::path>& InstalledDataDir() {
-  static const std::optional<std::filesystem::path> dir =
-      []() -> std::optional<std::filesystem::path> {
+const std::optional<fs::path>& InstalledDataDir() {
+  static const std::optional<fs::path> dir = []() -> std::optional<fs::path> {
+    if (Executable().empty()) return std::nullopt;
+    const fs::path data =
+        (Executable().parent_path() / CRANEBENCH_INSTALL_DATA_RELATIVE).lexically_normal();
     std::error_code error;
-    const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", error);
-    if (error || exe.empty()) return std::nullopt;
-    const std::filesystem::path data =
-        (exe.parent_path() / CRANEBENCH_INSTALL_DATA_RELATIVE).lexically_normal();
-    if (!std::filesystem::is_directory(data, error)) return std::nullopt;
+    if (!fs::is_directory(data, error)) return std::nullopt;
     return data;
   }();
   return dir;
 }
 
+fs::path KindDir(ShippedKind kind) {
+  return kind == ShippedKind::kGainSet ? ShippedDataDir() / "gains" : ShippedDataDir();
+}
+
+std::string_view KindWord(ShippedKind kind) {
+  return kind == ShippedKind::kGainSet ? "gain set" : "scenario";
+}
+
+std::string Quoted(const fs::path& path) {
+  return "'" + path.string() + "'";
+}
+
+// "the data folder '/d' (from CRANEBENCH_DATA_DIR)": which folder, and why that one.
+std::string DescribeDataFolder() {
+  const ShippedDataFolder folder = FindShippedDataFolder();
+  std::string why;
+  switch (folder.origin) {
+    case ShippedDataFolder::Origin::kEnvironment:
+      why = "from CRANEBENCH_DATA_DIR";
+      if (folder.path.is_relative()) {
+        std::error_code error;
+        const fs::path cwd = fs::current_path(error);
+        why += ", relative to the working directory" + (error ? "" : " " + Quoted(cwd));
+      }
+      break;
+    case ShippedDataFolder::Origin::kInstalled:
+      why = "the installed one, beside the binary " + Quoted(Executable());
+      break;
+    case ShippedDataFolder::Origin::kSourceTree:
+      why = "the source tree's, compiled in: CRANEBENCH_DATA_DIR is unset and there is no " +
+            std::string(CRANEBENCH_INSTALL_DATA_RELATIVE) + " beside the binary" +
+            (Executable().empty() ? "" : " " + Quoted(Executable()));
+      break;
+  }
+  return "the data folder " + Quoted(folder.path) + " (" + why + ")";
+}
+
+// Why the entry `path` cannot be read as a file, in the loader's words ("is not a regular file (a
+// FIFO or pipe)", "cannot be opened: Permission denied"), or nullopt when nothing is there or it is
+// a readable file.
+std::optional<std::string> NotAFile(const fs::path& path) {
+  std::error_code error;
+  const fs::file_status link = fs::symlink_status(path, error);
+  if (!fs::exists(link)) return std::nullopt;
+  if (fs::is_directory(path, error)) return std::string("is a directory, not a file");
+  if (fs::is_symlink(link) && !fs::exists(path, error)) {
+    return "is a symbolic link to " + Quoted(fs::read_symlink(path, error)) +
+           ", which does not exist";
+  }
+  // Opened as the loader opens it (non-blocking: a FIFO cannot hang this), not read: at most 0
+  // bytes are asked for.
+  const json_internal::FileText text = json_internal::ReadFileText(path, 0);
+  if (!text.cannot_open) return std::nullopt;
+  constexpr std::string_view kNotRegular = "not a regular file";
+  if (text.error.rfind(kNotRegular, 0) == 0) return "is " + text.error;
+  return "cannot be opened: " + text.error;
+}
+
+bool IsSchema(const fs::path& file) {
+  return file.stem().extension() == ".schema";
+}
+
 }  // namespace
 
-std::filesystem::path ShippedDataDir() {
+ShippedDataFolder FindShippedDataFolder() {
   if (const char* dir = std::getenv("CRANEBENCH_DATA_DIR"); dir != nullptr && *dir != '\0') {
-    return dir;
+    return {dir, ShippedDataFolder::Origin::kEnvironment};
   }
-  if (const auto& installed = InstalledDataDir()) return *installed;
-  return std::filesystem::path(CRANEBENCH_SOURCE_DIR) / "scenarios";
+  if (const auto& installed = InstalledDataDir()) {
+    return {*installed, ShippedDataFolder::Origin::kInstalled};
+  }
+  return {fs::path(CRANEBENCH_SOURCE_DIR) / "scenarios", ShippedDataFolder::Origin::kSourceTree};
 }
 
-std::vector<std::string> ShippedScenarioNames() {
-  return {"c1-waves", "c2-uncertainty", "c3-initial-swing", "c4-impact", "harsh"};
+fs::path ShippedDataDir() {
+  return FindShippedDataFolder().path;
 }
 
-std::vector<std::string> ShippedGainSetNames() {
+std::vector<std::string> ShippedNames(ShippedKind kind) {
   std::vector<std::string> out;
   std::error_code ec;
-  for (const auto& entry :
-       std::filesystem::directory_iterator(KindDir(ShippedKind::kGainSet), ec)) {
-    if (entry.path().extension() == ".json") out.push_back(entry.path().stem().string());
+  for (const auto& entry : fs::directory_iterator(KindDir(kind), ec)) {
+    const fs::path& file = entry.path();
+    std::error_code type_error;
+    if (file.extension() != ".json" || IsSchema(file) || entry.is_directory(type_error)) continue;
+    out.push_back(file.stem().string());
   }
   std::sort(out.begin(), out.end());
   return out;
+}
+
+std::vector<std::string> ShippedScenarioNames() {
+  return ShippedNames(ShippedKind::kScenario);
+}
+
+std::vector<std::string> ShippedGainSetNames() {
+  return ShippedNames(ShippedKind::kGainSet);
+}
+
+std::vector<std::string> PaperScenarioNames() {
+  return {"c1-waves", "c2-uncertainty", "c3-initial-swing", "c4-impact", "harsh"};
 }
 
 bool IsShippedName(std::string_view ref) {
@@ -60,36 +146,77 @@ bool IsShippedName(std::string_view ref) {
   return ref.find('/') == std::string_view::npos && !json_suffix;
 }
 
-std::optional<std::filesystem::path> FindShipped(std::string_view name, ShippedKind kind) {
+std::optional<fs::path> FindShipped(std::string_view name, ShippedKind kind) {
   if (name.empty() || !IsShippedName(name)) return std::nullopt;
-  const std::filesystem::path p = KindDir(kind) / (std::string(name) + ".json");
+  const fs::path p = KindDir(kind) / (std::string(name) + ".json");
+  if (IsSchema(p)) return std::nullopt;
   std::error_code error;  // a name longer than NAME_MAX is unknown, not a filesystem_error
-  if (std::filesystem::is_regular_file(p, error)) return p;
+  if (fs::is_regular_file(p, error)) return p;
   return std::nullopt;
 }
 
 std::string ShippedNameList(ShippedKind kind) {
-  const std::vector<std::string> names =
-      kind == ShippedKind::kGainSet ? ShippedGainSetNames() : ShippedScenarioNames();
   std::string list;
-  for (const std::string& n : names) list += (list.empty() ? "" : ", ") + n;
+  for (const std::string& n : ShippedNames(kind)) list += (list.empty() ? "" : ", ") + n;
   return list;
 }
 
-std::filesystem::path ResolveReference(const std::string& ref,
-                                       const std::filesystem::path& base_dir, ShippedKind kind) {
+std::optional<std::string> ShippedFolderProblem(ShippedKind kind) {
+  const fs::path data = ShippedDataDir();
+  std::error_code error;
+  const fs::file_status status = fs::status(data, error);
+  if (!fs::exists(status)) {
+    return DescribeDataFolder() + (error && error != std::errc::no_such_file_or_directory
+                                       ? " cannot be read: " + error.message()
+                                       : std::string(" does not exist"));
+  }
+  if (!fs::is_directory(status)) return DescribeDataFolder() + " is not a folder";
+  const fs::path dir = KindDir(kind);
+  if (kind == ShippedKind::kGainSet && !fs::is_directory(dir, error)) {
+    return DescribeDataFolder() + " has no gains/ folder";
+  }
+  fs::directory_iterator listing(dir, error);
+  if (error) {
+    return DescribeDataFolder() + (kind == ShippedKind::kGainSet ? ": its gains/ folder" : "") +
+           " cannot be read: " + error.message();
+  }
+  if (ShippedNames(kind).empty()) {
+    return DescribeDataFolder() + (kind == ShippedKind::kGainSet ? ": its gains/ folder" : "") +
+           " holds no " + std::string(KindWord(kind)) + " (*.json)";
+  }
+  return std::nullopt;
+}
+
+fs::path ResolveReference(const std::string& ref, const fs::path& base_dir, ShippedKind kind) {
   if (IsShippedName(ref)) return KindDir(kind) / (ref + ".json");
-  const std::filesystem::path path(ref);
+  const fs::path path(ref);
   return base_dir.empty() || path.is_absolute() ? path : base_dir / path;
 }
 
 std::string UnknownShippedReason(std::string_view name, ShippedKind kind) {
-  const std::string quoted = "'" + std::string(name) + "'";
+  const std::string quoted = json_internal::Quote(name);  // a hostile 10 MB name is clipped
+  const std::string what = "shipped " + std::string(KindWord(kind)) + " " + quoted;
+  if (!name.empty() && IsShippedName(name)) {
+    const fs::path file = KindDir(kind) / (std::string(name) + ".json");
+    if (const std::optional<std::string> why = NotAFile(file); why && !IsSchema(file)) {
+      return what + ": " + Quoted(file) + " in " + DescribeDataFolder() + " " + *why;
+    }
+  }
+  if (const std::optional<std::string> problem = ShippedFolderProblem(kind)) {
+    return "unknown " + what + ": " + *problem;
+  }
+  const ShippedKind other =
+      kind == ShippedKind::kGainSet ? ShippedKind::kScenario : ShippedKind::kGainSet;
+  const std::string other_kind =
+      FindShipped(name, other) ? "; " + quoted + " is a shipped " +
+                                     std::string(KindWord(other)) + ", not a " +
+                                     std::string(KindWord(kind))
+                               : "";
   if (kind == ShippedKind::kGainSet) {
-    return "unknown gain set " + quoted + " (shipped: " + ShippedNameList(kind) + ")";
+    return "unknown gain set " + quoted + " (shipped: " + ShippedNameList(kind) + other_kind + ")";
   }
   return "unknown shipped scenario " + quoted + " (shipped: " + ShippedNameList(kind) +
-         "; a file needs a '/' or a .json suffix)";
+         "; a file needs a '/' or a .json suffix" + other_kind + ")";
 }
 
 }  // namespace cranebench

@@ -74,13 +74,13 @@ TEST(FuzzRegressions, ScaleAxisWithHugeArrayIndexIsAnInputError) {
 class LongNames : public test_support::ScratchTest {
  protected:
   // The message may shorten a long name; its start, the pointer and the reason are what matter.
-  void ExpectUnknownName(const std::string& file, const std::string& message) const {
-    const std::string start = file + ":/extends: unknown name '" + name_.substr(0, 40);
-    const std::string end = ": not a .json path and not a shipped file";
+  void ExpectUnknownName(const std::string& file, const std::string& kind,
+                         const std::string& message) const {
+    const std::string start = file + ":/extends: unknown " + kind + " '" + name_.substr(0, 40);
+    const std::string end = " (shipped: ";
     EXPECT_EQ(message.rfind(start, 0), 0u) << message;
-    EXPECT_TRUE(message.size() > end.size() &&
-                message.compare(message.size() - end.size(), end.size(), end) == 0)
-        << message;
+    EXPECT_NE(message.find(end, start.size()), std::string::npos) << message;
+    EXPECT_LT(message.size(), 1000u) << message;  // the name is clipped
   }
 
   const std::string name_ = std::string(300, 'n');  // NAME_MAX is 255 on Linux
@@ -88,12 +88,12 @@ class LongNames : public test_support::ScratchTest {
 
 TEST_F(LongNames, GainSetExtendsIsAnUnknownName) {
   const std::string file = Write("g.json", R"({"extends": ")" + name_ + R"("})");
-  ExpectUnknownName(file, ErrorOf([&] { (void)LoadGainSet(file); }));
+  ExpectUnknownName(file, "gain set", ErrorOf([&] { (void)LoadGainSet(file); }));
 }
 
 TEST_F(LongNames, ScenarioExtendsIsAnUnknownName) {
   const std::string file = Write("s.json", R"({"extends": ")" + name_ + R"("})");
-  ExpectUnknownName(file, ErrorOf([&] { (void)LoadScenario(file); }));
+  ExpectUnknownName(file, "shipped scenario", ErrorOf([&] { (void)LoadScenario(file); }));
 }
 
 TEST_F(LongNames, BareGainSetIsUnknown) {

@@ -115,6 +115,13 @@ std::vector<ParseCase> ParseCases() {
        "'1e400'"},
       {"NumberOverflowingADoubleIsRefused_minus_1e999", "[0, -1e999]", "o.json",
        "o.json:/1: number out of range at line 1, column 10: number overflow parsing '-1e999'"},
+      // Below the smallest double a literal read as 0: a range check then said "got 0".
+      {"NumberUnderflowingADoubleIsRefused_1e_400", "{\"plant\": {\"m\": 1e-400}}", "o.json",
+       "o.json:/plant/m: number 1e-400 underflows: it is below the smallest double (about "
+       "4.9e-324) and would be read as 0"},
+      {"NumberUnderflowingADoubleIsRefused_minus_0_5e_324", "[-0.5e-324]", "o.json",
+       "o.json:/0: number -0.5e-324 underflows: it is below the smallest double (about "
+       "4.9e-324) and would be read as 0"},
       // An integer literal of 400 digits is no double either.
       {"NumberOverflowingADoubleIsRefused_400_digits", "{\"n\": " + digits + "}", "o.json",
        "o.json:/n: number out of range at line 1, column 407: number overflow parsing '" + digits +
@@ -146,9 +153,12 @@ INSTANTIATE_TEST_SUITE_P(Table, JsonParseRefusal, ::testing::ValuesIn(ParseCases
 TEST(JsonParse, NumberOverflowingADoubleIsRefused) {
   // Refused: the ParseCases above. 2^64 is a double (rounded).
   EXPECT_EQ(ParseJson("[18446744073709551616]", "o.json")[0].get<double>(), 18446744073709551616.0);
-  // The smallest subnormal and below: underflow to a (signed) zero is no error.
+  // The smallest subnormal is a double; below it is refused (the ParseCases above), but a zero
+  // written with an exponent is zero.
   EXPECT_EQ(ParseJson("[4.9e-324]", "o.json")[0].get<double>(), 4.9e-324);
-  EXPECT_TRUE(std::signbit(ParseJson("[-1e-400]", "o.json")[0].get<double>()));
+  EXPECT_EQ(ParseJson("[3e-324]", "o.json")[0].get<double>(), 4.9e-324);  // rounds up to it
+  EXPECT_TRUE(std::signbit(ParseJson("[-0.0e-400]", "o.json")[0].get<double>()));
+  EXPECT_EQ(ParseJson("[0e999]", "o.json")[0].get<double>(), 0.0);
 }
 
 // -0 keeps its sign where the value is a double, and range checks see it as zero.

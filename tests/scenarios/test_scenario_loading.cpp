@@ -3,6 +3,10 @@
 // reason), since the message is what a user sees.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <string>
@@ -10,6 +14,7 @@
 
 #include "core/error.hpp"
 #include "scenarios/reader/scenario.hpp"
+#include "support/environment.hpp"
 #include "support/errors.hpp"
 #include "support/scratch_dir.hpp"
 
@@ -30,6 +35,14 @@ std::string ShippedGainList() {
   std::string known;
   for (const std::string& n : ShippedGainSetNames()) known += (known.empty() ? "" : ", ") + n;
   return " (shipped: " + known + ")";
+}
+
+// " (shipped: c1-waves, ...; a file needs a '/' or a .json suffix)": every scenario file of the
+// data folder.
+std::string ShippedScenarioList() {
+  std::string known;
+  for (const std::string& n : ShippedScenarioNames()) known += (known.empty() ? "" : ", ") + n;
+  return " (shipped: " + known + "; a file needs a '/' or a .json suffix)";
 }
 
 // Each test in a fresh scratch directory (Write, Path, dir_).
@@ -53,10 +66,10 @@ class ScenarioFiles : public test_support::ScratchTest {
 // The shipped files
 
 TEST(ShippedScenarios, EveryShippedScenarioAndGainSetLoads) {
-  ASSERT_EQ(ShippedScenarioNames(),
+  ASSERT_EQ(PaperScenarioNames(),
             (std::vector<std::string>{"c1-waves", "c2-uncertainty", "c3-initial-swing", "c4-impact",
                                       "harsh"}));
-  for (const std::string& name : ShippedScenarioNames()) {
+  for (const std::string& name : PaperScenarioNames()) {
     SCOPED_TRACE(name);
     const Scenario s = LoadScenario(ShippedDataDir() / (name + ".json"));
     EXPECT_EQ(s.name, name);
@@ -143,6 +156,84 @@ TEST(ShippedScenarios, HarshHasAllFourConditions) {
   EXPECT_EQ(h.simulation.duration_s, 100.0);
 }
 
+// The shipped names are the files of the data folder, not a list kept by hand (which once left
+// rig-harsh out of `list` and of the "unknown shipped scenario" message).
+TEST(ShippedScenarios, NamesAreTheFilesOfTheDataFolder) {
+  const std::vector<std::string> shipped = ShippedScenarioNames();
+  EXPECT_NE(std::find(shipped.begin(), shipped.end(), "rig-harsh"), shipped.end());
+  for (const std::string& name : PaperScenarioNames()) {
+    EXPECT_NE(std::find(shipped.begin(), shipped.end(), name), shipped.end()) << name;
+  }
+  test_support::ScratchDir data;
+  data.Write("b.json", "{}");
+  data.Write("a.json", "{}");
+  data.Write("scenario.schema.json", "{}");  // a JSON Schema is no scenario
+  data.Write("notes.txt", "");
+  data.Write("folder.json/x.json", "{}");  // a folder is no file
+  data.Write("gains/g.json", "{}");
+  ASSERT_EQ(::mkfifo(data.Path("fifo.json").c_str(), 0600), 0);  // named, and refused when used
+  const test_support::ScopedEnvironment env("CRANEBENCH_DATA_DIR", data.string());
+  EXPECT_EQ(ShippedScenarioNames(), (std::vector<std::string>{"a", "b", "fifo"}));
+  EXPECT_EQ(ShippedGainSetNames(), std::vector<std::string>{"g"});
+  EXPECT_EQ(ShippedNameList(ShippedKind::kScenario), "a, b, fifo");
+  EXPECT_FALSE(FindShipped("scenario.schema", ShippedKind::kScenario));
+  EXPECT_EQ(UnknownShippedReason("c", ShippedKind::kScenario),
+            "unknown shipped scenario 'c' (shipped: a, b, fifo; a file needs a '/' or a .json "
+            "suffix)");
+}
+
+// An unusable data folder is named, with why it is the one in use and what is wrong with it: the
+// messages said "unknown shipped scenario 'c1-waves' (shipped: c1-waves, ...)" and "unknown gain
+// set 'paper-saturated' (shipped: )".
+TEST_F(ScenarioFiles, DataFolderProblemsNameTheFolderWhyAndWhat) {
+  const std::string scenario = Write("s.json", R"({ "extends": "c1-waves" })");
+  const auto error = [&](const std::string& data_dir) {
+    const test_support::ScopedEnvironment env("CRANEBENCH_DATA_DIR", data_dir);
+    return ErrorOf([&] { (void)LoadScenario(scenario); });
+  };
+  const std::string from = " (from CRANEBENCH_DATA_DIR)";
+  EXPECT_EQ(error(Path("missing")), scenario + ":/extends: unknown shipped scenario 'c1-waves': "
+                                               "the data folder '" +
+                                        Path("missing") + "'" + from + " does not exist");
+  EXPECT_EQ(error("missing-relative"),
+            scenario +
+                ":/extends: unknown shipped scenario 'c1-waves': the data folder "
+                "'missing-relative' (from CRANEBENCH_DATA_DIR, relative to the working directory '" +
+                fs::current_path().string() + "') does not exist");
+  EXPECT_EQ(error(scenario), scenario + ":/extends: unknown shipped scenario 'c1-waves': the data "
+                                        "folder '" +
+                                 scenario + "'" + from + " is not a folder");
+  fs::create_directories(Path("empty"));
+  EXPECT_EQ(error(Path("empty")), scenario + ":/extends: unknown shipped scenario 'c1-waves': the "
+                                             "data folder '" +
+                                      Path("empty") + "'" + from + " holds no scenario (*.json)");
+  fs::create_directories(Path("fifo"));
+  ASSERT_EQ(::mkfifo(Path("fifo/c1-waves.json").c_str(), 0600), 0);
+  EXPECT_EQ(error(Path("fifo")), scenario + ":/extends: shipped scenario 'c1-waves': '" +
+                                     Path("fifo/c1-waves.json") + "' in the data folder '" +
+                                     Path("fifo") + "'" + from +
+                                     " is not a regular file (a FIFO or pipe)");
+
+  // The gain set of a scenario named by path, in a data folder without gains/.
+  const std::string own = Write("own/c1.json", "{}");
+  const auto gains_error = [&](const std::string& data_dir) {
+    const test_support::ScopedEnvironment env("CRANEBENCH_DATA_DIR", data_dir);
+    return ErrorOf([&] { (void)LoadGainSet(LoadScenario(own)); });
+  };
+  EXPECT_EQ(gains_error(Path("own")),
+            own + ":/gains: unknown shipped gain set 'paper-saturated': the data folder '" +
+                Path("own") + "'" + from + " has no gains/ folder");
+  fs::create_directories(Path("own/gains"));
+  EXPECT_EQ(gains_error(Path("own")),
+            own + ":/gains: unknown shipped gain set 'paper-saturated': the data folder '" +
+                Path("own") + "'" + from + ": its gains/ folder holds no gain set (*.json)");
+  fs::create_symlink("nowhere.json", Path("own/gains/paper-saturated.json"));
+  EXPECT_EQ(gains_error(Path("own")),
+            own + ":/gains: shipped gain set 'paper-saturated': '" +
+                Path("own/gains/paper-saturated.json") + "' in the data folder '" + Path("own") +
+                "'" + from + " is a symbolic link to 'nowhere.json', which does not exist");
+}
+
 // ---------------------------------------------------------------------------------------------
 // extends
 
@@ -222,7 +313,7 @@ TEST_F(ScenarioFiles, MissingExtendsTargetNamesTheReferringFile) {
             list + ":/extends/1: cannot open 'gone.json': No such file or directory");
   const std::string bare = Write("b.json", R"({ "extends": "c9-unknown" })");
   EXPECT_EQ(ErrorOf([&] { LoadScenario(bare); }),
-            bare + ":/extends: unknown name 'c9-unknown': not a .json path and not a shipped file");
+            bare + ":/extends: unknown shipped scenario 'c9-unknown'" + ShippedScenarioList());
   const std::string number = Write("n.json", R"({ "extends": 3 })");
   EXPECT_EQ(ErrorOf([&] { LoadScenario(number); }),
             number + ":/extends: extends must be a file name or a list of file names, got number");
@@ -429,12 +520,12 @@ std::vector<MessageCase> MessageCases() {
        ":/anti_windup: expected a boolean, got string", Loads::kGainSet},
       {"SetOverrideErrors_plnt_payload_mass_kg",
        "",
-       "--set:/plnt/payload_mass_kg: '/plnt' does not exist (did you mean '/plant'?)",
+       "--set:/plnt/payload_mass_kg: '/plnt' does not exist in '@c1@' (did you mean '/plant'?)",
        Loads::kShippedC1,
        {"/plnt/payload_mass_kg=1"}},
       {"SetOverrideErrors_disturbances_payload_pulses_0_start_s",
        "",
-       "--set:/disturbances/payload_pulses/0/start_s: '/disturbances' does not exist",
+       "--set:/disturbances/payload_pulses/0/start_s: '/disturbances' does not exist in '@c1@'",
        Loads::kShippedC1,
        {"/disturbances/payload_pulses/0/start_s=1"}},
       {"SetOverrideErrors_plant_payload_mass_kg",
@@ -449,7 +540,7 @@ std::vector<MessageCase> MessageCases() {
        {"/plant/payload_mass_kg"}},
       {"SetOverrideErrors_controllers_7",
        "",
-       "--set:/controllers/7: index 7 is out of range for '/controllers' (size 3)",
+       "--set:/controllers/7: index 7 is out of range for '/controllers' in '@c1@' (size 3)",
        Loads::kShippedC1,
        {"/controllers/7=passive"}},
       // The value is checked like any other, and the message names --set as its source.
@@ -469,6 +560,16 @@ std::vector<MessageCase> MessageCases() {
        "--set:/simulation/duration_s: expected a number, got string",
        Loads::kShippedC1,
        {"/simulation/duration_s=long"}},
+      // Below the smallest double: refused as written, not read as 0 ("must be > 0, got 0").
+      {"SetOverrideErrors_underflow",
+       "",
+       "--set:/plant/payload_mass_kg: in the value: number 1e-400 underflows: it is below the "
+       "smallest double (about 4.9e-324) and would be read as 0",
+       Loads::kShippedC1,
+       {"/plant/payload_mass_kg=1e-400"}},
+      {"BadValuesNameThePointer_underflow", R"({ "plant": { "payload_mass_kg": 1e-400 } })",
+       ":/plant/payload_mass_kg: number 1e-400 underflows: it is below the smallest double (about "
+       "4.9e-324) and would be read as 0"},
       {"AKeyOfAnotherShipModelIsNamedAsSuch_ship_roll_deg",
        R"({ "ship": { "model": "still", "roll_deg": { "offset": 1 } } })",
        ":/ship/roll_deg: is a key of ship model 'harmonics', not of 'still' (a model set in a file "
@@ -498,10 +599,16 @@ TEST_P(ScenarioMessages, NameTheFilePointerAndReason) {
       file = Path("g.json");
       break;
     case Loads::kShippedC1:
-      error = ErrorOf([&] { LoadScenario(ShippedDataDir() / "c1-waves.json", c.sets); });
+      file = (ShippedDataDir() / "c1-waves.json").string();
+      error = ErrorOf([&] { LoadScenario(file, c.sets); });
       break;
   }
-  EXPECT_EQ(error, c.expected.starts_with(':') ? file + c.expected : c.expected);
+  // "@c1@": the shipped c1-waves.json, the document a --set is applied to.
+  std::string expected = c.expected;
+  if (const std::size_t at = expected.find("@c1@"); at != std::string::npos) {
+    expected.replace(at, 4, file);
+  }
+  EXPECT_EQ(error, expected.starts_with(':') ? file + expected : expected);
 }
 
 INSTANTIATE_TEST_SUITE_P(Table, ScenarioMessages, ::testing::ValuesIn(MessageCases()),
@@ -766,6 +873,102 @@ TEST_F(ScenarioFiles, SetOverridesAreApplied) {
   EXPECT_TRUE(t.disturbances.payload_pulses.empty());
   EXPECT_EQ(t.window_starts_s, (std::vector<double>{0.0}));
   EXPECT_EQ(t.plant.swing_damping_Nmsprad, 0.01);
+}
+
+// ---------------------------------------------------------------------------------------------
+// A file of another kind where a scenario or a gain set belongs: the message says which kind it is
+
+const std::string kGainSetUse =
+    "give it with --gains, or name it in a \"gains\" member; `validate` reads a file as a gain set "
+    "when it sits in a folder named gains/";
+
+TEST_F(ScenarioFiles, AFileOfAnotherKindIsNamedAsSuch) {
+  // A gain set given as a scenario.
+  EXPECT_EQ(ScenarioError(R"({ "lambda1": [1, 1], "force_limit_N": 50 })"),
+            Path("s.json") + ":/force_limit_N: unknown key 'force_limit_N' (this looks like a "
+                             "gain set, not a scenario: " +
+                kGainSetUse + ")");
+  // A copy of a shipped gain set that extends another by name: named by kind, not only "unknown".
+  EXPECT_EQ(ScenarioError(R"({ "extends": "paper-saturated", "lambda1": [1, 1] })"),
+            Path("s.json") + ":/extends: unknown shipped scenario 'paper-saturated'" +
+                ShippedScenarioList().substr(0, ShippedScenarioList().size() - 1) +
+                "; 'paper-saturated' is a shipped gain set, not a scenario); " + Path("s.json") +
+                " looks like a gain set, not a scenario: " + kGainSetUse);
+  // A scenario extending a sweep file: the sweep's own key is named, and the sweep as a sweep.
+  const std::string sweep =
+      Write("sweep.json", R"({ "base": "c1-waves", "axes": [], "seed": 3 })");
+  EXPECT_EQ(ScenarioError(R"({ "extends": "sweep.json", "plant": { "payload_mass_kg": 1 } })"),
+            sweep + ":/axes: unknown key 'axes' (this looks like a sweep file, not a scenario: run "
+                    "it with `cranebench sweep`, or name it in a tune's {\"training\": {\"sweep\": "
+                    "...}})");
+  // A tune file, and an old metrics.json (a folder of scenarios that once was an output).
+  EXPECT_EQ(ScenarioError(R"({ "law": "ngo-hong-smc", "training": ["c1-waves"], "keys": {} })"),
+            Path("s.json") + ":/keys: unknown key 'keys' (this looks like a tune file, not a "
+                             "scenario: run it with `cranebench tune`)");
+  EXPECT_EQ(ScenarioError(R"({ "cranebench_version": "0.1.0", "runs": [] })"),
+            Path("s.json") + ":/cranebench_version: unknown key 'cranebench_version' (this looks "
+                             "like a metrics file, not a scenario: an output of cranebench, not an "
+                             "input)");
+
+  // A scenario given as a gain set (a tune's "gains", --gains): by path, extending a shipped
+  // scenario by name, and by name.
+  const std::string scenario = Write(
+      "scenario.json", R"({ "controllers": ["passive"], "plant": { "payload_mass_kg": 1 } })");
+  EXPECT_EQ(ErrorOf([&] { (void)LoadGainSet(scenario); }),
+            scenario + ":/controllers: unknown key 'controllers' (this looks like a scenario, not "
+                       "a gain set: run it with `cranebench run`, or name it in a sweep's "
+                       "\"base\" or a tune's \"training\")");
+  const std::string child = Write("child.json", R"({ "extends": "c1-waves" })");
+  EXPECT_EQ(ErrorOf([&] { (void)LoadGainSet(child); }),
+            child + ":/extends: unknown gain set 'c1-waves'" +
+                ShippedGainList().substr(0, ShippedGainList().size() - 1) +
+                "; 'c1-waves' is a shipped scenario, not a gain set)");
+  EXPECT_EQ(ErrorOf([&] { (void)LoadGainSet("c1-waves"); }),
+            "<input>:/: unknown gain set 'c1-waves'" + ShippedGainList().substr(
+                                                          0, ShippedGainList().size() - 1) +
+                "; 'c1-waves' is a shipped scenario, not a gain set)");
+  // A scenario's own gain_overrides are gain-set keys: an unknown one there is no hint.
+  EXPECT_EQ(ScenarioError(R"({ "extends": "c1-waves", "gain_overrides": { "plant": 1 } })"),
+            Path("s.json") + ":/gain_overrides/plant: unknown key 'plant'");
+  // A scenario of few keys of its own is still one: the resolved document decides.
+  EXPECT_EQ(ScenarioError(R"({ "extends": "c1-waves", "seed": 3 })"),
+            Path("s.json") + ":/seed: unknown key 'seed'");
+}
+
+// --set on a document that lacks the parent names that document, and its kind when it is no
+// scenario: it blamed --set alone ("'/simulation' does not exist").
+TEST_F(ScenarioFiles, SetWithAMissingParentNamesTheFileAndItsKind) {
+  EXPECT_EQ(ScenarioError("{}", {"/simulation/duration_s=5"}),
+            "--set:/simulation/duration_s: '/simulation' does not exist in '" + Path("s.json") +
+                "'");
+  EXPECT_EQ(ScenarioError(R"({ "lambda1": [220, 150], "alpha": 3 })", {"/simulation/duration_s=5"}),
+            "--set:/simulation/duration_s: '/simulation' does not exist in '" + Path("s.json") +
+                "' (this looks like a gain set, not a scenario: " + kGainSetUse + ")");
+  EXPECT_EQ(ScenarioError(R"({ "cranebench_version": "0.1.0", "runs": [] })",
+                          {"/simulation/duration_s=5"}),
+            "--set:/simulation/duration_s: '/simulation' does not exist in '" + Path("s.json") +
+                "' (this looks like a metrics file, not a scenario: an output of cranebench, not "
+                "an input)");
+}
+
+// The scenario name (the file name without .json) labels every run: /runs/<scenario>/<controller>
+// in traces.h5, metrics.json. `validate` accepted "..json" (name '.') and a name that is not UTF-8,
+// which `run` then failed on with an internal error; the loader refuses both for every command.
+TEST_F(ScenarioFiles, AScenarioNameMustLabelRuns) {
+  const std::string text = R"({ "extends": "c1-waves" })";
+  for (const std::string name : {"..json", "...json"}) {
+    const std::string path = Write(name, text);
+    EXPECT_EQ(ErrorOf([&] { (void)LoadScenario(path); }),
+              path + ":/: the scenario name '" + name.substr(0, name.size() - 5) +
+                  "' (the file name without .json) cannot label runs (HDF5 groups "
+                  "/runs/<scenario>): rename the file");
+  }
+  const std::string latin1 = Write("caf\xe9.json", text);
+  EXPECT_EQ(ErrorOf([&] { (void)LoadScenario(latin1); }),
+            latin1 + ":/: the scenario name (the file name without .json) is not valid UTF-8 (byte "
+                     "0xE9 at offset 3): rename the file");
+  EXPECT_EQ(LoadScenario(Write(".json", text)).name, ".json");  // a dot file: its name is whole
+  EXPECT_EQ(LoadScenario(Write("caf\xc3\xa9.json", text)).name, "caf\xc3\xa9");
 }
 
 // ---------------------------------------------------------------------------------------------

@@ -12,11 +12,13 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <set>
 #include <string>
 #include <utility>
 #include <vector>
 
 #include "plant/ship_table.hpp"
+#include "scenarios/reader/document_kind.hpp"
 #include "scenarios/reader/json_document.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "support/scratch_dir.hpp"
@@ -397,6 +399,53 @@ TEST_F(ScenarioSchema, EveryGainSetPropertyLoadsAndItsDefaultIsTheLoadersDefault
   EXPECT_EQ(walker.properties.size(), 18u);
   ExpectEveryPropertyLoadsWithTheLoadersDefault(
       walker, [&](const json& document, json* result) { return LoadGainsError(document, result); });
+}
+
+// ---------------------------------------------------------------------------------------------
+// The kinds of file (scenarios/reader/document_kind.hpp): each is told by the keys only it has,
+// which are those of its schema that no other kind has.
+
+TEST(DocumentKinds, OwnKeysAreTheKeysOfOneKindAlone) {
+  std::map<DocumentKind, std::set<std::string>> keys;
+  const std::vector<std::pair<DocumentKind, const char*>> schemas = {
+      {DocumentKind::kScenario, "scenario.schema.json"},
+      {DocumentKind::kGainSet, "gain-set.schema.json"},
+      {DocumentKind::kTune, "tune.schema.json"}};
+  for (const auto& [kind, schema] : schemas) {
+    const json document = ReadJson(kScenarioDir / schema);
+    for (const auto& item : document.at("properties").items()) keys[kind].insert(item.key());
+    EXPECT_GT(keys[kind].size(), 3u) << schema;
+  }
+  // No schema: the keys LoadSweep reads (scenarios/reader/sweep_file.cpp), and those of
+  // metrics.json (results/output/run_outputs.cpp).
+  keys[DocumentKind::kSweep] = {"axes",  "base", "controllers", "description", "extends",
+                                "gains", "integrator", "mode",  "seed",        "set"};
+  keys[DocumentKind::kMetrics] = {"cranebench_version", "runs"};
+  for (const auto& [kind, own] : keys) {
+    std::set<std::string> alone;
+    for (const std::string& key : own) {
+      bool shared = false;
+      for (const auto& [other, other_keys] : keys) shared |= other != kind && other_keys.count(key);
+      if (!shared) alone.insert(key);
+    }
+    const std::vector<std::string_view>& listed = KindKeys(kind);
+    EXPECT_EQ(std::set<std::string>(listed.begin(), listed.end()), alone) << KindName(kind);
+  }
+}
+
+TEST(DocumentKinds, TheKindWithTheMostOwnKeys) {
+  EXPECT_EQ(RecognizeKind(json::parse(R"({"lambda1": 1, "description": ""})")),
+            DocumentKind::kGainSet);
+  EXPECT_EQ(RecognizeKind(json::parse(R"({"plant": {}, "ship": {}, "alpha": 1})")),
+            DocumentKind::kScenario);
+  EXPECT_EQ(RecognizeKind(json::parse(R"({"plant": {}, "alpha": 1})")), DocumentKind::kUnknown);
+  EXPECT_EQ(RecognizeKind(json::parse(R"({"description": "", "gains": "paper"})")),
+            DocumentKind::kUnknown);
+  EXPECT_EQ(RecognizeKind(json::parse("[1]")), DocumentKind::kUnknown);
+  EXPECT_FALSE(OtherKind(json::parse(R"({"plant": {}})"), DocumentKind::kScenario));
+  EXPECT_EQ(OtherKind(json::parse(R"({"axes": []})"), DocumentKind::kTune),
+            "a sweep file, not a tune file: run it with `cranebench sweep`, or name it in a "
+            "tune's {\"training\": {\"sweep\": ...}}");
 }
 
 }  // namespace
