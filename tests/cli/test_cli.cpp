@@ -4,6 +4,7 @@
 // bad-input path checked by its message on stderr and by the absence of output files.
 #include <gtest/gtest.h>
 #include <hdf5.h>
+#include <sys/stat.h>
 
 #include <algorithm>
 #include <cmath>
@@ -11,6 +12,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <set>
 #include <sstream>
@@ -23,6 +25,7 @@
 #include "scenarios/reader/scenario.hpp"
 #include "sim/run_recorder.hpp"
 #include "support/binary.hpp"
+#include "support/environment.hpp"
 #include "support/output_files.hpp"
 #include "support/scratch_dir.hpp"
 
@@ -499,7 +502,7 @@ TEST_F(Cli, OutputsDoNotDependOnTheNumberOfJobs) {
     EXPECT_EQ(std::memcmp(a.data.data(), b.data.data(), a.data.size() * sizeof(double)), 0) << path;
   }
   EXPECT_EQ(datasets, 15 * TraceDatasets().size());
-  for (const std::string& scenario : ShippedScenarioNames()) {
+  for (const std::string& scenario : PaperScenarioNames()) {
     for (const std::string& law : kLaws) {
       const std::string group = "/runs/" + scenario + "/" + law;
       for (const char* name : {"status", "reason", "scenario_json", "gains_json", "solver_stats",
@@ -621,7 +624,8 @@ std::vector<BadInputCase> BadInputCases() {
       {"bad_set_pointer",
        {},
        "run c1-waves --set /plnt/payload_mass_kg=1 --out out",
-       "--set:/plnt/payload_mass_kg: '/plnt' does not exist (did you mean '/plant'?)"},
+       "--set:/plnt/payload_mass_kg: '/plnt' does not exist in '" +
+           (kSource / "scenarios" / "c1-waves.json").string() + "' (did you mean '/plant'?)"},
       {"output_parent_is_a_file",
        {{"afile", "not a directory"}},
        "run c1-waves --set /simulation/duration_s=0.1 --out afile/out",
@@ -630,6 +634,12 @@ std::vector<BadInputCase> BadInputCases() {
        {{"s.json", R"({ "extends": "c1-waves", "controllers": ["passive", "passive"] })"}},
        "run s.json" + kShortRun,
        "s.json:/controllers: controller 'passive' listed twice"},
+      // validate accepted it and run failed with "internal error: HDF5 path '/runs/./...'".
+      {"scenario_name_that_cannot_label_runs",
+       {{"..json", R"({ "extends": "c1-waves" })"}},
+       "run ..json" + kShortRun,
+       "..json:/: the scenario name '.' (the file name without .json) cannot label runs (HDF5 "
+       "groups /runs/<scenario>): rename the file"},
       {"scenario_given_twice",
        {},
        "run c1-waves c1-waves" + kShortRun,
@@ -753,6 +763,13 @@ TEST_F(Cli, ValidateReportsABadFile) {
   const std::string no_file = "--gains:/";
   EXPECT_EQ(t.err, "cranebench: error: t.json:/gains" +
                        UnknownGainSet("nope").substr(no_file.size()) + "\n");
+  // The scenario name rule is the loader's: validate refuses what run cannot run.
+  Write("..json", R"({ "extends": "c1-waves" })");
+  const CliResult dot = Run("validate ..json");
+  EXPECT_EQ(dot.exit_code, 2);
+  EXPECT_EQ(dot.err,
+            "cranebench: error: ..json:/: the scenario name '.' (the file name without .json) "
+            "cannot label runs (HDF5 groups /runs/<scenario>): rename the file\n");
   // --set applies to validate as to run.
   const CliResult set = Run("validate s.json --set /plant/rope_length_m=0.3");
   EXPECT_EQ(set.exit_code, 0) << set.err;
@@ -790,6 +807,152 @@ TEST_F(Cli, ListNamesEveryScenarioControllerAndGainSet) {
   EXPECT_NE(r.out.find("scenarios ("), std::string::npos);
   EXPECT_NE(r.out.find("controllers:"), std::string::npos);
   EXPECT_NE(r.out.find("gain sets ("), std::string::npos);
+}
+
+// `list` names every scenario file of the data folder: rig-harsh was left out (the names were kept
+// by hand), and so was any file of a data folder of one's own; `run --help` names every gain set.
+TEST_F(Cli, ListAndHelpNameTheFilesOfTheDataFolder) {
+  const CliResult shipped = Run("list");
+  EXPECT_EQ(shipped.exit_code, 0) << shipped.err;
+  EXPECT_NE(shipped.out.find("\n  rig-harsh\n      The harsh conditions"), std::string::npos)
+      << shipped.out;
+
+  fs::copy(kSource / "scenarios", dir_ / "data", fs::copy_options::recursive);
+  ScratchTest::Write("data/mine.json", R"({ "extends": "c1-waves", "description": "Mine." })");
+  ScratchTest::Write("data/gains/my-gains.json",
+                     R"({ "extends": "paper", "description": "My gains." })");
+  const test_support::ScopedEnvironment env("CRANEBENCH_DATA_DIR", (dir_ / "data").string());
+  const CliResult own = Run("list");
+  EXPECT_EQ(own.exit_code, 0) << own.err;
+  EXPECT_NE(own.out.find("\n  mine\n      Mine.\n  rig-harsh\n"), std::string::npos) << own.out;
+  EXPECT_NE(own.out.find("\n  my-gains\n      My gains.\n  paper\n"), std::string::npos)
+      << own.out;
+  const CliResult unknown = Run("run nope");
+  EXPECT_EQ(unknown.err,
+            "cranebench: error: nope:/: unknown shipped scenario 'nope' (shipped: c1-waves, "
+            "c2-uncertainty, c3-initial-swing, c4-impact, harsh, mine, rig-harsh; a file needs a "
+            "'/' or a .json suffix)\n");
+  for (const std::string command : {"run", "analyze"}) {
+    const CliResult help = Run(command + " --help");
+    EXPECT_NE(help.out.find(
+                  "Gain set: shipped name (my-gains, paper, paper-saturated, retuned) or JSON file"),
+              std::string::npos)
+        << help.out;
+  }
+  EXPECT_EQ(TreeNames(work_), std::vector<std::string>{});
+}
+
+// A data folder that cannot serve: the message names the folder, why it is the one in use and
+// what is wrong with it. It said "unknown shipped scenario 'c1-waves' (shipped: c1-waves, ...)",
+// and "unknown gain set 'paper-saturated' (shipped: )" for a scenario named by path.
+TEST_F(Cli, DataFolderProblemsNameTheFolderWhyAndWhat) {
+  fs::create_directories(dir_ / "empty");
+  fs::create_directories(dir_ / "fifo");
+  ASSERT_EQ(::mkfifo((dir_ / "fifo" / "c1-waves.json").c_str(), 0600), 0);
+  Write("s.json", "{}");
+  const std::string empty = (dir_ / "empty").string();
+  const std::string missing = (dir_ / "missing").string();
+  const std::string fifo = (dir_ / "fifo").string();
+  const std::string from = "' (from CRANEBENCH_DATA_DIR)";
+  const std::string unknown_c1 = "c1-waves:/: unknown shipped scenario 'c1-waves': the data folder '";
+  struct Case {
+    std::string data_dir, args, message;
+  };
+  const std::vector<Case> cases = {
+      {empty, "run c1-waves", unknown_c1 + empty + from + " holds no scenario (*.json)"},
+      {missing, "run c1-waves", unknown_c1 + missing + from + " does not exist"},
+      {missing, "run", unknown_c1 + missing + from + " does not exist"},  // the paper set
+      {"data", "run c1-waves",
+       unknown_c1 + "data' (from CRANEBENCH_DATA_DIR, relative to the working directory '" +
+           fs::canonical(work_).string() + "') does not exist"},
+      {fifo, "run c1-waves",
+       "c1-waves:/: shipped scenario 'c1-waves': '" + fifo + "/c1-waves.json' in the data folder '" +
+           fifo + from + " is not a regular file (a FIFO or pipe)"},
+      {missing, "validate ./s.json",
+       "./s.json:/gains: unknown shipped gain set 'paper-saturated': the data folder '" + missing +
+           from + " does not exist"},
+      {missing, "list",
+       missing + ":/: cannot list the shipped files: the data folder '" + missing + from +
+           " does not exist"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.data_dir + ": " + c.args);
+    const test_support::ScopedEnvironment env("CRANEBENCH_DATA_DIR", c.data_dir);
+    const CliResult r = Run(c.args);
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "cranebench: error: " + c.message + "\n");
+    EXPECT_EQ(r.out, "");
+    EXPECT_EQ(TreeNames(work_), std::vector<std::string>{"s.json"});
+  }
+}
+
+// A folder's *.json entries are read as if each were named: a FIFO, a dangling link or a folder
+// named *.json in it was skipped (exit 0, fewer runs) where the same file named is exit 2.
+TEST_F(Cli, AFolderEntryIsReadAsIfNamed) {
+  const std::string args = " --controllers passive --set /simulation/duration_s=0.1 --out out";
+  struct Case {
+    std::string name;
+    std::function<void(const fs::path&)> make;
+    std::string reason;
+  };
+  const std::vector<Case> cases = {
+      {"fifo", [](const fs::path& p) { ASSERT_EQ(::mkfifo(p.c_str(), 0600), 0); },
+       "cannot open file: not a regular file (a FIFO or pipe)"},
+      {"dangling_link", [](const fs::path& p) { fs::create_symlink("nowhere.json", p); },
+       "cannot open file: No such file or directory"},
+      {"folder", [](const fs::path& p) { fs::create_directories(p); },
+       "cannot open file: Is a directory"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    fs::remove_all(work_);
+    fs::create_directories(work_);
+    Write("d/a.json", R"({ "extends": "c1-waves" })");
+    c.make(work_ / "d" / "b.json");
+    const std::vector<std::string> before = TreeNames(work_);
+    const CliResult folder = Run("run d" + args);
+    EXPECT_EQ(folder.exit_code, 2) << folder.out;
+    EXPECT_EQ(folder.err, "cranebench: error: d/b.json:/: " + c.reason + "\n");
+    if (c.name != "folder") {  // a folder named directly is a folder of scenarios
+      const CliResult named = Run("run d/b.json" + args);
+      EXPECT_EQ(named.exit_code, 2);
+      EXPECT_EQ(named.err, folder.err);
+    }
+    EXPECT_EQ(TreeNames(work_), before);  // nothing written
+  }
+}
+
+// --set on a folder's file that lacks the parent names that file, and says when it is no scenario
+// at all. It said "--set:/simulation/duration_s: '/simulation' does not exist" for each.
+TEST_F(Cli, SetWithAMissingParentNamesTheFileAndItsKind) {
+  struct Case {
+    std::string name, text, hint;
+  };
+  const std::vector<Case> cases = {
+      {"empty.json", "{}", ""},
+      {"paper.json", ReadText(kSource / "scenarios" / "gains" / "paper.json"),
+       " (this looks like a gain set, not a scenario: give it with --gains, or name it in a "
+       "\"gains\" member; `validate` reads a file as a gain set when it sits in a folder named "
+       "gains/)"},
+      {"lambda.json", ReadText(kSource / "scenarios" / "sweeps" / "lambda.json"),
+       " (this looks like a sweep file, not a scenario: run it with `cranebench sweep`, or name "
+       "it in a tune's {\"training\": {\"sweep\": ...}})"},
+      {"metrics.json", R"({"cranebench_version": "0.1.0", "runs": []})",
+       " (this looks like a metrics file, not a scenario: an output of cranebench, not an "
+       "input)"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    fs::remove_all(work_);
+    fs::create_directories(work_);
+    Write("d/" + c.name, c.text);
+    const CliResult r = Run("run d --set /simulation/duration_s=5 --out out");
+    EXPECT_EQ(r.exit_code, 2);
+    EXPECT_EQ(r.err, "cranebench: error: --set:/simulation/duration_s: '/simulation' does not "
+                     "exist in 'd/" +
+                         c.name + "'" + c.hint + "\n");
+    EXPECT_FALSE(fs::exists(work_ / "out"));
+  }
 }
 
 TEST_F(Cli, VersionAndHelp) {

@@ -482,16 +482,19 @@ TEST_F(OutputsNeverLost, MessagesNameTheRealSource) {
        "utf16.json:/: not UTF-8 text: the file looks like UTF-16 (save it as UTF-8 JSON)"},
       // A gain set outside a gains/ folder was read as a scenario with no hint.
       {"mygains.json", R"({"lambda1": [1, 1]})", "validate mygains.json",
-       "mygains.json:/lambda1: unknown key 'lambda1' (this looks like a gain set: give it with "
-       "--gains; `validate` reads a file as a gain set when it sits in a folder named gains/)"},
+       "mygains.json:/lambda1: unknown key 'lambda1' (this looks like a gain set, not a scenario: "
+       "give it with --gains, or name it in a \"gains\" member; `validate` reads a file as a gain "
+       "set when it sits in a folder named gains/)"},
       // ... and `run` said nothing of it.
       {"mygains.json", R"({"lambda1": [1, 1]})", "run mygains.json --out out",
-       "mygains.json:/lambda1: unknown key 'lambda1' (this looks like a gain set: give it with "
-       "--gains; `validate` reads a file as a gain set when it sits in a folder named gains/)"},
-      // validate read an unknown bare name as a file ("cannot open file").
+       "mygains.json:/lambda1: unknown key 'lambda1' (this looks like a gain set, not a scenario: "
+       "give it with --gains, or name it in a \"gains\" member; `validate` reads a file as a gain "
+       "set when it sits in a folder named gains/)"},
+      // validate read an unknown bare name as a file ("cannot open file"); the list left out
+      // rig-harsh (it was kept by hand).
       {"", "", "validate c1-wave",
        "c1-wave:/: unknown shipped scenario 'c1-wave' (shipped: c1-waves, c2-uncertainty, "
-       "c3-initial-swing, c4-impact, harsh; a file needs a '/' or a .json suffix)"},
+       "c3-initial-swing, c4-impact, harsh, rig-harsh; a file needs a '/' or a .json suffix)"},
   };
   for (const Case& c : cases) {
     SCOPED_TRACE(c.args);

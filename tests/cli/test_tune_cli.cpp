@@ -227,7 +227,7 @@ const std::vector<BadTune> kBadTunes = {
      R"({"law": "ngo-hong-smc", "training": ["c1-wave"], "keys": {"k_smc_N": {"min": 1, "max": 400}}})",
      "/training/0",
      "unknown shipped scenario 'c1-wave' (shipped: c1-waves, c2-uncertainty, c3-initial-swing, "
-     "c4-impact, harsh; a file needs a '/' or a .json suffix)"},
+     "c4-impact, harsh, rig-harsh; a file needs a '/' or a .json suffix)"},
 };
 
 TEST_F(TuneCli, BadTuneFilesAreExit2WithFilePointerAndReason) {

@@ -49,9 +49,11 @@ std::vector<Case> Cases() {
       {"payload_zero",
        {"/plant/payload_mass_kg=0"},
        kSet + "/plant/payload_mass_kg: must be > 0, got 0"},
+      // Below the smallest double: refused as written (it said "must be > 0, got 0").
       {"payload_underflows_to_zero",
        {"/plant/payload_mass_kg=1e-999"},
-       kSet + "/plant/payload_mass_kg: must be > 0, got 0"},
+       kSet + "/plant/payload_mass_kg: in the value: number 1e-999 underflows: it is below the "
+              "smallest double (about 4.9e-324) and would be read as 0"},
       {"trolley_1e-6_kg", {"/plant/trolley_mass_kg=1e-6"}, "", diverges},
       {"trolley_1e7_kg", {"/plant/trolley_mass_kg=1e7"}, "", ""},
       {"trolley_above_1e7_kg",
