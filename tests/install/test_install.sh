@@ -115,6 +115,14 @@ if [ "$man_page" = 1 ]; then
     grep -q "^\.SS \"cranebench $sub\"" man.txt || fail "man page: no subsection for $sub"
   done
   grep -q 'CRANEBENCH_DATA_DIR' man.txt || fail "man page: no CRANEBENCH_DATA_DIR"
+  # FILES names the shipped scenarios and gain sets in words: every name `list` prints (the files
+  # of the installed share folder) must be there.
+  names=$(awk '/^(scenarios|gain sets) \(/ { on = 1; next } /^controllers:$/ { on = 0 }
+               on && /^  [^ ]/ { print $1 }' list.txt)
+  [ -n "$names" ] || fail "no shipped names in list.txt"
+  for name in $names; do
+    grep -Fq "\\fB${name//-/\\-}\\fR" man.txt || fail "man page: FILES does not name the shipped $name"
+  done
   if grep -Fq "$build_dir" man.txt; then fail "man page names the build folder $build_dir"; fi
   if command -v man > /dev/null; then
     MANWIDTH=100 man -l "$page" 2> man.err > man.rendered || fail "man -l $page"
@@ -147,4 +155,22 @@ if grep -rIn "${patterns[@]}" "${texts[@]}"; then
 fi
 if grep -rIlF "$source_dir" "$share" "$doc"; then fail "installed files name the source folder"; fi
 echo "ok: installed text, list and --help stand alone"
+
+# A data folder that cannot serve is named, with why it is the one in use and what is wrong: the
+# variable (a relative folder from the working directory), then the installed folder itself (last:
+# it breaks the installed tree).
+expect_error() {
+  local want=$1
+  shift
+  local got
+  got=$("$@" 2>&1 > /dev/null) && fail "$* exited 0"
+  [ "$got" = "cranebench: error: $want" ] || fail "$*: expected 'cranebench: error: $want', got '$got'"
+}
+expect_error "c1-waves:/: unknown shipped scenario 'c1-waves': the data folder 'no-such-folder' (from CRANEBENCH_DATA_DIR, relative to the working directory '$work') does not exist" \
+  env CRANEBENCH_DATA_DIR=no-such-folder "$bin" run c1-waves
+rm "$share/gains/paper-saturated.json"
+mkfifo "$share/gains/paper-saturated.json"
+expect_error "$share/c1-waves.json:/gains: shipped gain set 'paper-saturated': '$share/gains/paper-saturated.json' in the data folder '$share' (the installed one, beside the binary '$bin') is not a regular file (a FIFO or pipe)" \
+  "$bin" validate "$share/harsh.json"
+echo "ok: an unusable data folder is named, with CRANEBENCH_DATA_DIR or as the installed one"
 echo "install test: all checks passed"
