@@ -241,4 +241,45 @@ TEST_F(TuneCli, BadTuneFilesAreExit2WithFilePointerAndReason) {
   }
 }
 
+// A gain set named as a training scenario, a scenario named as the gains: the message says which
+// kind the file is (scenarios/reader/document_kind.hpp). It said "unknown key 'controllers'" and
+// nothing of the kind.
+TEST_F(TuneCli, AFileOfAnotherKindIsNamedAsSuch) {
+  const std::string keys = R"("keys": {"k_smc_N": {"min": 1, "max": 400}})";
+  const std::string gain_set = Write("my-gains.json", R"({"lambda1": [220, 150], "alpha": 3})");
+  const std::string scenario =
+      Write("my-scenario.json", R"({"controllers": ["passive"], "plant": {"payload_mass_kg": 1}})");
+  const std::string gain_set_hint =
+      "(this looks like a gain set, not a scenario: give it with --gains, or name it in a "
+      "\"gains\" member; `validate` reads a file as a gain set when it sits in a folder named "
+      "gains/)";
+  struct Case {
+    std::string name, members, message;
+  };
+  const std::vector<Case> cases = {
+      {"training-gain-set", R"("training": "my-gains.json", "integrator": "scenario")",
+       gain_set + ":/alpha: unknown key 'alpha' " + gain_set_hint},
+      {"training-shipped-gain-set", R"("training": ["paper"])",
+       ":/training/0: unknown shipped scenario 'paper' (shipped: c1-waves, c2-uncertainty, "
+       "c3-initial-swing, c4-impact, harsh, rig-harsh; a file needs a '/' or a .json suffix; "
+       "'paper' is a shipped gain set, not a scenario)"},
+      {"gains-scenario", R"("training": "c1-waves", "gains": "my-scenario.json")",
+       scenario + ":/controllers: unknown key 'controllers' (this looks like a scenario, not a "
+                  "gain set: run it with `cranebench run`, or name it in a sweep's \"base\" or a "
+                  "tune's \"training\")"},
+      {"gains-shipped-scenario", R"("training": "c1-waves", "gains": "c1-waves")",
+       ":/gains: unknown gain set 'c1-waves' (shipped: paper, paper-saturated, retuned; 'c1-waves' "
+       "is a shipped scenario, not a gain set)"},
+  };
+  for (const Case& c : cases) {
+    SCOPED_TRACE(c.name);
+    const std::string file =
+        Write(c.name + ".json", R"({"law": "ngo-hong-smc", )" + c.members + ", " + keys + "}");
+    const CliResult r = Run("tune " + Quote(file) + " --check");
+    EXPECT_EQ(r.exit_code, 2);
+    // ":/pointer: ...": a message about the tune file itself.
+    EXPECT_EQ(r.err, "cranebench: error: " + (c.message[0] == ':' ? file : "") + c.message + "\n");
+  }
+}
+
 }  // namespace
