@@ -31,6 +31,10 @@ struct Command {
   std::function<int(const CommandContext&)> run;
 };
 
+// The help of a --gains option: "Gain set: shipped name (paper, ...) or JSON file", the names
+// those of the data folder's gains/ (cli/run_command.cpp).
+std::string GainsHelp();
+
 Command AddRunCommand(CLI::App& app);       // cli/run_command.cpp
 Command AddValidateCommand(CLI::App& app);  // cli/run_command.cpp
 Command AddListCommand(CLI::App& app);      // cli/run_command.cpp
