@@ -444,9 +444,10 @@ void BM_Run100s(benchmark::State& state, ControlLaw law, bench::HarshRequest req
       benchmark::Counter(bench::PerSamplePeriod(totals.rhs_evaluations, totals.samples));
 }
 
-// The methods of BM_Run100s: the scenario's own integrator (CVODE Adams, rtol 1e-8, atol 1e-10, no
-// ReInit), RK4 with one step per sample, and the two explicit embedded pairs at the study's rtol
-// 1e-6 (skipped as unavailable until the loader knows them).
+// The methods of BM_Run100s: the scenario's own integrator (the CVODE default of the accuracy bar:
+// Adams, rtol 1e-9, atol 1e-11, no ReInit), RK4 with one step per sample, the fast path (erk,
+// Dormand–Prince 5(4), rtol 1e-6), the Bogacki–Shampine pair it replaced and ARKODE's ERKStep with
+// that pair.
 struct WholeRunMethod {
   const char* name;
   nlohmann::json integrator;  // null: the scenario's own
@@ -455,6 +456,7 @@ struct WholeRunMethod {
 std::vector<WholeRunMethod> WholeRunMethods() {
   return {{"adams", nullptr},
           {"rk4x1", bench::Rk4Integrator(1)},
+          {"erk-dp54", bench::ExplicitRkIntegrator("erk", bench::kDormandPrince54, 1e-6)},
           {"erk-bs32", bench::ExplicitRkIntegrator("erk", bench::kBogackiShampine32, 1e-6)},
           {"arkode-erk-bs32",
            bench::ExplicitRkIntegrator("arkode-erk", bench::kBogackiShampine32, 1e-6)}};

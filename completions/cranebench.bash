@@ -14,12 +14,12 @@ _cranebench_subcommands="run validate list sweep merge tune check analyze"
 _cranebench_options() {
   case $1 in
     "") echo "-h --help --version" ;;
-    run) echo "-h --help --controllers --gains -j --jobs -o --out --trace-every --set -q --quiet" ;;
-    validate) echo "-h --help --set --print-resolved" ;;
+    run) echo "-h --help --controllers --gains -j --jobs -o --out --trace-every --integrator --set -q --quiet" ;;
+    validate) echo "-h --help --integrator --set --print-resolved" ;;
     list) echo "-h --help" ;;
-    sweep) echo "-h --help -j --jobs -o --out --shard --trace-every -q --quiet" ;;
+    sweep) echo "-h --help -j --jobs -o --out --shard --trace-every --integrator -q --quiet" ;;
     merge) echo "-h --help -o --out --allow-incomplete" ;;
-    tune) echo "-h --help -j --jobs -o --out --check -q --quiet" ;;
+    tune) echo "-h --help -j --jobs -o --out --check --integrator -q --quiet" ;;
     check) echo "-h --help --baseline --update --description --command --allow-extra --allow-missing" ;;
     analyze) echo "-h --help --gains --rope-length --place --write-gains --json" ;;
   esac
@@ -28,7 +28,7 @@ _cranebench_options() {
 # The options that take a value: the next word is that value.
 _cranebench_takes_value() {
   case $1 in
-    --controllers | --gains | -j | --jobs | -o | --out | --trace-every | --set | --shard | \
+    --controllers | --gains | -j | --jobs | -o | --out | --trace-every | --integrator | --set | --shard | \
       --baseline | --description | --command | --rope-length | --place | --write-gains)
       return 0 ;;
   esac
@@ -52,6 +52,12 @@ _cranebench_shipped() {
     file=${file##*/}
     echo "${file%.json}"
   done
+}
+
+# The integrator names, as `cranebench run --help` lists them after --integrator, for the binary $1.
+_cranebench_integrators() {
+  "$1" run --help 2>/dev/null |
+    sed -n 's/.*--integrator [A-Z]*.*replacing[^:]*: \([^(]*\) (.*/\1/p' | tr -d ','
 }
 
 # Files matching $cur, appended to COMPREPLY: all, those with extension $1 and folders, or folders
@@ -117,6 +123,9 @@ _cranebench() {
         COMPREPLY=($(compgen -P "$prefix" \
           -W "proposed-asmc zhu-khayati-asmc ngo-hong-smc passive" -- "${cur##*,}"))
         compopt -o nospace 2> /dev/null
+        ;;
+      --integrator)
+        COMPREPLY=($(compgen -W "$(_cranebench_integrators "$binary")" -- "$cur"))
         ;;
       -o | --out) _cranebench_files -d ;;
       --baseline | --write-gains) _cranebench_files json ;;

@@ -257,8 +257,10 @@ RunMetrics ComputeRunMetrics(const MetricsInput& in, const MetricsOptions& optio
   out.rms_tracking_error_after_5s_m = Rms(e.subspan(skip));
   out.max_tracking_error_after_5s_m = MaxAbs(e.subspan(skip));
 
-  const Span ux = in.force_x_N.first(run_size);
-  const Span uy = in.force_y_N.first(run_size);
+  // The held force: the commands of the samples before the last (see the header).
+  const std::size_t held = run_size - 1;
+  const Span ux = in.force_x_N.first(held);
+  const Span uy = in.force_y_N.first(held);
   out.rms_ux_N = Rms(ux);
   out.rms_uy_N = Rms(uy);
   out.max_abs_ux_N = MaxAbs(ux);

@@ -37,10 +37,16 @@
 //                     circular conical swing) has no τ by this method.
 //   tracking error    e_k = ‖(ex_k, ey_k)‖ (crane frame) [m]: RMS and max over the run, and over
 //                     the samples with t_k − t_0 ≥ 5 s ("after 5 s", the initial transient cut).
-//   force             per axis, applied force u (after the force limit) [N]: RMS and max |u|;
-//                     chattering index = total variation per second
-//                       Σ_k |u_{k+1} − u_k| / (t_last − t_first)                            [N/s]
-//                     (a square wave of amplitude a, frequency f gives 4 a f).
+//   force             per axis, applied force u (after the force limit) [N], zero-order held: the
+//                     command u_k of sample k acts on [t_k, t_{k+1}), so a run of N + 1 samples
+//                     t_0 … t_N = end holds N commands, u_0 … u_{N−1}; the command computed at
+//                     the last sample acts on no interval of the run and is not counted. Over
+//                     those N: RMS √(Σ u_k² / N) (the exact time RMS of the held force, the
+//                     samples being uniform) and max |u_k|; chattering index = total variation
+//                     of the held force per second
+//                       Σ_{k=1}^{N−1} |u_k − u_{k−1}| / (t_N − t_0)                          [N/s]
+//                     (a square wave of amplitude a, frequency f gives 4 a f). A run of one
+//                     sample holds no command: null.
 //   gains             final K* (last sample) and max K [N]; null when the controller has none.
 #pragma once
 

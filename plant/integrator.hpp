@@ -3,21 +3,20 @@
 // every disturbance breakpoint inside the interval, so a pulse that starts between two samples is
 // integrated from its true start time.
 //
-// Methods (README "Integrator study" has the measured cost and accuracy of each):
+// Methods (results/INTEGRATOR_STUDY.md has the measured cost and accuracy of each; README
+// "Accuracy bar" the bar every default meets):
 //   adams       SUNDIALS CVODE 6.x Adams–Moulton with the fixed-point nonlinear solver (the crane
-//   is
-//               not stiff). The reference and the default of the shipped paper scenarios.
+//               is not stiff). The default of `run` and of the shipped paper scenarios.
 //   bdf         CVODE BDF with Newton and a dense linear solver.
 //   erk         the project's own embedded explicit Runge–Kutta pair (`tableau`:
-//               bogacki-shampine-3-2, the default, or dormand-prince-5-4), one step per sample
+//               dormand-prince-5-4, the default, or bogacki-shampine-3-2), one step per sample
 //               interval when its error estimate passes, adaptive sub-steps when it does not. The
-//               fast path: a step restarts nothing (one-step method), the pair is FSAL, and the
-//               evaluation at the end of a step (ship sample, M, n, J_l) serves the next sample's
-//               observation and the next step's first stage, so a Bogacki–Shampine step costs
-//               three model evaluations per sample.
+//               fast path of sweeps and tunes: a step restarts nothing (one-step method), the pair
+//               is FSAL, and the evaluation at the end of a step (ship sample, M, n, J_l) serves
+//               the next sample's observation and the next step's first stage, so a step costs
+//               one model evaluation fewer than the pair has stages.
 //   arkode-erk  SUNDIALS ARKODE ERKStep with the same tableaux, ERKStepReset at every sample (so
-//   the
-//               input jump costs no history), for the study.
+//               the input jump costs no history), for the study.
 //   rk4         classical fixed-step RK4 with `rk4_substeps` steps per sample (cross-check).
 //
 // The local error estimate of erk and arkode-erk is the weighted RMS norm of the embedded
@@ -53,17 +52,17 @@ const char* ErkTableauName(ErkTableau tableau);
 
 struct IntegratorSettings {
   IntegrationMethod method = IntegrationMethod::kAdams;
-  ErkTableau tableau = ErkTableau::kBogackiShampine32;  // erk, arkode-erk
-  // The CVODE default chosen by the integrator study (README): the cheapest setting whose swing
-  // metrics agree with rtol 1e-12 within 0.5 % for the SMC and the Zhu–Khayati ASMC on every
-  // shipped scenario.
-  double relative_tolerance = 1e-6;
-  double absolute_tolerance = 1e-8;
+  ErkTableau tableau = ErkTableau::kDormandPrince54;  // erk, arkode-erk
+  // The CVODE default chosen by the integrator study (results/INTEGRATOR_STUDY.md): the cheapest
+  // CVODE setting that meets the accuracy bar (README "Accuracy bar") on every shipped scenario,
+  // with CVODE's own order selection (a cap of 2 or 5 costs accuracy or saves nothing).
+  double relative_tolerance = 1e-9;
+  double absolute_tolerance = 1e-11;
   int rk4_substeps = 10;                // RK4 steps per sample interval
   bool reinit_on_input_change = false;  // CVodeReInit at every AdvanceTo with a new input
   long max_steps_per_interval = 20000;  // steps (erk: attempted steps) per AdvanceTo call
   double max_step_s = 0.0;              // 0 = no limit
-  int max_order = 2;            // CVODE method order cap; 0 = CVODE's own (12 Adams, 5 BDF)
+  int max_order = 0;            // CVODE method order cap; 0 = CVODE's own (12 Adams, 5 BDF)
   double initial_step_s = 0.0;  // CVODE: first step at start and after a ReInit; 0 = estimate
 
   void Validate() const;  // throws ParameterError naming the field

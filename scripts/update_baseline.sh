@@ -11,5 +11,5 @@ tmp=$(mktemp -d)
 trap 'rm -rf "$tmp"' EXIT
 "$build/cli/cranebench" run results/ci-scenarios --jobs 2 --trace-every 0 --quiet --out "$tmp" > /dev/null
 "$build/cli/cranebench" check "$tmp/metrics.json" --baseline results/baseline.json --update \
-  --description "CI regression baseline: results/ci-scenarios (20 s versions of the shipped scenarios), paper-saturated gains, default integrator (CVODE Adams rtol 1e-6, atol 1e-8, max_order 2)" \
+  --description "CI regression baseline: results/ci-scenarios (20 s versions of the shipped scenarios), paper-saturated gains, default integrator (CVODE Adams rtol 1e-9, atol 1e-11, CVODE's own order)" \
   --command "scripts/update_baseline.sh"

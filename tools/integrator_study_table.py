@@ -1,112 +1,206 @@
 #!/usr/bin/python3
-"""The README's integrator-study tables, from the CSV of cranebench_integrator_study.
+"""results/INTEGRATOR_STUDY.md, from the CSVs of cranebench_integrator_study.
 
-    tools/integrator_study_table.py results/integrator_study.csv [--tolerance 0.005]
+    tools/integrator_study_table.py results/integrator_study.csv [--out results/INTEGRATOR_STUDY.md]
 
-Prints (markdown):
-  1. per law x gains, a row per key candidate: CPU s per 100 s run (median), steps and RHS
-     evaluations per sample, max |d delta|, |d theta|, and the largest relative change of a swing
-     metric against CVODE at rtol 1e-12 ("never" vs finite counts as a mismatch);
-  2. the decision rule: for each CVODE candidate, the worst swing-metric change over the SMC and
-     the Zhu-Khayati ASMC on both gain sets, its cost, and whether it is within --tolerance; the
-     cheapest one within it is the CVODE default.
-Every number comes from the CSV; nothing is typed in.
+Applies the accuracy bar (README "Accuracy bar") to every candidate, law and gain set:
+  passive            max |dx|, |dy| <= 1e-6 m and max |d delta|, |d theta| <= 1e-6 rad
+  ngo-hong-smc       the same at 1e-5
+  zhu-khayati-asmc   every swing metric within 0.1 % of the reference
+  proposed-asmc      every swing metric within 0.5 %
+and picks, by cost (mean CPU per 100 s run of the three laws, over the gain sets), the cheapest
+CVODE candidate and the cheapest embedded pair (erk, arkode-erk) that meet it everywhere. RK4 has
+no error estimate (a fixed step, however short the rope of a sweep's point), so it is listed but
+not a candidate for a default. Every number comes from the CSV; nothing is typed in.
 """
 import argparse
 import csv
+import json
 import math
+import os
 import sys
 
-KEY_CANDIDATES = [
-    "adams rtol=1e-8",
-    "adams rtol=1e-6",
-    "adams rtol=1e-6 maxord=2",
-    "adams rtol=1e-7 maxord=2",
-    "adams-reinit rtol=1e-6 h0=1e-4 maxord=2",
-    "bdf rtol=1e-6",
-    "arkode-erk bs32 rtol=1e-6",
-    "erk bs32 rtol=1e-6",
-    "erk dp54 rtol=1e-6",
-    "rk4 x1",
-]
+LAWS = ["passive", "ngo-hong-smc", "zhu-khayati-asmc", "proposed-asmc"]
+TRAJECTORY_BAR = {"passive": 1e-6, "ngo-hong-smc": 1e-5}
+METRIC_BAR = {"zhu-khayati-asmc": 1e-3, "proposed-asmc": 5e-3}
 CVODE_FAMILIES = {"adams", "adams-reinit", "bdf"}
-RULE_LAWS = {"ngo-hong-smc", "zhu-khayati-asmc"}
+PAIR_FAMILIES = {"erk", "arkode-erk"}
+TIE = 0.05  # relative cost difference below which two candidates cost the same
 
 
 def read(paths):
-    rows = []
+    rows, headers = [], []
     for path in paths:
         with open(path) as f:
-            lines = [line for line in f if not line.startswith("#")]
-        rows.extend(csv.DictReader(lines))
-    return rows
+            lines = f.readlines()
+        headers.append([line[2:].rstrip("\n") for line in lines if line.startswith("# ")])
+        rows.extend(csv.DictReader([line for line in lines if not line.startswith("#")]))
+    return rows, headers
 
 
 def number(text):
     return float(text) if text not in ("", None) else math.nan
 
 
-def change(row):
-    value = number(row["max_rel_swing_change"])
-    if math.isinf(value):
-        return "mismatch"
-    return f"{100 * value:.3f} %"
+def trolley(row):
+    return max(number(row["max_abs_d_x_m"]), number(row["max_abs_d_y_m"]))
+
+
+def angles(row):
+    return max(number(row["max_abs_d_delta_rad"]), number(row["max_abs_d_theta_rad"]))
+
+
+def swing(row):
+    return number(row["max_rel_swing_change"])
+
+
+def meets(row):
+    """True, False, or None when the row has no accuracy (failed, unavailable)."""
+    if row["status"] != "ok":
+        return None
+    law = row["law"]
+    if law in TRAJECTORY_BAR:
+        return trolley(row) <= TRAJECTORY_BAR[law] and angles(row) <= TRAJECTORY_BAR[law]
+    return swing(row) <= METRIC_BAR[law]
+
+
+def percent(value):
+    return "mismatch" if math.isinf(value) else f"{100 * value:.4f} %"
+
+
+def candidate_summary(rows, name):
+    mine = [r for r in rows if r["candidate"] == name]
+    verdicts = [meets(r) for r in mine]
+    ok = bool(mine) and all(v is True for v in verdicts)
+
+    def mean_cpu(law):
+        values = [number(r["cpu_s_per_100s_median"]) for r in mine
+                  if r["law"] == law and r["status"] == "ok"]
+        return sum(values) / len(values) if values else math.nan
+
+    cost = [mean_cpu(law) for law in LAWS]
+    failing = sorted({f"{r['law']}/{r['gains']}" for r, v in zip(mine, verdicts) if v is not True})
+    integrator = json.loads(mine[0]["integrator"])
+    return {"name": name, "family": mine[0]["family"], "ok": ok, "cost": cost,
+            "laws_cost": sum(c for c in cost[1:] if not math.isnan(c)), "failing": failing,
+            "capped": integrator.get("max_order", 0) > 0,
+            "rtol": integrator.get("relative_tolerance", math.nan)}
+
+
+def pick(summaries):
+    """The cheapest candidate that meets the bar; candidates within TIE of its cost (CPU noise on a
+    shared machine) are broken toward CVODE's own order selection, then the loosest tolerance
+    (the least work where the study's scenario does not ask for more)."""
+    meeting = [s for s in summaries if s["ok"]]
+    if not meeting:
+        return None
+    cheapest = min(s["laws_cost"] for s in meeting)
+    tied = [s for s in meeting if s["laws_cost"] <= cheapest * (1 + TIE)]
+    return min(tied, key=lambda s: (s["capped"], -s["rtol"], s["laws_cost"]))
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("csv", nargs="+")
-    ap.add_argument("--tolerance", type=float, default=0.005)
+    ap.add_argument("--out", help="write the Markdown here (default: stdout)")
     args = ap.parse_args()
-    rows = [r for r in read(args.csv) if r["status"] == "ok"]
+    rows, headers = read(args.csv)
     if not rows:
-        sys.exit("no ok rows")
+        sys.exit("integrator_study_table: no rows")
+    out = []
+    p = out.append
+    p("# Integrator study")
+    p("")
+    p("Generated by `tools/integrator_study_table.py` from the CSV of "
+      "`build/bench/cranebench_integrator_study` (commands: README \"Accuracy bar\"); do not edit. "
+      "Cost is the CPU time of one thread per 100 s run (median of the repeats; other processes "
+      "only disturb it through shared caches and clock frequency, so read it as relative cost); "
+      "steps and RHS evaluations per sample are exact. Accuracy is against the reference run of "
+      "the same law and gains.")
+    p("")
+    for header, path in zip(headers, args.csv):
+        p(f"`{os.path.basename(path)}`:")
+        p("")
+        for line in header:
+            p(f"- {line}")
+        p("")
+    p("The bar: passive crane max |Δq| ≤ 1e-6 (m and rad), Ngo–Hong SMC ≤ 1e-5, Zhu–Khayati ASMC "
+      "every swing metric within 0.1 %, proposed ASMC within 0.5 %.")
+    p("")
 
-    print("| law | gains | candidate | CPU s / 100 s | steps / sample | RHS / sample "
-          "| max abs dδ, dθ [rad] | max swing-metric change |")
-    print("|---|---|---|---:|---:|---:|---|---:|")
-    for law in ["ngo-hong-smc", "zhu-khayati-asmc", "proposed-asmc"]:
-        for gains in ["paper-saturated", "retuned"]:
-            for name in KEY_CANDIDATES:
-                match = [r for r in rows
-                         if r["law"] == law and r["gains"] == gains and r["candidate"] == name]
-                if not match:
+    names = []
+    for r in rows:
+        if r["candidate"] not in names:
+            names.append(r["candidate"])
+    summaries = [candidate_summary(rows, n) for n in names]
+
+    p("## Decision")
+    p("")
+    p("Candidates by cost (mean CPU s per 100 s run; mean of the gain sets), the families that can "
+      "be a default:")
+    p("")
+    p("| candidate | passive | SMC | Zhu–Khayati | proposed | meets the bar | fails on |")
+    p("|---|---:|---:|---:|---:|---|---|")
+    for s in sorted(summaries, key=lambda s: s["laws_cost"]):
+        if s["family"] not in CVODE_FAMILIES | PAIR_FAMILIES:
+            continue
+        cost = " | ".join(f"{c:.3f}" for c in s["cost"])
+        p(f"| {s['name']} | {cost} | {'yes' if s['ok'] else 'no'} | {', '.join(s['failing'])} |")
+    p("")
+    defaults = {}
+    for kind, families in (("cvode", CVODE_FAMILIES), ("pair", PAIR_FAMILIES)):
+        chosen = pick([s for s in summaries if s["family"] in families])
+        if chosen:
+            defaults[kind] = chosen
+    p(f"Ranked by the cost of the three laws; candidates within {100 * TIE:g} % of the cheapest "
+      "that meets the bar cost the same here, and among them CVODE's own order selection and "
+      "then the loosest tolerance are preferred.")
+    p("")
+    if "cvode" in defaults:
+        p(f"Cheapest CVODE candidate that meets the bar everywhere: **{defaults['cvode']['name']}** "
+          "(the default of `run` and of the shipped scenarios).")
+    else:
+        p("No CVODE candidate meets the bar everywhere.")
+    if "pair" in defaults:
+        p(f"Cheapest embedded pair that meets it: **{defaults['pair']['name']}** (the fast path of "
+          "sweeps and tunes).")
+    else:
+        p("No embedded pair meets the bar everywhere.")
+    p("")
+
+    p("## Every row")
+    p("")
+    for law in LAWS:
+        for gains in sorted({r["gains"] for r in rows if r["law"] == law}):
+            mine = [r for r in rows if r["law"] == law and r["gains"] == gains]
+            if not mine:
+                continue
+            p(f"### {law}, {gains}")
+            p("")
+            p("| candidate | CPU s / 100 s | steps / sample | RHS / sample | max abs dx, dy [m] "
+              "| max abs dδ, dθ [rad] | max swing-metric change (metric) | bar |")
+            p("|---|---:|---:|---:|---|---|---|---|")
+            for r in mine:
+                if r["status"] != "ok":
+                    p(f"| {r['candidate']} | | | | | | {r['status']}: {r['reason']} | |")
                     continue
-                r = match[0]
-                print(f"| {law} | {gains} | {name} | {number(r['cpu_s_per_100s_median']):.3f} "
-                      f"| {number(r['steps_per_sample']):.2f} | {number(r['rhs_per_sample']):.2f} "
-                      f"| {number(r['max_abs_d_delta_rad']):.1e}, "
-                      f"{number(r['max_abs_d_theta_rad']):.1e} | {change(r)} |")
-
-    print()
-    print(f"Decision rule (SMC and Zhu–Khayati ASMC, both gain sets, every swing metric within "
-          f"{100 * args.tolerance:g} %), CVODE candidates by cost:")
-    print()
-    print("| CVODE candidate | worst change (SMC, ZK) | CPU s / 100 s (SMC; ZK; proposed, mean "
-          "of both gain sets) | within |")
-    print("|---|---:|---|---|")
-    summary = []
-    for name in sorted({r["candidate"] for r in rows if r["family"] in CVODE_FAMILIES}):
-        mine = [r for r in rows if r["candidate"] == name]
-        rule = [r for r in mine if r["law"] in RULE_LAWS]
-        if len(rule) < 4:
-            continue  # not run for every law and gain set
-        worst = max(number(r["max_rel_swing_change"]) for r in rule)
-
-        def mean_cpu(law):
-            values = [number(r["cpu_s_per_100s_median"]) for r in mine if r["law"] == law]
-            return sum(values) / len(values) if values else math.nan
-
-        cost = (mean_cpu("ngo-hong-smc"), mean_cpu("zhu-khayati-asmc"), mean_cpu("proposed-asmc"))
-        summary.append((sum(cost), name, worst, cost))
-    for _, name, worst, cost in sorted(summary):
-        within = "yes" if worst <= args.tolerance else "no"
-        shown = "mismatch" if math.isinf(worst) else f"{100 * worst:.3f} %"
-        print(f"| {name} | {shown} | {cost[0]:.3f}; {cost[1]:.3f}; {cost[2]:.3f} | {within} |")
-    chosen = [s for s in sorted(summary) if s[2] <= args.tolerance]
-    if chosen:
-        print()
-        print(f"Cheapest CVODE candidate within the rule: **{chosen[0][1]}**.")
+                verdict = "meets" if meets(r) else "fails"
+                same = f" (identical to {r['identical_to']})" if r["identical_to"] else ""
+                p(f"| {r['candidate']}{same} | {number(r['cpu_s_per_100s_median']):.3f} "
+                  f"| {number(r['steps_per_sample']):.2f} | {number(r['rhs_per_sample']):.2f} "
+                  f"| {number(r['max_abs_d_x_m']):.1e}, {number(r['max_abs_d_y_m']):.1e} "
+                  f"| {number(r['max_abs_d_delta_rad']):.1e}, "
+                  f"{number(r['max_abs_d_theta_rad']):.1e} "
+                  f"| {percent(swing(r))} ({r['worst_swing_metric']}) | {verdict} |")
+            p("")
+    text = "\n".join(out) + "\n"
+    if args.out:
+        tmp = args.out + ".tmp"
+        with open(tmp, "w") as f:
+            f.write(text)
+        os.replace(tmp, args.out)
+    else:
+        sys.stdout.write(text)
 
 
 if __name__ == "__main__":

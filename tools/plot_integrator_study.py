@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Cost against accuracy of the integrator candidates, from the CSV of cranebench_integrator_study.
 
-    /usr/bin/python3 tools/plot_integrator_study.py STUDY.csv \
+    /usr/bin/python3 tools/plot_integrator_study.py STUDY.csv [STUDY.csv ...] \
         [--out results/figures/integrator_study.png] [--dpi 110] [--threshold 0.005]
 
 One panel per (gains, law): x = CPU seconds per 100 s run (median of the study's repeats, log
@@ -84,13 +84,18 @@ def pyplot():
 
 def main():
     parser = argparse.ArgumentParser(description=__doc__.split("\n")[0])
-    parser.add_argument("csv", help="CSV written by cranebench_integrator_study --out")
+    parser.add_argument("csv", nargs="+",
+                        help="CSVs written by cranebench_integrator_study --out (e.g. one per gain set)")
     parser.add_argument("--out", default="results/figures/integrator_study.png")
     parser.add_argument("--dpi", type=int, default=110)
     parser.add_argument("--threshold", type=float, default=0.005,
                         help="accuracy line: relative swing-metric change (default 0.005 = 0.5 %%)")
     args = parser.parse_args()
-    header, rows = read_study(args.csv)
+    header, rows = [], []
+    for path in args.csv:
+        file_header, file_rows = read_study(path)
+        header += file_header
+        rows += file_rows
     plt, Line2D, FuncFormatter, LogLocator = pyplot()
 
     gains_list = list(dict.fromkeys(r["gains"] for r in rows))
@@ -166,7 +171,7 @@ def main():
                           label=f"{args.threshold * 100:g} % threshold"))
     fig.legend(handles=handles, loc="upper center", ncol=len(handles), fontsize=8, frameon=False)
     footer = ("top edge: a swing metric null in one run and finite in the other (mismatch); bottom "
-              "edge, hollow: no change.  " + os.path.basename(args.csv) + ": " + " | ".join(header[:4]))
+              "edge, hollow: no change.  " + ", ".join(os.path.basename(p) for p in args.csv) + ": " + " | ".join(header[:4]))
     fig.text(0.01, 0.005, footer, fontsize=5.5, wrap=True, va="bottom")
     fig.tight_layout(rect=(0, 0.04, 1, 0.95))
     out_dir = os.path.dirname(args.out)

@@ -392,7 +392,7 @@ IntegratorSettings ReadIntegrator(JsonReader r) {
     if (method == IntegrationMethodName(m)) s.method = m;
   }
   const std::string tableau =
-      r.Enum("tableau", {"bogacki-shampine-3-2", "dormand-prince-5-4"}, "bogacki-shampine-3-2");
+      r.Enum("tableau", {"bogacki-shampine-3-2", "dormand-prince-5-4"}, "dormand-prince-5-4");
   s.tableau = tableau == "dormand-prince-5-4" ? ErkTableau::kDormandPrince54
                                               : ErkTableau::kBogackiShampine32;
   s.relative_tolerance = r.Number("relative_tolerance", s.relative_tolerance);

@@ -208,7 +208,9 @@ TEST(Metrics, ReductionTimeDefinitionOnSampleTimes) {
 }
 
 TEST(Metrics, SquareWaveChatteringIsFourAmplitudeFrequency) {
-  // u = ±a switching every half period 1/(2f); over 10 s: 2f·10 = 100 jumps of 2a each.
+  // u = ±a switching every half period 1/(2f). The held force on [0, 10 s) has 2f·10 = 100 half
+  // periods and 99 jumps of 2a between them: 4af · 99/100. (The sample at t = 10 s starts a new
+  // half period, but its command is held over no interval of the run: not counted.)
   const double a = 3.0, f = 5.0;
   Trace trace(10.0);
   const auto half_period_samples = static_cast<std::size_t>(std::lround(1.0 / (2.0 * f * kDt)));
@@ -219,7 +221,7 @@ TEST(Metrics, SquareWaveChatteringIsFourAmplitudeFrequency) {
   const RunMetrics m = ComputeRunMetrics(trace.Input());
   // Exact sums of ±2a over exactly 10 s of samples: only rounding of the times remains.
   ASSERT_TRUE(m.chattering_ux_N_per_s.has_value());
-  EXPECT_NEAR(*m.chattering_ux_N_per_s, 4.0 * a * f, 1e-9);
+  EXPECT_NEAR(*m.chattering_ux_N_per_s, 4.0 * a * f * 99.0 / 100.0, 1e-9);
   EXPECT_EQ(m.chattering_uy_N_per_s, 0.0);
   EXPECT_NEAR(m.rms_ux_N.value(), a, 1e-12);  // |u| = a at every sample
   EXPECT_EQ(m.max_abs_ux_N, a);
@@ -228,6 +230,30 @@ TEST(Metrics, SquareWaveChatteringIsFourAmplitudeFrequency) {
   EXPECT_NEAR(TotalVariationPerSecond(trace.t, trace.ux).value(), 4.0 * a * f, 1e-9);
   EXPECT_EQ(TotalVariationPerSecond(std::vector<double>{1.0}, std::vector<double>{2.0}),
             std::nullopt);
+}
+
+TEST(Metrics, TheCommandAtTheLastSampleIsNotCountedInTheForceMetrics) {
+  // N = 4 intervals, N + 1 = 5 samples: the commands u_0 … u_3 are held over [t_k, t_{k+1}); u_4,
+  // computed at the end, acts on nothing, however large.
+  Trace trace(4e-3);
+  ASSERT_EQ(trace.t.size(), 5u);
+  trace.ux = {1.0, -1.0, 1.0, -1.0, 1000.0};
+  trace.uy = {2.0, 2.0, 2.0, 2.0, -1000.0};
+  const RunMetrics m = ComputeRunMetrics(trace.Input());
+  EXPECT_DOUBLE_EQ(m.rms_ux_N.value(), 1.0);
+  EXPECT_DOUBLE_EQ(m.max_abs_ux_N.value(), 1.0);
+  EXPECT_DOUBLE_EQ(m.rms_uy_N.value(), 2.0);
+  EXPECT_DOUBLE_EQ(m.max_abs_uy_N.value(), 2.0);
+  // Three jumps of 2 N in the held force over the run's 4 ms.
+  EXPECT_NEAR(m.chattering_ux_N_per_s.value(), 6.0 / 4e-3, 1e-6);
+  EXPECT_EQ(m.chattering_uy_N_per_s, 0.0);
+  // One sample holds no command.
+  Trace single(0.0);
+  ASSERT_EQ(single.t.size(), 1u);
+  const RunMetrics one = ComputeRunMetrics(single.Input());
+  EXPECT_EQ(one.rms_ux_N, std::nullopt);
+  EXPECT_EQ(one.max_abs_ux_N, std::nullopt);
+  EXPECT_EQ(one.chattering_ux_N_per_s, std::nullopt);
 }
 
 TEST(Metrics, TwoWindowsAreEvaluatedIndependently) {
@@ -298,11 +324,14 @@ TEST(Metrics, TrackingErrorForceAndGainKnownValues) {
   EXPECT_NEAR(m.rms_tracking_error_m.value(),
               std::sqrt((5000.0 * 0.25 + n_after * mean_sq_after) / n_all), 1e-12);
   EXPECT_NEAR(m.max_tracking_error_m.value(), 0.5, 1e-15);
-  // 20 whole periods of a 10 N sine plus a final zero sample.
-  EXPECT_NEAR(m.rms_ux_N.value(), 10.0 / std::sqrt(2.0) * std::sqrt((n_all - 1.0) / n_all), 1e-10);
+  // The held force is 20 whole periods of a 10 N sine (the final zero sample, held over no
+  // interval, is not counted): RMS 10/√2 exactly.
+  EXPECT_NEAR(m.rms_ux_N.value(), 10.0 / std::sqrt(2.0), 1e-10);
   EXPECT_NEAR(m.max_abs_ux_N.value(), 10.0, 1e-12);
-  // TV of a sine is 4·amplitude per period: 40 N/s; the 1 kHz sampling hits the crests exactly.
-  EXPECT_NEAR(m.chattering_ux_N_per_s.value(), 40.0, 1e-9);
+  // TV of a sine is 4·amplitude per period, 800 N over the 20 s (the 1 kHz sampling hits the
+  // crests exactly), less the step to the unheld last sample, 10 sin(2π·1 ms).
+  EXPECT_NEAR(m.chattering_ux_N_per_s.value(),
+              (800.0 - 10.0 * std::sin(2.0 * std::numbers::pi * 1e-3)) / 20.0, 1e-9);
   EXPECT_EQ(m.rms_uy_N, 0.0);
   EXPECT_NEAR(m.final_k_star_N.value(), 3.0, 1e-12);   // 1 + 0.1·20
   EXPECT_NEAR(m.max_k_N.value(), 2.0 + 6.999, 1e-12);  // last sample before 7 s

@@ -88,6 +88,8 @@ expect "harsh" run --gains retuned --jobs 2 h
 expect "proposed-asmc,zhu-khayati-asmc" run --controllers proposed-asmc,z
 expect "ngo-hong-smc passive proposed-asmc zhu-khayati-asmc" run --controllers ""
 expect "--jobs" sweep --j
+expect "erk erk-bs32 erk-dp54" run --integrator e
+expect "reference" tune --integrator re
 expect "" run --jobs ""
 expect "" list ""
 # Files otherwise: sweep and check take JSON files (and folders), merge and --out folders.

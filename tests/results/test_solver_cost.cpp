@@ -4,8 +4,8 @@
 //
 // Short versions (5 s, the transient of the large initial swing included) of the shipped paper
 // scenarios, each law of their controller list, on
-//   - the scenarios' own integrator (the CVODE default: Adams, rtol 1e-6, max_order 2), and
-//   - the sweeps' default, the fast path (erk, Bogacki–Shampine 3(2), rtol 1e-6).
+//   - the scenarios' own integrator (the CVODE default: Adams, rtol 1e-9, CVODE's own order), and
+//   - the sweeps' default, the fast path (erk, Dormand–Prince 5(4), rtol 1e-6).
 // Each ceiling is about 1.3× the worst value measured when it was set (in the comment), so noise
 // from a harmless change passes and a doubling of the work does not.
 #include <gtest/gtest.h>
@@ -46,26 +46,27 @@ const std::vector<ControlLaw> kLaws = {ControlLaw::kProposedAsmc, ControlLaw::kZ
                                        ControlLaw::kNgoHongSmc};
 
 TEST(SolverCost, CvodeDefaultStaysUnderItsCeilings) {
-  // Measured when set (RHS / steps per sample, worst over the five scenarios): the two ASMCs
-  // 14.1 / 5.75 (c1-waves, Zhu–Khayati: every sample's bang-bang jump costs error-test failures),
-  // the SMC 8.4 / 3.9 (c2-uncertainty; 1.6 / 1.2 on c1-waves).
+  // Measured when set (RHS / steps per sample, worst over the five scenarios), for the default
+  // chosen by the accuracy bar (rtol 1e-9; it replaced rtol 1e-6 with an order cap of 2, at
+  // 14.1 / 5.75 and 8.4 / 3.9): the two ASMCs 24.5 / 9.31 (c1-waves, Zhu–Khayati: every sample's
+  // bang-bang jump costs error-test failures), the SMC 22.1 / 8.93 (harsh).
   for (const std::string& scenario : kPaperSet) {
     for (ControlLaw law : kLaws) {
       const Work w = RunShort(scenario, law, {});
       std::printf("%-17s %-17s CVODE: %.2f RHS, %.2f steps per sample\n", scenario.c_str(),
                   std::string(ControlLawName(law)).c_str(), w.rhs_per_sample, w.steps_per_sample);
       const bool smc = law == ControlLaw::kNgoHongSmc;
-      EXPECT_LE(w.rhs_per_sample, smc ? 11.0 : 18.0) << scenario << " " << ControlLawName(law);
-      EXPECT_LE(w.steps_per_sample, smc ? 5.2 : 7.5) << scenario << " " << ControlLawName(law);
+      EXPECT_LE(w.rhs_per_sample, smc ? 29.0 : 32.0) << scenario << " " << ControlLawName(law);
+      EXPECT_LE(w.steps_per_sample, smc ? 11.6 : 12.1) << scenario << " " << ControlLawName(law);
     }
   }
 }
 
 TEST(SolverCost, FastPathTakesOneStepPerSample) {
-  // The fast path's promise: one Bogacki–Shampine step per sample (4 RHS, 3 model evaluations),
-  // sub-steps only where the error estimate asks. Measured when set, worst over the first 5 s
-  // (the transient; 100 s runs average 1.002): 1.093 steps, 4.48 RHS, 3.36 models per sample
-  // (c2-uncertainty, the ASMCs).
+  // The fast path's promise: one Dormand–Prince step per sample (7 RHS, 6 model evaluations:
+  // FSAL), sub-steps only where the error estimate asks. Measured when set, worst over the first
+  // 5 s: 1.000 steps, 7.00 RHS, 6.00 models per sample (every scenario and law; the
+  // Bogacki–Shampine pair it replaced took 1.093 steps, 4.48 RHS, 3.36 models).
   const std::string integrator = "/simulation/integrator=" + SweepDefaultIntegrator().dump();
   for (const std::string& scenario : kPaperSet) {
     for (ControlLaw law : kLaws) {
@@ -73,9 +74,9 @@ TEST(SolverCost, FastPathTakesOneStepPerSample) {
       std::printf("%-17s %-17s erk: %.3f RHS, %.3f steps, %.3f models per sample\n",
                   scenario.c_str(), std::string(ControlLawName(law)).c_str(), w.rhs_per_sample,
                   w.steps_per_sample, w.models_per_sample);
-      EXPECT_LE(w.steps_per_sample, 1.4) << scenario << " " << ControlLawName(law);
-      EXPECT_LE(w.rhs_per_sample, 5.6) << scenario << " " << ControlLawName(law);
-      EXPECT_LE(w.models_per_sample, 4.2) << scenario << " " << ControlLawName(law);
+      EXPECT_LE(w.steps_per_sample, 1.3) << scenario << " " << ControlLawName(law);
+      EXPECT_LE(w.rhs_per_sample, 9.1) << scenario << " " << ControlLawName(law);
+      EXPECT_LE(w.models_per_sample, 7.8) << scenario << " " << ControlLawName(law);
     }
   }
 }
