@@ -281,6 +281,25 @@ std::string ThresholdName(std::size_t j) {
   return kNames[j];
 }
 
+bool IsMetricName(std::string_view name) {
+  bool found = false;
+  RunMetrics probe;
+  VisitRunWideMetrics(probe, [&](const std::string& n, const auto&) { found = found || n == name; });
+  // "w<digits>.<window metric>": the window's part after its prefix.
+  std::size_t digits = 1;
+  while (digits < name.size() && name[digits] >= '0' && name[digits] <= '9') ++digits;
+  const bool leading_zero = digits > 2 && name[1] == '0';  // "w01." is no window's prefix
+  if (name.size() > digits + 1 && name[0] == 'w' && digits > 1 && !leading_zero &&
+      name[digits] == '.') {
+    const std::string prefix(name.substr(0, digits + 1));
+    WindowMetrics window;
+    VisitWindowMetrics(window, prefix, [&](const std::string& n, const auto&) {
+      found = found || n == name;
+    });
+  }
+  return found;
+}
+
 std::vector<NamedMetric> ListMetrics(const RunMetrics& m) {
   std::vector<NamedMetric> list;
   list.reserve(12 * m.windows.size() + 12);

@@ -48,6 +48,7 @@
 #include <optional>
 #include <span>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cranebench {
@@ -141,6 +142,18 @@ struct NamedMetric {
 // The number of windows varies between scenarios (1 without an impact, 2 with one), so CSV
 // writers take the union of the names over the runs.
 std::vector<NamedMetric> ListMetrics(const RunMetrics& metrics);
+
+// The fixed columns of metrics.csv, defined here (below every layer that needs them) because the
+// sweep-file reader refuses an axis named like one: a run's leading columns (the metric names
+// follow), then the point columns a sweep's file adds after the metrics (the axis names follow).
+inline constexpr std::array<std::string_view, 8> kMetricsCsvRunColumns = {
+    "scenario", "controller", "gains", "status", "reason", "failure_time_s", "steps",
+    "rhs_evaluations"};
+inline constexpr std::array<std::string_view, 3> kMetricsCsvPointColumns = {"point", "point_name",
+                                                                            "base"};
+
+// Whether `name` is the name of a metric of some run (ListMetrics, any window index).
+bool IsMetricName(std::string_view name);
 
 // "w<i>.": the prefix of window i's metric names.
 inline std::string WindowPrefix(std::size_t i) {

@@ -166,7 +166,9 @@ std::string MetricsCsv(const std::vector<RunSummary>& runs) {
     values.push_back(std::move(row));
   }
   std::ostringstream out;
-  out << "scenario,controller,gains,status,reason,failure_time_s,steps,rhs_evaluations";
+  for (const std::string_view column : kMetricsCsvRunColumns) {
+    out << (column == kMetricsCsvRunColumns.front() ? "" : ",") << column;
+  }
   for (const std::string& n : names) out << "," << n;
   out << "\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {

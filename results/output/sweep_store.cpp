@@ -551,7 +551,8 @@ SweepOutputs WriteOutputs(const fs::path& out, const json& plan, const Shard& sh
 
   // metrics.csv: `run`'s columns, then the point's.
   const std::vector<std::string> rows = CsvRecords(MetricsCsv(runs));
-  std::string csv = rows.at(0) + ",point,point_name,base";
+  std::string csv = rows.at(0);
+  for (const std::string_view column : kMetricsCsvPointColumns) (csv += ",") += column;
   for (const std::string& name : axis_names) csv += "," + CsvField(name);
   csv += "\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {

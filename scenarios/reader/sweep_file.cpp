@@ -7,10 +7,12 @@
 #include <fstream>
 #include <random>
 #include <set>
+#include <span>
 #include <system_error>
 #include <utility>
 
 #include "core/format.hpp"
+#include "core/metrics.hpp"
 #include "core/random.hpp"
 #include "scenarios/reader/json_reader.hpp"
 
@@ -222,6 +224,59 @@ json AxisValueAt(const SweepAxis& a, const SweepBase& base, const std::string& p
   return json(original.get<double>() * value.get<double>());
 }
 
+// What a sweep's metrics.csv already has a column named `name` for ("a fixed column of
+// metrics.csv", "the name of a metric"), or "": an axis of that name would be a second column of
+// the same name, and a reader by name would take one for the other.
+std::string CsvColumnClash(const std::string& name) {
+  for (const auto& columns : {std::span<const std::string_view>(kMetricsCsvRunColumns),
+                              std::span<const std::string_view>(kMetricsCsvPointColumns)}) {
+    if (std::find(columns.begin(), columns.end(), name) != columns.end()) {
+      return "a fixed column of metrics.csv";
+    }
+  }
+  return IsMetricName(name) ? "the name of a metric (a column of metrics.csv)" : "";
+}
+
+// Whether setting `a` and then `b` (or `b` then `a`) changes one value twice: the same pointer, or
+// one inside the other's value.
+bool PointersOverlap(const std::string& a, const std::string& b) {
+  const auto inside = [](const std::string& outer, const std::string& inner) {
+    return inner.size() > outer.size() && inner.compare(0, outer.size(), outer) == 0 &&
+           inner[outer.size()] == '/';
+  };
+  return a == b || inside(a, b) || inside(b, a);
+}
+
+// The place of pointer k of axis i in the sweep file.
+std::string AxisPointerPlace(const SweepAxis& a, std::size_t i, std::size_t k) {
+  const std::string axis_pointer = AppendPointer("/axes", i);
+  return a.pointers.size() == 1 ? AppendPointer(axis_pointer, "pointer")
+                                : AppendPointer(AppendPointer(axis_pointer, "pointers"), k);
+}
+
+// Two axes (or two pointers of one axis) that set the same value: a point would run the last
+// value written and still be labelled with both.
+void RefuseOverlappingPointers(const SweepDefinition& s, const JsonDocument& doc) {
+  for (std::size_t i = 0; i < s.axes.size(); ++i) {
+    for (std::size_t k = 0; k < s.axes[i].pointers.size(); ++k) {
+      const std::string& p = s.axes[i].pointers[k];
+      for (std::size_t j = 0; j <= i; ++j) {
+        const std::size_t count = j == i ? k : s.axes[j].pointers.size();
+        for (std::size_t m = 0; m < count; ++m) {
+          const std::string& q = s.axes[j].pointers[m];
+          if (!PointersOverlap(p, q)) continue;
+          FailAt(doc, AxisPointerPlace(s.axes[i], i, k),
+                 "'" + p + "' " + (p == q ? "is" : "overlaps '" + q + "', which is") +
+                     " also set by " +
+                     (j == i ? "this axis" : "axis '" + s.axes[j].name + "'") + " (at " +
+                     AxisPointerPlace(s.axes[j], j, m) +
+                     "): a point would run one value and be labelled with both");
+        }
+      }
+    }
+  }
+}
+
 void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
   // The size first, in closed form (the product of the axis lengths): a 10^10-point grid is refused
   // before its values are tried one by one.
@@ -229,6 +284,7 @@ void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
   if (per_base > kMaxPoints / s.bases.size()) {
     FailAt(doc, "/axes", "the sweep has more than " + std::to_string(kMaxPoints) + " points");
   }
+  RefuseOverlappingPointers(s, doc);
   std::set<std::string> names;
   for (std::size_t i = 0; i < s.axes.size(); ++i) {
     const SweepAxis& a = s.axes[i];
@@ -236,6 +292,12 @@ void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
     if (!names.insert(a.name).second) {
       FailAt(doc, AppendPointer(axis_pointer, "name"),
              "axis name '" + a.name + "' given twice (names label the outputs)");
+    }
+    if (const std::string clash = CsvColumnClash(a.name); !clash.empty()) {
+      FailAt(doc, AppendPointer(axis_pointer, "name"),
+             "axis name '" + a.name + "' is " + clash +
+                 ": the axis columns follow it in metrics.csv, so name the axis otherwise" +
+                 (doc.root.at("axes").at(i).contains("name") ? "" : " (give the axis a 'name')"));
     }
     const std::string pointers_key = a.pointers.size() == 1 ? "pointer" : "pointers";
     for (const SweepBase& base : s.bases) {

@@ -9,10 +9,12 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "core/error.hpp"
+#include "core/metrics.hpp"
 #include "results/batch/sweep.hpp"
 #include "support/errors.hpp"
 #include "support/output_files.hpp"
@@ -271,6 +273,47 @@ TEST_F(SweepFiles, EveryBadInputNamesFilePointerAndReason) {
   EXPECT_EQ(error(R"([{"name": "a", "pointer": "/plant/payload_mass_kg", "values": [1]},
                       {"name": "a", "pointer": "/plant/rope_length_m", "values": [0.3]}])"),
             f + ":/axes/1/name: axis name 'a' given twice (names label the outputs)");
+  // An axis named like a column metrics.csv already has: the fixed ones (from where the CSV
+  // defines them) and the metrics'.
+  for (const auto& columns : {std::span<const std::string_view>(kMetricsCsvRunColumns),
+                              std::span<const std::string_view>(kMetricsCsvPointColumns)}) {
+    for (const std::string_view column : columns) {
+      EXPECT_EQ(error(R"([{"name": ")" + std::string(column) +
+                      R"(", "pointer": "/plant/payload_mass_kg", "values": [1]}])"),
+                f + ":/axes/0/name: axis name '" + std::string(column) +
+                    "' is a fixed column of metrics.csv: the axis columns follow it in "
+                    "metrics.csv, so name the axis otherwise");
+    }
+  }
+  for (const std::string metric : {"w0.start_s", "w1.t_red_0.02rad_s", "rms_ux_N", "max_k_N"}) {
+    EXPECT_EQ(error(R"([{"name": ")" + metric +
+                    R"(", "pointer": "/plant/payload_mass_kg", "values": [1]}])"),
+              f + ":/axes/0/name: axis name '" + metric +
+                  "' is the name of a metric (a column of metrics.csv): the axis columns follow "
+                  "it in metrics.csv, so name the axis otherwise");
+  }
+  EXPECT_EQ(error(R"([{"name": "w01.start_s", "pointer": "/plant/payload_mass_kg",
+                       "values": [1]}])"),
+            test_support::kNoError);  // no window's prefix is "w01."
+  // Two axes (or one axis twice) on one value.
+  EXPECT_EQ(error(R"([{"name": "a", "pointer": "/plant/payload_mass_kg", "values": [1]},
+                      {"name": "b", "pointer": "/plant/payload_mass_kg", "values": [2]}])"),
+            f + ":/axes/1/pointer: '/plant/payload_mass_kg' is also set by axis 'a' (at "
+                "/axes/0/pointer): a point would run one value and be labelled with both");
+  EXPECT_EQ(error(R"([{"name": "a", "pointer": "/plant", "values": [{"payload_mass_kg": 1}]},
+                      {"name": "b", "pointers": ["/plant/rope_length_m", "/plant/payload_mass_kg"],
+                       "values": [2]}])"),
+            f + ":/axes/1/pointers/0: '/plant/rope_length_m' overlaps '/plant', which is also set "
+                "by axis 'a' (at /axes/0/pointer): a point would run one value and be labelled "
+                "with both");
+  EXPECT_EQ(error(R"([{"pointers": ["/plant/payload_mass_kg", "/plant/payload_mass_kg"],
+                       "values": [1]}])"),
+            f + ":/axes/0/pointers/1: '/plant/payload_mass_kg' is also set by this axis (at "
+                "/axes/0/pointers/0): a point would run one value and be labelled with both");
+  EXPECT_EQ(error(R"([{"name": "a", "pointer": "/plant/payload_mass", "values": [1]},
+                      {"name": "b", "pointer": "/plant/payload_mass_kg", "values": [2]}])")
+                .find("also set"),
+            std::string::npos);  // a common prefix is not one pointer inside another
   EXPECT_EQ(error(R"([{"pointer": "/reference/kind", "operation": "scale", "values": [2]}])"),
             f + ":/axes/0/pointer: '/reference/kind' is a string in base 'c1-waves', a 'scale' "
                 "axis multiplies a number");
