@@ -25,20 +25,11 @@ struct CheckOptions {
 int RunCheck(const CheckOptions& o) {
   const nlohmann::json metrics = LoadJsonFile(o.metrics);
   if (o.update) {
-    // Keep the tolerances of an existing baseline; defaults otherwise.
-    nlohmann::json tolerances = DefaultTolerances();
-    std::string description = o.description.value_or("cranebench regression baseline");
-    std::string command = o.command;
-    if (std::filesystem::exists(o.baseline)) {
-      const nlohmann::json old = LoadJsonFile(o.baseline);
-      if (old.contains("tolerances")) tolerances = old.at("tolerances");
-      if (old.contains("description") && !o.description) {
-        description = old.at("description").get<std::string>();
-      }
-      if (old.contains("command") && command.empty())
-        command = old.at("command").get<std::string>();
-    }
-    WriteFileAtomically(o.baseline, MakeBaseline(metrics, tolerances, description, command));
+    // An existing baseline lends its tolerances, description and command.
+    const nlohmann::json previous =
+        std::filesystem::exists(o.baseline) ? LoadJsonFile(o.baseline) : nlohmann::json();
+    WriteFileAtomically(o.baseline, MakeBaseline(metrics, o.metrics, previous, o.baseline,
+                                                 o.description, o.command));
     std::cout << "wrote baseline " << o.baseline << "\n";
     return kExitOk;
   }

@@ -284,7 +284,8 @@ std::string ThresholdName(std::size_t j) {
 bool IsMetricName(std::string_view name) {
   bool found = false;
   RunMetrics probe;
-  VisitRunWideMetrics(probe, [&](const std::string& n, const auto&) { found = found || n == name; });
+  VisitRunWideMetrics(probe,
+                      [&](const std::string& n, const auto&) { found = found || n == name; });
   // "w<digits>.<window metric>": the window's part after its prefix.
   std::size_t digits = 1;
   while (digits < name.size() && name[digits] >= '0' && name[digits] <= '9') ++digits;
@@ -293,9 +294,8 @@ bool IsMetricName(std::string_view name) {
       name[digits] == '.') {
     const std::string prefix(name.substr(0, digits + 1));
     WindowMetrics window;
-    VisitWindowMetrics(window, prefix, [&](const std::string& n, const auto&) {
-      found = found || n == name;
-    });
+    VisitWindowMetrics(window, prefix,
+                       [&](const std::string& n, const auto&) { found = found || n == name; });
   }
   return found;
 }

@@ -147,8 +147,8 @@ std::vector<NamedMetric> ListMetrics(const RunMetrics& metrics);
 // sweep-file reader refuses an axis named like one: a run's leading columns (the metric names
 // follow), then the point columns a sweep's file adds after the metrics (the axis names follow).
 inline constexpr std::array<std::string_view, 8> kMetricsCsvRunColumns = {
-    "scenario", "controller", "gains", "status", "reason", "failure_time_s", "steps",
-    "rhs_evaluations"};
+    "scenario", "controller",     "gains", "status",
+    "reason",   "failure_time_s", "steps", "rhs_evaluations"};
 inline constexpr std::array<std::string_view, 3> kMetricsCsvPointColumns = {"point", "point_name",
                                                                             "base"};
 

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
+#include <optional>
 #include <sstream>
 
 #include "core/error.hpp"
@@ -65,61 +66,94 @@ std::string Show(const nlohmann::json& v) {
   return v.is_string() ? v.get<std::string>() : v.dump();
 }
 
+// The tolerances of a baseline (its "tolerances" member; absent: the defaults), checked.
+struct Tolerances {
+  Tolerance def{kDefaultAbsTolerance, kDefaultRelTolerance};
+  std::vector<Rule> rules;
+};
+
+Tolerances ReadTolerances(const nlohmann::json& baseline, const std::string& bfile) {
+  Tolerances out;
+  if (!baseline.is_object() || !baseline.contains("tolerances")) return out;
+  const nlohmann::json& t = baseline.at("tolerances");
+  if (!t.is_object()) throw InputError(bfile, "/tolerances", "expected an object");
+  for (const auto& [key, value] : t.items()) {
+    if (key != "default" && key != "rules") {
+      throw InputError(bfile, AppendPointer("/tolerances", key),
+                       "unknown key '" + key + "' (known: default, rules)");
+    }
+  }
+  if (t.contains("default")) out.def = ReadTolerance(t.at("default"), bfile, "/tolerances/default");
+  if (t.contains("rules")) {
+    const nlohmann::json& r = t.at("rules");
+    if (!r.is_array()) throw InputError(bfile, "/tolerances/rules", "expected an array");
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const std::string ptr = "/tolerances/rules/" + std::to_string(i);
+      const nlohmann::json& m = RequireMember(r[i], "match", bfile, ptr);
+      if (!m.is_string()) throw InputError(bfile, ptr + "/match", "expected a string");
+      out.rules.push_back({m.get<std::string>(), ReadTolerance(r[i], bfile, ptr)});
+    }
+  }
+  return out;
+}
+
+// An optional string member of a baseline ("description", "command"), checked.
+std::optional<std::string> OptionalString(const nlohmann::json& doc, const char* key,
+                                          const std::string& file) {
+  if (!doc.is_object() || !doc.contains(key)) return std::nullopt;
+  const nlohmann::json& v = doc.at(key);
+  if (!v.is_string()) {
+    throw InputError(file, std::string("/") + key,
+                     "expected a string, got " + std::string(v.type_name()));
+  }
+  return v.get<std::string>();
+}
+
 }  // namespace
+
+std::map<std::string, std::size_t> ReadRuns(const nlohmann::json& doc, const std::string& file) {
+  const nlohmann::json& runs = RequireMember(doc, "runs", file, "");
+  if (!runs.is_array()) throw InputError(file, "/runs", "expected an array");
+  std::map<std::string, std::size_t> by_key;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const std::string ptr = "/runs/" + std::to_string(i);
+    const std::string key = RunKey(runs[i], file, ptr);
+    const auto [it, inserted] = by_key.emplace(key, i);
+    if (!inserted) {
+      throw InputError(file, ptr,
+                       "run '" + key + "' appears twice (also at /runs/" +
+                           std::to_string(it->second) + "): one of them would hide the other");
+    }
+    if (!RequireMember(runs[i], "status", file, ptr).is_string()) {
+      throw InputError(file, ptr + "/status", "expected a string");
+    }
+    const nlohmann::json& metrics = RequireMember(runs[i], "metrics", file, ptr);
+    if (!metrics.is_object()) throw InputError(file, ptr + "/metrics", "expected an object");
+    for (const auto& [name, value] : metrics.items()) {
+      if (!value.is_null() && !value.is_number()) {
+        throw InputError(file, AppendPointer(ptr + "/metrics", name),
+                         "expected a number or null, got " + std::string(value.type_name()));
+      }
+    }
+  }
+  return by_key;
+}
 
 CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::string& cfile,
                                  const nlohmann::json& baseline, const std::string& bfile,
                                  const CheckPolicy& policy) {
-  Tolerance def{kDefaultAbsTolerance, kDefaultRelTolerance};
-  std::vector<Rule> rules;
-  if (baseline.is_object() && baseline.contains("tolerances")) {
-    const nlohmann::json& t = baseline.at("tolerances");
-    if (!t.is_object()) throw InputError(bfile, "/tolerances", "expected an object");
-    if (t.contains("default")) def = ReadTolerance(t.at("default"), bfile, "/tolerances/default");
-    if (t.contains("rules")) {
-      const nlohmann::json& r = t.at("rules");
-      if (!r.is_array()) throw InputError(bfile, "/tolerances/rules", "expected an array");
-      for (std::size_t i = 0; i < r.size(); ++i) {
-        const std::string ptr = "/tolerances/rules/" + std::to_string(i);
-        const nlohmann::json& m = RequireMember(r[i], "match", bfile, ptr);
-        if (!m.is_string()) throw InputError(bfile, ptr + "/match", "expected a string");
-        rules.push_back({m.get<std::string>(), ReadTolerance(r[i], bfile, ptr)});
-      }
-    }
-  }
-  const nlohmann::json& bruns = RequireMember(baseline, "runs", bfile, "");
-  const nlohmann::json& cruns = RequireMember(candidate, "runs", cfile, "");
-  if (!bruns.is_array()) throw InputError(bfile, "/runs", "expected an array");
-  if (!cruns.is_array()) throw InputError(cfile, "/runs", "expected an array");
+  const Tolerances tolerances = ReadTolerances(baseline, bfile);
+  const Tolerance& def = tolerances.def;
+  const std::vector<Rule>& rules = tolerances.rules;
+  const std::map<std::string, std::size_t> baseline_runs = ReadRuns(baseline, bfile);
+  const std::map<std::string, std::size_t> by_key = ReadRuns(candidate, cfile);
+  const nlohmann::json& bruns = baseline.at("runs");
+  const nlohmann::json& cruns = candidate.at("runs");
   if (bruns.empty() && !policy.allow_extra) {
     throw InputError(bfile, "/runs",
                      "the baseline holds no runs: nothing would be checked (regenerate it with "
                      "--update, or pass --allow-extra)");
   }
-  const auto index = [](const nlohmann::json& runs, const std::string& file) {
-    std::map<std::string, std::size_t> by_key;
-    for (std::size_t i = 0; i < runs.size(); ++i) {
-      const std::string ptr = "/runs/" + std::to_string(i);
-      const std::string key = RunKey(runs[i], file, ptr);
-      const auto [it, inserted] = by_key.emplace(key, i);
-      if (!inserted) {
-        throw InputError(file, ptr,
-                         "run '" + key + "' appears twice (also at /runs/" +
-                             std::to_string(it->second) + "): one of them would hide the other");
-      }
-      const nlohmann::json& metrics = RequireMember(runs[i], "metrics", file, ptr);
-      if (!metrics.is_object()) throw InputError(file, ptr + "/metrics", "expected an object");
-      for (const auto& [name, value] : metrics.items()) {
-        if (!value.is_null() && !value.is_number()) {
-          throw InputError(file, AppendPointer(ptr + "/metrics", name),
-                           "expected a number or null, got " + std::string(value.type_name()));
-        }
-      }
-    }
-    return by_key;
-  };
-  const std::map<std::string, std::size_t> baseline_runs = index(bruns, bfile);
-  const std::map<std::string, std::size_t> by_key = index(cruns, cfile);
 
   CheckReport report;
   // Candidate runs the baseline does not know: a regression unless allowed (a new run can hide a
@@ -222,12 +256,28 @@ nlohmann::json DefaultTolerances() {
           {"rules", nlohmann::json::array()}};
 }
 
-std::string MakeBaseline(const nlohmann::json& metrics, const nlohmann::json& tolerances,
-                         const std::string& description, const std::string& command) {
+std::string MakeBaseline(const nlohmann::json& metrics, const std::string& metrics_file,
+                         const nlohmann::json& previous, const std::string& previous_file,
+                         const std::optional<std::string>& description,
+                         const std::string& command) {
+  // Read as `check` reads them, so the baseline written is one `check` accepts.
+  (void)ReadRuns(metrics, metrics_file);
+  if (metrics.at("runs").empty()) {
+    throw InputError(metrics_file, "/runs", "holds no runs: a baseline of it would check nothing");
+  }
+  (void)ReadTolerances(previous, previous_file);
+  const std::optional<std::string> previous_description =
+      OptionalString(previous, "description", previous_file);
+  const std::optional<std::string> previous_command =
+      OptionalString(previous, "command", previous_file);
   nlohmann::ordered_json out;
-  out["description"] = description;
-  out["command"] = command;
-  out["tolerances"] = tolerances;
+  out["description"] =
+      description.value_or(previous_description.value_or("cranebench regression baseline"));
+  out["command"] = command.empty() ? previous_command.value_or("") : command;
+  // The previous baseline's tolerances are kept as written (checked above).
+  out["tolerances"] = previous.is_object() && previous.contains("tolerances")
+                          ? previous.at("tolerances")
+                          : DefaultTolerances();
   out["runs"] = nlohmann::ordered_json::array();
   for (const auto& run : metrics.at("runs")) {
     nlohmann::ordered_json r;

@@ -14,6 +14,9 @@
 // unless CheckPolicy allows it (then it is reported, not counted).
 #pragma once
 
+#include <cstddef>
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -58,9 +61,18 @@ CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::str
 
 std::string FormatCheckReport(const CheckReport& report);
 
-// A baseline document (pretty JSON text) from a metrics.json: runs with their metrics, the given
-// tolerances.
-std::string MakeBaseline(const nlohmann::json& metrics, const nlohmann::json& tolerances,
-                         const std::string& description, const std::string& command);
+// The runs of a metrics.json or a baseline by "<scenario>/<controller>/<gains>" (index into
+// "runs"), read by the rules of both `check` and `check --update`: "runs" an array, each run with
+// string scenario, controller, gains and status and a metrics object of numbers and nulls, no run
+// twice. Throws InputError (file, pointer, reason).
+std::map<std::string, std::size_t> ReadRuns(const nlohmann::json& doc, const std::string& file);
+
+// `check --update`: a baseline document (pretty JSON text) from a metrics.json read by ReadRuns
+// (and holding runs), with the tolerances of `previous` (an earlier baseline, checked as `check`
+// checks them; null: none) or the defaults, `description` or the previous one's or a generic one,
+// `command` or the previous one's. Throws InputError naming the file at fault.
+std::string MakeBaseline(const nlohmann::json& metrics, const std::string& metrics_file,
+                         const nlohmann::json& previous, const std::string& previous_file,
+                         const std::optional<std::string>& description, const std::string& command);
 
 }  // namespace cranebench

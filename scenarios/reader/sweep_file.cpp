@@ -267,9 +267,8 @@ void RefuseOverlappingPointers(const SweepDefinition& s, const JsonDocument& doc
           if (!PointersOverlap(p, q)) continue;
           FailAt(doc, AxisPointerPlace(s.axes[i], i, k),
                  "'" + p + "' " + (p == q ? "is" : "overlaps '" + q + "', which is") +
-                     " also set by " +
-                     (j == i ? "this axis" : "axis '" + s.axes[j].name + "'") + " (at " +
-                     AxisPointerPlace(s.axes[j], j, m) +
+                     " also set by " + (j == i ? "this axis" : "axis '" + s.axes[j].name + "'") +
+                     " (at " + AxisPointerPlace(s.axes[j], j, m) +
                      "): a point would run one value and be labelled with both");
         }
       }

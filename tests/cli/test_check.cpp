@@ -108,3 +108,58 @@ TEST_F(CheckGate, UpdateWritesTheDefaultToleranceCheckApplies) {
 }
 
 }  // namespace
+
+// `check --update` reads its inputs by `check`'s rules: what `check` would refuse is refused
+// before a baseline is written (exit 2, file:pointer: reason, the earlier baseline unchanged).
+TEST_F(CheckGate, UpdateRefusesWhatCheckRefuses) {
+  const std::string metrics = (dir_ / "metrics.json").string();
+  const std::string baseline = (dir_ / "baseline.json").string();
+  const auto update = [&](const std::string& metrics_text, const std::string& previous) {
+    Write("metrics.json", metrics_text);
+    std::filesystem::remove(baseline);
+    if (!previous.empty()) Write("baseline.json", previous);
+    const CliResult r =
+        RunCranebench("check " + metrics + " --baseline " + baseline + " --update", dir_);
+    EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+    if (previous.empty()) {
+      EXPECT_FALSE(std::filesystem::exists(baseline));
+    } else {
+      EXPECT_EQ(cranebench::test_support::ReadText(baseline), previous);
+    }
+    return r.err;
+  };
+  const std::string run =
+      R"({"scenario": "s", "controller": "c", "gains": "g", "status": "ok", "metrics": {"m": 1}})";
+  const std::string good = R"({"runs": [)" + run + "]}";
+  EXPECT_EQ(update(R"({"runs": [)" + run + "," + run + "]}", ""),
+            "cranebench: error: " + metrics +
+                ":/runs/1: run 's/c/g' appears twice (also at /runs/0): one of them would hide "
+                "the other\n");
+  EXPECT_EQ(update(R"({"runs": []})", ""),
+            "cranebench: error: " + metrics +
+                ":/runs: holds no runs: a baseline of it would check nothing\n");
+  EXPECT_EQ(update(R"({"runs": [{"scenario": "s", "controller": "c", "status": "ok",
+                                 "metrics": {}}]})",
+                   ""),
+            "cranebench: error: " + metrics + ":/runs/0: missing required key 'gains'\n");
+  EXPECT_EQ(update(R"({"runs": [{"scenario": "s", "controller": "c", "gains": "g",
+                                 "status": "ok", "metrics": {"m": "1"}}]})",
+                   ""),
+            "cranebench: error: " + metrics +
+                ":/runs/0/metrics/m: expected a number or null, got string\n");
+  EXPECT_EQ(update(good, R"({"tolerances": {"default": {"abs": -1, "rel": 0}}, "runs": []})"),
+            "cranebench: error: " + baseline + ":/tolerances/default/abs: must be a number >= 0\n");
+  EXPECT_EQ(update(good, R"({"description": 3, "runs": []})"),
+            "cranebench: error: " + baseline + ":/description: expected a string, got number\n");
+  EXPECT_EQ(update(good, R"({"command": ["x"], "runs": []})"),
+            "cranebench: error: " + baseline + ":/command: expected a string, got array\n");
+
+  // What it writes, `check` accepts.
+  Write("metrics.json", good);
+  std::filesystem::remove(baseline);
+  ASSERT_EQ(
+      RunCranebench("check " + metrics + " --baseline " + baseline + " --update", dir_).exit_code,
+      0);
+  const CliResult r = RunCranebench("check " + metrics + " --baseline " + baseline, dir_);
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+}
