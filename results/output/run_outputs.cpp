@@ -190,8 +190,11 @@ std::string MetricsCsv(const std::vector<RunSummary>& runs) {
 }
 
 std::string MetricsTable(const std::vector<RunSummary>& runs) {
-  auto cell = [](const std::optional<double>& v, const char* fmt) {
-    if (!v || !std::isfinite(*v)) return std::string("never");
+  // A null cell says what null means for its metric (core/metrics.hpp): a t_red that never
+  // settled; no sample after 5 s (the run, or its part before a failure, is shorter); no sample
+  // at all (a window the run never reached, a run failed at its first sample).
+  auto cell = [](const std::optional<double>& v, const char* fmt, const char* null_text) {
+    if (!v || !std::isfinite(*v)) return std::string(null_text);
     char buf[32];
     if (std::abs(*v) >= 1e6) fmt = "%.3g";  // blown-up forces and gains
     std::snprintf(buf, sizeof buf, fmt, *v);
@@ -216,16 +219,20 @@ std::string MetricsTable(const std::vector<RunSummary>& runs) {
     if (m.chattering_ux_N_per_s && m.chattering_uy_N_per_s) {
       chatter = *m.chattering_ux_N_per_s + *m.chattering_uy_N_per_s;
     }
-    std::snprintf(line, sizeof line, "%-18s %-17s %-7s %8s %8s %8s %8s %8s %9s %9s %8s %9.3f\n",
-                  r.scenario.c_str(), r.controller.c_str(),
-                  std::string(StatusName(r.outcome.status)).c_str(),
-                  w0 ? cell(w0->t_red_swing_s[0], "%.2f").c_str() : "-",
-                  w0 ? cell(w0->t_red_swing_s[1], "%.2f").c_str() : "-",
-                  w0 ? cell(w0->t_red_peak_fraction_s, "%.2f").c_str() : "-",
-                  w0 ? cell(w0->peak_swing_rad, "%.3f").c_str() : "-",
-                  w1 ? cell(w1->t_red_swing_s[0], "%.2f").c_str() : "-",
-                  cell(m.rms_tracking_error_after_5s_m, "%.4f").c_str(), cell(umax, "%.1f").c_str(),
-                  cell(chatter, "%.0f").c_str(), r.outcome.wall_time_s);
+    // A window without samples has no t_red to speak of, "never" would say it did not settle.
+    const auto t_red = [&](const WindowMetrics* w, const std::optional<double>& v) {
+      return w == nullptr || !w->peak_swing_rad ? std::string("-") : cell(v, "%.2f", "never");
+    };
+    std::snprintf(
+        line, sizeof line, "%-18s %-17s %-7s %8s %8s %8s %8s %8s %9s %9s %8s %9.3f\n",
+        r.scenario.c_str(), r.controller.c_str(), std::string(StatusName(r.outcome.status)).c_str(),
+        t_red(w0, w0 ? w0->t_red_swing_s[0] : std::nullopt).c_str(),
+        t_red(w0, w0 ? w0->t_red_swing_s[1] : std::nullopt).c_str(),
+        t_red(w0, w0 ? w0->t_red_peak_fraction_s : std::nullopt).c_str(),
+        w0 ? cell(w0->peak_swing_rad, "%.3f", "-").c_str() : "-",
+        t_red(w1, w1 ? w1->t_red_swing_s[0] : std::nullopt).c_str(),
+        cell(m.rms_tracking_error_after_5s_m, "%.4f", "run<5s").c_str(),
+        cell(umax, "%.1f", "-").c_str(), cell(chatter, "%.0f", "-").c_str(), r.outcome.wall_time_s);
     out << line;
     if (r.outcome.status != RunStatus::kOk) {
       out << "    failed at t = " << FormatNumber(r.outcome.failure_time_s)

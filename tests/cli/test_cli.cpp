@@ -638,6 +638,36 @@ std::vector<BadInputCase> BadInputCases() {
   };
 }
 
+// A null cell of the stdout table says what null means for its metric: "never" only for a t_red
+// that did not settle; "run<5s" for the tracking error after 5 s of a shorter run; "-" where the
+// run has no sample to compute it from (chattering needs two).
+TEST_F(Cli, TheTableSaysWhatANullMeans) {
+  const CliResult r =
+      Run("run harsh --gains paper --controllers proposed-asmc,ngo-hong-smc --trace-every 0 "
+          "--set /simulation/duration_s=2 --out out");
+  EXPECT_EQ(r.exit_code, 1) << r.err;
+  std::vector<std::vector<std::string>> rows;
+  for (const std::string& line : Lines(r.out)) {
+    std::istringstream in(line);
+    std::vector<std::string> cells;
+    for (std::string cell; in >> cell;) cells.push_back(cell);
+    if (cells.size() == 12 && cells[0] == "harsh") rows.push_back(cells);
+  }
+  ASSERT_EQ(rows.size(), 2u) << r.out;
+  // scenario controller status tred.02 tred.05 tred10% peak impact rms_e>5s max|u| chatter wall
+  const std::vector<std::string> failed = rows[0];  // failed at its first sample
+  EXPECT_EQ((std::vector<std::string>(failed.begin() + 1, failed.begin() + 11)),
+            (std::vector<std::string>{"proposed-asmc", "failed", "never", "never", "never",
+                                      failed[6], "-", "run<5s", failed[9], "-"}))
+      << r.out;
+  EXPECT_NE(failed[6], "-");  // its one sample has a peak
+  const std::vector<std::string> ok = rows[1];
+  EXPECT_EQ(ok[2], "ok");
+  EXPECT_EQ(ok[7], "-") << r.out;  // no impact window inside 2 s
+  EXPECT_EQ(ok[8], "run<5s") << r.out;
+  EXPECT_NE(ok[10], "-") << r.out;
+}
+
 TEST_F(Cli, BadInputExitsTwoWithTheMessageAndWritesNothing) {
   for (const BadInputCase& c : BadInputCases()) {
     SCOPED_TRACE(c.name);
