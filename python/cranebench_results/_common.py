@@ -182,6 +182,51 @@ def parse_json_text(value, where: str, path) -> Any:
         raise FormatError(path, f"{where}: not valid JSON ({e})") from None
 
 
+def _strict_object(pairs):
+    out = {}
+    for key, value in pairs:
+        if key in out:
+            raise ValueError(f"duplicate key {key!r}")
+        out[key] = value
+    return out
+
+
+def _finite_float(text):
+    value = float(text)
+    if not math.isfinite(value):
+        raise ValueError(f"number {text} is out of the range of a double")
+    return value
+
+
+def _not_json(name):
+    raise ValueError(f"{name} is not JSON")
+
+
+def parse_strict_json(content: str, path) -> Any:
+    """JSON text as cranebench reads it (``check`` and every loader): no duplicate keys, no NaN or
+    Infinity, no number beyond the range of a double. Python's json would take all three."""
+    try:
+        return json.loads(content, object_pairs_hook=_strict_object, parse_float=_finite_float,
+                          parse_constant=_not_json)
+    except ValueError as e:
+        raise FormatError(path, f"not valid JSON ({e})") from None
+
+
+class RunKeys:
+    """The rule of ``check``'s reader of metrics files: no run (scenario, controller, gains) twice,
+    since one would hide the other."""
+
+    def __init__(self, path):
+        self.path, self.seen = path, {}
+
+    def add(self, scenario, controller, gains, where: str):
+        key = f"{scenario}/{controller}/{gains}"
+        if key in self.seen:
+            raise FormatError(self.path, f"{where}: run '{key}' appears twice (also at "
+                              f"{self.seen[key]}): one of them would hide the other")
+        self.seen[key] = where
+
+
 _METRIC_UNIT_SUFFIXES = (("_N_per_s", "N/s"), ("_rad", "rad"), ("_s", "s"), ("_m", "m"),
                          ("_N", "N"))
 

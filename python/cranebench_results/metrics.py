@@ -40,8 +40,8 @@ from typing import Optional
 
 import numpy as np
 
-from ._common import (FormatError, MissingFileError, Records, RunInfo, UnknownRunError,
-                      existing_file, finite_or_none)
+from ._common import (FormatError, MissingFileError, Records, RunInfo, RunKeys,
+                      UnknownRunError, existing_file, finite_or_none, parse_strict_json)
 from .traces import open_traces
 
 #: The leading columns of every metrics.csv (the metric columns follow).
@@ -176,13 +176,10 @@ def read_metrics(path) -> MetricsTable:
 
 
 def _read_json(path: Path, content: str) -> MetricsTable:
-    try:
-        doc = json.loads(content)
-    except ValueError as e:
-        raise FormatError(path, f"not valid JSON ({e})") from None
+    doc = parse_strict_json(content, path)
     if not isinstance(doc, dict) or not isinstance(doc.get("runs"), list):
         raise FormatError(path, "no 'runs' list: not a cranebench metrics.json")
-    records, names = [], {}
+    records, names, keys = [], {}, RunKeys(path)
     for i, run in enumerate(doc["runs"]):
         where = f"runs[{i}]"
         if not isinstance(run, dict):
@@ -192,6 +189,7 @@ def _read_json(path: Path, content: str) -> MetricsTable:
                       get("status", str), get("reason", str, True),
                       get("failure_time_s", float, True), get("samples", int),
                       get("solver", dict), get("metrics", dict), get("timing", dict, True))
+        keys.add(rec["scenario"], rec["controller"], rec["gains"], where)
         for k, v in rec["metrics"].items():
             if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float))):
                 raise FormatError(path, f"{where}.metrics.{k}: not a number or null: {v!r}")
@@ -253,7 +251,7 @@ def _read_csv(path: Path, content: str) -> MetricsTable:
                      if tuple(header[i:i + 3]) == CSV_SWEEP_COLUMNS), None)
     metric_names = header[n_fixed:sweep_at]
     axes = header[sweep_at + 3:] if sweep_at is not None else []
-    records = []
+    records, keys = [], RunKeys(path)
     for line, row in enumerate(rows[1:], start=2):
         if not row:
             continue
@@ -267,12 +265,15 @@ def _read_csv(path: Path, content: str) -> MetricsTable:
             if v == "":
                 return None
             try:
-                return kind(v)
+                value = kind(v)
             except ValueError:
+                value = None
+            if value is None or not math.isfinite(value):  # cranebench writes null as ""
                 raise FormatError(path, f"line {line}, column '{column}': not "
-                                  f"{'an integer' if kind is int else 'a number'}: {v!r}"
-                                  ) from None
+                                  f"{'an integer' if kind is int else 'a finite number'}: {v!r}")
+            return value
 
+        keys.add(cell["scenario"], cell["controller"], cell["gains"], f"line {line}")
         rec = _record(cell["scenario"], cell["controller"], cell["gains"], cell["status"],
                       cell["reason"], number("failure_time_s"), None,
                       {"steps": number("steps", int),

@@ -402,7 +402,11 @@ class Run(HasStatus):
     def _read(self, dataset: str) -> np.ndarray:
         if dataset not in self._cache:
             self._traces._require_open()
-            arr = np.asarray(self._group[dataset][()], dtype=float)
+            try:
+                arr = np.asarray(self._group[dataset][()], dtype=float)
+            except OSError as e:  # a damaged chunk: h5py's "Can't read data (inflate() failed)"
+                raise FormatError(self._traces.path, f"{self._group.name}/{dataset}: cannot "
+                                  f"read the data, the file is damaged ({e})") from None
             arr.setflags(write=False)
             self._cache[dataset] = arr
         return self._cache[dataset]

@@ -315,6 +315,38 @@ class MetricsErrors(unittest.TestCase):
                                "reason,failure_time_s,steps,rhs_evaluations': not a cranebench "
                                "metrics.csv")
 
+    def test_what_check_refuses_is_refused(self):
+        """One rule for the reader and `cranebench check`'s reader of metrics files."""
+        text = (S.batch() / "metrics.json").read_text()
+        doc = json.loads(text)
+        nan = text.replace('"max_k_N": null', '"max_k_N": NaN', 1)
+        self.assertNotEqual(nan, text)
+        twice = dict(doc, runs=doc["runs"] + doc["runs"][:1])
+        keys = text.replace('"runs": [', '"runs": [], "runs": [', 1)
+        huge = text.replace('"samples": 2001', '"samples": 1e400', 1)
+        self.assertNotEqual(huge, text)
+        cases = [("nan.json", nan, "not valid JSON (NaN is not JSON)"),
+                 ("twice.json", json.dumps(twice),
+                  "runs[3]: run 'harsh/proposed-asmc/paper-saturated' appears twice (also at "
+                  "runs[0]): one of them would hide the other"),
+                 ("keys.json", keys, "not valid JSON (duplicate key 'runs')"),
+                 ("huge.json", huge, "not valid JSON (number 1e400 is out of the range of a "
+                  "double)")]
+        for name, content, message in cases:
+            with self.subTest(name):
+                path = self.write(name, content)
+                self.assertFormatError(path, message)
+                S.cranebench("check", path, "--baseline", path, expect=2)
+        lines = (S.batch() / "metrics.csv").read_text().splitlines()
+        self.assertFormatError(self.write("twice.csv", "\n".join(lines + lines[1:2])),
+                               "line 5: run 'harsh/proposed-asmc/paper-saturated' appears twice "
+                               "(also at line 2): one of them would hide the other")
+        bad = lines[1].split(",")
+        bad[8] = "nan"  # the first metric column
+        self.assertFormatError(self.write("nan.csv", "\n".join([lines[0], ",".join(bad)])),
+                               f"line 2, column '{lines[0].split(',')[8]}': not a finite number: "
+                               "'nan'")
+
     def test_unknown_run(self):
         m = read_metrics(S.batch() / "metrics.csv")
         with self.assertRaises(UnknownRunError) as cm:

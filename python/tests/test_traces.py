@@ -1,5 +1,7 @@
 """open_traces on real traces.h5 files of the cranebench binary."""
 import math
+import re
+import shutil
 import unittest
 
 import numpy as np
@@ -290,6 +292,25 @@ class TracesErrors(unittest.TestCase):
         with self.assertRaisesRegex(FormatError, r"b\.h5: /runs/harsh/x is not a run group "
                                     r"\(no 'status' attribute\)"):
             open_traces(d / "b.h5")
+
+    def test_a_damaged_chunk_is_a_format_error_naming_file_and_dataset(self):
+        import h5py
+        d = S.scratch("damaged")
+        path = d / "traces.h5"
+        shutil.copyfile(S.batch() / "traces.h5", path)
+        with h5py.File(path, "r") as f:
+            chunk = f["runs/harsh/proposed-asmc/q"].id.get_chunk_info(0)
+        with open(path, "r+b") as f:  # garbage in the middle of the deflated chunk
+            f.seek(chunk.byte_offset + chunk.size // 2)
+            f.write(bytes(range(256)) * max(1, chunk.size // 512))
+        with open_traces(path) as tr:
+            run = tr.run("harsh/proposed-asmc")
+            with self.assertRaises(FormatError) as cm:
+                run["q"]
+            self.assertIsInstance(cm.exception, ValueError)
+            self.assertRegex(str(cm.exception), "^" + re.escape(
+                f"{path}: /runs/harsh/proposed-asmc/q: cannot read the data, the file is "
+                "damaged ("))
 
     def test_unknown_run_lists_the_known_ones(self):
         with open_traces(S.batch()) as tr:
