@@ -4,8 +4,11 @@
   check_schemas.py --binary CRANEBENCH --source-dir SOURCE_DIR
 
 Run with Debian's /usr/bin/python3 (python3-jsonschema >= 4.10, Draft 2020-12). Checks:
-  1. both schemas are valid Draft 2020-12 schemas (check_schema), every object in them sets
-     additionalProperties false and every number carries its [unit];
+  1. the schemas are valid Draft 2020-12 schemas (check_schema), every object in them sets
+     additionalProperties false and every number carries its [unit]; each is usable from its file
+     alone, offline: every $ref is local, and what it takes from another schema is a copy under
+     its $defs equal to the original (BUNDLED). Every check below validates with
+     Draft202012Validator(schema), no registry, the network disabled;
   2. every shipped file is valid under its schema and accepted by `cranebench validate`:
      scenarios/*.json and scenarios/examples/*.json (scenario), scenarios/gains/*.json (gain set),
      and by `cranebench tune FILE --check`: scenarios/tune/*.json (tune file), as written; and as the loader resolves it (`cranebench validate FILE... --print-resolved`:
@@ -55,6 +58,22 @@ SCHEMAS = {"scenario": "scenario.schema.json", "gain-set": "gain-set.schema.json
            "tune": "tune.schema.json"}
 # The folder a file sits in says what it is, as for `cranebench validate` (gains/) and tune files.
 FOLDER_KINDS = {"gains": "gain-set", "tune": "tune"}
+# Each schema is usable from its file alone, offline (an editor, Draft202012Validator(schema) with
+# no registry): what it takes from another schema is a copy under its own $defs, and every $ref is
+# local. The copies, (kind, $ref) -> (the kind and place of the original): a copy of a whole schema
+# leaves out its $schema and $id. Check 1 holds each copy equal to its original.
+BUNDLED = {("scenario", "#/$defs/gainSet"): ("gain-set", ""),
+           ("tune", "#/$defs/integrator"): ("scenario", "/properties/simulation/properties/integrator")}
+
+
+def no_network(*args, **kwargs):
+    raise OSError("check_schemas.py: network access disabled (a schema must resolve offline)")
+
+
+# Every schema is used as its file alone: a $ref that left the file would try the network here.
+import socket  # noqa: E402
+socket.socket.connect = no_network
+socket.create_connection = no_network
 
 
 class Report:
@@ -131,11 +150,8 @@ class Schemas:
         self.documents = {}
         for kind, name in SCHEMAS.items():
             self.documents[kind] = load_strict(os.path.join(scenario_dir, name))
-        store = {doc["$id"]: doc for doc in self.documents.values()}
-        self.validators = {}
-        for kind, doc in self.documents.items():
-            resolver = jsonschema.RefResolver.from_schema(doc, store=store)
-            self.validators[kind] = Draft202012Validator(doc, resolver=resolver)
+        # Each from its file alone: no registry, no store of the other schemas.
+        self.validators = {kind: Draft202012Validator(doc) for kind, doc in self.documents.items()}
 
     def verdict(self, kind, text):
         """(accepted, error): error is "" or "POINTER: message (schema path; description)"."""
@@ -154,12 +170,14 @@ class Schemas:
             "; " + described if described else "")
 
     def resolve(self, kind, node):
-        """Follows $ref (local or to the other schema); returns (kind, schema)."""
+        """Follows $ref (a copy of another schema's part is followed to the original, so places
+        keep the kind they belong to); returns (kind, schema)."""
         while isinstance(node, dict) and "$ref" in node:
             ref = node["$ref"]
-            file, _, fragment = ref.partition("#")
-            if file:
-                kind = next(k for k, n in SCHEMAS.items() if n == file)
+            if (kind, ref) in BUNDLED:
+                kind, fragment = BUNDLED[(kind, ref)]
+            else:
+                fragment = ref.partition("#")[2]
             node = self.documents[kind]
             for token in [t for t in fragment.split("/") if t]:
                 node = node[token.replace("~1", "/").replace("~0", "~")]
@@ -174,7 +192,7 @@ def types_of(schema):
 def refers_to_other_document(prop):
     """gain_overrides: a gain set, walked as its own document."""
     refs = [prop.get("$ref", "#")] + [o.get("$ref", "#") for o in prop.get("anyOf", [])]
-    return any(not r.startswith("#") for r in refs)
+    return any(r in {ref for _, ref in BUNDLED} for r in refs)
 
 
 class Place:
@@ -301,7 +319,40 @@ def compare_all(report, jobs, loader, schemas):
 # ---------------------------------------------------------------------------------------------
 # 1. The schemas themselves
 
+def refs_in(node):
+    if isinstance(node, dict):
+        for key, value in node.items():
+            if key == "$ref":
+                yield value
+            else:
+                yield from refs_in(value)
+    elif isinstance(node, list):
+        for value in node:
+            yield from refs_in(value)
+
+
+def check_bundled(report, schemas):
+    """Every $ref stays inside its file, and each copy of another schema's part is that part."""
+    for kind, doc in schemas.documents.items():
+        for ref in refs_in(doc):
+            report.check(ref.startswith("#"), "%s: $ref %r leaves the file: a validator or an "
+                         "editor given this schema alone would look for it on the network "
+                         "(copy the part under $defs, see BUNDLED)" % (SCHEMAS[kind], ref))
+    for (kind, ref), (source_kind, place) in BUNDLED.items():
+        copy = schemas.documents[kind]
+        for token in ref.partition("#")[2].split("/")[1:]:
+            copy = copy.get(token, {}) if isinstance(copy, dict) else {}
+        original = schemas.documents[source_kind]
+        for token in place.split("/")[1:]:
+            original = original[token]
+        if not place:
+            original = {k: v for k, v in original.items() if k not in ("$schema", "$id")}
+        report.check(copy == original, "%s %s is not a copy of %s %s (without $schema and $id): "
+                     "copy it again" % (SCHEMAS[kind], ref, SCHEMAS[source_kind], place or "/"))
+
+
 def check_schemas_themselves(report, schemas):
+    check_bundled(report, schemas)
     for kind, doc in schemas.documents.items():
         try:
             Draft202012Validator.check_schema(doc)
