@@ -9,6 +9,7 @@ Plant::Plant(CraneParameters params, ShipMotion ship, Disturbances disturbances)
       breakpoints_(disturbances_.Breakpoints()) {
   params_.Validate();
   disturbances_.Validate();
+  disturbance_index_ = DisturbanceIndex(disturbances_);
 }
 
 void Plant::Evaluate(double t, const ShipState& ship, const Vec8& y, Evaluation* out) const {
@@ -22,7 +23,7 @@ void Plant::Evaluate(double t, const Vec8& y, Evaluation* out) const {
 }
 
 Vec8 Plant::Derivative(const Evaluation& e, const Vec8& y, const Vec2& u, PulseSide side) const {
-  Vec4 force = disturbances_.Total(e.t, e.model.payload_jacobian, side);
+  Vec4 force = disturbance_index_.Total(e.t, e.model.payload_jacobian, side);
   force[kX] += u[0];
   force[kY] += u[1];
   Vec8 out;
@@ -41,8 +42,8 @@ Plant::Snapshot Plant::Observe(const Evaluation& e) const {
   Snapshot s;
   s.ship = e.ship;
   s.model = e.model;
-  s.payload_force = disturbances_.PayloadForce(e.t);
-  s.generalized = disturbances_.Total(e.t, e.model.payload_jacobian);
+  s.payload_force = disturbance_index_.PayloadForce(e.t);
+  s.generalized = disturbance_index_.Total(e.t, e.model.payload_jacobian);
   return s;
 }
 

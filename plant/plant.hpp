@@ -59,6 +59,7 @@ class Plant {
   CraneParameters params_;
   ShipMotion ship_;
   Disturbances disturbances_;
+  DisturbanceIndex disturbance_index_;  // what Derivative and Observe evaluate
   std::vector<double> breakpoints_;
 };
 

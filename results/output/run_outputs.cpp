@@ -13,6 +13,7 @@
 #include "core/format.hpp"
 #include "results/output/atomic_file.hpp"
 #include "results/output/output_commit.hpp"
+#include "scenarios/reader/json_text.hpp"
 
 namespace cranebench {
 namespace {
@@ -136,12 +137,10 @@ std::string MetricsJson(const std::vector<RunSummary>& runs) {
     run["samples"] = r.outcome.samples;
     run["solver"] = ordered_json::parse(SolverJson(r.outcome.solver).dump());
     ordered_json metrics = ordered_json::object();
-    for (const NamedMetric& m : ListMetrics(r.metrics)) {
-      if (m.value && std::isfinite(*m.value)) {
-        metrics[m.name] = *m.value;
-      } else {
-        metrics[m.name] = nullptr;
-      }
+    for (NamedMetric& m : ListMetrics(r.metrics)) {
+      AppendNewMember(
+          metrics, std::move(m.name),
+          m.value && std::isfinite(*m.value) ? ordered_json(*m.value) : ordered_json(nullptr));
     }
     run["metrics"] = metrics;
     // Wall time is the one field that differs between identical runs; kept apart from the metrics.

@@ -259,7 +259,9 @@ ordered_json Aggregate(const json& plan, const Shard& shard, std::size_t expecte
           n == 0 ? ordered_json(nullptr)
                  : ordered_json(static_cast<double>(n_failed) / static_cast<double>(n));
       ordered_json metrics = ordered_json::object();
-      for (std::size_t k = 0; k < names.size(); ++k) metrics[names[k]] = StatsJson(stats[k]);
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        AppendNewMember(metrics, names[k], StatsJson(stats[k]));
+      }
       group["metrics"] = metrics;
       out["groups"].push_back(group);
     }

@@ -7,6 +7,7 @@
 #include <filesystem>
 #include <string>
 #include <string_view>
+#include <utility>
 
 #include <nlohmann/json.hpp>
 
@@ -35,6 +36,18 @@ std::string AppendPointer(std::string_view pointer, std::size_t index);
 // "JSON nested deeper than 64 levels at line 1, column 65" (pointer of the container too deep),
 // "more than 1000000 JSON values in one document" (pointer of the first value over).
 nlohmann::json ParseJson(std::string_view text, const std::string& file);
+
+// Appends `key` to an ordered_json object whose keys the caller knows to be new (e.g. the metric
+// names of one run, unique by construction), in O(1): operator[] searches the object's members
+// first, so building an object of n members with it costs O(n²) (20,000 metric windows, 240,000
+// names: tens of seconds).
+inline void AppendNewMember(nlohmann::ordered_json& object, std::string key,
+                            nlohmann::ordered_json value) {
+  if (object.is_null()) object = nlohmann::ordered_json::object();
+  using Members = nlohmann::ordered_json::object_t::Container;
+  static_cast<Members&>(object.get_ref<nlohmann::ordered_json::object_t&>())
+      .emplace_back(std::move(key), std::move(value));
+}
 
 // Reads and parses one file, without resolving extends. Unreadable: "cannot open file: <strerror>";
 // more than kMaxJsonFileBytes: "file is larger than 16 MiB".

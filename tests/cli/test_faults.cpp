@@ -458,6 +458,68 @@ TEST_F(Faults, SigtermMidSweepKeepsFinishedPointsAndExits130) {
   EXPECT_EQ(json::parse(ReadText(out / "metrics.json")).at("runs").size(), 16u);
 }
 
+// Thousands of metric windows and pulses keep a run linear in them and interruptible: SIGINT in the
+// middle of a 100 s run with 20,000 of each is exit 130. The deadlines only guard a hang.
+TEST_F(Faults, ThousandsOfWindowsAndPulsesStayLinearAndInterruptible) {
+  constexpr int kCount = 20000;
+  json windows = json::array(), pulses = json::array();
+  for (int i = 0; i < kCount; ++i) {
+    windows.push_back(100.0 * i / kCount);
+    pulses.push_back({{"start_s", 100.0 * i / kCount + 0.001},
+                      {"duration_s", 0.002},
+                      {"shape", i % 2 == 0 ? "half-sine" : "rectangular"},
+                      {"peak_N", {1.0, -1.0, 0.0}}});
+  }
+  const json scenario = {{"extends", "c1-waves"},
+                         {"simulation", {{"duration_s", 100}}},
+                         {"disturbances", {{"payload_pulses", pulses}}},
+                         {"metrics", {{"window_starts_s", windows}}}};
+  std::ofstream(dir_ / "many.json") << scenario.dump();
+  const pid_t pid =
+      Spawn({kCranebench, "run", (dir_ / "many.json").string(), "--controllers", "proposed-asmc",
+             "--jobs", "1", "--trace-every", "0", "--quiet", "--out", (dir_ / "out").string()},
+            (dir_ / "stdout").string(), (dir_ / "stderr").string());
+  ASSERT_GT(pid, 0);
+  // The lock file appears once the command runs (its signal handlers in place); then a second
+  // into the run.
+  for (int i = 0; i < 6000 && !fs::exists(dir_ / "out" / ".cranebench.lock"); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  std::this_thread::sleep_for(std::chrono::seconds(1));
+  ASSERT_EQ(::kill(pid, SIGINT), 0);
+  const std::optional<int> waited =
+      WaitUntil(pid, std::chrono::steady_clock::now() + std::chrono::seconds(60));
+  ASSERT_TRUE(waited.has_value()) << "cranebench did not stop within 60 s of SIGINT";
+  ASSERT_TRUE(WIFEXITED(*waited)) << "killed by signal " << WTERMSIG(*waited);
+  EXPECT_EQ(WEXITSTATUS(*waited), 130) << ReadText(dir_ / "stderr");
+  EXPECT_NE(ReadText(dir_ / "stderr").find("interrupted"), std::string::npos)
+      << ReadText(dir_ / "stderr");
+
+  // The same windows on a 10 s run of three laws: the simulations are quick, and writing 3 ×
+  // 240,000 metrics must be too (it was minutes, O(metrics²), deaf to SIGINT). Exit 0 well within
+  // the deadline, which only guards that.
+  const json short_run = {{"extends", "c1-waves"},
+                          {"simulation", {{"duration_s", 10}}},
+                          {"metrics", {{"window_starts_s", json::array()}}}};
+  json windows_10s = short_run;
+  for (int i = 0; i < kCount; ++i) {
+    windows_10s["metrics"]["window_starts_s"].push_back(10.0 * i / kCount);
+  }
+  std::ofstream(dir_ / "windows.json") << windows_10s.dump();
+  const pid_t quick = Spawn({kCranebench, "run", (dir_ / "windows.json").string(), "--jobs", "1",
+                             "--trace-every", "0", "--quiet", "--out", (dir_ / "out2").string()},
+                            (dir_ / "stdout2").string(), (dir_ / "stderr2").string());
+  ASSERT_GT(quick, 0);
+  const std::optional<int> done =
+      WaitUntil(quick, std::chrono::steady_clock::now() + std::chrono::seconds(60));
+  ASSERT_TRUE(done.has_value()) << "3 runs with 20,000 windows took more than 60 s";
+  ASSERT_TRUE(WIFEXITED(*done));
+  EXPECT_EQ(WEXITSTATUS(*done), 0) << ReadText(dir_ / "stderr2");
+  EXPECT_EQ(
+      json::parse(ReadText(dir_ / "out2" / "metrics.json")).at("runs").at(2).at("metrics").size(),
+      12u * kCount + 12u);
+}
+
 INSTANTIATE_TEST_SUITE_P(Faults, Interrupt, ::testing::Values(SIGINT, SIGTERM, SIGHUP),
                          [](const ::testing::TestParamInfo<int>& param_info) {
                            return std::string(param_info.param == SIGINT    ? "SIGINT"

@@ -2,6 +2,7 @@
 // pointer, reason) is the product a user sees.
 #include "core/format.hpp"
 #include "scenarios/reader/json_reader.hpp"
+#include "scenarios/reader/json_text.hpp"
 
 #include <gtest/gtest.h>
 
@@ -918,6 +919,26 @@ TEST_F(JsonFiles, NullForAKeyTheReaderDoesNotKnowIsAnUnknownKey) {
   const JsonDocument nested_document = LoadJsonDocument(nested);
   JsonReader nested_root(nested_document);
   EXPECT_EQ(ErrorOf([&] { nested_root.Finish(); }), nested + ":/plnt: unknown key 'plnt'");
+}
+
+}  // namespace
+}  // namespace cranebench
+
+namespace cranebench {
+namespace {
+
+// AppendNewMember builds the object operator[] builds (same members, same order, same text).
+TEST(AppendNewMember, IsOperatorBracketWithoutTheSearch) {
+  nlohmann::ordered_json appended, indexed = nlohmann::ordered_json::object();
+  for (int i = 0; i < 2000; ++i) {
+    const std::string key = "w" + std::to_string(i) + ".start_s";
+    const nlohmann::ordered_json value =
+        i % 3 == 0 ? nlohmann::ordered_json(nullptr) : nlohmann::ordered_json(0.5 * i);
+    AppendNewMember(appended, key, value);
+    indexed[key] = value;
+  }
+  EXPECT_EQ(appended.dump(), indexed.dump());
+  EXPECT_EQ(appended.at("w1999.start_s"), 999.5);
 }
 
 }  // namespace
