@@ -118,11 +118,9 @@ void WriteRunGroup(H5File& file, const Scenario& scenario, const GainSet& gains,
   file.SetStringAttribute(group, "metrics_json", metrics.dump());
 }
 
-std::string MetricsJson(const std::vector<RunSummary>& runs) {
+nlohmann::ordered_json MetricsJsonRuns(const std::vector<RunSummary>& runs) {
   using nlohmann::ordered_json;  // keys in the documented order, not sorted
-  ordered_json doc;
-  doc["cranebench_version"] = CRANEBENCH_VERSION;
-  doc["runs"] = ordered_json::array();
+  ordered_json out = ordered_json::array();
   for (const RunSummary& r : runs) {
     ordered_json run;
     run["scenario"] = r.scenario;
@@ -142,11 +140,18 @@ std::string MetricsJson(const std::vector<RunSummary>& runs) {
           metrics, std::move(m.name),
           m.value && std::isfinite(*m.value) ? ordered_json(*m.value) : ordered_json(nullptr));
     }
-    run["metrics"] = metrics;
+    run["metrics"] = std::move(metrics);
     // Wall time is the one field that differs between identical runs; kept apart from the metrics.
     run["timing"] = {{"wall_time_s", r.outcome.wall_time_s}};
-    doc["runs"].push_back(run);
+    out.push_back(std::move(run));
   }
+  return out;
+}
+
+std::string MetricsJson(const std::vector<RunSummary>& runs) {
+  nlohmann::ordered_json doc;
+  doc["cranebench_version"] = CRANEBENCH_VERSION;
+  doc["runs"] = MetricsJsonRuns(runs);
   return doc.dump(2) + "\n";
 }
 

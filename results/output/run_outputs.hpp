@@ -29,6 +29,9 @@ std::string_view StatusName(RunStatus status);
 
 // The text outputs (also read back by the sweep store and the tests).
 std::string MetricsJson(const std::vector<RunSummary>& runs);
+// MetricsJson's "runs" array, built (parsing MetricsJson's text back into an ordered_json costs
+// O(metrics²): ordered_json searches an object's keys for every key it inserts).
+nlohmann::ordered_json MetricsJsonRuns(const std::vector<RunSummary>& runs);
 std::string MetricsCsv(const std::vector<RunSummary>& runs);
 std::string MetricsTable(const std::vector<RunSummary>& runs);
 

@@ -526,8 +526,7 @@ SweepOutputs WriteOutputs(const fs::path& out, const json& plan, const Shard& sh
     text += "\n";
     bool first = true;
     for (const PointRecord* p : records) {
-      const ordered_json point_runs = ordered_json::parse(MetricsJson(p->runs));
-      for (ordered_json run : point_runs.at("runs")) {
+      for (ordered_json run : MetricsJsonRuns(p->runs)) {
         run["point"] = p->index;
         run["point_name"] = p->name;
         run["base"] = p->base;
@@ -672,7 +671,7 @@ std::string PointFileText(const SweepPoint& point, const std::string& base,
   doc["base"] = base;
   doc["values"] = ordered_json::parse(json(point.values).dump());
   doc["overrides"] = point.overrides;
-  doc["runs"] = ordered_json::parse(MetricsJson(runs)).at("runs");
+  doc["runs"] = MetricsJsonRuns(runs);
   return doc.dump(2) + "\n";
 }
 
