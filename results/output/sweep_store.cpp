@@ -259,7 +259,9 @@ ordered_json Aggregate(const json& plan, const Shard& shard, std::size_t expecte
           n == 0 ? ordered_json(nullptr)
                  : ordered_json(static_cast<double>(n_failed) / static_cast<double>(n));
       ordered_json metrics = ordered_json::object();
-      for (std::size_t k = 0; k < names.size(); ++k) metrics[names[k]] = StatsJson(stats[k]);
+      for (std::size_t k = 0; k < names.size(); ++k) {
+        AppendNewMember(metrics, names[k], StatsJson(stats[k]));
+      }
       group["metrics"] = metrics;
       out["groups"].push_back(group);
     }
@@ -524,8 +526,7 @@ SweepOutputs WriteOutputs(const fs::path& out, const json& plan, const Shard& sh
     text += "\n";
     bool first = true;
     for (const PointRecord* p : records) {
-      const ordered_json point_runs = ordered_json::parse(MetricsJson(p->runs));
-      for (ordered_json run : point_runs.at("runs")) {
+      for (ordered_json run : MetricsJsonRuns(p->runs)) {
         run["point"] = p->index;
         run["point_name"] = p->name;
         run["base"] = p->base;
@@ -551,7 +552,8 @@ SweepOutputs WriteOutputs(const fs::path& out, const json& plan, const Shard& sh
 
   // metrics.csv: `run`'s columns, then the point's.
   const std::vector<std::string> rows = CsvRecords(MetricsCsv(runs));
-  std::string csv = rows.at(0) + ",point,point_name,base";
+  std::string csv = rows.at(0);
+  for (const std::string_view column : kMetricsCsvPointColumns) (csv += ",") += column;
   for (const std::string& name : axis_names) csv += "," + CsvField(name);
   csv += "\n";
   for (std::size_t i = 0; i < runs.size(); ++i) {
@@ -669,7 +671,7 @@ std::string PointFileText(const SweepPoint& point, const std::string& base,
   doc["base"] = base;
   doc["values"] = ordered_json::parse(json(point.values).dump());
   doc["overrides"] = point.overrides;
-  doc["runs"] = ordered_json::parse(MetricsJson(runs)).at("runs");
+  doc["runs"] = MetricsJsonRuns(runs);
   return doc.dump(2) + "\n";
 }
 
