@@ -1,6 +1,6 @@
 // Integrator study: cost and accuracy of every integrator candidate on the closed loop, the data
-// that decides the default integrator (bench/README.md, "Integrator study"; README.md, "Integrator:
-// the ReInit decision").
+// that decides the default integrators (bench/README.md, "Integrator study"; README.md, "Accuracy
+// bar"; results/INTEGRATOR_STUDY.md).
 //
 //   cranebench_integrator_study [--duration S] [--out results/integrator_study.csv] [--repeat N]
 //                               [--gains NAME]... [--filter TEXT]

@@ -376,7 +376,12 @@ def report(v):
                                  (f"rig-harsh + {samples(delay['rig-delay-1'], False)} delay",
                                   "rig-delay-1")] +
                              [(f"rig-harsh + {rate_label(r)} slew limit", name)
-                              for r, name in rates]),
+                              for r, name in rates] +
+                             # The same on the reference integrator, when the script ran it.
+                             [(f"rig-harsh + {rate_label(r)} slew limit, reference integrator",
+                               "reference-rate-%g" % r)
+                              for r, _ in rates
+                              if os.path.isdir(os.path.join(v.out, "reference-rate-%g" % r))]),
         table_retuned=table(v, [("harsh (rigid), retuned", "rigid-retuned"),
                                 ("rig-harsh, retuned", "rig-retuned")]),
         rig_runs=("All three laws run." if not rig_failed else
