@@ -24,7 +24,7 @@ trap 'rm -rf "$tmp"' EXIT
 status=0
 fail() { echo "FAIL: $*"; status=1; }
 
-fast=(--set /simulation/duration_s=20 --set '/simulation/integrator={"method":"erk"}')
+fast=(--set /simulation/duration_s=20 --set '/simulation/integrator={"method":"erk","relative_tolerance":1e-6,"absolute_tolerance":1e-8}')
 
 # 1. The rig effects (the impact moved into the 20 s), through the script reproduce.sh calls.
 bash "$src/scripts/rig_effects.sh" "$build" "$tmp/rig" "$tmp/RIG_EFFECTS.md" "${fast[@]}" \

@@ -321,7 +321,7 @@ cat >tiny.json <<'EOF'
   "base": "c1-waves", "set": ["/simulation/duration_s=4"],
   "controllers": ["proposed-asmc", "ngo-hong-smc"],
   "axes": [
-    { "name": "gains", "pointer": "/gains", "values": ["retuned", "paper"] },
+    { "name": "gain_set", "pointer": "/gains", "values": ["retuned", "paper"] },
     { "name": "payload_mass_kg", "pointer": "/plant/payload_mass_kg", "values": [0.5, 2.0] },
     { "name": "rope_length_m", "pointer": "/plant/rope_length_m", "values": [0.2, 0.5] } ] }
 EOF
@@ -331,7 +331,7 @@ rc=$?
 "$bin" run c1-waves --gains retuned --trace-every 0 --set /simulation/duration_s=20 \
   --set '/simulation/integrator={"method":"erk"}' --quiet --out run >run.log 2>&1 ||
   fail "cranebench run exited $?: $(tail -3 run.log)"
-expect_ok real-map map real --x payload_mass_kg --y rope_length_m --facet gains \
+expect_ok real-map map real --x payload_mass_kg --y rope_length_m --facet gain_set \
   --out real.png --dump real.json
 expect_ok real-pareto pareto --input sweep=real --input run=run --out real-pareto.png \
   --dump real-pareto.json
@@ -345,7 +345,7 @@ errors, cells = [], 0
 for panel in doc["panels"]:
     for c in panel["cells"]:
         runs = [r for r in table if r["controller"] == panel["controller"]
-                and r["axis_values"]["gains"] == panel["facet_value"]
+                and r["axis_values"]["gain_set"] == panel["facet_value"]
                 and r["axis_values"]["payload_mass_kg"] == c["x"]
                 and r["axis_values"]["rope_length_m"] == c["y"]]
         if len(runs) != 1 or c["runs"] != 1:
@@ -379,7 +379,7 @@ EOF
 
 # ---------------------------------------------------------------------------------------------
 # 3. Determinism: the same inputs give the same bytes; no matplotlib version in the file.
-expect_ok again-map map real --x payload_mass_kg --y rope_length_m --facet gains --out real-2.png
+expect_ok again-map map real --x payload_mass_kg --y rope_length_m --facet gain_set --out real-2.png
 expect_ok again-pareto pareto --input sweep=real --input run=run --out real-pareto-2.png
 cmp -s real.png real-2.png || fail "map: two runs wrote different bytes"
 cmp -s real-pareto.png real-pareto-2.png || fail "pareto: two runs wrote different bytes"
