@@ -155,7 +155,9 @@ double Min(const std::vector<double>& v) {
   return v.empty() ? std::nan("") : *std::min_element(v.begin(), v.end());
 }
 
-double MaxRelSwing(const Row& r) { return r.metrics.max_swing(); }
+double MaxRelSwing(const Row& r) {
+  return r.metrics.max_swing();
+}
 
 double CpuPer100s(const Row& r) {
   return Median(r.cpu_s) * 100.0 / r.duration_s;
@@ -338,7 +340,9 @@ std::string Csv(const std::vector<Row>& rows, const std::vector<std::string>& he
       for (const std::string& name : swing_names) {
         const auto it = r.metrics.swing.find(name);
         out << ','
-            << (it == r.metrics.swing.end() ? "" : it->second ? Num(*it->second) : "mismatch");
+            << (it == r.metrics.swing.end() ? ""
+                : it->second                ? Num(*it->second)
+                                            : "mismatch");
       }
     } else {
       out << std::string(10 + swing_names.size(), ',');
@@ -381,8 +385,8 @@ int Run(const Options& options) {
   }
   std::vector<std::string> header = {
       "cranebench_integrator_study --scenario " + options.scenario +
-          (options.duration_s ? " --duration " + Num(*options.duration_s) : "") +
-          " --reference " + options.reference + " --repeat " + std::to_string(options.repeat) +
+          (options.duration_s ? " --duration " + Num(*options.duration_s) : "") + " --reference " +
+          options.reference + " --repeat " + std::to_string(options.repeat) +
           (options.filter.empty() ? "" : " --filter '" + options.filter + "'"),
       "source: " + SourceRevision() + ", started " + UtcNow(),
       "machine: " + Machine(),

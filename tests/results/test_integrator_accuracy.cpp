@@ -47,8 +47,8 @@ namespace {
 
 namespace fs = std::filesystem;
 
-constexpr double kPassiveBar = 1e-6;          // rad and m
-constexpr double kSmcBar = 1e-5;              // rad and m
+constexpr double kPassiveBar = 1e-6;           // rad and m
+constexpr double kSmcBar = 1e-5;               // rad and m
 constexpr double kZhuKhayatiMetricBar = 1e-3;  // relative
 constexpr double kProposedMetricBar = 5e-3;    // relative
 // The reference's own error may be at most a tenth of the tightest bar. Measured: 2e-10 rad
@@ -98,7 +98,8 @@ std::vector<DefaultIntegrator> DefaultIntegrators(const std::string& scenario) {
   const fs::path file = ShippedDataDir() / (scenario + ".json");
   std::vector<DefaultIntegrator> all;
   auto add = [&](const std::optional<nlohmann::json>& set_value, const std::string& user) {
-    const IntegratorSettings s = LoadScenario(file, WithIntegrator(set_value)).simulation.integrator;
+    const IntegratorSettings s =
+        LoadScenario(file, WithIntegrator(set_value)).simulation.integrator;
     for (DefaultIntegrator& d : all) {
       if (d.settings == s) {
         d.users += ", " + user;
@@ -246,12 +247,10 @@ TEST(IntegratorAccuracyRules, TheComparisonSeesEveryCoordinateAndEveryMismatch) 
   EXPECT_DOUBLE_EQ(d.trolley_m(), 3e-6);
   EXPECT_DOUBLE_EQ(d.angles_rad(), 0.0);
 
-  const std::vector<NamedMetric> run = {{"w0.t_red_0.02rad_s", 12.0},
-                                        {"w0.peak_swing_rad", 0.101},
-                                        {"w0.start_s", 0.0}};
-  const std::vector<NamedMetric> ref = {{"w0.t_red_0.02rad_s", std::nullopt},
-                                        {"w0.peak_swing_rad", 0.1},
-                                        {"w0.start_s", 1.0}};
+  const std::vector<NamedMetric> run = {
+      {"w0.t_red_0.02rad_s", 12.0}, {"w0.peak_swing_rad", 0.101}, {"w0.start_s", 0.0}};
+  const std::vector<NamedMetric> ref = {
+      {"w0.t_red_0.02rad_s", std::nullopt}, {"w0.peak_swing_rad", 0.1}, {"w0.start_s", 1.0}};
   const MetricComparison m = CompareMetrics(run, ref);
   ASSERT_EQ(m.mismatches.size(), 1u);
   EXPECT_EQ(m.mismatches[0], "w0.t_red_0.02rad_s");
