@@ -2,7 +2,8 @@
 // that decides the default integrators (bench/README.md, "Integrator study"; README.md, "Accuracy
 // bar"; results/INTEGRATOR_STUDY.md).
 //
-//   cranebench_integrator_study [--duration S] [--out results/integrator_study.csv] [--repeat N]
+//   cranebench_integrator_study [--scenario NAME] [--duration S] [--reference erk-dp54|adams]
+//                               [--out results/integrator_study/harsh-<gains>.csv] [--repeat N]
 //                               [--gains NAME]... [--filter TEXT]
 //
 // For each gain set (paper-saturated, retuned) and each law (the three sliding-mode laws, and
@@ -239,6 +240,13 @@ struct Options {
   std::string reference = "erk-dp54";  // or "adams"
 };
 
+// " --gains A --gains B": the gain sets of the invocation, for the CSV header.
+std::string GainsArguments(const Options& options) {
+  std::string text;
+  for (const std::string& g : options.gains) text += " --gains " + g;
+  return text;
+}
+
 // The reference integrator: Dormand–Prince 5(4) or CVODE Adams at rtol 1e-12, atol 1e-14. The
 // step budget per sample is raised so that the tight tolerance never runs out of steps.
 nlohmann::json ReferenceIntegrator(const std::string& name) {
@@ -387,6 +395,7 @@ int Run(const Options& options) {
       "cranebench_integrator_study --scenario " + options.scenario +
           (options.duration_s ? " --duration " + Num(*options.duration_s) : "") + " --reference " +
           options.reference + " --repeat " + std::to_string(options.repeat) +
+          GainsArguments(options) +
           (options.filter.empty() ? "" : " --filter '" + options.filter + "'"),
       "source: " + SourceRevision() + ", started " + UtcNow(),
       "machine: " + Machine(),

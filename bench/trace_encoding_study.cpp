@@ -3,7 +3,7 @@
 //   cranebench_trace_encoding_study TRACES.h5 [--repeat N]
 //
 // Reads every dataset of every run of a traces.h5 (e.g. the shipped matrix:
-// `cranebench run --trace-every 10 --set '/simulation/integrator={"method":"erk"}'`), then encodes
+// `cranebench run --trace-every 10 --integrator erk`), then encodes
 // them again in each candidate way and prints a Markdown table: the encoded size of all runs and
 // the thread CPU time of the encoding per run (the fastest of N repetitions). Every candidate uses
 // only HDF5's standard shuffle and deflate filters, so each would be readable by any HDF5 reader;

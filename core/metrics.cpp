@@ -128,6 +128,15 @@ std::optional<double> TotalVariationPerSecondImpl(Span t, Span u) {
   return variation / (t.back() - t.front());
 }
 
+// The total variation of a zero-order-held signal (its jumps between consecutive held values) per
+// second of the interval it is held over; null for no value or no duration.
+std::optional<double> HeldTotalVariationPerSecond(Span u, double duration_s) {
+  if (u.empty() || !(duration_s > 0.0)) return std::nullopt;
+  double variation = 0.0;
+  for (std::size_t k = 1; k < u.size(); ++k) variation += std::abs(u[k] - u[k - 1]);
+  return variation / duration_s;
+}
+
 WindowMetrics ComputeWindow(Span t, Span swing, Span abs_delta, Span abs_theta, double start_s,
                             double end_s, const MetricsOptions& options) {
   WindowMetrics w;
@@ -257,16 +266,20 @@ RunMetrics ComputeRunMetrics(const MetricsInput& in, const MetricsOptions& optio
   out.rms_tracking_error_after_5s_m = Rms(e.subspan(skip));
   out.max_tracking_error_after_5s_m = MaxAbs(e.subspan(skip));
 
-  // The held force: the commands of the samples before the last (see the header).
-  const std::size_t held = run_size - 1;
+  // The held force: the commands of the samples before the end of the run, over [t_0, end) (see
+  // the header). The end and the last sample instant of a complete run agree to rounding only.
+  const double end = in.end_time_s;
+  const double rounding = 1e-12 * std::max(1.0, std::abs(end));
+  const std::size_t held = static_cast<std::size_t>(
+      std::lower_bound(t.begin(), t.end(), end - rounding) - t.begin());
   const Span ux = in.force_x_N.first(held);
   const Span uy = in.force_y_N.first(held);
   out.rms_ux_N = Rms(ux);
   out.rms_uy_N = Rms(uy);
   out.max_abs_ux_N = MaxAbs(ux);
   out.max_abs_uy_N = MaxAbs(uy);
-  out.chattering_ux_N_per_s = TotalVariationPerSecondImpl(t, ux);
-  out.chattering_uy_N_per_s = TotalVariationPerSecondImpl(t, uy);
+  out.chattering_ux_N_per_s = HeldTotalVariationPerSecond(ux, end - t.front());
+  out.chattering_uy_N_per_s = HeldTotalVariationPerSecond(uy, end - t.front());
 
   if (!in.k_star_N.empty()) out.final_k_star_N = in.k_star_N[run_size - 1];
   if (!in.k_N.empty()) {

@@ -38,15 +38,19 @@
 //   tracking error    e_k = ‖(ex_k, ey_k)‖ (crane frame) [m]: RMS and max over the run, and over
 //                     the samples with t_k − t_0 ≥ 5 s ("after 5 s", the initial transient cut).
 //   force             per axis, applied force u (after the force limit) [N], zero-order held: the
-//                     command u_k of sample k acts on [t_k, t_{k+1}), so a run of N + 1 samples
-//                     t_0 … t_N = end holds N commands, u_0 … u_{N−1}; the command computed at
-//                     the last sample acts on no interval of the run and is not counted. Over
-//                     those N: RMS √(Σ u_k² / N) (the exact time RMS of the held force, the
-//                     samples being uniform) and max |u_k|; chattering index = total variation
-//                     of the held force per second
-//                       Σ_{k=1}^{N−1} |u_k − u_{k−1}| / (t_N − t_0)                          [N/s]
-//                     (a square wave of amplitude a, frequency f gives 4 a f). A run of one
-//                     sample holds no command: null.
+//                     command u_k of sample k acts on [t_k, t_{k+1}), and the held commands are
+//                     those of the samples with t_k < end_time_s. A complete run of N + 1
+//                     samples t_0 … t_N = end holds N commands, u_0 … u_{N−1}: the command
+//                     computed at T_end acts on no interval and is not counted; so is the command
+//                     of a sample where the run failed (a force or swing limit), while a run that
+//                     fails inside an interval (a solver failure, end = its time) counts the
+//                     command held over that part of it. Over the M held commands: RMS
+//                     √(Σ u_k² / M) (the time RMS of the held force, the samples being uniform)
+//                     and max |u_k|; chattering index = total variation of the held force per
+//                     second of [t_0, end)
+//                       Σ_{k=1}^{M−1} |u_k − u_{k−1}| / (end − t_0)                          [N/s]
+//                     (a square wave of amplitude a, frequency f gives 4 a f). No held command
+//                     (a run of one sample): null.
 //   gains             final K* (last sample) and max K [N]; null when the controller has none.
 #pragma once
 

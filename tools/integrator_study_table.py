@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """results/INTEGRATOR_STUDY.md, from the CSVs of cranebench_integrator_study.
 
-    tools/integrator_study_table.py results/integrator_study.csv [--out results/INTEGRATOR_STUDY.md]
+    tools/integrator_study_table.py results/integrator_study/harsh-*.csv [--out results/INTEGRATOR_STUDY.md]
 
 Applies the accuracy bar (README "Accuracy bar") to every candidate, law and gain set:
   passive            max |dx|, |dy| <= 1e-6 m and max |d delta|, |d theta| <= 1e-6 rad

@@ -2,12 +2,14 @@
 """Cost against accuracy of the integrator candidates, from the CSV of cranebench_integrator_study.
 
     /usr/bin/python3 tools/plot_integrator_study.py STUDY.csv [STUDY.csv ...] \
-        [--out results/figures/integrator_study.png] [--dpi 110] [--threshold 0.005]
+        [--out results/figures/integrator_study.png] [--dpi 110]
 
 One panel per (gains, law): x = CPU seconds per 100 s run (median of the study's repeats, log
-scale), y = the maximum relative change of the swing metrics against the reference run (log
-scale), one marker per method family (adams, adams-reinit, bdf, erk, arkode-erk, rk4), each point
-labelled with its candidate. The dashed line is the accuracy threshold (0.5 % by default). Two
+scale), y = what the law's accuracy bar measures (README "Accuracy bar"; log scale): for the
+passive crane and the SMC the largest |dq| (x, y [m], delta, theta [rad]) over every sample, for
+the switching laws the largest relative change of a swing metric, against the reference run; one
+marker per method family (adams, adams-reinit, bdf, erk, arkode-erk, rk4), each point labelled
+with its candidate. The dashed line is the law's bar. Two
 kinds of point cannot sit on a log axis and are drawn on the panel's edges instead:
   - a swing metric null ("never") in one run and finite in the other (a mismatch, y = inf): a
     triangle on the top edge, labelled "mismatch";
@@ -36,6 +38,24 @@ FAMILIES = {  # marker, colour
 REQUIRED = ["law", "gains", "candidate", "family", "status", "cpu_s_per_100s_median",
             "max_rel_swing_change"]
 LAW_ORDER = ["ngo-hong-smc", "zhu-khayati-asmc", "proposed-asmc", "passive"]
+# The accuracy bar of each law (README "Accuracy bar"): the passive crane and the SMC are held to
+# their trajectory (the largest |dq| of x, y [m] and delta, theta [rad] over every sample), the
+# switching laws to their swing metrics (the largest relative change).
+TRAJECTORY_BAR = {"passive": 1e-6, "ngo-hong-smc": 1e-5}
+METRIC_BAR = {"zhu-khayati-asmc": 1e-3, "proposed-asmc": 5e-3}
+TRAJECTORY_COLUMNS = ["max_abs_d_x_m", "max_abs_d_y_m", "max_abs_d_delta_rad", "max_abs_d_theta_rad"]
+
+
+def accuracy(row):
+    """What the law's bar measures for this row, or None when the row has no value."""
+    if row["law"] in TRAJECTORY_BAR:
+        values = [number(row.get(c, "")) for c in TRAJECTORY_COLUMNS]
+        return None if None in values else max(values)
+    return number(row["max_rel_swing_change"])
+
+
+def bar(law):
+    return TRAJECTORY_BAR.get(law, METRIC_BAR.get(law, 5e-3))
 
 
 def fail(message):
@@ -88,8 +108,6 @@ def main():
                         help="CSVs written by cranebench_integrator_study --out (e.g. one per gain set)")
     parser.add_argument("--out", default="results/figures/integrator_study.png")
     parser.add_argument("--dpi", type=int, default=110)
-    parser.add_argument("--threshold", type=float, default=0.005,
-                        help="accuracy line: relative swing-metric change (default 0.005 = 0.5 %%)")
     args = parser.parse_args()
     header, rows = [], []
     for path in args.csv:
@@ -103,20 +121,22 @@ def main():
     laws += [law for law in dict.fromkeys(r["law"] for r in rows) if law not in laws]
 
     plotted = [r for r in rows if r["status"] == "ok" and number(r["cpu_s_per_100s_median"])
-               is not None and number(r["max_rel_swing_change"]) is not None]
+               is not None and accuracy(r) is not None]
     if not plotted:
         fail(f"'{args.csv}' has no row with status ok and a cost and an accuracy")
     plotted_ids = {id(r) for r in plotted}
-    finite = [number(r["max_rel_swing_change"]) for r in plotted]
-    finite = [y for y in finite if 0 < y < math.inf]
-    # The y range: every finite positive value and the threshold, a decade of margin; the edges
-    # (no change, mismatch) sit just outside it.
-    y_low = min(finite + [args.threshold]) / 10
-    y_high = max(finite + [args.threshold]) * 10
     x_values = [number(r["cpu_s_per_100s_median"]) for r in plotted]
     x_low, x_high = min(x_values) / 1.6, max(x_values) * 1.6
 
-    fig, axes = plt.subplots(len(gains_list), len(laws), squeeze=False, sharex=True, sharey=True,
+    # The y range per law (its quantity and bar), over its gain sets: every finite positive value
+    # and the bar, a decade of margin; the edges (no change, mismatch) sit just outside it.
+    y_range = {}
+    for law in laws:
+        finite = [accuracy(r) for r in plotted if r["law"] == law]
+        finite = [y for y in finite if 0 < y < math.inf] + [bar(law)]
+        y_range[law] = (min(finite) / 10, max(finite) * 10)
+
+    fig, axes = plt.subplots(len(gains_list), len(laws), squeeze=False, sharex=True, sharey="col",
                              figsize=(4.2 * len(laws), 3.8 * len(gains_list) + 1.2))
     for gi, gains in enumerate(gains_list):
         for li, law in enumerate(laws):
@@ -124,8 +144,9 @@ def main():
             ax.set_xscale("log")
             ax.set_yscale("log")
             ax.set_xlim(x_low, x_high)
+            y_low, y_high = y_range[law]
             ax.set_ylim(y_low / 3, y_high * 3)
-            ax.axhline(args.threshold, color="black", linestyle="--", linewidth=0.8)
+            ax.axhline(bar(law), color="black", linestyle="--", linewidth=0.8)
             ax.grid(True, which="major", linewidth=0.3)
             cell = [r for r in rows if r["gains"] == gains and r["law"] == law]
             not_run = {}
@@ -137,7 +158,7 @@ def main():
                 if id(r) not in plotted_ids:
                     continue
                 x = number(r["cpu_s_per_100s_median"])
-                y = number(r["max_rel_swing_change"])
+                y = accuracy(r)
                 marker, colour = FAMILIES.get(r["family"], ("x", "black"))
                 label = r["candidate"]
                 if y == math.inf:
@@ -157,8 +178,9 @@ def main():
             ax.set_title(title, fontsize=8)
             if gi == len(gains_list) - 1:
                 ax.set_xlabel("CPU s per 100 s run (median)", fontsize=8)
-            if li == 0:
-                ax.set_ylabel("max relative swing-metric change", fontsize=8)
+            if gi == len(gains_list) - 1 or gi == 0:
+                ax.set_ylabel("max |dq| [m, rad]" if law in TRAJECTORY_BAR
+                              else "max relative swing-metric change", fontsize=8)
             # Runs cost 0.1-10 s: one decade or two, so label 2 and 5 too, in plain seconds.
             ax.xaxis.set_minor_locator(LogLocator(subs=(2.0, 5.0)))
             ax.xaxis.set_major_formatter(FuncFormatter(lambda v, _: f"{v:g}"))
@@ -168,7 +190,7 @@ def main():
     handles = [Line2D([], [], marker=m, color=c, linestyle="none", label=f)
                for f, (m, c) in FAMILIES.items()]
     handles.append(Line2D([], [], color="black", linestyle="--",
-                          label=f"{args.threshold * 100:g} % threshold"))
+                          label="the law's bar (1e-6, 1e-5; 0.1 %, 0.5 %)"))
     fig.legend(handles=handles, loc="upper center", ncol=len(handles), fontsize=8, frameon=False)
     footer = ("top edge: a swing metric null in one run and finite in the other (mismatch); bottom "
               "edge, hollow: no change.  " + ", ".join(os.path.basename(p) for p in args.csv) + ": " + " | ".join(header[:4]))

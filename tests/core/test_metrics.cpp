@@ -247,6 +247,21 @@ TEST(Metrics, TheCommandAtTheLastSampleIsNotCountedInTheForceMetrics) {
   // Three jumps of 2 N in the held force over the run's 4 ms.
   EXPECT_NEAR(m.chattering_ux_N_per_s.value(), 6.0 / 4e-3, 1e-6);
   EXPECT_EQ(m.chattering_uy_N_per_s, 0.0);
+  // A run that failed at a sample (a force or swing limit: the sample is recorded, its command
+  // never acts): the same rule, over [t_0, t_3).
+  Trace limit(3e-3);
+  limit.ux = {1.0, -1.0, 1.0, 1000.0};
+  const RunMetrics at_limit = ComputeRunMetrics(limit.Input());
+  EXPECT_DOUBLE_EQ(at_limit.max_abs_ux_N.value(), 1.0);
+  EXPECT_NEAR(at_limit.chattering_ux_N_per_s.value(), 4.0 / 3e-3, 1e-6);
+  // A run that failed inside an interval (a solver failure at 3.5 ms): the command of the sample
+  // at 3 ms was held until then and counts, over [t_0, 3.5 ms).
+  Trace solver(3e-3);
+  solver.ux = {1.0, -1.0, 1.0, 5.0};
+  solver.end_time_s = 3.5e-3;
+  const RunMetrics failed = ComputeRunMetrics(solver.Input());
+  EXPECT_DOUBLE_EQ(failed.max_abs_ux_N.value(), 5.0);
+  EXPECT_NEAR(failed.chattering_ux_N_per_s.value(), (2.0 + 2.0 + 4.0) / 3.5e-3, 1e-6);
   // One sample holds no command.
   Trace single(0.0);
   ASSERT_EQ(single.t.size(), 1u);

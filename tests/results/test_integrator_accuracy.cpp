@@ -14,7 +14,7 @@
 // The switching laws are held to their metrics, not their trajectories: where ‖σ‖ → 0 the unit
 // vector σ/‖σ‖ of their switching term turns a difference at rounding level into a different
 // force, so two accurate integrators (here the reference and CVODE at rtol 1e-12) differ by
-// 1e-4 rad on the swing of the Zhu–Khayati ASMC (README "Accuracy bar" has the measurement).
+// 3.7e-4 rad on the swing of the Zhu–Khayati ASMC (README "Accuracy bar" has the measurement).
 //
 // The reference is the project's Dormand–Prince 5(4) pair at rtol 1e-12, atol 1e-14: a one-step
 // method restarts at every jump of the zero-order-held force with no history to lose. Its own
@@ -51,7 +51,7 @@ constexpr double kPassiveBar = 1e-6;           // rad and m
 constexpr double kSmcBar = 1e-5;               // rad and m
 constexpr double kZhuKhayatiMetricBar = 1e-3;  // relative
 constexpr double kProposedMetricBar = 5e-3;    // relative
-// The reference's own error may be at most a tenth of the tightest bar. Measured: 2e-10 rad
+// The reference's own error may be at most a tenth of the tightest bar. Measured: 4.4e-10 rad
 // at most for the SMC; 1.2e-8 rad for the passive crane over 100 s of harsh, where the undamped
 // swing on the moving ship amplifies any rounding-level difference about 1000-fold between 10 s
 // (1e-11) and 100 s, so that no two discretisations agree better there.
@@ -79,19 +79,6 @@ struct DefaultIntegrator {
   IntegratorSettings settings;
   std::string users;
 };
-
-std::vector<std::string> ShippedScenarioFiles() {
-  std::vector<std::string> names;
-  for (const fs::directory_entry& e : fs::directory_iterator(ShippedDataDir())) {
-    const std::string file = e.path().filename().string();
-    if (e.is_regular_file() && e.path().extension() == ".json" &&
-        file.find(".schema.") == std::string::npos) {
-      names.push_back(e.path().stem().string());
-    }
-  }
-  std::sort(names.begin(), names.end());
-  return names;
-}
 
 // The distinct integrator settings a user gets without asking for one, for `scenario`.
 std::vector<DefaultIntegrator> DefaultIntegrators(const std::string& scenario) {

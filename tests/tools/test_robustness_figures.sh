@@ -329,7 +329,7 @@ EOF
 rc=$?
 [[ $rc -eq 1 ]] || fail "cranebench sweep tiny.json exited $rc, expected 1 (failed runs): $(tail -3 real.log)"
 "$bin" run c1-waves --gains retuned --trace-every 0 --set /simulation/duration_s=20 \
-  --set '/simulation/integrator={"method":"erk"}' --quiet --out run >run.log 2>&1 ||
+  --integrator erk --quiet --out run >run.log 2>&1 ||
   fail "cranebench run exited $?: $(tail -3 run.log)"
 expect_ok real-map map real --x payload_mass_kg --y rope_length_m --facet gain_set \
   --out real.png --dump real.json
