@@ -29,7 +29,7 @@ struct HarshSetup {
 };
 
 struct HarshRequest {
-  std::string scenario = "harsh";          // a shipped scenario name (the study's --scenario)
+  std::string scenario = "harsh";         // a shipped scenario name (the study's --scenario)
   std::string gains = "paper-saturated";  // a shipped gain-set name (scenarios/gains/)
   std::optional<double> duration_s;       // nullopt: the scenario's own (harsh: 100 s)
   // The whole /simulation/integrator object (a `--set` replaces it, so nothing of the scenario's

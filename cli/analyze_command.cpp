@@ -297,8 +297,7 @@ Command AddAnalyzeCommand(CLI::App& app) {
       "Sliding dynamics on sigma = 0 of a gain set (poles, damping, time constants per channel "
       "and rope length), or the lambdas that place them (--place)");
   CLI::Option* gains =
-      command->add_option("--gains", options->gains, GainsHelp())
-          ->capture_default_str();
+      command->add_option("--gains", options->gains, GainsHelp())->capture_default_str();
   command
       ->add_option("--rope-length", options->rope_lengths_m,
                    "Rope length(s) to analyse at [m], repeatable (default: 0.32 the nominal, 0.2 "

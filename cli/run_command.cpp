@@ -231,7 +231,8 @@ Command AddRunCommand(CLI::App& app) {
       "  cranebench run scenarios/ --jobs 2 --out out/ --trace-every 1\n"
       "  cranebench run c2-uncertainty --set /plant/payload_mass_kg=2.0\n"
       "  cranebench run harsh --integrator erk          # the fast path of sweeps\n"
-      "  cranebench run harsh --integrator adams --set /simulation/integrator/relative_tolerance=1e-10");
+      "  cranebench run harsh --integrator adams --set "
+      "/simulation/integrator/relative_tolerance=1e-10");
   return {run, [o](const CommandContext& context) { return CommandRun(*o, context); }};
 }
 

@@ -270,8 +270,8 @@ RunMetrics ComputeRunMetrics(const MetricsInput& in, const MetricsOptions& optio
   // the header). The end and the last sample instant of a complete run agree to rounding only.
   const double end = in.end_time_s;
   const double rounding = 1e-12 * std::max(1.0, std::abs(end));
-  const std::size_t held = static_cast<std::size_t>(
-      std::lower_bound(t.begin(), t.end(), end - rounding) - t.begin());
+  const std::size_t held =
+      static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), end - rounding) - t.begin());
   const Span ux = in.force_x_N.first(held);
   const Span uy = in.force_y_N.first(held);
   out.rms_ux_N = Rms(ux);

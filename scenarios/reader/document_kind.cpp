@@ -78,8 +78,8 @@ DocumentKind RecognizeKind(const std::vector<std::string>& keys) {
   bool tie = false;
   for (const KindEntry& entry : Kinds()) {
     const std::vector<std::string_view>& own = entry.keys;
-    const auto count = static_cast<std::size_t>(std::count_if(
-        keys.begin(), keys.end(), [&](const std::string& key) {
+    const auto count = static_cast<std::size_t>(
+        std::count_if(keys.begin(), keys.end(), [&](const std::string& key) {
           return std::find(own.begin(), own.end(), key) != own.end();
         }));
     if (count > best_count) {
@@ -97,8 +97,7 @@ DocumentKind RecognizeKind(const nlohmann::json& document) {
   return RecognizeKind(TopLevelKeys(document));
 }
 
-std::optional<std::string> OtherKind(const std::vector<std::string>& keys,
-                                     DocumentKind expected) {
+std::optional<std::string> OtherKind(const std::vector<std::string>& keys, DocumentKind expected) {
   const DocumentKind kind = RecognizeKind(keys);
   if (kind == DocumentKind::kUnknown || kind == expected) return std::nullopt;
   return std::string(KindName(kind)) + ", not " + std::string(KindName(expected)) + ": " +

@@ -504,10 +504,9 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
       }
       const std::optional<std::size_t> index = ArrayIndex(token);
       if (!index) {
-        throw InputError(
-            "--set", pointer,
-            Quote(parent_pointer) + in_file + " is an array and " + Quote(token) +
-                " is not an index");
+        throw InputError("--set", pointer,
+                         Quote(parent_pointer) + in_file + " is an array and " + Quote(token) +
+                             " is not an index");
       }
       if (*index >= parent->size()) {
         throw InputError("--set", pointer,
@@ -523,9 +522,8 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
     } else {
       throw InputError(
           "--set", pointer,
-          (parent_pointer.empty() ? std::string("the document") : Quote(parent_pointer)) +
-              in_file + " is a " + std::string(parent->type_name()) +
-              ", not an object or an array");
+          (parent_pointer.empty() ? std::string("the document") : Quote(parent_pointer)) + in_file +
+              " is a " + std::string(parent->type_name()) + ", not an object or an array");
     }
     parent_pointer = here;
   }

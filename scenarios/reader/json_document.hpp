@@ -85,8 +85,8 @@ using NamedResourceResolver =
 
 // Why a bare extends name that resolve_name does not know is refused, for the file `file` holding
 // it (its own members in `own`): UnknownShippedReason, and which kind the file looks like.
-using UnknownNameReason = std::function<std::string(
-    std::string_view name, const std::string& file, const nlohmann::json& own)>;
+using UnknownNameReason = std::function<std::string(std::string_view name, const std::string& file,
+                                                    const nlohmann::json& own)>;
 
 struct LoadOptions {
   NamedResourceResolver resolve_name;  // empty: bare names are plain relative paths

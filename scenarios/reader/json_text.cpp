@@ -141,7 +141,8 @@ class StrictDomBuilder : public json::json_sax_t {
     }
     // strtod turns a literal below the smallest double (about 4.9e-324) into 0: a nonzero digit
     // before the exponent that reads as zero is not the number written.
-    const std::string_view mantissa = std::string_view(literal).substr(0, literal.find_first_of("eE"));
+    const std::string_view mantissa =
+        std::string_view(literal).substr(0, literal.find_first_of("eE"));
     if (value == 0.0 && mantissa.find_first_of("123456789") != std::string_view::npos) {
       return Fail(CurrentPointer(), "number " + literal +
                                         " underflows: it is below the smallest double (about "

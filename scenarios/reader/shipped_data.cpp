@@ -208,9 +208,8 @@ std::string UnknownShippedReason(std::string_view name, ShippedKind kind) {
   const ShippedKind other =
       kind == ShippedKind::kGainSet ? ShippedKind::kScenario : ShippedKind::kGainSet;
   const std::string other_kind =
-      FindShipped(name, other) ? "; " + quoted + " is a shipped " +
-                                     std::string(KindWord(other)) + ", not a " +
-                                     std::string(KindWord(kind))
+      FindShipped(name, other) ? "; " + quoted + " is a shipped " + std::string(KindWord(other)) +
+                                     ", not a " + std::string(KindWord(kind))
                                : "";
   if (kind == ShippedKind::kGainSet) {
     return "unknown gain set " + quoted + " (shipped: " + ShippedNameList(kind) + other_kind + ")";

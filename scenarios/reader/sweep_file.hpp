@@ -47,8 +47,8 @@
 
 #include "controllers/controller.hpp"
 #include "core/error.hpp"
-#include "scenarios/reader/json_document.hpp"
 #include "scenarios/reader/integrator_presets.hpp"
+#include "scenarios/reader/json_document.hpp"
 #include "scenarios/reader/json_reader.hpp"
 #include "scenarios/reader/scenario.hpp"
 

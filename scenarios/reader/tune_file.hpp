@@ -128,8 +128,7 @@ struct TuneDefinition {
 // Reads and validates a tune file (see the top of this file). Throws InputError.
 // `integrator_preset`: `--integrator NAME`, which overrides the file's integrator (and so is part
 // of the tune's hash: a log written with another integrator is refused).
-TuneDefinition LoadTune(const std::filesystem::path& path,
-                        std::string_view integrator_preset = {});
+TuneDefinition LoadTune(const std::filesystem::path& path, std::string_view integrator_preset = {});
 
 // The gain-set patch of a point of the search (one value per parameter): {"alpha": 3.2,
 // "k_smc_N": [80, 151.5]}, pair elements not searched taken from the starting gain set.

@@ -855,8 +855,7 @@ TEST_F(Cli, ListAndHelpNameTheFilesOfTheDataFolder) {
   const CliResult own = Run("list");
   EXPECT_EQ(own.exit_code, 0) << own.err;
   EXPECT_NE(own.out.find("\n  mine\n      Mine.\n  rig-harsh\n"), std::string::npos) << own.out;
-  EXPECT_NE(own.out.find("\n  my-gains\n      My gains.\n  paper\n"), std::string::npos)
-      << own.out;
+  EXPECT_NE(own.out.find("\n  my-gains\n      My gains.\n  paper\n"), std::string::npos) << own.out;
   const CliResult unknown = Run("run nope");
   EXPECT_EQ(unknown.err,
             "cranebench: error: nope:/: unknown shipped scenario 'nope' (shipped: c1-waves, "
@@ -864,9 +863,10 @@ TEST_F(Cli, ListAndHelpNameTheFilesOfTheDataFolder) {
             "'/' or a .json suffix)\n");
   for (const std::string command : {"run", "analyze"}) {
     const CliResult help = Run(command + " --help");
-    EXPECT_NE(help.out.find(
-                  "Gain set: shipped name (my-gains, paper, paper-saturated, retuned) or JSON file"),
-              std::string::npos)
+    EXPECT_NE(
+        help.out.find(
+            "Gain set: shipped name (my-gains, paper, paper-saturated, retuned) or JSON file"),
+        std::string::npos)
         << help.out;
   }
   EXPECT_EQ(TreeNames(work_), std::vector<std::string>{});
@@ -884,7 +884,8 @@ TEST_F(Cli, DataFolderProblemsNameTheFolderWhyAndWhat) {
   const std::string missing = (dir_ / "missing").string();
   const std::string fifo = (dir_ / "fifo").string();
   const std::string from = "' (from CRANEBENCH_DATA_DIR)";
-  const std::string unknown_c1 = "c1-waves:/: unknown shipped scenario 'c1-waves': the data folder '";
+  const std::string unknown_c1 =
+      "c1-waves:/: unknown shipped scenario 'c1-waves': the data folder '";
   struct Case {
     std::string data_dir, args, message;
   };
@@ -896,8 +897,9 @@ TEST_F(Cli, DataFolderProblemsNameTheFolderWhyAndWhat) {
        unknown_c1 + "data' (from CRANEBENCH_DATA_DIR, relative to the working directory '" +
            fs::canonical(work_).string() + "') does not exist"},
       {fifo, "run c1-waves",
-       "c1-waves:/: shipped scenario 'c1-waves': '" + fifo + "/c1-waves.json' in the data folder '" +
-           fifo + from + " is not a regular file (a FIFO or pipe)"},
+       "c1-waves:/: shipped scenario 'c1-waves': '" + fifo +
+           "/c1-waves.json' in the data folder '" + fifo + from +
+           " is not a regular file (a FIFO or pipe)"},
       {missing, "validate ./s.json",
        "./s.json:/gains: unknown shipped gain set 'paper-saturated': the data folder '" + missing +
            from + " does not exist"},
@@ -978,9 +980,10 @@ TEST_F(Cli, SetWithAMissingParentNamesTheFileAndItsKind) {
     Write("d/" + c.name, c.text);
     const CliResult r = Run("run d --set /simulation/duration_s=5 --out out");
     EXPECT_EQ(r.exit_code, 2);
-    EXPECT_EQ(r.err, "cranebench: error: --set:/simulation/duration_s: '/simulation' does not "
-                     "exist in 'd/" +
-                         c.name + "'" + c.hint + "\n");
+    EXPECT_EQ(r.err,
+              "cranebench: error: --set:/simulation/duration_s: '/simulation' does not "
+              "exist in 'd/" +
+                  c.name + "'" + c.hint + "\n");
     EXPECT_FALSE(fs::exists(work_ / "out"));
   }
 }

@@ -1,6 +1,7 @@
-// Known-answer tests of the per-run metrics (docs/design.md#metrics): decaying and constant sinusoids with
-// analytically known threshold crossings and decay, square waves with known total variation,
-// piecewise signals with known RMS / max, window independence, and the bad-input messages.
+// Known-answer tests of the per-run metrics (docs/design.md#metrics): decaying and constant
+// sinusoids with analytically known threshold crossings and decay, square waves with known total
+// variation, piecewise signals with known RMS / max, window independence, and the bad-input
+// messages.
 #include "core/metrics.hpp"
 
 #include <gtest/gtest.h>

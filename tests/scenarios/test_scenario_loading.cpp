@@ -192,20 +192,24 @@ TEST_F(ScenarioFiles, DataFolderProblemsNameTheFolderWhyAndWhat) {
     return ErrorOf([&] { (void)LoadScenario(scenario); });
   };
   const std::string from = " (from CRANEBENCH_DATA_DIR)";
-  EXPECT_EQ(error(Path("missing")), scenario + ":/extends: unknown shipped scenario 'c1-waves': "
-                                               "the data folder '" +
+  EXPECT_EQ(error(Path("missing")), scenario +
+                                        ":/extends: unknown shipped scenario 'c1-waves': "
+                                        "the data folder '" +
                                         Path("missing") + "'" + from + " does not exist");
-  EXPECT_EQ(error("missing-relative"),
-            scenario +
-                ":/extends: unknown shipped scenario 'c1-waves': the data folder "
-                "'missing-relative' (from CRANEBENCH_DATA_DIR, relative to the working directory '" +
-                fs::current_path().string() + "') does not exist");
-  EXPECT_EQ(error(scenario), scenario + ":/extends: unknown shipped scenario 'c1-waves': the data "
-                                        "folder '" +
+  EXPECT_EQ(
+      error("missing-relative"),
+      scenario +
+          ":/extends: unknown shipped scenario 'c1-waves': the data folder "
+          "'missing-relative' (from CRANEBENCH_DATA_DIR, relative to the working directory '" +
+          fs::current_path().string() + "') does not exist");
+  EXPECT_EQ(error(scenario), scenario +
+                                 ":/extends: unknown shipped scenario 'c1-waves': the data "
+                                 "folder '" +
                                  scenario + "'" + from + " is not a folder");
   fs::create_directories(Path("empty"));
-  EXPECT_EQ(error(Path("empty")), scenario + ":/extends: unknown shipped scenario 'c1-waves': the "
-                                             "data folder '" +
+  EXPECT_EQ(error(Path("empty")), scenario +
+                                      ":/extends: unknown shipped scenario 'c1-waves': the "
+                                      "data folder '" +
                                       Path("empty") + "'" + from + " holds no scenario (*.json)");
   fs::create_directories(Path("fifo"));
   ASSERT_EQ(::mkfifo(Path("fifo/c1-waves.json").c_str(), 0600), 0);
@@ -885,8 +889,9 @@ const std::string kGainSetUse =
 TEST_F(ScenarioFiles, AFileOfAnotherKindIsNamedAsSuch) {
   // A gain set given as a scenario.
   EXPECT_EQ(ScenarioError(R"({ "lambda1": [1, 1], "force_limit_N": 50 })"),
-            Path("s.json") + ":/force_limit_N: unknown key 'force_limit_N' (this looks like a "
-                             "gain set, not a scenario: " +
+            Path("s.json") +
+                ":/force_limit_N: unknown key 'force_limit_N' (this looks like a "
+                "gain set, not a scenario: " +
                 kGainSetUse + ")");
   // A copy of a shipped gain set that extends another by name: named by kind, not only "unknown".
   EXPECT_EQ(ScenarioError(R"({ "extends": "paper-saturated", "lambda1": [1, 1] })"),
@@ -895,37 +900,40 @@ TEST_F(ScenarioFiles, AFileOfAnotherKindIsNamedAsSuch) {
                 "; 'paper-saturated' is a shipped gain set, not a scenario); " + Path("s.json") +
                 " looks like a gain set, not a scenario: " + kGainSetUse);
   // A scenario extending a sweep file: the sweep's own key is named, and the sweep as a sweep.
-  const std::string sweep =
-      Write("sweep.json", R"({ "base": "c1-waves", "axes": [], "seed": 3 })");
+  const std::string sweep = Write("sweep.json", R"({ "base": "c1-waves", "axes": [], "seed": 3 })");
   EXPECT_EQ(ScenarioError(R"({ "extends": "sweep.json", "plant": { "payload_mass_kg": 1 } })"),
-            sweep + ":/axes: unknown key 'axes' (this looks like a sweep file, not a scenario: run "
-                    "it with `cranebench sweep`, or name it in a tune's {\"training\": {\"sweep\": "
-                    "...}})");
+            sweep +
+                ":/axes: unknown key 'axes' (this looks like a sweep file, not a scenario: run "
+                "it with `cranebench sweep`, or name it in a tune's {\"training\": {\"sweep\": "
+                "...}})");
   // A tune file, and an old metrics.json (a folder of scenarios that once was an output).
   EXPECT_EQ(ScenarioError(R"({ "law": "ngo-hong-smc", "training": ["c1-waves"], "keys": {} })"),
-            Path("s.json") + ":/keys: unknown key 'keys' (this looks like a tune file, not a "
-                             "scenario: run it with `cranebench tune`)");
+            Path("s.json") +
+                ":/keys: unknown key 'keys' (this looks like a tune file, not a "
+                "scenario: run it with `cranebench tune`)");
   EXPECT_EQ(ScenarioError(R"({ "cranebench_version": "0.1.0", "runs": [] })"),
-            Path("s.json") + ":/cranebench_version: unknown key 'cranebench_version' (this looks "
-                             "like a metrics file, not a scenario: an output of cranebench, not an "
-                             "input)");
+            Path("s.json") +
+                ":/cranebench_version: unknown key 'cranebench_version' (this looks "
+                "like a metrics file, not a scenario: an output of cranebench, not an "
+                "input)");
 
   // A scenario given as a gain set (a tune's "gains", --gains): by path, extending a shipped
   // scenario by name, and by name.
   const std::string scenario = Write(
       "scenario.json", R"({ "controllers": ["passive"], "plant": { "payload_mass_kg": 1 } })");
   EXPECT_EQ(ErrorOf([&] { (void)LoadGainSet(scenario); }),
-            scenario + ":/controllers: unknown key 'controllers' (this looks like a scenario, not "
-                       "a gain set: run it with `cranebench run`, or name it in a sweep's "
-                       "\"base\" or a tune's \"training\")");
+            scenario +
+                ":/controllers: unknown key 'controllers' (this looks like a scenario, not "
+                "a gain set: run it with `cranebench run`, or name it in a sweep's "
+                "\"base\" or a tune's \"training\")");
   const std::string child = Write("child.json", R"({ "extends": "c1-waves" })");
   EXPECT_EQ(ErrorOf([&] { (void)LoadGainSet(child); }),
             child + ":/extends: unknown gain set 'c1-waves'" +
                 ShippedGainList().substr(0, ShippedGainList().size() - 1) +
                 "; 'c1-waves' is a shipped scenario, not a gain set)");
   EXPECT_EQ(ErrorOf([&] { (void)LoadGainSet("c1-waves"); }),
-            "<input>:/: unknown gain set 'c1-waves'" + ShippedGainList().substr(
-                                                          0, ShippedGainList().size() - 1) +
+            "<input>:/: unknown gain set 'c1-waves'" +
+                ShippedGainList().substr(0, ShippedGainList().size() - 1) +
                 "; 'c1-waves' is a shipped scenario, not a gain set)");
   // A scenario's own gain_overrides are gain-set keys: an unknown one there is no hint.
   EXPECT_EQ(ScenarioError(R"({ "extends": "c1-waves", "gain_overrides": { "plant": 1 } })"),
@@ -938,9 +946,9 @@ TEST_F(ScenarioFiles, AFileOfAnotherKindIsNamedAsSuch) {
 // --set on a document that lacks the parent names that document, and its kind when it is no
 // scenario: it blamed --set alone ("'/simulation' does not exist").
 TEST_F(ScenarioFiles, SetWithAMissingParentNamesTheFileAndItsKind) {
-  EXPECT_EQ(ScenarioError("{}", {"/simulation/duration_s=5"}),
-            "--set:/simulation/duration_s: '/simulation' does not exist in '" + Path("s.json") +
-                "'");
+  EXPECT_EQ(
+      ScenarioError("{}", {"/simulation/duration_s=5"}),
+      "--set:/simulation/duration_s: '/simulation' does not exist in '" + Path("s.json") + "'");
   EXPECT_EQ(ScenarioError(R"({ "lambda1": [220, 150], "alpha": 3 })", {"/simulation/duration_s=5"}),
             "--set:/simulation/duration_s: '/simulation' does not exist in '" + Path("s.json") +
                 "' (this looks like a gain set, not a scenario: " + kGainSetUse + ")");
@@ -965,8 +973,9 @@ TEST_F(ScenarioFiles, AScenarioNameMustLabelRuns) {
   }
   const std::string latin1 = Write("caf\xe9.json", text);
   EXPECT_EQ(ErrorOf([&] { (void)LoadScenario(latin1); }),
-            latin1 + ":/: the scenario name (the file name without .json) is not valid UTF-8 (byte "
-                     "0xE9 at offset 3): rename the file");
+            latin1 +
+                ":/: the scenario name (the file name without .json) is not valid UTF-8 (byte "
+                "0xE9 at offset 3): rename the file");
   EXPECT_EQ(LoadScenario(Write(".json", text)).name, ".json");  // a dot file: its name is whole
   EXPECT_EQ(LoadScenario(Write("caf\xc3\xa9.json", text)).name, "caf\xc3\xa9");
 }

@@ -418,8 +418,8 @@ TEST(DocumentKinds, OwnKeysAreTheKeysOfOneKindAlone) {
   }
   // No schema: the keys LoadSweep reads (scenarios/reader/sweep_file.cpp), and those of
   // metrics.json (results/output/run_outputs.cpp).
-  keys[DocumentKind::kSweep] = {"axes",  "base", "controllers", "description", "extends",
-                                "gains", "integrator", "mode",  "seed",        "set"};
+  keys[DocumentKind::kSweep] = {"axes",  "base",       "controllers", "description", "extends",
+                                "gains", "integrator", "mode",        "seed",        "set"};
   keys[DocumentKind::kMetrics] = {"cranebench_version", "runs"};
   for (const auto& [kind, own] : keys) {
     std::set<std::string> alone;
