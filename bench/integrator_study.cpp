@@ -52,6 +52,7 @@
 #include "core/format.hpp"
 #include "core/metrics.hpp"
 #include "results/output/atomic_file.hpp"
+#include "scenarios/reader/integrator_presets.hpp"
 #include "sim/run_comparison.hpp"
 
 namespace cranebench::bench {
@@ -250,8 +251,8 @@ std::string GainsArguments(const Options& options) {
 // The reference integrator: Dormand–Prince 5(4) or CVODE Adams at rtol 1e-12, atol 1e-14. The
 // step budget per sample is raised so that the tight tolerance never runs out of steps.
 nlohmann::json ReferenceIntegrator(const std::string& name) {
-  nlohmann::json j = name == "adams" ? AdamsIntegrator(1e-12, 0)
-                                     : ExplicitRkIntegrator("erk", kDormandPrince54, 1e-12);
+  if (name != "adams") return IntegratorPreset("reference");
+  nlohmann::json j = AdamsIntegrator(1e-12, 0);
   j["absolute_tolerance"] = 1e-14;
   j["max_steps_per_interval"] = 1000000;
   return j;

@@ -27,6 +27,10 @@ import math
 import os
 import sys
 
+# The accuracy bar of each law (README "Accuracy bar"), as the study's table applies it: the
+# passive crane and the SMC held to their trajectory, the switching laws to their swing metrics.
+from integrator_study_table import METRIC_BAR, TRAJECTORY_BAR
+
 FAMILIES = {  # marker, colour
     "adams": ("o", "tab:blue"),
     "adams-reinit": ("s", "tab:cyan"),
@@ -38,11 +42,6 @@ FAMILIES = {  # marker, colour
 REQUIRED = ["law", "gains", "candidate", "family", "status", "cpu_s_per_100s_median",
             "max_rel_swing_change"]
 LAW_ORDER = ["ngo-hong-smc", "zhu-khayati-asmc", "proposed-asmc", "passive"]
-# The accuracy bar of each law (README "Accuracy bar"): the passive crane and the SMC are held to
-# their trajectory (the largest |dq| of x, y [m] and delta, theta [rad] over every sample), the
-# switching laws to their swing metrics (the largest relative change).
-TRAJECTORY_BAR = {"passive": 1e-6, "ngo-hong-smc": 1e-5}
-METRIC_BAR = {"zhu-khayati-asmc": 1e-3, "proposed-asmc": 5e-3}
 TRAJECTORY_COLUMNS = ["max_abs_d_x_m", "max_abs_d_y_m", "max_abs_d_delta_rad", "max_abs_d_theta_rad"]
 
 

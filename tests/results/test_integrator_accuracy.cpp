@@ -37,6 +37,7 @@
 #include <nlohmann/json.hpp>
 
 #include "results/batch/sweep.hpp"
+#include "scenarios/reader/integrator_presets.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "scenarios/reader/shipped_data.hpp"
 #include "scenarios/reader/tune_file.hpp"
@@ -57,14 +58,12 @@ constexpr double kProposedMetricBar = 5e-3;    // relative
 // (1e-11) and 100 s, so that no two discretisations agree better there.
 constexpr double kReferenceSelfBar = 1e-7;
 
-// max_step_s 0: the steps its error estimate chooses (one per sample where it passes).
+// The reference (`--integrator reference`); max_step_s > 0 bounds its steps, 0 leaves them to its
+// error estimate (one per sample where it passes).
 nlohmann::json ReferenceIntegrator(double max_step_s) {
-  return {{"method", "erk"},
-          {"tableau", "dormand-prince-5-4"},
-          {"relative_tolerance", 1e-12},
-          {"absolute_tolerance", 1e-14},
-          {"max_step_s", max_step_s},
-          {"max_steps_per_interval", 1000000}};
+  nlohmann::json j = IntegratorPreset("reference");
+  if (max_step_s > 0.0) j["max_step_s"] = max_step_s;
+  return j;
 }
 
 std::vector<std::string> WithIntegrator(const std::optional<nlohmann::json>& value) {
