@@ -62,13 +62,15 @@ function(cranebench_library name)
 endfunction()
 
 # The folders are the architecture (ARCHITECTURE.md), each layer linking only those below it:
-#   core <- plant <- controllers <- sim <- scenarios <- results <- cli
+#   core <- json, plant <- controllers <- sim <- scenarios <- output <- harness <- cli
 add_subdirectory(core)
+add_subdirectory(json)
 add_subdirectory(plant)
 add_subdirectory(controllers)
 add_subdirectory(sim)
 add_subdirectory(scenarios)
-add_subdirectory(results)
+add_subdirectory(output)
+add_subdirectory(harness)
 add_subdirectory(cli)
 
 # cmake --install, the man page (help2man), the bash completion and the Debian package (CPack);

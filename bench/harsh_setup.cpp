@@ -7,7 +7,7 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "scenarios/reader/json_document.hpp"
+#include "json/json_document.hpp"
 
 namespace cranebench::bench {
 

@@ -51,7 +51,7 @@
 #include "bench/harsh_setup.hpp"
 #include "core/format.hpp"
 #include "core/metrics.hpp"
-#include "results/output/atomic_file.hpp"
+#include "output/atomic_file.hpp"
 #include "scenarios/reader/integrator_presets.hpp"
 #include "sim/run_comparison.hpp"
 

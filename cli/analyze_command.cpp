@@ -15,7 +15,7 @@
 #include "controllers/sliding_analysis.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "results/output/atomic_file.hpp"
+#include "output/atomic_file.hpp"
 #include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {

@@ -6,9 +6,9 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "results/check/regression_check.hpp"
-#include "results/output/atomic_file.hpp"
-#include "scenarios/reader/json_document.hpp"
+#include "harness/check/regression_check.hpp"
+#include "output/atomic_file.hpp"
+#include "json/json_document.hpp"
 
 namespace cranebench {
 namespace {

@@ -11,8 +11,8 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "results/batch/batch.hpp"
-#include "scenarios/reader/json_document.hpp"
+#include "harness/batch/batch.hpp"
+#include "json/json_document.hpp"
 #include "scenarios/reader/shipped_data.hpp"
 
 namespace cranebench {

@@ -9,7 +9,7 @@
 
 #include "cli/commands.hpp"
 #include "core/error.hpp"
-#include "results/batch/sweep.hpp"
+#include "harness/batch/sweep.hpp"
 
 namespace cranebench {
 namespace {

@@ -1,4 +1,4 @@
-// `cranebench tune`: search a law's gains within bounds (results/tune/tune.hpp).
+// `cranebench tune`: search a law's gains within bounds (harness/tune/tune.hpp).
 #include <unistd.h>
 
 #include <cmath>
@@ -10,7 +10,7 @@
 
 #include "cli/commands.hpp"
 #include "core/format.hpp"
-#include "results/tune/tune.hpp"
+#include "harness/tune/tune.hpp"
 
 namespace cranebench {
 namespace {

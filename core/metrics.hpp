@@ -1,5 +1,5 @@
 // Per-run metrics of docs/design.md#metrics: pure functions over the full-rate sampled signals of
-// one run. No I/O, no state; results/output/run_outputs writes the list of ListMetrics() to JSON
+// one run. No I/O, no state; output/run_outputs writes the list of ListMetrics() to JSON
 // (null for std::nullopt) and CSV.
 //
 // Definitions (samples t_k strictly increasing; all windows and the run use the samples themselves,

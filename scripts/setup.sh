@@ -10,7 +10,7 @@ packages=(
   libbenchmark-dev libbenchmark-tools libgtest-dev libgmock-dev
   clang clang-format libclang-rt-14-dev
   python3 python3-numpy python3-matplotlib python3-h5py
-  # `cranebench tune` (results/tune): the derivative-free optimisers (CRS2, ESCH, DIRECT-L,
+  # `cranebench tune` (harness/tune): the derivative-free optimisers (CRS2, ESCH, DIRECT-L,
   # BOBYQA, Sbplx) of Debian's NLopt, its C++ header nlopt.hpp and CMake package
   libnlopt-cxx-dev
   # scripts/bench_compare.sh: compare.py (libbenchmark-tools) runs its Mann-Whitney U test with scipy

@@ -24,10 +24,10 @@ if [ "${CRANEBENCH_SKIP_SANITIZERS:-0}" != "1" ]; then
   command -v ninja >/dev/null 2>&1 && generator=(-G Ninja)
   cmake -S . -B build-tsan "${generator[@]}" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCRANEBENCH_TSAN=ON \
     -DCRANEBENCH_BUILD_BENCH=OFF "-DCMAKE_CXX_FLAGS_RELWITHDEBINFO=-O2 -g1 -DNDEBUG"
-  cmake --build build-tsan --parallel "$(nproc)" --target test_core test_results cranebench
+  cmake --build build-tsan --parallel "$(nproc)" --target test_core test_harness cranebench
   export TSAN_OPTIONS=halt_on_error=1:second_deadlock_stack=1
   ./build-tsan/tests/test_core --gtest_filter='RunOrdered*'
-  ./build-tsan/tests/test_results --gtest_filter='SweepRun*:BatchFaults*'
+  ./build-tsan/tests/test_harness --gtest_filter='SweepRun*:BatchFaults*'
   tsan_out=$(mktemp -d)
   ./build-tsan/cli/cranebench run --jobs 2 --set /simulation/duration_s=1 --quiet --out "$tsan_out/run" > /dev/null
   printf '%s\n' "{ \"base\": \"$PWD/scenarios/c4-impact.json\", \"gains\": \"retuned\"," \

@@ -1,5 +1,5 @@
 // Comparing a run with a reference run of the same problem: the accuracy bar of the integrators
-// (README "Accuracy bar"), checked in CI by tests/results/test_integrator_accuracy.cpp and
+// (README "Accuracy bar"), checked in CI by tests/harness/test_integrator_accuracy.cpp and
 // measured for every candidate by bench/integrator_study.cpp.
 //
 //   trajectory   max_k |q_k − q_k^ref| per coordinate over every sample k both runs have

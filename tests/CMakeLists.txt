@@ -24,7 +24,9 @@ cranebench_layer_tests(plant cranebench_plant)
 cranebench_layer_tests(controllers cranebench_controllers)
 cranebench_layer_tests(sim cranebench_sim)
 cranebench_layer_tests(scenarios cranebench_scenarios)
-cranebench_layer_tests(results "cranebench_batch;cranebench_tune")
+cranebench_layer_tests(json cranebench_json)
+cranebench_layer_tests(output cranebench_output)
+cranebench_layer_tests(harness "cranebench_batch;cranebench_tune")
 cranebench_layer_tests(cli "cranebench_tune;cranebench_check")
 
 # Script tests (figure tool).

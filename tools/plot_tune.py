@@ -4,7 +4,7 @@
     /usr/bin/python3 tools/plot_tune.py TUNE_OUT_DIR [--out FILE] [--dpi 110]
 
 Reads TUNE_OUT_DIR/tune-log.jsonl (the log `cranebench tune` appends one evaluation per line to;
-results/tune/tune_log.hpp describes it) and writes TUNE_OUT_DIR/convergence.png (or --out): the
+harness/tune/tune_log.hpp describes it) and writes TUNE_OUT_DIR/convergence.png (or --out): the
 objective of every evaluation (dots, coloured by stage: start, global, local) and the best so far
 (a step line), on a log axis when the objectives span more than a decade; the stage boundaries as
 vertical lines; the best evaluation marked. The path written is printed on stdout. A torn last line

@@ -10,7 +10,7 @@ struct KindEntry {
   std::string_view name;
   std::string_view use;  // where a file of that kind goes instead
   // The keys of its loader (scenario.cpp, sweep_file.cpp, tune_file.cpp; for metrics files the
-  // writer in results/output) that no other kind reads; tests/scenarios check them against the
+  // writer in output) that no other kind reads; tests/scenarios check them against the
   // schemas.
   std::vector<std::string_view> keys;
 };

@@ -14,7 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "scenarios/reader/json_document.hpp"
+#include "json/json_document.hpp"
 
 namespace cranebench {
 

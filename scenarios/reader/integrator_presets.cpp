@@ -3,7 +3,7 @@
 #include <utility>
 
 #include "core/error.hpp"
-#include "scenarios/reader/json_internal.hpp"
+#include "json/json_internal.hpp"
 
 namespace cranebench {
 
@@ -11,7 +11,7 @@ using nlohmann::json;
 
 json SweepDefaultIntegrator() {
   // The fast path chosen by the integrator study: the cheapest one-step setting that meets the
-  // accuracy bar on every shipped scenario (tests/results/test_integrator_accuracy.cpp).
+  // accuracy bar on every shipped scenario (tests/harness/test_integrator_accuracy.cpp).
   // Dormand–Prince 5(4), not Bogacki–Shampine 3(2): at one step per sample the 3(2) pair lets the
   // passive crane drift 1.7e-3 rad over 100 s of harsh (its error estimate passes at rtol 1e-6,
   // and 1e-8 still leaves 6e-4 at twice the cost), the 5(4) pair 2e-12 at 1.5x the cost of 3(2).

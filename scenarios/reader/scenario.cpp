@@ -15,8 +15,8 @@
 #include "plant/ship_spectrum.hpp"
 #include "plant/ship_table.hpp"
 #include "scenarios/reader/document_kind.hpp"
-#include "scenarios/reader/json_internal.hpp"
-#include "scenarios/reader/json_reader.hpp"
+#include "json/json_internal.hpp"
+#include "json/json_reader.hpp"
 
 namespace cranebench {
 

@@ -1,11 +1,13 @@
 #include "scenarios/reader/shipped_data.hpp"
 
+#include "json/json_document.hpp"
+
 #include <algorithm>
 #include <cstdlib>
 #include <optional>
 #include <system_error>
 
-#include "scenarios/reader/json_internal.hpp"
+#include "json/json_internal.hpp"
 
 namespace cranebench {
 namespace {
@@ -141,10 +143,7 @@ std::vector<std::string> PaperScenarioNames() {
   return {"c1-waves", "c2-uncertainty", "c3-initial-swing", "c4-impact", "harsh"};
 }
 
-bool IsShippedName(std::string_view ref) {
-  const bool json_suffix = ref.size() > 5 && ref.substr(ref.size() - 5) == ".json";
-  return ref.find('/') == std::string_view::npos && !json_suffix;
-}
+bool IsShippedName(std::string_view ref) { return IsBareName(ref); }
 
 std::optional<fs::path> FindShipped(std::string_view name, ShippedKind kind) {
   if (name.empty() || !IsShippedName(name)) return std::nullopt;

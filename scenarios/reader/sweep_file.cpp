@@ -14,7 +14,7 @@
 #include "core/format.hpp"
 #include "core/metrics.hpp"
 #include "core/random.hpp"
-#include "scenarios/reader/json_reader.hpp"
+#include "json/json_reader.hpp"
 
 namespace cranebench {
 

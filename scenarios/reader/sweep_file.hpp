@@ -1,6 +1,6 @@
 // Sweep files: a base scenario (or several), a controller list and axes that vary any scenario
-// value by JSON pointer, read and expanded into points here; run by results/batch/sweep.hpp, stored
-// by results/output/sweep_store.hpp.
+// value by JSON pointer, read and expanded into points here; run by harness/batch/sweep.hpp, stored
+// by output/sweep_store.hpp.
 //
 // Sweep file (strict: unknown keys, wrong types and bad values are InputErrors naming the file,
 // the JSON pointer and the reason; `extends` works as for scenarios):
@@ -48,8 +48,8 @@
 #include "controllers/controller.hpp"
 #include "core/error.hpp"
 #include "scenarios/reader/integrator_presets.hpp"
-#include "scenarios/reader/json_document.hpp"
-#include "scenarios/reader/json_reader.hpp"
+#include "json/json_document.hpp"
+#include "json/json_reader.hpp"
 #include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {

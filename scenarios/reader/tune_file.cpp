@@ -7,9 +7,9 @@
 #include <utility>
 
 #include "core/format.hpp"
-#include "scenarios/reader/json_document.hpp"
-#include "scenarios/reader/json_internal.hpp"
-#include "scenarios/reader/json_reader.hpp"
+#include "json/json_document.hpp"
+#include "json/json_internal.hpp"
+#include "json/json_reader.hpp"
 #include "scenarios/reader/sweep_file.hpp"
 
 namespace cranebench {

@@ -1,4 +1,4 @@
-// Tune files: what `cranebench tune` optimises (results/tune/tune.hpp runs it). A law, the
+// Tune files: what `cranebench tune` optimises (harness/tune/tune.hpp runs it). A law, the
 // training scenarios, the gain-set keys to search with their bounds, the objective, the search
 // (a global NLopt stage, then a local one, with a fixed seed) and the budget. Read strictly like
 // every input: unknown keys, wrong types and bad values are InputErrors naming the file, the JSON

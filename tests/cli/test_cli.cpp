@@ -21,7 +21,7 @@
 
 #include <nlohmann/json.hpp>
 
-#include "results/output/h5_writer.hpp"
+#include "output/h5_writer.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "sim/run_recorder.hpp"
 #include "support/binary.hpp"
@@ -725,7 +725,7 @@ TEST_F(Cli, UsageErrorsExitTwo) {
 }
 
 // ---------------------------------------------------------------------------------------------
-// Found by these tests and fixed in results/batch/batch.cpp:
+// Found by these tests and fixed in harness/batch/batch.cpp:
 //
 // A controller listed twice (--controllers passive,passive, or twice in a scenario's
 // "controllers") used to be accepted; the second HDF5 group write then failed after all the work,

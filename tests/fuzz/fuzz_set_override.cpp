@@ -10,7 +10,7 @@
 #include <string>
 #include <typeinfo>
 
-#include "scenarios/reader/json_document.hpp"
+#include "json/json_document.hpp"
 #include "tests/fuzz/fuzz_support.hpp"
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {

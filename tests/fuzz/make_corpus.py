@@ -160,7 +160,7 @@ def dictionary(out):
 
     for schema in DATA.glob("*.schema.json"):
         walk(json.loads(read(schema)))
-    # The sweep format (results/batch/sweep.hpp) has no schema.
+    # The sweep format (harness/batch/sweep.hpp) has no schema.
     words.update(["base", "set", "controllers", "gains", "seed", "mode", "grid", "zip", "axes",
                   "name", "pointer", "pointers", "operation", "scale", "values", "linspace",
                   "random", "distribution", "uniform", "log-uniform", "normal", "low", "high",

@@ -6,7 +6,7 @@
 #include <string>
 
 #include "core/error.hpp"
-#include "scenarios/reader/json_document.hpp"
+#include "json/json_document.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "scenarios/reader/sweep_file.hpp"
 #include "support/errors.hpp"

@@ -19,7 +19,7 @@
 
 #include "plant/ship_table.hpp"
 #include "scenarios/reader/document_kind.hpp"
-#include "scenarios/reader/json_document.hpp"
+#include "json/json_document.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "support/scratch_dir.hpp"
 
@@ -417,7 +417,7 @@ TEST(DocumentKinds, OwnKeysAreTheKeysOfOneKindAlone) {
     EXPECT_GT(keys[kind].size(), 3u) << schema;
   }
   // No schema: the keys LoadSweep reads (scenarios/reader/sweep_file.cpp), and those of
-  // metrics.json (results/output/run_outputs.cpp).
+  // metrics.json (output/run_outputs.cpp).
   keys[DocumentKind::kSweep] = {"axes",  "base",       "controllers", "description", "extends",
                                 "gains", "integrator", "mode",        "seed",        "set"};
   keys[DocumentKind::kMetrics] = {"cranebench_version", "runs"};

@@ -91,7 +91,7 @@ class Report:
 
 
 # ---------------------------------------------------------------------------------------------
-# Strict JSON, as the loader reads it (scenarios/reader/json_document.hpp): no duplicate keys, no NaN
+# Strict JSON, as the loader reads it (json/json_document.hpp): no duplicate keys, no NaN
 # or Infinity, no number outside the range of a double. Python's json would take all three.
 
 class NotStrictJson(ValueError):

@@ -1,0 +1,68 @@
+// One closed-loop run as the batch and the sweep run it: isolated (an unexpected exception inside
+// the run fails that run only, as data, with the time of the sample it happened in), recorded
+// (RunRecorder), measured (its metrics) and, when traces are kept, encoded for the trace file on
+// the worker that simulated it, so the writer that stores it in task order only copies chunks.
+//
+// The worker pool, its in-flight window and the task-order hand-over are core/parallel.hpp's
+// RunOrdered; the sink is output/run_outputs.hpp's RunOutputWriter (or a sweep's point
+// store).
+#pragma once
+
+#include <atomic>
+#include <cstddef>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "output/run_outputs.hpp"
+
+namespace cranebench {
+
+// One run: a scenario, the gain set and plant made from it, a law. The pointees must outlive it.
+struct RunSpec {
+  const Scenario* scenario = nullptr;
+  const GainSet* gains = nullptr;
+  const Plant* plant = nullptr;
+  ControlLaw law = ControlLaw::kPassive;
+};
+
+struct RunnerSettings {
+  int trace_every = 10;  // 0: no trace (metrics only)
+  // Set from a signal handler: running runs stop within ~1000 samples (status cancelled).
+  const std::atomic<bool>* cancel = nullptr;
+  // Test seam (see BatchSettings::sample_hook_for_tests).
+  std::function<void(const std::string& scenario, ControlLaw law, double t)> sample_hook;
+};
+
+struct FinishedRun {
+  RunSummary summary;
+  EncodedRun trace;  // empty when trace_every is 0 or the run was cancelled
+};
+
+FinishedRun SimulateRun(const RunSpec& run, const RunnerSettings& settings);
+
+// Samples of a run of `scenario` (t = 0 included): the cost known before it runs.
+long RunSamples(const Scenario& scenario);
+
+// Bytes one run holds in memory until written: full-rate metric channels (twice: the recorder
+// and the copy the metrics are computed from) and the decimated trace.
+std::size_t EstimatedRunBytes(long samples, int trace_every, bool adaptive);
+
+// What one task (a run, or a sweep point's runs) holds in memory until written.
+struct TaskMemory {
+  std::size_t bytes = 0;
+  long samples = 0;           // of its longest run
+  std::string scenario_file;  // named by the error
+};
+TaskMemory RunMemory(const Scenario& scenario, ControlLaw law, int trace_every);
+
+// Refuses (InputError naming the largest task's scenario file and /simulation/duration_s) tasks
+// whose `in_flight` largest would together need more than `limit_bytes`.
+void CheckInFlightMemory(std::vector<TaskMemory> tasks, std::size_t in_flight, int trace_every,
+                         std::size_t limit_bytes);
+
+// The in-flight window of a pool of `jobs` workers (jobs 0: DefaultJobs()) over `tasks` tasks:
+// 2 × workers, so the peak memory does not grow with the number of tasks.
+std::size_t InFlightWindow(unsigned jobs, std::size_t tasks);
+
+}  // namespace cranebench
