@@ -43,22 +43,32 @@ if(CRANEBENCH_TSAN)
   target_link_options(cranebench_options INTERFACE -fsanitize=thread)
 endif()
 
-# One library per folder. A folder whose sources are not written yet becomes an INTERFACE target so
-# the tree still configures while it grows.
-function(cranebench_library name)
-  cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS;DEFINITIONS" ${ARGN})
-  if(ARG_SOURCES)
-    add_library(${name} STATIC ${ARG_SOURCES})
-    target_include_directories(${name} PUBLIC ${PROJECT_SOURCE_DIR})
-    target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LIBS}
-                          PRIVATE cranebench_options ${ARG_PRIVATE_LIBS})
-    target_compile_definitions(${name} PUBLIC ${ARG_DEFINITIONS})
-  else()
-    add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})
-    target_link_libraries(${name} INTERFACE ${ARG_PUBLIC_LIBS})
-    target_compile_definitions(${name} INTERFACE ${ARG_DEFINITIONS})
+# One library per folder. Each exports an include root of its own that holds its folder alone
+# (a link in the build tree, include-roots/<target>/<folder> -> the source folder), so
+# `#include "<folder>/..."` compiles only in a target that links that folder's library: an include
+# of a layer the target does not link, or of one above it, fails to build. tests/layers checks the
+# rest (which layer may include which, private headers, links equal to includes).
+function(cranebench_include_root target folder)
+  set(root ${PROJECT_BINARY_DIR}/include-roots/${target})
+  get_filename_component(parent ${root}/${folder} DIRECTORY)
+  file(MAKE_DIRECTORY ${parent})
+  if(NOT IS_SYMLINK ${root}/${folder})
+    file(CREATE_LINK ${PROJECT_SOURCE_DIR}/${folder} ${root}/${folder} SYMBOLIC)
   endif()
+  set(${target}_include_root ${root} PARENT_SCOPE)
+endfunction()
+
+function(cranebench_library name)
+  cmake_parse_arguments(ARG "" "FOLDER" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS;DEFINITIONS" ${ARGN})
+  if(NOT ARG_FOLDER)
+    file(RELATIVE_PATH ARG_FOLDER ${PROJECT_SOURCE_DIR} ${CMAKE_CURRENT_SOURCE_DIR})
+  endif()
+  cranebench_include_root(${name} ${ARG_FOLDER})
+  add_library(${name} STATIC ${ARG_SOURCES})
+  target_include_directories(${name} PUBLIC ${${name}_include_root})
+  target_link_libraries(${name} PUBLIC ${ARG_PUBLIC_LIBS}
+                        PRIVATE cranebench_options ${ARG_PRIVATE_LIBS})
+  target_compile_definitions(${name} PUBLIC ${ARG_DEFINITIONS})
 endfunction()
 
 # The folders are the architecture (ARCHITECTURE.md), each layer linking only those below it:

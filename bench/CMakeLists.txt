@@ -2,6 +2,8 @@
 # scenarios/reader, and the integrator candidates as JSON (harsh_setup.hpp).
 add_library(cranebench_bench_support STATIC harsh_setup.cpp)
 target_link_libraries(cranebench_bench_support PUBLIC cranebench_scenarios PRIVATE cranebench_options)
+cranebench_include_root(cranebench_bench_support bench)
+target_include_directories(cranebench_bench_support PUBLIC ${cranebench_bench_support_include_root})
 
 # Google Benchmark kernels (control-law steps, plant RHS, model matrices, whole runs).
 file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/bench_*.cpp)

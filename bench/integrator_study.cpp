@@ -398,11 +398,11 @@ int Run(const Options& options) {
           options.reference + " --repeat " + std::to_string(options.repeat) +
           GainsArguments(options) +
           (options.filter.empty() ? "" : " --filter '" + options.filter + "'"),
-      "source: " + SourceRevision() + ", started " + UtcNow(),
-      "machine: " + Machine(),
+      "source: " + SourceRevision() + ", started " + UtcNow(), "machine: " + Machine(),
       "load average at start: " + LoadAverageLine(),
-      "scenario: scenarios/" + options.scenario + ".json (" + ShippedDataDir().string() +
-          "); reference: " + ReferenceIntegrator(options.reference).dump(),
+      // The shipped file by name, not by path: a header names no folder of the machine it ran on.
+      "scenario: scenarios/" + options.scenario +
+          ".json (shipped); reference: " + ReferenceIntegrator(options.reference).dump(),
       "cost: CPU time of the study's thread per unrecorded run (no sink), median of the repeats, "
       "scaled to a 100 s run; steps and RHS evaluations per sample period (samples - 1)",
       "accuracy: max |d x|, |d y|, |d delta|, |d theta| over every sample; relative change "

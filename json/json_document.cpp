@@ -38,6 +38,8 @@ std::optional<std::size_t> ArrayIndex(const std::string& token) {
   return index;
 }
 
+}  // namespace json_internal
+
 // Offset of the first byte that does not begin a well-formed UTF-8 sequence (RFC 3629: no overlong
 // forms, no surrogates, nothing above U+10FFFF), or nullopt. A --set value that is not JSON is kept
 // as raw bytes, and nlohmann::json cannot serialize a string that is not UTF-8 (type_error 316).
@@ -81,8 +83,6 @@ std::string NotUtf8(std::string_view text, std::size_t offset) {
   return std::string("is not valid UTF-8 (byte 0x") + digits[byte >> 4] + digits[byte & 0xF] +
          " at offset " + std::to_string(offset) + ")";
 }
-
-}  // namespace json_internal
 
 namespace {
 

@@ -18,9 +18,6 @@
 #include "json/json_internal.hpp"
 
 namespace cranebench {
-namespace json_internal {
-
-using nlohmann::json;
 
 using nlohmann::json;
 
@@ -58,6 +55,8 @@ std::size_t EditDistance(std::string_view a, std::string_view b) {
 std::string DidYouMean(const std::optional<std::string>& nearest) {
   return nearest ? " (did you mean " + Quote(*nearest) + "?)" : std::string();
 }
+
+namespace json_internal {
 
 // ---------------------------------------------------------------------------------------------
 // Text positions
@@ -330,6 +329,10 @@ std::string TooLarge(std::size_t max_bytes) {
   return "file is larger than " + std::to_string(max_bytes >> 20) + " MiB";
 }
 
+}  // namespace json_internal
+
+using namespace json_internal;
+
 FileText ReadFileText(const std::filesystem::path& path, std::size_t max_bytes) {
   FileText out;
   // Non-blocking, so that a FIFO without a writer cannot hang the open; refused below unless it is
@@ -380,10 +383,6 @@ FileText ReadFileText(const std::filesystem::path& path, std::size_t max_bytes) 
   }
   return out;
 }
-
-}  // namespace json_internal
-
-using namespace json_internal;
 
 // The escaping is nlohmann's (json_pointer: "~" -> "~0", "/" -> "~1"); the pointers built here are
 // always well formed, so they are appended to as text rather than parsed back.

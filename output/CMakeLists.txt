@@ -7,6 +7,6 @@ pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 
 file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
 cranebench_library(cranebench_output SOURCES ${sources}
-  PUBLIC_LIBS cranebench_scenarios cranebench_json cranebench_sim nlohmann_json::nlohmann_json
+  PUBLIC_LIBS cranebench_core cranebench_json cranebench_sim cranebench_scenarios nlohmann_json::nlohmann_json
               HDF5::HDF5
   PRIVATE_LIBS PkgConfig::LIBDEFLATE)

@@ -21,13 +21,17 @@ endfunction()
 
 cranebench_layer_tests(core cranebench_core)
 cranebench_layer_tests(plant cranebench_plant)
-cranebench_layer_tests(controllers cranebench_controllers)
+# The laws are also checked in the closed loop (test_sliding_mode.cpp), hence the simulator.
+cranebench_layer_tests(controllers "cranebench_controllers;cranebench_sim")
 cranebench_layer_tests(sim cranebench_sim)
 cranebench_layer_tests(scenarios cranebench_scenarios)
 cranebench_layer_tests(json cranebench_json)
 cranebench_layer_tests(output cranebench_output)
 cranebench_layer_tests(harness "cranebench_batch;cranebench_tune")
 cranebench_layer_tests(cli "cranebench_tune;cranebench_check")
+
+# The layer order (tests/layers).
+add_subdirectory(layers)
 
 # Script tests (figure tool).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt AND TARGET cranebench)

@@ -12,12 +12,12 @@
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "harness/batch/runner.hpp"
+#include "json/json_document.hpp"
+#include "json/json_text.hpp"
 #include "output/atomic_file.hpp"
 #include "output/folder_lock.hpp"
 #include "output/h5_writer.hpp"
 #include "output/output_commit.hpp"
-#include "json/json_document.hpp"
-#include "json/json_text.hpp"
 
 namespace cranebench {
 
@@ -210,8 +210,17 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
   return result;
 }
 
-SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& out_dir,
-                         bool allow_incomplete) {
+namespace {
+
+// The merge's inputs: the plan every input folder holds (they must be one sweep's), its text as
+// read from the first, and its points.
+struct MergePlan {
+  std::string text;
+  json plan;
+  std::vector<PlannedPoint> planned;
+};
+
+MergePlan ReadMergePlan(const std::vector<fs::path>& inputs) {
   if (inputs.empty()) throw InputError("merge", "", "no input directory given");
   std::vector<std::string> plan_texts;
   for (const fs::path& in : inputs) {
@@ -224,21 +233,22 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
     }
     plan_texts.push_back(ReadUserFile(file, kMaxJsonFileBytes));
   }
-  const json plan = ParseJson(plan_texts[0], (inputs[0] / "sweep.json").string());
+  MergePlan out;
+  out.text = plan_texts[0];
+  out.plan = ParseJson(plan_texts[0], (inputs[0] / "sweep.json").string());
   for (std::size_t i = 1; i < inputs.size(); ++i) {
     const std::string file = (inputs[i] / "sweep.json").string();
     const json other = ParseJson(plan_texts[i], file);
-    if (other != plan) {
-      throw InputError(file, FirstDifference(other, plan),
+    if (other != out.plan) {
+      throw InputError(file, FirstDifference(other, out.plan),
                        "a different sweep than '" + inputs[0].string() +
                            "' (it differs here): only shards of one sweep merge");
     }
   }
-  std::vector<PlannedPoint> planned;
   try {
-    planned = PlannedPoints(plan);
-    for (const char* key : {"cranebench_version", "description", "axes"}) (void)plan.at(key);
-    for (const json& axis : plan.at("axes")) (void)axis.at("name").get<std::string>();
+    out.planned = PlannedPoints(out.plan);
+    for (const char* key : {"cranebench_version", "description", "axes"}) (void)out.plan.at(key);
+    for (const json& axis : out.plan.at("axes")) (void)axis.at("name").get<std::string>();
   } catch (const json::exception& e) {
     throw InputError((inputs[0] / "sweep.json").string(), "",
                      std::string("not a sweep plan written by cranebench: ") + e.what());
@@ -246,37 +256,53 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
     throw InputError((inputs[0] / "sweep.json").string(), e.pointer,
                      "not a sweep plan written by cranebench: " + e.reason);
   }
-  std::vector<std::optional<PointRecord>> records(planned.size());
-  std::vector<std::size_t> source(planned.size(), 0);
+  return out;
+}
+
+// Each planned point's record from the first input holding it (`source`: which input); the same
+// point in two inputs must agree but for wall time.
+struct GatheredPoints {
+  std::vector<std::optional<PointRecord>> records;
+  std::vector<std::size_t> source;
+};
+
+GatheredPoints GatherPoints(const std::vector<fs::path>& inputs,
+                            const std::vector<PlannedPoint>& planned) {
+  GatheredPoints out{std::vector<std::optional<PointRecord>>(planned.size()),
+                     std::vector<std::size_t>(planned.size(), 0)};
   for (std::size_t i = 0; i < inputs.size(); ++i) {
     for (const PlannedPoint& p : planned) {
       const fs::path file = PointFile(inputs[i], p.name);
       std::error_code ec;
       if (!fs::exists(file, ec)) continue;
       PointRecord rec = ParsePointRecord(ReadUserFile(file, kMaxJsonFileBytes), file.string(), p);
-      if (records[p.index]) {
-        if (RunsWithoutTiming(*records[p.index]) != RunsWithoutTiming(rec)) {
+      if (out.records[p.index]) {
+        if (RunsWithoutTiming(*out.records[p.index]) != RunsWithoutTiming(rec)) {
           throw InputError(file.string(), "/runs",
                            "point " + p.name + " differs from the one in '" +
-                               inputs[source[p.index]].string() +
+                               inputs[out.source[p.index]].string() +
                                "' (other than wall time): the shards are not of one build");
         }
         continue;
       }
-      records[p.index] = std::move(rec);
-      source[p.index] = i;
+      out.records[p.index] = std::move(rec);
+      out.source[p.index] = i;
     }
   }
-  // A traced sweep's points come with their trace files, complete: each opens with HDF5 and holds
-  // the group of every run of its point file. A point whose traces are missing or broken counts as
-  // missing.
-  const bool traced = plan.value("trace_every", 0) > 0;
-  std::vector<std::string> broken;
+  return out;
+}
+
+// A traced sweep's points come with their trace files, complete: each opens with HDF5 and holds
+// the group of every run of its point file. A point whose traces are missing or broken counts as
+// missing (dropped here with --allow-incomplete, refused without).
+void DropPointsWithBrokenTraces(const std::vector<fs::path>& inputs,
+                                const std::vector<PlannedPoint>& planned, bool allow_incomplete,
+                                GatheredPoints& points) {
   for (const PlannedPoint& p : planned) {
-    if (!traced || !records[p.index]) continue;
-    const fs::path file = inputs[source[p.index]] / "traces" / p.name / "traces.h5";
+    if (!points.records[p.index]) continue;
+    const fs::path file = inputs[points.source[p.index]] / "traces" / p.name / "traces.h5";
     std::vector<std::string> groups;
-    for (const RunSummary& run : records[p.index]->runs) {
+    for (const RunSummary& run : points.records[p.index]->runs) {
       groups.push_back("/runs/" + run.scenario + "/" + run.controller);
     }
     const std::string problem = CheckTraceFile(file, groups);
@@ -287,24 +313,38 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
                            " is not complete (run its shard again, or merge with "
                            "--allow-incomplete to leave it out)");
     }
-    broken.push_back(p.name);
-    records[p.index].reset();
+    points.records[p.index].reset();
   }
+}
+
+void RefuseMissingPoints(const std::vector<fs::path>& inputs,
+                         const std::vector<PlannedPoint>& planned, const GatheredPoints& points) {
   std::vector<std::string> missing;
   for (const PlannedPoint& p : planned) {
-    if (!records[p.index]) missing.push_back(p.name);
+    if (!points.records[p.index]) missing.push_back(p.name);
   }
-  if (!missing.empty() && !allow_incomplete) {
-    std::string list;
-    for (std::size_t k = 0; k < std::min<std::size_t>(missing.size(), 10); ++k) {
-      list += (k ? ", " : "") + missing[k];
-    }
-    if (missing.size() > 10) list += ", ...";
-    throw InputError(inputs[0].string(), "",
-                     std::to_string(missing.size()) + " of " + std::to_string(planned.size()) +
-                         " points are missing from the inputs (" + list +
-                         "): run their shards, or merge with --allow-incomplete");
+  if (missing.empty()) return;
+  std::string list;
+  for (std::size_t k = 0; k < std::min<std::size_t>(missing.size(), 10); ++k) {
+    list += (k ? ", " : "") + missing[k];
   }
+  if (missing.size() > 10) list += ", ...";
+  throw InputError(inputs[0].string(), "",
+                   std::to_string(missing.size()) + " of " + std::to_string(planned.size()) +
+                       " points are missing from the inputs (" + list +
+                       "): run their shards, or merge with --allow-incomplete");
+}
+
+}  // namespace
+
+SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& out_dir,
+                         bool allow_incomplete) {
+  const MergePlan merge = ReadMergePlan(inputs);
+  const std::vector<PlannedPoint>& planned = merge.planned;
+  GatheredPoints points = GatherPoints(inputs, planned);
+  const bool traced = merge.plan.value("trace_every", 0) > 0;
+  if (traced) DropPointsWithBrokenTraces(inputs, planned, allow_incomplete, points);
+  if (!allow_incomplete) RefuseMissingPoints(inputs, planned, points);
 
   // One merge into a folder at a time, and only into a sweep's folder (folder_lock.hpp); an input
   // folder may be the output. Everything the merge writes is staged beside its final name and
@@ -322,30 +362,30 @@ SweepOutputs MergeSweeps(const std::vector<fs::path>& inputs, const fs::path& ou
   RemoveStaleTemporaries(out_dir);
   OutputCommit commit;
   std::optional<TemporaryOutputFile> plan_file;
-  if (PlanNeedsWriting(out_dir, plan_texts[0], "'" + inputs[0].string() + "'")) {
+  if (PlanNeedsWriting(out_dir, merge.text, "'" + inputs[0].string() + "'")) {
     plan_file.emplace(out_dir / "sweep.json");
-    plan_file->Write(plan_texts[0]);
+    plan_file->Write(merge.text);
     plan_file->Finish();
     commit.Replace(*plan_file);
   }
-  StagingFolder points(out_dir / "points");
-  std::optional<StagingFolder> traces;
+  StagingFolder staged_points(out_dir / "points");
+  std::optional<StagingFolder> staged_traces;
   if (traced) {
-    traces.emplace(out_dir / "traces");
-    commit.Replace(*traces);
+    staged_traces.emplace(out_dir / "traces");
+    commit.Replace(*staged_traces);
   } else {
     commit.Remove(out_dir / "traces");
   }
-  commit.Replace(points);
+  commit.Replace(staged_points);
   std::vector<const PointRecord*> present;
   for (const PlannedPoint& p : planned) {
-    if (!records[p.index]) continue;
-    present.push_back(&*records[p.index]);
-    const fs::path& in = inputs[source[p.index]];
-    points.AddFile(PointFile(in, p.name), p.name + ".json");
-    if (traces) traces->AddTree(in / "traces" / p.name, p.name);
+    if (!points.records[p.index]) continue;
+    present.push_back(&*points.records[p.index]);
+    const fs::path& in = inputs[points.source[p.index]];
+    staged_points.AddFile(PointFile(in, p.name), p.name + ".json");
+    if (staged_traces) staged_traces->AddTree(in / "traces" / p.name, p.name);
   }
-  return WriteOutputs(out_dir, plan, Shard{}, planned.size(), present, commit);
+  return WriteOutputs(out_dir, merge.plan, Shard{}, planned.size(), present, commit);
 }
 
 }  // namespace cranebench

@@ -3,7 +3,7 @@
 #include <utility>
 
 #include "core/error.hpp"
-#include "json/json_internal.hpp"
+#include "json/json_support.hpp"
 
 namespace cranebench {
 
@@ -66,7 +66,7 @@ json IntegratorPreset(std::string_view name) {
   for (const std::string& n : IntegratorPresetNames()) known += (known.empty() ? "" : ", ") + n;
   throw InputError("--integrator", "",
                    "unknown integrator '" + std::string(name) + "' (known: " + known + ")" +
-                       json_internal::Suggestion(name, IntegratorPresetNames()));
+                       Suggestion(name, IntegratorPresetNames()));
 }
 
 }  // namespace cranebench

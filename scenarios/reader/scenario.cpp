@@ -15,7 +15,7 @@
 #include "plant/ship_spectrum.hpp"
 #include "plant/ship_table.hpp"
 #include "scenarios/reader/document_kind.hpp"
-#include "json/json_internal.hpp"
+#include "json/json_support.hpp"
 #include "json/json_reader.hpp"
 
 namespace cranebench {
@@ -462,10 +462,10 @@ void RequireRunnableName(const std::filesystem::path& path, const std::string& n
                          "' (the file name without .json) cannot label runs (HDF5 groups "
                          "/runs/<scenario>): rename the file");
   }
-  if (const std::optional<std::size_t> bad = json_internal::InvalidUtf8At(name)) {
+  if (const std::optional<std::size_t> bad = InvalidUtf8At(name)) {
     throw InputError(path.string(), "",
                      "the scenario name (the file name without .json) " +
-                         json_internal::NotUtf8(name, *bad) + ": rename the file");
+                         NotUtf8(name, *bad) + ": rename the file");
   }
 }
 

@@ -7,7 +7,7 @@
 #include <optional>
 #include <system_error>
 
-#include "json/json_internal.hpp"
+#include "json/json_support.hpp"
 
 namespace cranebench {
 namespace {
@@ -91,7 +91,7 @@ std::optional<std::string> NotAFile(const fs::path& path) {
   }
   // Opened as the loader opens it (non-blocking: a FIFO cannot hang this), not read: at most 0
   // bytes are asked for.
-  const json_internal::FileText text = json_internal::ReadFileText(path, 0);
+  const FileText text = ReadFileText(path, 0);
   if (!text.cannot_open) return std::nullopt;
   constexpr std::string_view kNotRegular = "not a regular file";
   if (text.error.rfind(kNotRegular, 0) == 0) return "is " + text.error;
@@ -143,7 +143,9 @@ std::vector<std::string> PaperScenarioNames() {
   return {"c1-waves", "c2-uncertainty", "c3-initial-swing", "c4-impact", "harsh"};
 }
 
-bool IsShippedName(std::string_view ref) { return IsBareName(ref); }
+bool IsShippedName(std::string_view ref) {
+  return IsBareName(ref);
+}
 
 std::optional<fs::path> FindShipped(std::string_view name, ShippedKind kind) {
   if (name.empty() || !IsShippedName(name)) return std::nullopt;
@@ -193,7 +195,7 @@ fs::path ResolveReference(const std::string& ref, const fs::path& base_dir, Ship
 }
 
 std::string UnknownShippedReason(std::string_view name, ShippedKind kind) {
-  const std::string quoted = json_internal::Quote(name);  // a hostile 10 MB name is clipped
+  const std::string quoted = Quote(name);  // a hostile 10 MB name is clipped
   const std::string what = "shipped " + std::string(KindWord(kind)) + " " + quoted;
   if (!name.empty() && IsShippedName(name)) {
     const fs::path file = KindDir(kind) / (std::string(name) + ".json");

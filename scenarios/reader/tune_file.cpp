@@ -8,7 +8,7 @@
 
 #include "core/format.hpp"
 #include "json/json_document.hpp"
-#include "json/json_internal.hpp"
+#include "json/json_support.hpp"
 #include "json/json_reader.hpp"
 #include "scenarios/reader/sweep_file.hpp"
 
@@ -141,7 +141,7 @@ std::string ReadChoice(JsonReader& r, std::string_view key, const std::vector<st
   const std::string value = r.String(key);
   if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
     r.Fail(key, "expected one of " + OneOf(allowed) + ", got '" + value + "'" +
-                    json_internal::Suggestion(value, allowed));
+                    Suggestion(value, allowed));
   }
   return value;
 }
@@ -181,7 +181,7 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
     std::vector<std::string> known;
     for (const TunableGain& g : table) known.emplace_back(g.key);
     keys.Fail(name, "unknown gain-set key '" + name + "' (tunable: " + OneOf(known) + ")" +
-                        json_internal::Suggestion(name, known));
+                        Suggestion(name, known));
   }
   if (!UsedBy(*it, law)) {
     keys.Fail(name, "'" + name + "' is not a gain of " + std::string(ControlLawName(law)) +

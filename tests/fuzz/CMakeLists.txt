@@ -13,6 +13,8 @@ target_link_options(cranebench_options INTERFACE -fsanitize=address,undefined)
 
 add_library(cranebench_fuzz_support STATIC fuzz_support.cpp)
 target_link_libraries(cranebench_fuzz_support PUBLIC cranebench_batch PRIVATE cranebench_options)
+cranebench_include_root(cranebench_fuzz_support tests/fuzz)
+target_include_directories(cranebench_fuzz_support PUBLIC ${cranebench_fuzz_support_include_root})
 
 foreach(target scenario gain_set sweep ship_table set_override)
   add_executable(fuzz_${target} fuzz_${target}.cpp)
