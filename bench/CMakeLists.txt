@@ -11,13 +11,13 @@ if(BENCH_SOURCES)
                         benchmark::benchmark_main cranebench_options)
 endif()
 
-# Accuracy/cost study of the integrator choices (README "ReInit decision", bench/README.md).
+# Accuracy/cost study of the integrator choices (docs/performance.md, bench/README.md).
 add_executable(cranebench_integrator_study integrator_study.cpp)
 target_link_libraries(cranebench_integrator_study PRIVATE cranebench_bench_support cranebench_output CLI11::CLI11
                       cranebench_options)
 
-# Size and CPU of the candidate trace encodings on a real traces.h5 (README "Output cost and
-# parallel scaling", bench/README.md).
+# Size and CPU of the candidate trace encodings on a real traces.h5 (docs/performance.md, "Output
+# cost and parallel scaling"; bench/README.md).
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 add_executable(cranebench_trace_encoding_study trace_encoding_study.cpp)

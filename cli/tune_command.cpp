@@ -218,7 +218,7 @@ Command AddTuneCommand(CLI::App& app) {
       "  /usr/bin/python3 tools/plot_tune.py out/tune-smc    # convergence.png\n"
       "Ctrl-C ends the tune after dropping the evaluation in flight, writes the best so far and\n"
       "exits 130; the same command resumes from the log. Exit 1: a training run of the best gain\n"
-      "set failed. File format and objective: README, \"Tuning\".");
+      "set failed. File format: scenarios/README.md, \"Tune files\"; objective: docs/tuning.md.");
   return {tune, [o](const CommandContext& context) { return RunTuneCommand(*o, context); }};
 }
 

@@ -309,7 +309,7 @@ hid_t GuardedDriverId() {
 constexpr std::size_t kMaxChunkBytes = 512 * 1024;
 constexpr std::size_t kMaxChunkRows = kMaxChunkBytes / sizeof(double);
 // The deflate level written into the filter pipeline and used for the deflated byte planes
-// (measured: README "Output cost and parallel scaling").
+// (measured: docs/performance.md "Output cost and parallel scaling").
 constexpr int kDeflateLevel = 1;
 
 struct ErrorEntry {
@@ -537,7 +537,7 @@ void ShuffleColumn(const double* data, std::size_t cols, std::size_t col, std::s
 // every 4th byte with the Miller–Madow bias correction ((K − 1)/(2m ln 2) for K distinct values
 // in m samples), above 7.5 bits per byte. The low mantissa bytes of simulated doubles are such
 // planes: deflate spends most of its time on them for next to nothing (on the shipped matrix 7.5
-// instead of 7.9 costs 0.2 % of size and saves ~9 % of the encoding: README).
+// instead of 7.9 costs 0.2 % of size and saves ~9 % of the encoding: docs/performance.md).
 bool LooksIncompressible(const unsigned char* plane, std::size_t n) {
   constexpr std::size_t kStride = 4;
   std::uint32_t count[256] = {};

@@ -1,5 +1,5 @@
 // The outputs of `cranebench run` (and of each traced sweep point): one HDF5 trace file with a
-// group per run (README "HDF5 layout"), metrics.json and metrics.csv. Written under temporary names
+// group per run (docs/outputs.md), metrics.json and metrics.csv. Written under temporary names
 // and put in place together by one OutputCommit (output_commit.hpp), so a reader sees the previous
 // outputs or the new ones, never a partial file.
 #pragma once

@@ -7,7 +7,7 @@
 #                                (scenarios/reader/shipped_data.cpp)
 #   share/cranebench/python/     the Python reader of the outputs (cranebench_results)
 #   share/doc/cranebench/        README.md, ARCHITECTURE.md, LICENSE, copyright (Debian's
-#                                machine-readable form of LICENSE), docs/design.md, the READMEs of
+#                                machine-readable form of LICENSE), docs/*.md, the READMEs of
 #                                scenarios/ (with links to the installed JSON Schemas) and
 #                                scenarios/sweeps/, results/REPORT.md, RIG_EFFECTS.md and
 #                                FAIR_COMPARISON.md with their figures: every relative link of
@@ -72,7 +72,8 @@ License: MIT
 @license_body@
 ")
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/copyright DESTINATION ${CRANEBENCH_INSTALL_DOCDIR})
-install(FILES ${PROJECT_SOURCE_DIR}/docs/design.md DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/docs)
+file(GLOB docs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
+install(FILES ${docs} DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/docs)
 install(FILES ${PROJECT_SOURCE_DIR}/scenarios/README.md
         DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/scenarios)
 # scenarios/README.md links the JSON Schemas beside it; installed, they are data (share/cranebench)

@@ -55,7 +55,7 @@ for r in 1000 5000 20000; do
   run "rig-rate-$r" scenarios/rig-harsh.json --set "/actuator={\"rate_limit_N_per_s\":$r}"
 done
 # The slowest slew limit again on the reference integrator: whether the SMC survives it is decided
-# by integration-error-sized perturbations (README "Accuracy bar").
+# by integration-error-sized perturbations (docs/performance.md, "Where the bar does not reach").
 run reference-rate-1000 scenarios/rig-harsh.json --set '/actuator={"rate_limit_N_per_s":1000}' \
   --integrator reference
 run rig-retuned scenarios/rig-harsh.json --set /gains=retuned

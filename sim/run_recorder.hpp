@@ -1,7 +1,7 @@
 // Recording one closed-loop run: a SampleSink that keeps the traced datasets of
 // docs/design.md#outputs (every `trace_every`-th sample, row-major) and, always at the full rate,
 // the channels the metrics need. The dataset table below is the single definition of the HDF5
-// layout (names, units, columns); README.md "HDF5 layout" documents it.
+// layout (names, units, columns); docs/outputs.md "HDF5 layout" documents it.
 #pragma once
 
 #include <array>

@@ -1,4 +1,4 @@
-// The objective of `cranebench tune` (README "Tuning"): one number, in seconds, from the metrics
+// The objective of `cranebench tune` (docs/tuning.md): one number, in seconds, from the metrics
 // the training runs already compute (core/metrics.hpp). For R training runs r with windows i of
 // nominal length L_ri (from the window start to the next one, the last to the end of the run):
 //

@@ -1,6 +1,6 @@
 """Reading cranebench's HDF5 traces (``traces.h5``).
 
-Layout (README.md "HDF5 layout"; written by output/run_outputs.cpp and sim/run_recorder.cpp): one group
+Layout (docs/outputs.md; written by output/run_outputs.cpp and sim/run_recorder.cpp): one group
 per run, ``/runs/<scenario>/<controller>``, holding IEEE doubles, each dataset with a ``units``
 attribute (one unit, or one per column, comma-separated) and a ``columns`` attribute (the column
 names). Every ``trace_every``-th controller sample is kept (``--trace-every``, default 10, so

@@ -3,7 +3,7 @@
 // (a global NLopt stage, then a local one, with a fixed seed) and the budget. Read strictly like
 // every input: unknown keys, wrong types and bad values are InputErrors naming the file, the JSON
 // pointer and the reason; `extends` works as for scenarios. scenarios/tune.schema.json is the
-// JSON Schema, README "Tune-file keys" the key table.
+// JSON Schema, scenarios/README.md "Tune files" the key table.
 //
 //   { "description": "...",
 //     "law": "ngo-hong-smc",                       // required; not "passive"
@@ -72,7 +72,7 @@ struct TuneParameter {
   double UnitOf(double value) const;
 };
 
-// What a training evaluation scores (README "Tuning", "Objective"): t_red at `threshold` over
+// What a training evaluation scores (docs/tuning.md, "The objective"): t_red at `threshold` over
 // every window of every run, `never` (or a failed run) counted as the window's length, plus
 // penalties in seconds for chattering and tracking error above their limits and for failed runs.
 struct TuneObjective {

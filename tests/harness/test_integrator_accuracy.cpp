@@ -14,7 +14,7 @@
 // The switching laws are held to their metrics, not their trajectories: where ‖σ‖ → 0 the unit
 // vector σ/‖σ‖ of their switching term turns a difference at rounding level into a different
 // force, so two accurate integrators (here the reference and CVODE at rtol 1e-12) differ by
-// 3.7e-4 rad on the swing of the Zhu–Khayati ASMC (README "Accuracy bar" has the measurement).
+// 3.7e-4 rad on the swing of the Zhu–Khayati ASMC (docs/performance.md has the measurement).
 //
 // The reference is the project's Dormand–Prince 5(4) pair at rtol 1e-12, atol 1e-14: a one-step
 // method restarts at every jump of the zero-order-held force with no history to lose. Its own
@@ -112,7 +112,7 @@ struct Case {
   // false: the run is compared and reported, and only the reference's own error is checked.
   // rig-harsh with a controller: its quantised encoders (1.5e-3 rad per count) and Coulomb
   // friction make the closed loop so sensitive that the reference and a default differ by
-  // O(1e-3) rad (README "Accuracy bar", measured), while the reference and its quarter-step twin
+  // O(1e-3) rad (docs/performance.md, measured), while the reference and its quarter-step twin
   // agree to 1e-11: the difference is the loop's, not an integration error a default could meet.
   bool held_to_bar = true;
 };

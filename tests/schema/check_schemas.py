@@ -26,8 +26,8 @@ Run with Debian's /usr/bin/python3 (python3-jsonschema >= 4.10, Draft 2020-12). 
      (or first example), to null, and an unknown key in every object, with the value 1 and null:
      the two verdicts agree. Not for tune files: whether a bound is valid depends on the key and the
      starting gain set (the loader's rule), so their corpus covers them;
-  5. the key tables of scenarios/README.md ("Scenario keys", "Gain-set keys") and README.md
-     ("Tune-file keys"): each table's
+  5. the key tables of scenarios/README.md ("Scenario keys", "Gain-set keys", "Tune files"):
+     each table's
      `<!-- schema: DOCUMENT /place ... -->` marker names where its keys live; every key in a table
      is a property there, every property of the schemas is in a table, and a default the table
      states is the schema's default.
@@ -728,7 +728,7 @@ def main():
         generated = check_generated(report, schemas, loader)
     check_readme(report, schemas, os.path.join(scenario_dir, "README.md"),
                  ("Scenario keys", "Gain-set keys"), ("scenario", "gain-set"))
-    check_readme(report, schemas, os.path.join(source_dir, "README.md"), ("Tune-file keys",),
+    check_readme(report, schemas, os.path.join(scenario_dir, "README.md"), ("Tune files",),
                  ("tune",))
     for message in report.failures:
         print("FAIL: " + message)
