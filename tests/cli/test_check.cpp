@@ -19,11 +19,11 @@ using cranebench::test_support::RunCranebench;
 
 class CheckGate : public cranebench::test_support::ScratchTest {
  protected:
-  // Runs the CI scenario set (results/ci-scenarios) with extra run arguments into dir_/out.
+  // Runs the CI scenario set (scenarios/ci/) with extra run arguments into dir_/out.
   void RunCiSet(const std::string& extra) {
     const std::string source = CRANEBENCH_SOURCE_DIR;
     const CliResult r =
-        RunCranebench("run " + source + "/results/ci-scenarios --jobs 2 --trace-every 0 -q --out " +
+        RunCranebench("run " + source + "/scenarios/ci/ --jobs 2 --trace-every 0 -q --out " +
                           (dir_ / "out").string() + " " + extra,
                       dir_);
     ASSERT_EQ(r.exit_code, 0) << r.err;
