@@ -192,6 +192,31 @@ std::string PlacedDescription(const PolePlacement& target, double rope_length_m,
          " (50 N limit, K* >= 0).";
 }
 
+// --write-gains: the placed surface as a gain set extending kPlacedParent, checked as the loader
+// will check it (condition (14)) before anything is written, and read back through the loader.
+void WritePlacedGainSet(const AnalyzeOptions& o, const PolePlacement& target,
+                        const SlidingSurface& surface, double g, const std::string& command,
+                        OrderedJson& report, std::ostringstream& text) {
+  GainSet parent = LoadGainSet(kPlacedParent);
+  parent.gains.surface = surface;
+  try {
+    parent.gains.Validate();
+  } catch (const ParameterError& e) {
+    throw InputError("--place", "",
+                     "the placed surface is not a valid gain set: " + std::string(e.what()));
+  }
+  OrderedJson file;
+  file["extends"] = kPlacedParent;
+  file["description"] = PlacedDescription(target, o.rope_lengths_m.front(), g, command);
+  const OrderedJson lambdas = SurfaceJson(surface);
+  for (const auto& [key, value] : lambdas.items()) file[key] = value;
+  WriteFileAtomically(o.write_gains, file.dump(2) + "\n");
+  const GainSet written = LoadGainSet(o.write_gains);  // round trip through the real loader
+  report["wrote"] = written.file;
+  text << "\nwrote gain set '" << written.name << "' to " << written.file << " (extends "
+       << kPlacedParent << ")\n";
+}
+
 int RunAnalyze(const AnalyzeOptions& o, const std::string& command) {
   const double g = CraneParameters{}.gravity_mps2;
   for (double l : o.rope_lengths_m) {
@@ -258,27 +283,7 @@ int RunAnalyze(const AnalyzeOptions& o, const std::string& command) {
   for (const ChannelAnalysis& a : all) channels.push_back(AnalysisJson(a));
   report["channels"] = channels;
 
-  if (!o.write_gains.empty()) {
-    // Check the placed λ's as the loader will (condition (14)) before anything is written.
-    GainSet parent = LoadGainSet(kPlacedParent);
-    parent.gains.surface = surface;
-    try {
-      parent.gains.Validate();
-    } catch (const ParameterError& e) {
-      throw InputError("--place", "",
-                       "the placed surface is not a valid gain set: " + std::string(e.what()));
-    }
-    OrderedJson file;
-    file["extends"] = kPlacedParent;
-    file["description"] = PlacedDescription(*target, o.rope_lengths_m.front(), g, command);
-    const OrderedJson lambdas = SurfaceJson(surface);
-    for (const auto& [key, value] : lambdas.items()) file[key] = value;
-    WriteFileAtomically(o.write_gains, file.dump(2) + "\n");
-    const GainSet written = LoadGainSet(o.write_gains);  // round trip through the real loader
-    report["wrote"] = written.file;
-    text << "\nwrote gain set '" << written.name << "' to " << written.file << " (extends "
-         << kPlacedParent << ")\n";
-  }
+  if (!o.write_gains.empty()) WritePlacedGainSet(o, *target, surface, g, command, report, text);
 
   if (o.json) {
     std::cout << report.dump(2) << "\n";

@@ -120,6 +120,15 @@ double SecondsSince(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// A point an earlier (or a concurrent) invocation finished: its point file, read back and checked
+// against the plan; nullopt when there is none yet.
+std::optional<PointRecord> ReadFinishedPoint(const fs::path& out, const PlannedPoint& planned) {
+  const fs::path file = PointFile(out, planned.name);
+  std::error_code ec;
+  if (!fs::exists(file, ec)) return std::nullopt;
+  return ParsePointRecord(ReadUserFile(file, kMaxJsonFileBytes), file.string(), planned);
+}
+
 }  // namespace
 
 SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings,
@@ -145,12 +154,8 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
   std::vector<std::size_t> pending;
   std::size_t expected = 0;
   const auto read_back = [&](const SweepPoint& p) {
-    const fs::path file = PointFile(out, p.name);
-    std::error_code ec;
-    if (!fs::exists(file, ec)) return false;
-    records[p.index] =
-        ParsePointRecord(ReadUserFile(file, kMaxJsonFileBytes), file.string(), planned[p.index]);
-    return true;
+    records[p.index] = ReadFinishedPoint(out, planned[p.index]);
+    return records[p.index].has_value();
   };
   for (const SweepPoint& p : points) {
     if (!settings.shard.Contains(p.index)) continue;

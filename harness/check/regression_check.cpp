@@ -139,12 +139,68 @@ std::map<std::string, std::size_t> ReadRuns(const nlohmann::json& doc, const std
   return by_key;
 }
 
+namespace {
+
+// The tolerance of metric `name` of run `key`: the first rule matching "key:name", else the
+// default.
+Tolerance ToleranceFor(const std::string& key, const std::string& name,
+                       const Tolerances& tolerances) {
+  const std::string qualified = key + ":" + name;
+  for (const Rule& r : tolerances.rules) {
+    if (qualified.find(r.match) != std::string::npos) return r.tol;
+  }
+  return tolerances.def;
+}
+
+// One run's metrics against the baseline's: every regression is reported, and of the metrics
+// within their tolerance the one closest to it (if any moved at all).
+void CompareRunMetrics(const std::string& key, const nlohmann::json& bm, const nlohmann::json& cm,
+                       const Tolerances& tolerances, const CheckPolicy& policy,
+                       CheckReport& report) {
+  MetricDiff worst;
+  double worst_ratio = -1.0;
+  for (const auto& [name, cv] : cm.items()) {
+    if (bm.contains(name)) continue;
+    report.diffs.push_back({key, name, "absent", Show(cv), 0.0, !policy.allow_extra});
+    if (!policy.allow_extra) ++report.regressions;
+  }
+  for (const auto& [name, bv] : bm.items()) {
+    ++report.metrics_checked;
+    if (!cm.contains(name)) {
+      report.diffs.push_back({key, name, Show(bv), "absent", 0.0, !policy.allow_missing});
+      if (!policy.allow_missing) ++report.regressions;
+      continue;
+    }
+    const nlohmann::json& cv = cm.at(name);
+    const Tolerance tol = ToleranceFor(key, name, tolerances);
+    MetricDiff d{key, name, Show(bv), Show(cv), 0.0, false};
+    double ratio = 0.0;
+    if (bv.is_null() != cv.is_null()) {
+      d.regression = true;
+    } else if (!bv.is_null()) {
+      const double b = bv.get<double>(), a = cv.get<double>();
+      d.allowed = tol.abs + tol.rel * std::abs(b);
+      const double diff = std::abs(a - b);
+      d.regression = !(diff <= d.allowed);
+      ratio = d.allowed > 0 ? diff / d.allowed : (diff > 0 ? INFINITY : 0.0);
+    }
+    if (d.regression) {
+      report.diffs.push_back(d);
+      ++report.regressions;
+    } else if (ratio > worst_ratio) {
+      worst_ratio = ratio;
+      worst = d;
+    }
+  }
+  if (worst_ratio > 0.0) report.diffs.push_back(worst);
+}
+
+}  // namespace
+
 CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::string& cfile,
                                  const nlohmann::json& baseline, const std::string& bfile,
                                  const CheckPolicy& policy) {
   const Tolerances tolerances = ReadTolerances(baseline, bfile);
-  const Tolerance& def = tolerances.def;
-  const std::vector<Rule>& rules = tolerances.rules;
   const std::map<std::string, std::size_t> baseline_runs = ReadRuns(baseline, bfile);
   const std::map<std::string, std::size_t> by_key = ReadRuns(candidate, cfile);
   const nlohmann::json& bruns = baseline.at("runs");
@@ -183,49 +239,7 @@ CheckReport CheckAgainstBaseline(const nlohmann::json& candidate, const std::str
     }
     const nlohmann::json& bm = RequireMember(bruns[i], "metrics", bfile, ptr);
     const nlohmann::json& cm = RequireMember(c, "metrics", cfile, cptr);
-    MetricDiff worst;
-    double worst_ratio = -1.0;
-    for (const auto& [name, cv] : cm.items()) {
-      if (bm.contains(name)) continue;
-      report.diffs.push_back({key, name, "absent", Show(cv), 0.0, !policy.allow_extra});
-      if (!policy.allow_extra) ++report.regressions;
-    }
-    for (const auto& [name, bv] : bm.items()) {
-      ++report.metrics_checked;
-      if (!cm.contains(name)) {
-        report.diffs.push_back({key, name, Show(bv), "absent", 0.0, !policy.allow_missing});
-        if (!policy.allow_missing) ++report.regressions;
-        continue;
-      }
-      const nlohmann::json& cv = cm.at(name);
-      Tolerance tol = def;
-      const std::string qualified = key + ":" + name;
-      for (const Rule& r : rules) {
-        if (qualified.find(r.match) != std::string::npos) {
-          tol = r.tol;
-          break;
-        }
-      }
-      MetricDiff d{key, name, Show(bv), Show(cv), 0.0, false};
-      double ratio = 0.0;
-      if (bv.is_null() != cv.is_null()) {
-        d.regression = true;
-      } else if (!bv.is_null()) {
-        const double b = bv.get<double>(), a = cv.get<double>();
-        d.allowed = tol.abs + tol.rel * std::abs(b);
-        const double diff = std::abs(a - b);
-        d.regression = !(diff <= d.allowed);
-        ratio = d.allowed > 0 ? diff / d.allowed : (diff > 0 ? INFINITY : 0.0);
-      }
-      if (d.regression) {
-        report.diffs.push_back(d);
-        ++report.regressions;
-      } else if (ratio > worst_ratio) {
-        worst_ratio = ratio;
-        worst = d;
-      }
-    }
-    if (worst_ratio > 0.0) report.diffs.push_back(worst);
+    CompareRunMetrics(key, bm, cm, tolerances, policy, report);
   }
   return report;
 }
