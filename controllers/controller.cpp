@@ -61,58 +61,21 @@ void ControllerGains::Validate() const {
   } catch (const ParameterError& e) {
     throw ParameterError("nominal/" + e.field(), e.reason());
   }
-  auto positive = [](const std::string& field, double v) {
-    if (!std::isfinite(v) || !(v > 0.0)) {
-      throw ParameterError(field, "must be > 0, got " + FormatNumber(v));
-    }
-  };
-  auto finite = [](const std::string& field, double v) {
-    if (!std::isfinite(v)) throw ParameterError(field, "must be finite, got " + FormatNumber(v));
-  };
-  positive("sample_period_s", sample_period_s);
+  CheckFieldValue(kSamplePeriodField, std::string(kSamplePeriodField.key), sample_period_s);
+  CheckFieldRanges(*this);
   for (int i = 0; i < 2; ++i) {
     const std::string axis = "/" + std::to_string(i);
-    positive("lambda1" + axis, surface.lambda1[i]);  // (14): λ11, λ12 > 0
-    finite("lambda2" + axis, surface.lambda2[i]);
-    finite("lambda3" + axis, surface.lambda3[i]);
     if (surface.lambda2[i] != 0.0 && !(surface.lambda3[i] / surface.lambda2[i] > 0.0)) {
       // (14): λ3i/λ2i > 0. A zero λ2i is allowed (then the surface ignores the swing rate).
       throw ParameterError("lambda3" + axis, "must have the sign of lambda2" + axis +
                                                  " (condition (14)), got " +
                                                  FormatNumber(surface.lambda3[i]));
     }
-    if (!std::isfinite(k_smc_N[i]) || k_smc_N[i] < 0.0) {
-      throw ParameterError("k_smc_N" + axis, "must be >= 0, got " + FormatNumber(k_smc_N[i]));
-    }
-    positive("boundary_layer" + axis, boundary_layer[i]);
-    if (!std::isfinite(kappa[i]) || kappa[i] < 0.0) {
-      throw ParameterError("kappa" + axis, "must be >= 0, got " + FormatNumber(kappa[i]));
-    }
-  }
-  finite("k_star_initial_N", k_star_initial_N);
-  positive("alpha", alpha);
-  positive("beta_N", beta_N);
-  positive("epsilon_factor", epsilon_factor);
-  if (std::isnan(k_star_min_N) || k_star_min_N == std::numeric_limits<double>::infinity()) {
-    throw ParameterError("k_star_min_N",
-                         "must be a number or -inf, got " + FormatNumber(k_star_min_N));
   }
   if (k_star_initial_N < k_star_min_N) {
     throw ParameterError("k_star_initial_N", "must be >= k_star_min_N (" +
                                                  FormatNumber(k_star_min_N) + "), got " +
                                                  FormatNumber(k_star_initial_N));
-  }
-  if (std::isnan(exp_sigma_cap) || !(exp_sigma_cap > 0.0)) {
-    throw ParameterError("exp_sigma_cap",
-                         "must be > 0 (inf = no cap), got " + FormatNumber(exp_sigma_cap));
-  }
-  if (std::isnan(force_limit_N) || !(force_limit_N > 0.0)) {
-    throw ParameterError("force_limit_N",
-                         "must be > 0 (inf = no limit), got " + FormatNumber(force_limit_N));
-  }
-  if (delay_samples < 0 || delay_samples > 10000) {
-    throw ParameterError("delay_samples",
-                         "must be in [0, 10000], got " + std::to_string(delay_samples));
   }
 }
 

@@ -24,11 +24,13 @@
 //   delay_samples:    whole-sample actuator delay (applied by the closed loop)
 #pragma once
 
+#include <initializer_list>
 #include <limits>
 #include <string_view>
 
 #include "controllers/reference.hpp"
 #include "controllers/sliding_mode.hpp"
+#include "core/fields.hpp"
 #include "plant/crane_parameters.hpp"
 
 namespace cranebench {
@@ -46,6 +48,45 @@ bool HasAdaptiveGain(ControlLaw law);
 std::string UnknownControllerReason(std::string_view name);
 // "controller 'passive' listed twice": two runs would need the same output group.
 std::string RepeatedControllerReason(std::string_view name);
+
+// The set of `laws` as a FieldSpec::laws mask (bit static_cast<int>(law)).
+constexpr LawMask LawBits(std::initializer_list<ControlLaw> laws) {
+  LawMask mask = 0;
+  for (ControlLaw law : laws) mask |= LawMask{1} << static_cast<int>(law);
+  return mask;
+}
+constexpr bool UsesField(const FieldSpec& spec, ControlLaw law) {
+  return (spec.laws & LawBits({law})) != 0;
+}
+
+// The laws of the sliding surface (13) and of Ψ: all but passive.
+inline constexpr LawMask kSlidingLaws =
+    LawBits({ControlLaw::kNgoHongSmc, ControlLaw::kZhuKhayatiAsmc, ControlLaw::kProposedAsmc});
+inline constexpr LawMask kAdaptiveLaws =
+    LawBits({ControlLaw::kZhuKhayatiAsmc, ControlLaw::kProposedAsmc});
+inline constexpr LawMask kEveryLaw = kSlidingLaws | LawBits({ControlLaw::kPassive});
+
+// The sliding surface's gains, keys of a gain set (core/fields.hpp). (14) is checked by
+// ControllerGains::Validate: λ1i > 0 here, the sign of λ3i/λ2i between fields.
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, SlidingSurface>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("lambda1", "λ11, λ12 of (13), on the trolley tracking error (condition (14): > 0)")
+            .Range(Positive())
+            .Laws(kSlidingLaws)
+            .Tunable(),
+        s.lambda1);
+  visit(Field("lambda2", "λ21, λ22 of (13), on the swing rates (condition (14): the sign of λ3)")
+            .Range(Finite())
+            .Laws(kSlidingLaws)
+            .Tunable(),
+        s.lambda2);
+  visit(Field("lambda3", "λ31, λ32 of (13), on the swing angles (condition (14): λ3i/λ2i > 0)")
+            .Range(Finite())
+            .Laws(kSlidingLaws)
+            .Tunable(),
+        s.lambda3);
+}
 
 struct ControllerGains {
   CraneParameters nominal;  // what the controller believes (paper: 3 kg, 0.73 kg, 0.32 m, 0.9 m)
@@ -74,8 +115,87 @@ struct ControllerGains {
   double force_limit_N = std::numeric_limits<double>::infinity();
   int delay_samples = 0;
 
-  void Validate() const;  // ParameterError naming the field
+  // ParameterError naming the field: the nominal parameters, T_s, the table's ranges
+  // (VisitFields), then the rules between fields: (14) and the K*(0) floor.
+  void Validate() const;
 };
+
+// T_s, a key of the scenario's "simulation" (not of a gain set: every law of a scenario samples
+// alike).
+inline constexpr FieldSpec kSamplePeriodField =
+    Field("sample_period_s", "T_s, the controllers' sample period").Range(Positive());
+
+// The keys of a gain set, in the order the reader reads them (core/fields.hpp). `nominal` and
+// `sample_period_s` are the scenario's, not a gain set's: not listed.
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, ControllerGains>
+void VisitFields(Self& g, Visitor&& visit) {
+  VisitFields(g.surface, visit);
+  visit(Field("include_reference_acceleration", "−q̈_a,d in Ψ (the paper's (11) drops it)")
+            .Laws(kSlidingLaws),
+        g.include_reference_acceleration);
+  visit(Field("k_smc_N", "K_smc of the Ngo–Hong SMC (39), per axis")
+            .Range(NonNegative())
+            .Laws(LawBits({ControlLaw::kNgoHongSmc}))
+            .Tunable(),
+        g.k_smc_N);
+  visit(Field("boundary_layer", "Φ of sat(σ/Φ) in the Ngo–Hong SMC, per axis (not in the paper)")
+            .Range(Positive())
+            .Laws(LawBits({ControlLaw::kNgoHongSmc}))
+            .Tunable(),
+        g.boundary_layer);
+  visit(Field("k_star_initial_N", "K*(0) of the adaptation (18), (37)")
+            .Range(Finite())
+            .Laws(kAdaptiveLaws)
+            .Tunable(),
+        g.k_star_initial_N);
+  visit(Field("alpha", "α, the adaptation rate of K* (18)")
+            .Range(Positive())
+            .Laws(kAdaptiveLaws)
+            .Tunable(),
+        g.alpha);
+  visit(Field("beta_N", "β of K = K* + β(e^‖σ‖ − 1) (18)")
+            .Range(Positive())
+            .Laws(kAdaptiveLaws)
+            .Tunable(),
+        g.beta_N);
+  visit(Field("epsilon_factor", "c_ε of ε = c_ε T_s K (18)")
+            .Range(Positive())
+            .Laws(kAdaptiveLaws)
+            .Tunable(),
+        g.epsilon_factor);
+  visit(Field("k_star_min_N", "floor on K* (Plestan's μ)")
+            .Range(NotPlusInfinity())
+            .WhenAbsent("unbounded (the paper)")
+            .Laws(kAdaptiveLaws)
+            .Tunable(),
+        g.k_star_min_N);
+  visit(Field("exp_sigma_cap", "cap on the ‖σ‖ inside e^‖σ‖ (18)")
+            .Range(PositiveOrInfinity("(inf = no cap)"))
+            .WhenAbsent("no cap (the literal e^‖σ‖)")
+            .Laws(kAdaptiveLaws)
+            .Tunable(),
+        g.exp_sigma_cap);
+  visit(Field("kappa", "κ of the proposed adaptive equivalent control (21)–(22), per axis")
+            .Range(NonNegative())
+            .Laws(LawBits({ControlLaw::kProposedAsmc}))
+            .Tunable(),
+        g.kappa);
+  visit(Field("anti_windup", "freeze ∫σ while the actuator saturates (proposed law)")
+            .Laws(LawBits({ControlLaw::kProposedAsmc})),
+        g.anti_windup);
+  visit(Field("force_limit_N", "per-axis actuator limit |u_i| ≤ u_max on the plant input")
+            .Range(PositiveOrInfinity("(inf = no limit)"))
+            .WhenAbsent("no limit")
+            .Laws(kEveryLaw)
+            .NotTunable("is the actuator's limit, the same for every law"),
+        g.force_limit_N);
+  visit(Field("delay_samples", "whole-sample actuator delay (applied by the closed loop)")
+            .Range(InRange(0, 10000))
+            .Laws(kEveryLaw)
+            .NotTunable("is the actuator's delay, the same for every law"),
+        g.delay_samples);
+}
 
 struct ControllerMemory {
   double k_star_N = 0.1;
