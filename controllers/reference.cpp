@@ -10,21 +10,7 @@
 namespace cranebench {
 
 void ReferenceSettings::Validate() const {
-  auto finite = [](const char* field, double v) {
-    if (!std::isfinite(v)) throw ParameterError(field, "must be finite, got " + FormatNumber(v));
-  };
-  finite("center_m", center_m[0]);
-  finite("center_m", center_m[1]);
-  finite("move_to_m", move_to_m[0]);
-  finite("move_to_m", move_to_m[1]);
-  finite("radius_m", radius_m);
-  finite("angular_rate_radps", angular_rate_radps);
-  finite("move_start_s", move_start_s);
-  if (radius_m < 0.0)
-    throw ParameterError("radius_m", "must be >= 0, got " + FormatNumber(radius_m));
-  if (!(move_duration_s > 0.0) || !std::isfinite(move_duration_s)) {
-    throw ParameterError("move_duration_s", "must be > 0, got " + FormatNumber(move_duration_s));
-  }
+  CheckFieldRanges(*this);
 }
 
 namespace {

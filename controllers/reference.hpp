@@ -11,6 +11,10 @@
 //   paper_eq12:        x_d uses Y_d where y_d belongs, as printed in (12)
 #pragma once
 
+#include <concepts>
+#include <type_traits>
+
+#include "core/fields.hpp"
 #include "core/sincos.hpp"
 #include "core/types.hpp"
 
@@ -18,6 +22,14 @@ namespace cranebench {
 
 enum class ReferenceKind { kCircle, kConstant, kMove };
 enum class ReferenceMapping { kExact, kPaperEq12 };
+
+inline constexpr FieldChoice kReferenceKindNames[] = {
+    {"circle", static_cast<int>(ReferenceKind::kCircle)},
+    {"constant", static_cast<int>(ReferenceKind::kConstant)},
+    {"move", static_cast<int>(ReferenceKind::kMove)}};
+inline constexpr FieldChoice kReferenceMappingNames[] = {
+    {"exact", static_cast<int>(ReferenceMapping::kExact)},
+    {"paper_eq12", static_cast<int>(ReferenceMapping::kPaperEq12)}};
 
 struct ReferenceSettings {
   ReferenceKind kind = ReferenceKind::kCircle;
@@ -29,8 +41,27 @@ struct ReferenceSettings {
   double move_start_s = 0.0;
   double move_duration_s = 10.0;
 
-  void Validate() const;  // ParameterError naming the field
+  void Validate() const;  // ParameterError naming the field: the table's ranges (VisitFields)
 };
+
+// The keys of "reference" (core/fields.hpp).
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, ReferenceSettings>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("kind", "circle (35), constant target, or minimum-jerk move")
+            .Names(kReferenceKindNames),
+        s.kind);
+  visit(Field("mapping", "inertial target to crane frame: exact inverse of (2), or (12) as printed")
+            .Names(kReferenceMappingNames),
+        s.mapping);
+  visit(Field("center_m", "circle centre, constant target, or move start (X, Y)").Range(Finite()),
+        s.center_m);
+  visit(Field("radius_m", "circle radius r").Range(NonNegative()), s.radius_m);
+  visit(Field("angular_rate_radps", "circle angular rate ω").Range(Finite()), s.angular_rate_radps);
+  visit(Field("move_to_m", "move end (X, Y)").Range(Finite()), s.move_to_m);
+  visit(Field("move_start_s", "move start time t0").Range(Finite()), s.move_start_s);
+  visit(Field("move_duration_s", "move duration T").Range(Positive()), s.move_duration_s);
+}
 
 struct ReferenceSample {
   Vec2 inertial = Vec2::Zero();      // (X_d, Y_d)

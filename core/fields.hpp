@@ -134,6 +134,7 @@ struct FieldSpec {
   LawMask laws = 0;
   bool tunable = false;
   std::string_view not_tunable_because;
+  bool required = false;  // no default: the key must be given
 
   constexpr FieldSpec Range(FieldRule r) const { return With(&FieldSpec::rule, r); }
   constexpr FieldSpec ThenRange(FieldRule r) const { return With(&FieldSpec::also, r); }
@@ -151,6 +152,7 @@ struct FieldSpec {
   constexpr FieldSpec NotTunable(std::string_view because) const {
     return With(&FieldSpec::not_tunable_because, because);
   }
+  constexpr FieldSpec Required() const { return With(&FieldSpec::required, true); }
 
  private:
   template <class M>
@@ -177,6 +179,15 @@ concept FieldVector = requires {
 template <class T>
 concept FieldStruct = requires(T& s) {
   VisitFields(s, [](const FieldSpec&, auto&) {});
+};
+
+// A struct's own table as a callable, for the functions below that also take a table that is not
+// a struct's VisitFields (e.g. the initial state, eight keys over a Vec8).
+struct VisitFieldsOf {
+  template <class Self, class Visitor>
+  void operator()(Self& s, Visitor&& visit) const {
+    VisitFields(s, visit);
+  }
 };
 
 namespace fields_internal {
@@ -257,12 +268,12 @@ inline std::string ComponentName(const FieldSpec& spec, int i) {
                                  : std::string(spec.components[static_cast<std::size_t>(i)]);
 }
 
-// Checks the range rules of every field of `s` in table order (a vector's components one by one,
-// field "key/0" or "key/x_m"; a nested struct's fields as "key/field"). ParameterError naming the
-// first field out of range.
-template <FieldStruct S>
-void CheckFieldRanges(const S& s, const std::string& prefix = "") {
-  VisitFields(s, [&prefix](const FieldSpec& spec, const auto& member) {
+// Checks the range rules of every field of `table` over `s` in table order (a vector's components
+// one by one, field "key/0" or "key/x_m"; a nested struct's fields as "key/field"). ParameterError
+// naming the first field out of range.
+template <class S, class Table>
+void CheckTableRanges(const S& s, Table table, const std::string& prefix = "") {
+  table(s, [&prefix](const FieldSpec& spec, const auto& member) {
     using T = std::remove_cvref_t<decltype(member)>;
     const std::string field = prefix + std::string(spec.key);
     if constexpr (FieldVector<T>) {
@@ -272,18 +283,36 @@ void CheckFieldRanges(const S& s, const std::string& prefix = "") {
     } else if constexpr (std::is_arithmetic_v<T> && !std::is_same_v<T, bool>) {
       CheckFieldValue(spec, field, member);
     } else if constexpr (FieldStruct<T>) {
-      CheckFieldRanges(member, field + "/");
+      CheckTableRanges(member, VisitFieldsOf{}, field + "/");
     }
   });
 }
 
-// The name of an enum member's value in spec.choices ("" if it has none).
+// The same over the struct's own table (VisitFields): what a Validate() calls first.
+template <FieldStruct S>
+void CheckFieldRanges(const S& s, const std::string& prefix = "") {
+  CheckTableRanges(s, VisitFieldsOf{}, prefix);
+}
+
+// The name of an enum value in `choices` ("" if it has none), and the value of a name.
 template <class E>
-std::string_view ChoiceName(const FieldSpec& spec, E value) {
-  for (const FieldChoice& c : spec.choices) {
+requires std::is_enum_v<E>
+constexpr std::string_view ChoiceName(std::span<const FieldChoice> choices, E value) {
+  for (const FieldChoice& c : choices) {
     if (c.value == static_cast<int>(value)) return c.name;
   }
   return "";
+}
+template <class E>
+requires std::is_enum_v<E>
+constexpr bool ParseChoice(std::span<const FieldChoice> choices, std::string_view name, E* value) {
+  for (const FieldChoice& c : choices) {
+    if (c.name == name) {
+      *value = static_cast<E>(c.value);
+      return true;
+    }
+  }
+  return false;
 }
 
 }  // namespace cranebench

@@ -248,6 +248,16 @@ std::string JsonReader::String(std::string_view key, std::string default_value) 
 
 std::string JsonReader::Enum(std::string_view key,
                              std::initializer_list<std::string_view> allowed) {
+  return Enum(key, std::span<const std::string_view>(allowed.begin(), allowed.size()));
+}
+
+std::string JsonReader::Enum(std::string_view key, std::initializer_list<std::string_view> allowed,
+                             std::string_view default_value) {
+  return Enum(key, std::span<const std::string_view>(allowed.begin(), allowed.size()),
+              default_value);
+}
+
+std::string JsonReader::Enum(std::string_view key, std::span<const std::string_view> allowed) {
   std::string value = String(key);
   if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return value;
   std::string list;
@@ -256,7 +266,7 @@ std::string JsonReader::Enum(std::string_view key,
                 "expected one of " + list + ", got " + Quote(value) + Suggestion(value, allowed));
 }
 
-std::string JsonReader::Enum(std::string_view key, std::initializer_list<std::string_view> allowed,
+std::string JsonReader::Enum(std::string_view key, std::span<const std::string_view> allowed,
                              std::string_view default_value) {
   return Has(key) ? Enum(key, allowed) : (Known(key), std::string(default_value));
 }

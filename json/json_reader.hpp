@@ -10,6 +10,7 @@
 #include <limits>
 #include <memory>
 #include <optional>
+#include <span>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -82,6 +83,10 @@ class JsonReader {
   // A string from `allowed`: "expected one of 'a', 'b', got 'c'".
   std::string Enum(std::string_view key, std::initializer_list<std::string_view> allowed);
   std::string Enum(std::string_view key, std::initializer_list<std::string_view> allowed,
+                   std::string_view default_value);
+  // The same with the names of a table (core/fields.hpp's FieldChoice lists).
+  std::string Enum(std::string_view key, std::span<const std::string_view> allowed);
+  std::string Enum(std::string_view key, std::span<const std::string_view> allowed,
                    std::string_view default_value);
   // Arrays of finite numbers: free size, exact size, compile-time size.
   std::vector<double> Numbers(std::string_view key);

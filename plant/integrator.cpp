@@ -20,61 +20,18 @@
 namespace cranebench {
 
 const char* IntegrationMethodName(IntegrationMethod method) {
-  switch (method) {
-    case IntegrationMethod::kAdams:
-      return "adams";
-    case IntegrationMethod::kBdf:
-      return "bdf";
-    case IntegrationMethod::kRk4:
-      return "rk4";
-    case IntegrationMethod::kErk:
-      return "erk";
-    case IntegrationMethod::kArkodeErk:
-      return "arkode-erk";
-  }
-  return "unknown";
+  // The names are literals: null-terminated.
+  const std::string_view name = ChoiceName(kIntegrationMethodNames, method);
+  return name.empty() ? "unknown" : name.data();
 }
 
 const char* ErkTableauName(ErkTableau tableau) {
-  switch (tableau) {
-    case ErkTableau::kBogackiShampine32:
-      return "bogacki-shampine-3-2";
-    case ErkTableau::kDormandPrince54:
-      return "dormand-prince-5-4";
-  }
-  return "unknown";
+  const std::string_view name = ChoiceName(kErkTableauNames, tableau);
+  return name.empty() ? "unknown" : name.data();
 }
 
 void IntegratorSettings::Validate() const {
-  auto positive = [](const char* field, double v) {
-    if (!std::isfinite(v) || !(v > 0.0)) {
-      throw ParameterError(field, "must be > 0, got " + FormatNumber(v));
-    }
-  };
-  positive("relative_tolerance", relative_tolerance);
-  positive("absolute_tolerance", absolute_tolerance);
-  if (relative_tolerance < 1e-15) {
-    throw ParameterError("relative_tolerance", "must be >= 1e-15 (below double precision), got " +
-                                                   FormatNumber(relative_tolerance));
-  }
-  if (rk4_substeps < 1 || rk4_substeps > 100000) {
-    throw ParameterError("rk4_substeps",
-                         "must be in [1, 100000], got " + std::to_string(rk4_substeps));
-  }
-  if (max_steps_per_interval < 1) {
-    throw ParameterError("max_steps_per_interval", "must be >= 1");
-  }
-  if (max_order < 0 || max_order > 12) {
-    throw ParameterError(
-        "max_order", "must be in [0, 12] (0 = CVODE default), got " + std::to_string(max_order));
-  }
-  if (!std::isfinite(max_step_s) || max_step_s < 0.0) {
-    throw ParameterError("max_step_s", "must be >= 0 (0 = no limit)");
-  }
-  if (!std::isfinite(initial_step_s) || initial_step_s < 0.0) {
-    throw ParameterError("initial_step_s", "must be >= 0 (0 = CVODE's estimate), got " +
-                                               FormatNumber(initial_step_s));
-  }
+  CheckFieldRanges(*this);
 }
 
 namespace {

@@ -31,10 +31,13 @@
 // threads share nothing.
 #pragma once
 
+#include <concepts>
 #include <limits>
 #include <memory>
 #include <string>
+#include <type_traits>
 
+#include "core/fields.hpp"
 #include "plant/plant.hpp"
 
 namespace cranebench {
@@ -45,6 +48,16 @@ enum class IntegrationMethod { kAdams, kBdf, kRk4, kErk, kArkodeErk };
 // FSAL) and Dormand–Prince 5(4) (7 stages, FSAL); for ARKODE, ARKODE_BOGACKI_SHAMPINE_4_2_3 and
 // ARKODE_DORMAND_PRINCE_7_4_5.
 enum class ErkTableau { kBogackiShampine32, kDormandPrince54 };
+
+inline constexpr FieldChoice kIntegrationMethodNames[] = {
+    {"adams", static_cast<int>(IntegrationMethod::kAdams)},
+    {"bdf", static_cast<int>(IntegrationMethod::kBdf)},
+    {"rk4", static_cast<int>(IntegrationMethod::kRk4)},
+    {"erk", static_cast<int>(IntegrationMethod::kErk)},
+    {"arkode-erk", static_cast<int>(IntegrationMethod::kArkodeErk)}};
+inline constexpr FieldChoice kErkTableauNames[] = {
+    {"bogacki-shampine-3-2", static_cast<int>(ErkTableau::kBogackiShampine32)},
+    {"dormand-prince-5-4", static_cast<int>(ErkTableau::kDormandPrince54)}};
 
 // "adams", "bdf", "rk4", "erk", "arkode-erk"; "bogacki-shampine-3-2", "dormand-prince-5-4".
 const char* IntegrationMethodName(IntegrationMethod method);
@@ -62,12 +75,44 @@ struct IntegratorSettings {
   bool reinit_on_input_change = false;  // CVodeReInit at every AdvanceTo with a new input
   long max_steps_per_interval = 20000;  // steps (erk: attempted steps) per AdvanceTo call
   double max_step_s = 0.0;              // 0 = no limit
-  int max_order = 0;            // CVODE method order cap; 0 = CVODE's own (12 Adams, 5 BDF)
+  int max_order = 0;                    // CVODE method order cap; 0 = CVODE's own (12 Adams, 5 BDF)
   double initial_step_s = 0.0;  // CVODE: first step at start and after a ReInit; 0 = estimate
 
-  void Validate() const;  // throws ParameterError naming the field
+  void Validate() const;  // throws ParameterError naming the field: the table's ranges
   friend bool operator==(const IntegratorSettings&, const IntegratorSettings&) = default;
 };
+
+// The keys of "simulation/integrator" (core/fields.hpp).
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, IntegratorSettings>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("method", "CVODE Adams or BDF, fixed-step RK4, or an embedded explicit RK pair")
+            .Names(kIntegrationMethodNames),
+        s.method);
+  visit(Field("tableau", "the pair of erk and arkode-erk").Names(kErkTableauNames), s.tableau);
+  visit(Field("relative_tolerance", "rtol (CVODE, erk, arkode-erk)")
+            .Range(Positive())
+            .ThenRange(AtLeast(1e-15, "(below double precision)")),
+        s.relative_tolerance);
+  visit(Field("absolute_tolerance", "atol (CVODE, erk, arkode-erk)").Range(Positive()),
+        s.absolute_tolerance);
+  visit(Field("rk4_substeps", "RK4 steps per sample interval").Range(InRange(1, 100000)),
+        s.rk4_substeps);
+  visit(Field("reinit_on_input_change", "CVodeReInit at every sample with a new input"),
+        s.reinit_on_input_change);
+  visit(Field("max_steps_per_interval", "steps (erk: attempted steps) per sample interval")
+            .Range(WithoutValue(AtLeast(1))),
+        s.max_steps_per_interval);
+  visit(Field("max_step_s", "largest step; 0 = no limit")
+            .Range(WithoutValue(NonNegative("(0 = no limit)"))),
+        s.max_step_s);
+  visit(Field("max_order", "CVODE method order cap; 0 = CVODE's own (12 Adams, 5 BDF)")
+            .Range(InRange(0, 12, "(0 = CVODE default)")),
+        s.max_order);
+  visit(Field("initial_step_s", "CVODE's first step, at start and after a ReInit; 0 = estimate")
+            .Range(NonNegative("(0 = CVODE's estimate)")),
+        s.initial_step_s);
+}
 
 struct SolverStats {
   long steps = 0;

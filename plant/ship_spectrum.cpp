@@ -19,12 +19,6 @@ void RequireFinite(const char* field, double value) {
     throw ParameterError(field, "must be finite, got " + FormatNumber(value));
 }
 
-void RequirePositive(const char* field, double value) {
-  if (!std::isfinite(value) || !(value > 0.0)) {
-    throw ParameterError(field, "must be > 0, got " + FormatNumber(value));
-  }
-}
-
 // Pierson–Moskowitz shape with Hs = 1 and ωp = 1 at x = ω/ωp: (5/16) x⁻⁵ exp(−(5/4) x⁻⁴).
 double UnitPiersonMoskowitz(double x) {
   if (!(x > 0.0)) return 0.0;
@@ -60,38 +54,7 @@ double WaveSpectrumSettings::band_max_hz() const {
 }
 
 void WaveSpectrumSettings::Validate() const {
-  RequirePositive("hs_m", significant_height_m);
-  if (significant_height_m > 30.0) {
-    throw ParameterError("hs_m", "must be <= 30 m (beyond any recorded sea), got " +
-                                     FormatNumber(significant_height_m));
-  }
-  RequirePositive("tp_s", peak_period_s);
-  if (peak_period_s > 60.0) {
-    throw ParameterError(
-        "tp_s", "must be <= 60 s (swell at most ~25 s), got " + FormatNumber(peak_period_s));
-  }
-  if (!std::isfinite(peak_enhancement) || !(peak_enhancement >= 1.0) || peak_enhancement > 20.0) {
-    throw ParameterError(
-        "gamma", "must be in [1, 20] (JONSWAP mean 3.3), got " + FormatNumber(peak_enhancement));
-  }
-  if (components < 1 || components > 10000) {
-    throw ParameterError("components", "must be in [1, 10000], got " + std::to_string(components));
-  }
-  if (!std::isnan(min_frequency_hz)) {
-    RequireFinite("min_frequency_hz", min_frequency_hz);
-    if (min_frequency_hz < 0.0) {
-      throw ParameterError("min_frequency_hz",
-                           "must be >= 0, got " + FormatNumber(min_frequency_hz));
-    }
-  }
-  if (!std::isnan(max_frequency_hz)) {
-    RequireFinite("max_frequency_hz", max_frequency_hz);
-    if (max_frequency_hz > 1000.0) {
-      throw ParameterError("max_frequency_hz",
-                           "must be <= 1000 Hz (the controller samples at 1 kHz), got " +
-                               FormatNumber(max_frequency_hz));
-    }
-  }
+  CheckFieldRanges(*this);
   if (!(band_max_hz() > band_min_hz())) {
     throw ParameterError("max_frequency_hz", "must be above min_frequency_hz (" +
                                                  FormatNumber(band_min_hz()) + " Hz), got " +
@@ -161,15 +124,7 @@ std::complex<double> SecondOrderResponse::At(double omega) const {
 }
 
 void SecondOrderResponse::Validate() const {
-  RequirePositive("natural_period_s", natural_period_s);
-  if (natural_period_s > 1000.0) {
-    throw ParameterError("natural_period_s",
-                         "must be <= 1000 s, got " + FormatNumber(natural_period_s));
-  }
-  RequirePositive("damping_ratio", damping_ratio);
-  if (damping_ratio > 10.0) {
-    throw ParameterError("damping_ratio", "must be <= 10, got " + FormatNumber(damping_ratio));
-  }
+  CheckFieldRanges(*this);
   RequireFinite("gain", gain);
 }
 

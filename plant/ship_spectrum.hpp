@@ -30,16 +30,23 @@
 #pragma once
 
 #include <complex>
+#include <concepts>
 #include <cstdint>
 #include <limits>
 #include <optional>
+#include <type_traits>
 #include <vector>
 
+#include "core/fields.hpp"
 #include "plant/ship_motion.hpp"
 
 namespace cranebench {
 
 enum class WaveSpectrumKind { kJonswap, kPiersonMoskowitz };
+
+inline constexpr FieldChoice kWaveSpectrumKindNames[] = {
+    {"jonswap", static_cast<int>(WaveSpectrumKind::kJonswap)},
+    {"pierson-moskowitz", static_cast<int>(WaveSpectrumKind::kPiersonMoskowitz)}};
 
 struct WaveSpectrumSettings {
   WaveSpectrumKind kind = WaveSpectrumKind::kJonswap;
@@ -56,8 +63,41 @@ struct WaveSpectrumSettings {
 
   double band_min_hz() const;  // the resolved band
   double band_max_hz() const;
-  void Validate() const;  // ParameterError naming the field (e.g. "hs_m")
+  // ParameterError naming the field (e.g. "hs_m"): the table's ranges, then the band's order.
+  void Validate() const;
 };
+
+// The keys of "ship/spectrum" (core/fields.hpp). γ applies to JONSWAP only (the reader refuses it
+// for Pierson–Moskowitz, whose γ is 1).
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, WaveSpectrumSettings>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("type", "the spectrum").Names(kWaveSpectrumKindNames), s.kind);
+  visit(Field("hs_m", "significant wave height Hs")
+            .Range(Positive())
+            .ThenRange(AtMost(30.0, "m (beyond any recorded sea)")),
+        s.significant_height_m);
+  visit(Field("tp_s", "peak period Tp")
+            .Range(Positive())
+            .ThenRange(AtMost(60.0, "s (swell at most ~25 s)")),
+        s.peak_period_s);
+  visit(Field("gamma", "peak enhancement γ (JONSWAP only)")
+            .Range(InRange(1.0, 20.0, "(JONSWAP mean 3.3)")),
+        s.peak_enhancement);
+  visit(Field("components", "N, the frequency bins of the synthesis").Range(InRange(1, 10000)),
+        s.components);
+  visit(Field("min_frequency_hz", "lower band edge")
+            .Range(NanAllowed(Finite()))
+            .ThenRange(NanAllowed(NonNegative()))
+            .WhenAbsent("0.5 f_p"),
+        s.min_frequency_hz);
+  visit(Field("max_frequency_hz", "upper band edge")
+            .Range(NanAllowed(Finite()))
+            .ThenRange(AtMost(1000.0, "Hz (the controller samples at 1 kHz)"))
+            .WhenAbsent("5 f_p"),
+        s.max_frequency_hz);
+  visit(Field("seed", "the generator of the bin frequencies and phases"), s.seed);
+}
 
 class WaveSpectrum {
  public:
@@ -84,8 +124,20 @@ struct SecondOrderResponse {
   double gain = 0.0;               // G: rad/m (roll, pitch) or m/m (heave)
 
   std::complex<double> At(double omega_radps) const;  // H(ω)
-  void Validate() const;  // ParameterError: "natural_period_s", "damping_ratio", "gain"
+  // ParameterError: "natural_period_s", "damping_ratio" (the table), "gain" (finite).
+  void Validate() const;
 };
+
+// The keys of a response ("ship/roll", …; core/fields.hpp). The gain is not listed: its key and
+// unit depend on the channel (gain_deg_per_m, gain_m_per_m).
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, SecondOrderResponse>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("natural_period_s", "Tn").Range(Positive()).ThenRange(AtMost(1000.0, "s")).Required(),
+        s.natural_period_s);
+  visit(Field("damping_ratio", "ζ").Range(Positive()).ThenRange(AtMost(10.0)).Required(),
+        s.damping_ratio);
+}
 
 // c(t) = Σ |H(ω_k)| a_k sin(ω_k t + ε_k + arg H(ω_k)), offset 0.
 MotionChannel ShapeResponse(const std::vector<Harmonic>& elevation,

@@ -19,27 +19,24 @@ bool SameBits(double a, double b) {
 }  // namespace
 
 void SimulationSettings::Validate(double sample_period_s) const {
-  if (!std::isfinite(duration_s) || !(duration_s > 0.0)) {
-    throw ParameterError("duration_s", "must be > 0, got " + FormatNumber(duration_s));
+  CheckFieldRanges(*this);
+  if (sample_period_s > duration_s) {
+    throw ParameterError("sample_period_s", "must not exceed duration_s (" +
+                                                FormatNumber(duration_s) + " s), got " +
+                                                FormatNumber(sample_period_s));
   }
-  if (duration_s < sample_period_s) {
-    throw ParameterError("duration_s", "must be at least one sample period (" +
-                                           FormatNumber(sample_period_s) + " s), got " +
-                                           FormatNumber(duration_s));
+  if (duration_s / sample_period_s > kMaxSamplesPerRun) {
+    // "1e8", not FormatNumber's "1e+08".
+    const std::string limit =
+        "1e" + std::to_string(static_cast<int>(std::lround(std::log10(kMaxSamplesPerRun))));
+    throw ParameterError("duration_s", "more than " + limit + " samples (" +
+                                           FormatNumber(duration_s) + " s at " +
+                                           FormatNumber(sample_period_s) + " s): refused");
   }
-  if (duration_s / sample_period_s > 1e9) {
-    throw ParameterError("duration_s", "more than 1e9 samples: refused");
-  }
-  if (!(max_swing_rad > 0.0)) throw ParameterError("max_swing_rad", "must be > 0");
-  if (!(max_force_N > 0.0)) throw ParameterError("max_force_N", "must be > 0");
-  integrator.Validate();
 }
 
 void ActuatorSettings::Validate() const {
-  if (std::isnan(rate_limit_N_per_s) || !(rate_limit_N_per_s > 0.0)) {
-    throw ParameterError("rate_limit_N_per_s",
-                         "must be > 0 (inf = no limit), got " + FormatNumber(rate_limit_N_per_s));
-  }
+  CheckFieldRanges(*this);
 }
 
 RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {

@@ -9,16 +9,18 @@
 // R and D_d commute (both start from zero), and R keeps |u_i| ≤ u_max.
 //
 // A run ends early, with status kFailed and a reason, when the integrator fails, the state or the
-// commanded force becomes non-finite or exceeds 1e9 N, or a swing angle leaves ±1.45 rad. A
-// failure is data, never an exception.
+// commanded force becomes non-finite or exceeds max_force_N (1e9 N), or a swing angle leaves
+// ±max_swing_rad (1.45 rad). A failure is data, never an exception.
 //
 // Each sample is handed to a SampleSink (sim/run_recorder traces and computes metrics from it); the
 // loop itself neither allocates per sample nor does I/O.
 #pragma once
 
 #include <atomic>
+#include <concepts>
 #include <limits>
 #include <string>
+#include <type_traits>
 
 #include "controllers/controller.hpp"
 #include "plant/integrator.hpp"
@@ -26,21 +28,55 @@
 
 namespace cranebench {
 
+// The swing angle beyond which a run has diverged (max_swing_rad's default, ≈ 83°), and the
+// largest swing an initial state may start from.
+inline constexpr double kDivergenceSwingRad = 1.45;
+// At most this many samples per run (duration_s / sample_period_s): 1e8 is 27.8 h at 1 kHz. The
+// reader and RunClosedLoop refuse more through SimulationSettings::Validate.
+inline constexpr double kMaxSamplesPerRun = 1e8;
+
 struct SimulationSettings {
   double duration_s = 100.0;
   IntegratorSettings integrator;
-  double max_swing_rad = 1.45;
+  double max_swing_rad = kDivergenceSwingRad;
   double max_force_N = 1e9;
 
-  void Validate(double sample_period_s) const;  // ParameterError naming the field
+  // ParameterError naming the field: the table's ranges, then T_s ≤ duration_s ("sample_period_s",
+  // the key beside duration_s in a scenario's "simulation") and at most kMaxSamplesPerRun samples.
+  void Validate(double sample_period_s) const;
 };
+
+// The keys of "simulation" but sample_period_s (kSamplePeriodField: a controller's T_s), in the
+// order the reader reads them (core/fields.hpp).
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, SimulationSettings>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("duration_s", "T_end, the run's length").Range(Positive()), s.duration_s);
+  visit(Field("max_swing_rad", "a swing angle beyond it ends the run as diverged")
+            .Range(InRange(1e-6, 1.5)),
+        s.max_swing_rad);
+  visit(Field("max_force_N", "a commanded force beyond it ends the run as diverged")
+            .Range(Positive()),
+        s.max_force_N);
+  visit(Field("integrator", "the plant's integrator"), s.integrator);
+}
 
 // The rig's actuator beyond the gain set's force limit and delay.
 struct ActuatorSettings {
   double rate_limit_N_per_s = std::numeric_limits<double>::infinity();  // ρ; ∞ = none
 
-  void Validate() const;  // ParameterError "rate_limit_N_per_s"
+  void Validate() const;  // ParameterError "rate_limit_N_per_s" (the table's range)
 };
+
+// The keys of "actuator" (core/fields.hpp).
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, ActuatorSettings>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("rate_limit_N_per_s", "ρ, the slew-rate limit of each axis's force")
+            .Range(PositiveOrInfinity("(inf = no limit)"))
+            .WhenAbsent("no limit"),
+        s.rate_limit_N_per_s);
+}
 
 // Everything known at one sample instant t_k (after the controller ran, before integrating).
 struct SampleRecord {

@@ -8,24 +8,9 @@
 #include "core/format.hpp"
 
 namespace cranebench {
-namespace {
-
-constexpr const char* kAxisKeys[] = {"x_m", "y_m", "delta_rad", "theta_rad"};
-
-void RequireNonNegative(const std::string& field, double value) {
-  if (!std::isfinite(value) || value < 0.0) {
-    throw ParameterError(field, "must be >= 0, got " + FormatNumber(value));
-  }
-}
-
-}  // namespace
 
 void SensorSettings::Validate(double sample_period_s) const {
-  for (int i = 0; i < 4; ++i) {
-    RequireNonNegative(std::string("quantization/") + kAxisKeys[i], quantization[i]);
-    RequireNonNegative(std::string("noise_std/") + kAxisKeys[i], noise_std[i]);
-  }
-  RequireNonNegative("ship_noise_std_rad", ship_noise_std_rad);
+  CheckFieldRanges(*this);
   const double nyquist = 0.5 / sample_period_s;
   if (!std::isfinite(velocity_filter_hz) || !(velocity_filter_hz > 0.0) ||
       !(velocity_filter_hz < nyquist)) {

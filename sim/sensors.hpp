@@ -28,10 +28,14 @@
 // three controllers of a scenario see the same noise sequence (common random numbers).
 #pragma once
 
+#include <concepts>
 #include <cstdint>
 #include <random>
+#include <string_view>
+#include <type_traits>
 
 #include "controllers/sliding_mode.hpp"
+#include "core/fields.hpp"
 #include "core/random.hpp"
 
 namespace cranebench {
@@ -50,10 +54,32 @@ struct SensorSettings {
     return (quantization.array() > 0.0).any() || (noise_std.array() > 0.0).any() ||
            ship_noise_std_rad > 0.0;
   }
-  // ParameterError naming the field ("quantization/x_m", "velocity_filter_hz", …). The filter
-  // cutoff must lie below the Nyquist frequency 1/(2 T_s).
+  // ParameterError naming the field ("quantization/x_m", "velocity_filter_hz", …): the table's
+  // ranges, then the filter cutoff below the Nyquist frequency 1/(2 T_s).
   void Validate(double sample_period_s) const;
 };
+
+// The keys of the per-axis objects "quantization" and "noise_std", in the order of q.
+inline constexpr std::string_view kSensorAxisKeys[] = {"x_m", "y_m", "delta_rad", "theta_rad"};
+
+// The keys of "sensors" (core/fields.hpp).
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, SensorSettings>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("quantization", "encoder resolution r_i per axis (m, m, rad, rad); 0 = none")
+            .Range(NonNegative())
+            .Parts(kSensorAxisKeys),
+        s.quantization);
+  visit(Field("noise_std", "position noise σ_i per axis (m, m, rad, rad)")
+            .Range(NonNegative())
+            .Parts(kSensorAxisKeys),
+        s.noise_std);
+  visit(Field("ship_noise_std_rad", "σ_s of the roll and pitch noise").Range(NonNegative()),
+        s.ship_noise_std_rad);
+  visit(Field("velocity_filter_hz", "f_c of the velocity estimate (> 0, below 1/(2 T_s))"),
+        s.velocity_filter_hz);
+  visit(Field("seed", "the noise generator's seed"), s.seed);
+}
 
 // The per-run memory of the sensors: generator and velocity filters. Fixed size, no heap.
 struct SensorState {

@@ -2,6 +2,8 @@
 
 #include <algorithm>
 
+#include "controllers/controller.hpp"
+
 namespace cranebench {
 namespace {
 
@@ -9,11 +11,20 @@ struct KindEntry {
   DocumentKind kind;
   std::string_view name;
   std::string_view use;  // where a file of that kind goes instead
-  // The keys of its loader (scenario.cpp, sweep_file.cpp, tune_file.cpp; for metrics files the
-  // writer in output) that no other kind reads; tests/scenarios check them against the
-  // schemas.
+  // The keys of its loader (scenario.cpp, sweep_file.cpp, tune_file.cpp; a gain set's from its
+  // field table; for metrics files the writer in output) that no other kind reads;
+  // tests/scenarios check them against the schemas.
   std::vector<std::string_view> keys;
 };
+
+// The keys of a gain set: its table's (controllers/controller.hpp), sorted like the others.
+std::vector<std::string_view> GainSetKeys() {
+  std::vector<std::string_view> keys;
+  const ControllerGains defaults;
+  VisitFields(defaults, [&](const FieldSpec& spec, const auto&) { keys.push_back(spec.key); });
+  std::sort(keys.begin(), keys.end());
+  return keys;
+}
 
 const std::vector<KindEntry>& Kinds() {
   static const std::vector<KindEntry> kinds = {
@@ -22,13 +33,10 @@ const std::vector<KindEntry>& Kinds() {
        "run it with `cranebench run`, or name it in a sweep's \"base\" or a tune's \"training\"",
        {"actuator", "disturbances", "gain_overrides", "initial", "metrics", "nominal", "plant",
         "reference", "sensors", "ship", "simulation"}},
-      {DocumentKind::kGainSet,
-       "a gain set",
+      {DocumentKind::kGainSet, "a gain set",
        "give it with --gains, or name it in a \"gains\" member; `validate` reads a file as a gain "
        "set when it sits in a folder named gains/",
-       {"alpha", "anti_windup", "beta_N", "boundary_layer", "delay_samples", "epsilon_factor",
-        "exp_sigma_cap", "force_limit_N", "include_reference_acceleration", "k_smc_N",
-        "k_star_initial_N", "k_star_min_N", "kappa", "lambda1", "lambda2", "lambda3"}},
+       GainSetKeys()},
       {DocumentKind::kSweep,
        "a sweep file",
        "run it with `cranebench sweep`, or name it in a tune's {\"training\": {\"sweep\": ...}}",

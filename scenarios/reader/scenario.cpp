@@ -12,11 +12,12 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "json/json_internal.hpp"
+#include "json/json_reader.hpp"
 #include "plant/ship_spectrum.hpp"
 #include "plant/ship_table.hpp"
 #include "scenarios/reader/document_kind.hpp"
-#include "json/json_internal.hpp"
-#include "json/json_reader.hpp"
+#include "scenarios/reader/field_reader.hpp"
 
 namespace cranebench {
 
@@ -35,21 +36,6 @@ void FinishWithKindHint(const JsonReader& root, const JsonDocument& doc, Documen
   }
 }
 
-// A ParameterError field "a/b/0" below `reader` as an InputError at the matching pointer, in the
-// file that set that value.
-[[noreturn]] void FailField(const JsonReader& reader, const ParameterError& e) {
-  reader.Fail(e);
-}
-
-Vec2 ReadVec2(JsonReader& r, std::string_view key, const Vec2& fallback) {
-  if (!r.Has(key)) {
-    r.Skip(key);
-    return fallback;
-  }
-  const auto v = r.NumberArray<2>(key);
-  return Vec2(v[0], v[1]);
-}
-
 template <int N>
 Eigen::Matrix<double, N, 1> ReadVector(JsonReader& r, std::string_view key) {
   Eigen::Matrix<double, N, 1> out = Eigen::Matrix<double, N, 1>::Zero();
@@ -60,27 +46,6 @@ Eigen::Matrix<double, N, 1> ReadVector(JsonReader& r, std::string_view key) {
   const auto v = r.NumberArray<static_cast<std::size_t>(N)>(key);
   for (int i = 0; i < N; ++i) out[i] = v[static_cast<std::size_t>(i)];
   return out;
-}
-
-CraneParameters ReadCrane(JsonReader r, const CraneParameters& defaults) {
-  CraneParameters p = defaults;
-  p.trolley_mass_kg = r.Number("trolley_mass_kg", p.trolley_mass_kg);
-  p.payload_mass_kg = r.Number("payload_mass_kg", p.payload_mass_kg);
-  p.rope_length_m = r.Number("rope_length_m", p.rope_length_m);
-  p.crane_height_m = r.Number("crane_height_m", p.crane_height_m);
-  p.gravity_mps2 = r.Number("gravity_mps2", p.gravity_mps2);
-  p.trolley_viscous_friction_Nspm =
-      r.Number("trolley_viscous_friction_Nspm", p.trolley_viscous_friction_Nspm);
-  p.trolley_coulomb_friction_N =
-      r.Number("trolley_coulomb_friction_N", p.trolley_coulomb_friction_N);
-  p.coulomb_smoothing_mps = r.Number("coulomb_smoothing_mps", p.coulomb_smoothing_mps);
-  p.swing_damping_Nmsprad = r.Number("swing_damping_Nmsprad", p.swing_damping_Nmsprad);
-  try {
-    p.Validate();
-  } catch (const ParameterError& e) {
-    FailField(r, e);
-  }
-  return p;
 }
 
 // A ship-motion channel in degrees (roll, pitch) or metres (heave): offset + harmonics.
@@ -116,35 +81,17 @@ ShipMotion ReadSpectrumShip(JsonReader& r) {
   WaveSpectrumSettings s;
   if (auto o = r.OptionalObject("spectrum")) {
     JsonReader x = *o;
-    s.kind = x.Enum("type", {"jonswap", "pierson-moskowitz"}, "jonswap") == "jonswap"
-                 ? WaveSpectrumKind::kJonswap
-                 : WaveSpectrumKind::kPiersonMoskowitz;
-    s.significant_height_m = x.Number("hs_m", s.significant_height_m);
-    s.peak_period_s = x.Number("tp_s", s.peak_period_s);
+    ReadFields(x, s);
     x.Require(s.kind == WaveSpectrumKind::kJonswap || !x.Has("gamma"), "gamma",
               "applies to the jonswap spectrum only");
-    s.peak_enhancement = x.Number("gamma", s.peak_enhancement);
     if (s.kind == WaveSpectrumKind::kPiersonMoskowitz) s.peak_enhancement = 1.0;
-    s.components = x.Integer<int>("components", s.components);
-    s.min_frequency_hz = x.Number("min_frequency_hz", s.min_frequency_hz);  // absent: 0.5 f_p
-    s.max_frequency_hz = x.Number("max_frequency_hz", s.max_frequency_hz);  // absent: 5 f_p
-    s.seed = x.Integer<std::uint64_t>("seed", s.seed);
-    try {
-      s.Validate();
-    } catch (const ParameterError& e) {
-      FailField(x, e);
-    }
+    ValidateAt(x, [&] { s.Validate(); });
   }
   auto response = [](JsonReader x, double gain) {
     SecondOrderResponse out;
-    out.natural_period_s = x.Number("natural_period_s");
-    out.damping_ratio = x.Number("damping_ratio");
+    ReadFields(x, out);
     out.gain = gain;
-    try {
-      out.Validate();
-    } catch (const ParameterError& e) {
-      FailField(x, e);
-    }
+    ValidateAt(x, [&] { out.Validate(); });
     return out;
   };
   std::optional<SecondOrderResponse> roll, pitch, heave;
@@ -239,40 +186,6 @@ void CheckShipTableCoverage(const TableSource& source, const Scenario& sc) {
   }
 }
 
-SensorSettings ReadSensors(JsonReader r, double sample_period_s) {
-  SensorSettings s;
-  if (auto o = r.OptionalObject("quantization")) {
-    JsonReader x = *o;
-    s.quantization << x.Number("x_m", 0.0), x.Number("y_m", 0.0), x.Number("delta_rad", 0.0),
-        x.Number("theta_rad", 0.0);
-  }
-  if (auto o = r.OptionalObject("noise_std")) {
-    JsonReader x = *o;
-    s.noise_std << x.Number("x_m", 0.0), x.Number("y_m", 0.0), x.Number("delta_rad", 0.0),
-        x.Number("theta_rad", 0.0);
-  }
-  s.ship_noise_std_rad = r.Number("ship_noise_std_rad", s.ship_noise_std_rad);
-  s.velocity_filter_hz = r.Number("velocity_filter_hz", s.velocity_filter_hz);
-  s.seed = r.Integer<std::uint64_t>("seed", s.seed);
-  try {
-    s.Validate(sample_period_s);
-  } catch (const ParameterError& e) {
-    FailField(r, e);
-  }
-  return s;
-}
-
-ActuatorSettings ReadActuator(JsonReader r) {
-  ActuatorSettings a;
-  a.rate_limit_N_per_s = r.Number("rate_limit_N_per_s", a.rate_limit_N_per_s);  // absent: none
-  try {
-    a.Validate();
-  } catch (const ParameterError& e) {
-    FailField(r, e);
-  }
-  return a;
-}
-
 // The keys of each ship model but its own, for a precise message: a key of another model in the
 // file that chose this one (an inherited one was dropped when the model changed, see
 // ScenarioRules).
@@ -347,68 +260,6 @@ Disturbances ReadDisturbances(JsonReader r) {
     }
   }
   return d;
-}
-
-ReferenceSettings ReadReference(JsonReader r) {
-  ReferenceSettings s;
-  const std::string kind = r.Enum("kind", {"circle", "constant", "move"}, "circle");
-  s.kind = kind == "circle"
-               ? ReferenceKind::kCircle
-               : (kind == "constant" ? ReferenceKind::kConstant : ReferenceKind::kMove);
-  s.mapping = r.Enum("mapping", {"exact", "paper_eq12"}, "exact") == "exact"
-                  ? ReferenceMapping::kExact
-                  : ReferenceMapping::kPaperEq12;
-  s.center_m = ReadVec2(r, "center_m", s.center_m);
-  s.radius_m = r.NonNegative("radius_m", r.Number("radius_m", s.radius_m));
-  s.angular_rate_radps = r.Number("angular_rate_radps", s.angular_rate_radps);
-  s.move_to_m = ReadVec2(r, "move_to_m", s.move_to_m);
-  s.move_start_s = r.Number("move_start_s", s.move_start_s);
-  s.move_duration_s = r.Positive("move_duration_s", r.Number("move_duration_s", s.move_duration_s));
-  try {
-    s.Validate();
-  } catch (const ParameterError& e) {
-    FailField(r, e);
-  }
-  return s;
-}
-
-Vec8 ReadInitial(JsonReader r) {
-  Vec8 y;
-  y << r.Number("x_m", 0.3), r.Number("y_m", 0.0), r.Number("delta_rad", 0.0),
-      r.Number("theta_rad", 0.0), r.Number("x_rate_mps", 0.0), r.Number("y_rate_mps", 0.0),
-      r.Number("delta_rate_radps", 0.0), r.Number("theta_rate_radps", 0.0);
-  r.InRange("delta_rad", y[kDelta], -1.45, 1.45);
-  r.InRange("theta_rad", y[kTheta], -1.45, 1.45);
-  return y;
-}
-
-IntegratorSettings ReadIntegrator(JsonReader r) {
-  IntegratorSettings s;
-  const std::string method =
-      r.Enum("method", {"adams", "bdf", "rk4", "erk", "arkode-erk"}, "adams");
-  for (IntegrationMethod m :
-       {IntegrationMethod::kAdams, IntegrationMethod::kBdf, IntegrationMethod::kRk4,
-        IntegrationMethod::kErk, IntegrationMethod::kArkodeErk}) {
-    if (method == IntegrationMethodName(m)) s.method = m;
-  }
-  const std::string tableau =
-      r.Enum("tableau", {"bogacki-shampine-3-2", "dormand-prince-5-4"}, "dormand-prince-5-4");
-  s.tableau = tableau == "dormand-prince-5-4" ? ErkTableau::kDormandPrince54
-                                              : ErkTableau::kBogackiShampine32;
-  s.relative_tolerance = r.Number("relative_tolerance", s.relative_tolerance);
-  s.absolute_tolerance = r.Number("absolute_tolerance", s.absolute_tolerance);
-  s.rk4_substeps = r.Integer<int>("rk4_substeps", s.rk4_substeps);
-  s.reinit_on_input_change = r.Bool("reinit_on_input_change", s.reinit_on_input_change);
-  s.max_steps_per_interval = r.Integer<long>("max_steps_per_interval", s.max_steps_per_interval);
-  s.max_step_s = r.Number("max_step_s", s.max_step_s);
-  s.max_order = r.Integer<int>("max_order", s.max_order);
-  s.initial_step_s = r.Number("initial_step_s", s.initial_step_s);
-  try {
-    s.Validate();
-  } catch (const ParameterError& e) {
-    FailField(r, e);
-  }
-  return s;
 }
 
 std::vector<double> DefaultWindows(const Disturbances& d, double duration) {
@@ -495,37 +346,35 @@ Scenario LoadScenario(const std::filesystem::path& path,
   JsonReader root(doc);
   sc.description = root.String("description", "");
   sc.plant = CraneParameters{};
-  if (auto r = root.OptionalObject("plant")) sc.plant = ReadCrane(*r, CraneParameters{});
+  if (auto r = root.OptionalObject("plant")) sc.plant = ReadValidated(*r, CraneParameters{});
   // The controllers' model defaults to the paper's rig (Sec. IV), never to the true plant:
   // c2-uncertainty changes the truth only.
   sc.nominal = CraneParameters{};
-  if (auto r = root.OptionalObject("nominal")) sc.nominal = ReadCrane(*r, CraneParameters{});
+  if (auto r = root.OptionalObject("nominal")) sc.nominal = ReadValidated(*r, CraneParameters{});
   TableSource table_source;
   if (auto r = root.OptionalObject("ship")) sc.ship = ReadShip(*r, &table_source);
   sc.ship_table_file = table_source.csv;
-  if (auto r = root.OptionalObject("reference")) sc.reference = ReadReference(*r);
+  if (auto r = root.OptionalObject("reference")) sc.reference = ReadValidated(*r, sc.reference);
   if (auto r = root.OptionalObject("disturbances")) sc.disturbances = ReadDisturbances(*r);
-  sc.initial_state << 0.3, 0, 0, 0, 0, 0, 0, 0;  // (36)
-  if (auto r = root.OptionalObject("initial")) sc.initial_state = ReadInitial(*r);
+  if (auto r = root.OptionalObject("initial")) {
+    ReadTableFields(*r, sc.initial_state, InitialStateFields{});
+    ValidateAt(*r, [&] { CheckTableRanges(sc.initial_state, InitialStateFields{}); });
+  }
 
   if (auto r = root.OptionalObject("simulation")) {
     JsonReader sim = *r;
-    sc.simulation.duration_s = sim.Positive("duration_s", sim.Number("duration_s", 100.0));
-    sc.sample_period_s = sim.Positive("sample_period_s", sim.Number("sample_period_s", 1e-3));
-    sim.Require(sc.sample_period_s <= sc.simulation.duration_s, "sample_period_s",
-                "must not exceed duration_s (" + FormatNumber(sc.simulation.duration_s) +
-                    " s), got " + FormatNumber(sc.sample_period_s));
-    sim.Require(sc.simulation.duration_s / sc.sample_period_s <= 1e8, "duration_s",
-                "more than 1e8 samples (" + FormatNumber(sc.simulation.duration_s) + " s at " +
-                    FormatNumber(sc.sample_period_s) + " s): refused");
-    sc.simulation.max_swing_rad =
-        sim.InRange("max_swing_rad", sim.Number("max_swing_rad", 1.45), 1e-6, 1.5);
-    sc.simulation.max_force_N = sim.Positive("max_force_N", sim.Number("max_force_N", 1e9));
-    if (auto i = sim.OptionalObject("integrator")) sc.simulation.integrator = ReadIntegrator(*i);
+    ReadFields(sim, sc.simulation);
+    sc.sample_period_s = sim.Number(kSamplePeriodField.key, sc.sample_period_s);
+    ValidateAt(sim, [&] {
+      CheckFieldValue(kSamplePeriodField, std::string(kSamplePeriodField.key), sc.sample_period_s);
+      sc.simulation.Validate(sc.sample_period_s);
+    });
   }
   CheckShipTableCoverage(table_source, sc);
-  if (auto r = root.OptionalObject("sensors")) sc.sensors = ReadSensors(*r, sc.sample_period_s);
-  if (auto r = root.OptionalObject("actuator")) sc.actuator = ReadActuator(*r);
+  if (auto r = root.OptionalObject("sensors")) {
+    sc.sensors = ReadValidated(*r, SensorSettings{}, sc.sample_period_s);
+  }
+  if (auto r = root.OptionalObject("actuator")) sc.actuator = ReadValidated(*r, ActuatorSettings{});
   sc.window_starts_s = DefaultWindows(sc.disturbances, sc.simulation.duration_s);
   if (auto r = root.OptionalObject("metrics")) {
     JsonReader m = *r;
@@ -683,30 +532,9 @@ GainSet LoadRequestedGainSet(const GainSetRequest& request) {
   gs.file = path.string();
   gs.resolved = doc.root;
   JsonReader r(doc);
-  ControllerGains& g = gs.gains;
   r.Skip("description");
-  g.surface.lambda1 = ReadVec2(r, "lambda1", g.surface.lambda1);
-  g.surface.lambda2 = ReadVec2(r, "lambda2", g.surface.lambda2);
-  g.surface.lambda3 = ReadVec2(r, "lambda3", g.surface.lambda3);
-  g.include_reference_acceleration =
-      r.Bool("include_reference_acceleration", g.include_reference_acceleration);
-  g.k_smc_N = ReadVec2(r, "k_smc_N", g.k_smc_N);
-  g.boundary_layer = ReadVec2(r, "boundary_layer", g.boundary_layer);
-  g.k_star_initial_N = r.Number("k_star_initial_N", g.k_star_initial_N);
-  g.alpha = r.Number("alpha", g.alpha);
-  g.beta_N = r.Number("beta_N", g.beta_N);
-  g.epsilon_factor = r.Number("epsilon_factor", g.epsilon_factor);
-  g.k_star_min_N = r.Number("k_star_min_N", g.k_star_min_N);     // absent: unbounded (paper)
-  g.exp_sigma_cap = r.Number("exp_sigma_cap", g.exp_sigma_cap);  // absent: literal e^‖σ‖
-  g.kappa = ReadVec2(r, "kappa", g.kappa);
-  g.anti_windup = r.Bool("anti_windup", g.anti_windup);
-  g.force_limit_N = r.Number("force_limit_N", g.force_limit_N);  // absent: no limit
-  g.delay_samples = r.Integer<int>("delay_samples", g.delay_samples);
-  try {
-    g.Validate();
-  } catch (const ParameterError& e) {
-    FailField(r, e);
-  }
+  ReadFields(r, gs.gains);
+  ValidateAt(r, [&] { gs.gains.Validate(); });
   FinishWithKindHint(r, doc, DocumentKind::kGainSet);
   return gs;
 }

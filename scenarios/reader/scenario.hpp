@@ -5,15 +5,18 @@
 // the JSON Schema.
 #pragma once
 
+#include <concepts>
 #include <filesystem>
 #include <functional>
 #include <map>
 #include <optional>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
+#include "core/fields.hpp"
 #include "scenarios/reader/shipped_data.hpp"
 #include "sim/closed_loop.hpp"
 
@@ -38,7 +41,7 @@ struct Scenario {
   std::string ship_table_file;  // model "table": the CSV file as opened (else empty)
   ReferenceSettings reference;
   Disturbances disturbances;
-  Vec8 initial_state = Vec8::Zero();
+  Vec8 initial_state = (Vec8() << 0.3, 0, 0, 0, 0, 0, 0, 0).finished();  // (36)
   double sample_period_s = 1e-3;
   SimulationSettings simulation;
   SensorSettings sensors;               // "sensors" (sim/sensors.hpp); default: exact measurement
@@ -52,6 +55,24 @@ struct Scenario {
   nlohmann::json gain_overrides;
   // "/gain_overrides/..." -> the file (or "--set") that set the value (JsonDocument::sources).
   std::map<std::string, std::string, std::less<>> gain_override_sources;
+};
+
+// The keys of "initial" over the state y = [q; q̇] (core/fields.hpp); a swing may start short of
+// the divergence bound.
+struct InitialStateFields {
+  template <class Self, class Visitor>
+  requires std::same_as<std::remove_const_t<Self>, Vec8>
+  void operator()(Self& y, Visitor&& visit) const {
+    const FieldRule swing = InRange(-kDivergenceSwingRad, kDivergenceSwingRad);
+    visit(Field("x_m", "trolley position x"), y[kX]);
+    visit(Field("y_m", "trolley position y"), y[kY]);
+    visit(Field("delta_rad", "swing angle δ").Range(swing), y[kDelta]);
+    visit(Field("theta_rad", "swing angle θ").Range(swing), y[kTheta]);
+    visit(Field("x_rate_mps", "ẋ"), y[4 + kX]);
+    visit(Field("y_rate_mps", "ẏ"), y[4 + kY]);
+    visit(Field("delta_rate_radps", "δ̇"), y[4 + kDelta]);
+    visit(Field("theta_rate_radps", "θ̇"), y[4 + kTheta]);
+  }
 };
 
 // Loads, resolves extends, applies the --set overrides (each "/pointer=value"), and validates.

@@ -2,8 +2,10 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <map>
 #include <set>
+#include <type_traits>
 #include <utility>
 
 #include "core/format.hpp"
@@ -26,95 +28,68 @@ constexpr std::int64_t kMaxEvaluations = 1000000;
 constexpr double kMinObjectiveLimit = 1e-6;
 constexpr double kMaxObjectiveWeight_s = 1e6;
 
-// The gain-set keys a tune may search, the laws that use them (controllers/controller.hpp) and
-// where their value is in ControllerGains (the start of the search when the tune file gives none).
+// A gain-set key a tune may search: the gain table's tunable keys (controllers/controller.hpp)
+// with the laws that use them. Its value in the starting gain set starts the search when the tune
+// file gives none.
 struct TunableGain {
-  const char* key;
+  std::string_view key;
   bool pair;
-  std::vector<ControlLaw> laws;
-  double (*scalar)(const ControllerGains&);
-  Vec2 (*vector)(const ControllerGains&);
+  LawMask laws;
+
+  // The key's value in `g`: a pair, or a number in [0] (NaN in [1]).
+  Vec2 Value(const ControllerGains& g) const {
+    Vec2 value = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
+    VisitFields(g, [&](const FieldSpec& spec, const auto& member) {
+      using T = std::remove_cvref_t<decltype(member)>;
+      if (spec.key != key) return;
+      if constexpr (std::is_same_v<T, Vec2>) {
+        value = member;
+      } else if constexpr (std::is_same_v<T, double>) {
+        value[0] = member;
+      }
+    });
+    return value;
+  }
 };
 
-constexpr ControlLaw kSmc = ControlLaw::kNgoHongSmc;
-constexpr ControlLaw kZk = ControlLaw::kZhuKhayatiAsmc;
-constexpr ControlLaw kProposed = ControlLaw::kProposedAsmc;
-
 const std::vector<TunableGain>& TunableGains() {
-  static const std::vector<TunableGain> gains = {
-      // Sliding surface (13): every law.
-      {"lambda1",
-       true,
-       {kSmc, kZk, kProposed},
-       nullptr,
-       [](const ControllerGains& g) { return g.surface.lambda1; }},
-      {"lambda2",
-       true,
-       {kSmc, kZk, kProposed},
-       nullptr,
-       [](const ControllerGains& g) { return g.surface.lambda2; }},
-      {"lambda3",
-       true,
-       {kSmc, kZk, kProposed},
-       nullptr,
-       [](const ControllerGains& g) { return g.surface.lambda3; }},
-      // Ngo–Hong SMC (38)–(39).
-      {"k_smc_N", true, {kSmc}, nullptr, [](const ControllerGains& g) { return g.k_smc_N; }},
-      {"boundary_layer",
-       true,
-       {kSmc},
-       nullptr,
-       [](const ControllerGains& g) { return g.boundary_layer; }},
-      // Adaptive switching gain (18), both ASMCs.
-      {"k_star_initial_N",
-       false,
-       {kZk, kProposed},
-       [](const ControllerGains& g) { return g.k_star_initial_N; },
-       nullptr},
-      {"alpha", false, {kZk, kProposed}, [](const ControllerGains& g) { return g.alpha; }, nullptr},
-      {"beta_N",
-       false,
-       {kZk, kProposed},
-       [](const ControllerGains& g) { return g.beta_N; },
-       nullptr},
-      {"epsilon_factor",
-       false,
-       {kZk, kProposed},
-       [](const ControllerGains& g) { return g.epsilon_factor; },
-       nullptr},
-      {"k_star_min_N",
-       false,
-       {kZk, kProposed},
-       [](const ControllerGains& g) { return g.k_star_min_N; },
-       nullptr},
-      {"exp_sigma_cap",
-       false,
-       {kZk, kProposed},
-       [](const ControllerGains& g) { return g.exp_sigma_cap; },
-       nullptr},
-      // Proposed ASMC (21)–(22).
-      {"kappa", true, {kProposed}, nullptr, [](const ControllerGains& g) { return g.kappa; }},
-  };
+  static const std::vector<TunableGain> gains = [] {
+    std::vector<TunableGain> out;
+    const ControllerGains defaults;
+    VisitFields(defaults, [&](const FieldSpec& spec, const auto& member) {
+      using T = std::remove_cvref_t<decltype(member)>;
+      // A tunable gain is a number or a per-axis pair (the table test checks none is left out).
+      if constexpr (std::is_same_v<T, double> || std::is_same_v<T, Vec2>) {
+        if (spec.tunable) out.push_back({spec.key, std::is_same_v<T, Vec2>, spec.laws});
+      }
+    });
+    return out;
+  }();
   return gains;
 }
 
-// Gain-set keys that are not gains of a law: the same for every law under comparison.
+// Gain-set keys that are not gains of a law, and why (the table's reason; a bool is a switch).
 const std::map<std::string, std::string, std::less<>>& UntunableKeys() {
-  static const std::map<std::string, std::string, std::less<>> keys = {
-      {"force_limit_N",
-       "is the actuator's limit, the same for every law: not a gain to tune (set it in the "
-       "starting gain set)"},
-      {"delay_samples",
-       "is the actuator's delay, the same for every law: not a gain to tune (set it in the "
-       "starting gain set)"},
-      {"include_reference_acceleration", "is a switch, not a number: set it in the gain set"},
-      {"anti_windup", "is a switch, not a number: set it in the gain set"},
-  };
+  static const std::map<std::string, std::string, std::less<>> keys = [] {
+    std::map<std::string, std::string, std::less<>> out;
+    const ControllerGains defaults;
+    VisitFields(defaults, [&](const FieldSpec& spec, const auto& member) {
+      using T = std::remove_cvref_t<decltype(member)>;
+      if (spec.tunable) return;
+      if constexpr (std::is_same_v<T, bool>) {
+        out.emplace(spec.key, "is a switch, not a number: set it in the gain set");
+      } else {
+        out.emplace(spec.key, std::string(spec.not_tunable_because) +
+                                  ": not a gain to tune (set it in the starting gain set)");
+      }
+    });
+    return out;
+  }();
   return keys;
 }
 
 bool UsedBy(const TunableGain& gain, ControlLaw law) {
-  return std::find(gain.laws.begin(), gain.laws.end(), law) != gain.laws.end();
+  return (gain.laws & LawBits({law})) != 0;
 }
 
 std::string KeysOf(ControlLaw law) {
@@ -216,7 +191,7 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
     const int axis = axes == "x" ? 0 : 1;
     make(axis, false, name + "/" + std::to_string(axis));
   }
-  if (ps.size() == 1 && ps[0].axis >= 0) ps[0].other_axis = it->vector(start_gains)[1 - ps[0].axis];
+  if (ps.size() == 1 && ps[0].axis >= 0) ps[0].other_axis = it->Value(start_gains)[1 - ps[0].axis];
   const auto mins = ReadPerAxis(k, "min", ps.size());
   const auto maxs = ReadPerAxis(k, "max", ps.size());
   for (std::size_t j = 0; j < ps.size(); ++j) {
@@ -248,9 +223,9 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
       entry.start_pointers.push_back(pointer);
       double v = 0.0;
       if (!it->pair) {
-        v = it->scalar(start_gains);
+        v = it->Value(start_gains)[0];
       } else {
-        const Vec2 pair = it->vector(start_gains);
+        const Vec2 pair = it->Value(start_gains);
         if (p.tied && pair[0] != pair[1]) {
           keys.Fail(name, "tied axes search one value, and the starting gain set '" + gains_ref +
                               "' has two (" + FormatNumber(pair[0]) + ", " + FormatNumber(pair[1]) +
@@ -666,7 +641,7 @@ TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset
   CheckBoundsWithTheLoader(t, entries, doc.SourceOf("/keys"));
   for (const Scenario& sc : t.training) {
     for (const KeyEntry& e : entries) {
-      const std::string key = e.gain->key;
+      const std::string key(e.gain->key);
       if (sc.gain_overrides.contains(key)) {
         FailAt(doc, AppendPointer("/keys", key),
                "training scenario '" + sc.name + "' (" + sc.file + ") sets gain_overrides/" + key +
