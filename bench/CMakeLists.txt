@@ -22,4 +22,4 @@ find_package(PkgConfig REQUIRED)
 pkg_check_modules(LIBDEFLATE REQUIRED IMPORTED_TARGET libdeflate)
 add_executable(cranebench_trace_encoding_study trace_encoding_study.cpp)
 target_link_libraries(cranebench_trace_encoding_study PRIVATE cranebench_output CLI11::CLI11
-                      PkgConfig::LIBDEFLATE cranebench_options)
+                      PkgConfig::LIBDEFLATE HDF5::HDF5 cranebench_options)

@@ -14,7 +14,7 @@
 //   - shuffle on or off; libdeflate level 1..6;
 //   - `planes`: the leading shuffled byte planes whose sampled entropy is above 7.5 bits/byte go
 //     into stored deflate blocks, the rest is deflated (the layout now);
-//   - the row `shipped encoder` is EncodedDataset itself (output/h5_writer.hpp).
+//   - the row `shipped encoder` is EncodedDataset itself (output/trace_encoding.hpp).
 // A second table splits the shipped encoder's size and CPU by dataset (what is stored).
 // Not a Google Benchmark: one pass over a file, as bench/README.md describes.
 #include <hdf5.h>
@@ -33,7 +33,7 @@
 #include <string>
 #include <vector>
 
-#include "output/h5_writer.hpp"
+#include "output/trace_encoding.hpp"
 
 namespace {
 

@@ -1,333 +1,49 @@
 #include "output/h5_writer.hpp"
 
-#include <fcntl.h>
-#include <libdeflate.h>
-#include <sys/stat.h>
-#include <unistd.h>
+#include <hdf5.h>
 
 #include <algorithm>
-#include <bit>
-#include <cerrno>
-#include <cmath>
 #include <cstdint>
-#include <cstring>
-#include <limits>
-#include <mutex>
-#include <new>
-#include <numbers>
+#include <memory>
 #include <stdexcept>
 #include <system_error>
-#include <type_traits>
 
 #include "core/error.hpp"
+#include "output/detail/guarded_driver.hpp"
+#include "output/detail/hdf5_handles.hpp"
+#include "output/detail/hdf5_lock.hpp"
+#include "output/hdf5_errors.hpp"
 
 namespace cranebench {
 namespace h5_detail {
 
-// Shared between H5File and the driver callbacks of its file. `diverted` is set by the first
-// failure or by H5File::Discard; from then on writes land in `patches` instead of the disk, so
-// HDF5 keeps reading what it wrote and every flush and close succeeds.
-struct IoGuard {
-  struct Patch {
-    haddr_t address;
-    std::vector<unsigned char> bytes;
-  };
+// The HDF5 side of an H5File, out of the public header. Declaration order matters: the guard
+// outlives the HDF5 file that reports into it (and H5File closes the file before its
+// TemporaryOutputFile removes the temporary).
+struct H5FileState {
+  explicit H5FileState(std::filesystem::path final_path_for_messages)
+      : final_path(std::move(final_path_for_messages)), guard(std::make_unique<IoGuard>()) {}
 
-  int error_number = 0;          // of the first failed system call; 0 while all succeeded
-  const char* failed_call = "";  // "write", "truncate", "read", "open" or "close"
-  bool diverted = false;
-  std::vector<Patch> patches;  // in write order: a later patch wins where they overlap
+  // Throws std::logic_error when closed, OutputError after an I/O failure.
+  hid_t RequireUsable(std::string_view action) const;
+  // Throws OutputError if the driver recorded an I/O failure during `action` on `object`.
+  void RequireNoIoFailure(std::string_view action, std::string_view object) const;
+  H5GroupId OpenOrCreateGroup(std::string_view group_path);
+  H5ObjectId OpenOrCreateObject(std::string_view object_path);
 
-  void Fail(const char* call, int error) {
-    if (error_number == 0) {
-      error_number = error;
-      failed_call = call;
-    }
-    diverted = true;
-  }
-
-  void Overlay(haddr_t address, unsigned char* buffer, std::size_t size) const {
-    for (const Patch& patch : patches) {
-      const haddr_t begin = std::max(address, patch.address);
-      const haddr_t end = std::min(address + size, patch.address + patch.bytes.size());
-      if (begin < end) {
-        std::memcpy(buffer + (begin - address), patch.bytes.data() + (begin - patch.address),
-                    static_cast<std::size_t>(end - begin));
-      }
-    }
-  }
+  std::filesystem::path final_path;  // H5File's, named by every message
+  std::unique_ptr<IoGuard> guard;
+  H5FileId file;
+  H5PropertyListId group_create;  // gcpl of every group: no time tracking
+  H5PropertyListId link_create;   // lcpl of every group and dataset: UTF-8 names
 };
 
 }  // namespace h5_detail
 
 namespace {
 
+using h5_detail::H5FileState;
 using h5_detail::IoGuard;
-
-// Every HDF5 call made here holds this lock (see THREAD SAFETY in h5_writer.hpp: needed with a
-// libhdf5 built without thread safety, and it keeps a failed call and the error stack it left
-// together). Recursive: public members call each other.
-std::recursive_mutex& Hdf5Mutex() {
-  static std::recursive_mutex mutex;
-  return mutex;
-}
-// Held around every HDF5 call of this file. A thread's first one also switches off HDF5's automatic
-// printing of error stacks, which the thread-safe build keeps per thread: so no thread (a worker,
-// the completion thread) ever prints HDF5-DIAG; the errors are reported through TakeHdf5ErrorStack.
-class Hdf5Lock {
- public:
-  explicit Hdf5Lock(std::recursive_mutex& mutex) : lock_(mutex) {
-    thread_local bool printing_off = false;
-    if (!printing_off) {
-      (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-      printing_off = true;
-    }
-  }
-
- private:
-  std::lock_guard<std::recursive_mutex> lock_;
-};
-
-// ---- The guarded driver: sec2 semantics (reads past the end give zeros, truncate sets the size to
-// the end of allocation) on a duplicate of the TemporaryOutputFile descriptor. It never returns a
-// write, truncate or close failure to HDF5: see the header.
-
-struct DriverConfig {  // the fapl's driver info, copied by HDF5 with memcpy
-  int fd;
-  IoGuard* guard;
-};
-
-struct DriverFile {
-  H5FD_t pub;  // filled by HDF5; must come first
-  int fd;
-  haddr_t eoa;
-  haddr_t eof;
-  dev_t device;
-  ino_t inode;
-  IoGuard* guard;
-};
-static_assert(std::is_standard_layout_v<DriverFile>, "HDF5 casts H5FD_t* to DriverFile*");
-
-DriverFile* AsDriverFile(H5FD_t* file) {
-  return reinterpret_cast<DriverFile*>(file);
-}
-const DriverFile* AsDriverFile(const H5FD_t* file) {
-  return reinterpret_cast<const DriverFile*>(file);
-}
-
-constexpr haddr_t kMaxAddress = static_cast<haddr_t>(std::numeric_limits<off_t>::max());
-
-H5FD_t* DriverOpen(const char* /*name*/, unsigned flags, hid_t fapl, haddr_t maxaddr) {
-  const auto* config = static_cast<const DriverConfig*>(H5Pget_driver_info(fapl));
-  if (config == nullptr || config->guard == nullptr || maxaddr == 0 || maxaddr > kMaxAddress) {
-    return nullptr;
-  }
-  const int fd = ::fcntl(config->fd, F_DUPFD_CLOEXEC, 0);
-  if (fd < 0) {
-    config->guard->Fail("open", errno);
-    return nullptr;
-  }
-  struct stat info {};
-  if (((flags & H5F_ACC_TRUNC) != 0 && ::ftruncate(fd, 0) != 0) || ::fstat(fd, &info) != 0) {
-    config->guard->Fail("open", errno);
-    ::close(fd);
-    return nullptr;
-  }
-  auto* file = new (std::nothrow) DriverFile{};
-  if (file == nullptr) {
-    ::close(fd);
-    return nullptr;
-  }
-  file->fd = fd;
-  file->eof = static_cast<haddr_t>(info.st_size);
-  file->device = info.st_dev;
-  file->inode = info.st_ino;
-  file->guard = config->guard;
-  return &file->pub;
-}
-
-herr_t DriverClose(H5FD_t* base) {
-  DriverFile* file = AsDriverFile(base);
-  // close() reports deferred write errors (NFS); after a diversion nothing was meant to land.
-  if (::close(file->fd) != 0 && !file->guard->diverted) file->guard->Fail("close", errno);
-  delete file;
-  return 0;
-}
-
-int DriverCompare(const H5FD_t* a, const H5FD_t* b) {
-  const DriverFile* f1 = AsDriverFile(a);
-  const DriverFile* f2 = AsDriverFile(b);
-  if (f1->device != f2->device) return f1->device < f2->device ? -1 : 1;
-  if (f1->inode != f2->inode) return f1->inode < f2->inode ? -1 : 1;
-  return 0;
-}
-
-herr_t DriverQuery(const H5FD_t* /*file*/, unsigned long* flags) {
-  // Exactly sec2's features, so that the file layout (and every byte) is the one sec2 would give.
-  if (flags != nullptr) {
-    *flags = H5FD_FEAT_AGGREGATE_METADATA | H5FD_FEAT_ACCUMULATE_METADATA | H5FD_FEAT_DATA_SIEVE |
-             H5FD_FEAT_AGGREGATE_SMALLDATA | H5FD_FEAT_POSIX_COMPAT_HANDLE |
-             H5FD_FEAT_SUPPORTS_SWMR_IO | H5FD_FEAT_DEFAULT_VFD_COMPATIBLE;
-  }
-  return 0;
-}
-
-haddr_t DriverGetEoa(const H5FD_t* file, H5FD_mem_t /*type*/) {
-  return AsDriverFile(file)->eoa;
-}
-
-herr_t DriverSetEoa(H5FD_t* file, H5FD_mem_t /*type*/, haddr_t address) {
-  AsDriverFile(file)->eoa = address;
-  return 0;
-}
-
-haddr_t DriverGetEof(const H5FD_t* file, H5FD_mem_t /*type*/) {
-  return AsDriverFile(file)->eof;
-}
-
-herr_t DriverGetHandle(H5FD_t* file, hid_t /*fapl*/, void** handle) {
-  if (handle == nullptr) return -1;
-  *handle = &AsDriverFile(file)->fd;
-  return 0;
-}
-
-herr_t DriverRead(H5FD_t* base, H5FD_mem_t /*type*/, hid_t /*dxpl*/, haddr_t address,
-                  std::size_t size, void* buffer) {
-  DriverFile* file = AsDriverFile(base);
-  if (address > kMaxAddress || size > kMaxAddress - address) return -1;
-  auto* out = static_cast<unsigned char*>(buffer);
-  std::size_t done = 0;
-  while (done < size) {
-    const ssize_t n =
-        ::pread(file->fd, out + done, size - done, static_cast<off_t>(address + done));
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      file->guard->Fail("read", errno);
-      return -1;  // no data to give; HDF5 sees a read error
-    }
-    if (n == 0) {  // past the end of the file, inside the address space
-      std::memset(out + done, 0, size - done);
-      break;
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  file->guard->Overlay(address, out, size);
-  return 0;
-}
-
-herr_t DriverWrite(H5FD_t* base, H5FD_mem_t /*type*/, hid_t /*dxpl*/, haddr_t address,
-                   std::size_t size, const void* buffer) {
-  DriverFile* file = AsDriverFile(base);
-  IoGuard& guard = *file->guard;
-  if (address > kMaxAddress || size > kMaxAddress - address) return -1;
-  const auto* in = static_cast<const unsigned char*>(buffer);
-  std::size_t done = 0;
-  while (!guard.diverted && done < size) {
-    const ssize_t n =
-        ::pwrite(file->fd, in + done, size - done, static_cast<off_t>(address + done));
-    if (n < 0) {
-      if (errno == EINTR) continue;
-      guard.Fail("write", errno);
-      break;
-    }
-    done += static_cast<std::size_t>(n);
-  }
-  if (guard.diverted) {
-    try {
-      guard.patches.push_back({address, std::vector<unsigned char>(in, in + size)});
-    } catch (const std::bad_alloc&) {
-      return -1;
-    }
-  }
-  file->eof = std::max(file->eof, address + size);
-  return 0;
-}
-
-herr_t DriverTruncate(H5FD_t* base, hid_t /*dxpl*/, hbool_t /*closing*/) {
-  DriverFile* file = AsDriverFile(base);
-  if (file->eoa != file->eof) {
-    if (!file->guard->diverted && ::ftruncate(file->fd, static_cast<off_t>(file->eoa)) != 0) {
-      file->guard->Fail("truncate", errno);
-    }
-    file->eof = file->eoa;
-  }
-  return 0;
-}
-
-hid_t g_driver_id = H5I_INVALID_HID;
-
-herr_t DriverTerminate() {
-  g_driver_id = H5I_INVALID_HID;
-  return 0;
-}
-
-// Every member spelled out, in declaration order; null callbacks get HDF5's defaults.
-const H5FD_class_t kDriverClass = {
-    .name = "cranebench_guarded_sec2",
-    .maxaddr = kMaxAddress,
-    .fc_degree = H5F_CLOSE_STRONG,
-    .terminate = DriverTerminate,
-    .sb_size = nullptr,
-    .sb_encode = nullptr,
-    .sb_decode = nullptr,
-    .fapl_size = sizeof(DriverConfig),  // copied and freed by HDF5 with memcpy and free
-    .fapl_get = nullptr,
-    .fapl_copy = nullptr,
-    .fapl_free = nullptr,
-    .dxpl_size = 0,
-    .dxpl_copy = nullptr,
-    .dxpl_free = nullptr,
-    .open = DriverOpen,
-    .close = DriverClose,
-    .cmp = DriverCompare,
-    .query = DriverQuery,
-    .get_type_map = nullptr,
-    .alloc = nullptr,
-    .free = nullptr,
-    .get_eoa = DriverGetEoa,
-    .set_eoa = DriverSetEoa,
-    .get_eof = DriverGetEof,
-    .get_handle = DriverGetHandle,
-    .read = DriverRead,
-    .write = DriverWrite,
-    .flush = nullptr,
-    .truncate = DriverTruncate,
-    .lock = nullptr,  // the temporary is private to this process
-    .unlock = nullptr,
-    .fl_map = H5FD_FLMAP_DICHOTOMY,
-};
-
-// Registered on first use, and again if the library was closed (H5close) in between.
-hid_t GuardedDriverId() {
-  if (g_driver_id < 0 || H5Iis_valid(g_driver_id) <= 0) g_driver_id = H5FDregister(&kDriverClass);
-  return g_driver_id;
-}
-
-// ---- Errors
-
-// One column per chunk, at most 512 KiB (65536 rows): HDF5's default chunk cache holds one (1 MiB).
-constexpr std::size_t kMaxChunkBytes = 512 * 1024;
-constexpr std::size_t kMaxChunkRows = kMaxChunkBytes / sizeof(double);
-// The deflate level written into the filter pipeline and used for the deflated byte planes
-// (measured: README "Output cost and parallel scaling").
-constexpr int kDeflateLevel = 1;
-
-struct ErrorEntry {
-  std::string function;
-  std::string description;
-};
-
-herr_t CollectErrorEntry(unsigned /*n*/, const H5E_error2_t* entry, void* client_data) {
-  static_cast<std::vector<ErrorEntry>*>(client_data)
-      ->push_back({entry->func_name != nullptr ? entry->func_name : "?",
-                   entry->desc != nullptr ? entry->desc : ""});
-  return 0;
-}
-
-std::string OneLine(std::string text) {
-  std::replace(text.begin(), text.end(), '\n', ' ');
-  return text;
-}
 
 // Where an HDF5 call is made, for messages: "cannot write output file '<file>': <action>
 // '<object>': ...". The guard, if any, has priority: an I/O failure explains the HDF5 one.
@@ -491,190 +207,78 @@ void RequireFilter(const std::filesystem::path& file, H5Z_filter_t filter, std::
 
 // Runs before the temporary exists, so that a missing filter leaves nothing behind.
 std::filesystem::path PrepareHdf5(std::filesystem::path final_path) {
-  const Hdf5Lock lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   RequireFilter(final_path, H5Z_FILTER_SHUFFLE, "shuffle");
   RequireFilter(final_path, H5Z_FILTER_DEFLATE, "deflate");
   return final_path;
 }
 
-// ---- Encoding chunks (no HDF5 calls: any thread)
-
-// H5Dwrite_chunk stores bytes as they are, without HDF5's conversion from the memory type: the
-// chunks hold native doubles, which must be the file's IEEE little-endian ones.
-static_assert(std::endian::native == std::endian::little,
-              "EncodedDataset stores native doubles as H5T_IEEE_F64LE");
-
-struct CompressorDeleter {
-  void operator()(libdeflate_compressor* c) const { libdeflate_free_compressor(c); }
-};
-using Compressor = std::unique_ptr<libdeflate_compressor, CompressorDeleter>;
-
-// One compressor per thread, made on first use (about 0.5 MB of state, reused for every chunk).
-libdeflate_compressor* ThreadCompressor() {
-  thread_local const Compressor compressor(libdeflate_alloc_compressor(kDeflateLevel));
-  if (!compressor) throw std::bad_alloc();
-  return compressor.get();
-}
-
-// HDF5's shuffle filter for 8-byte elements, fused with taking column `col` of row-major data:
-// byte b of element e goes to b·n + e, so that the slowly varying sign/exponent bytes of
-// neighbouring values sit side by side for deflate. Elements [count, n) are the zero padding of
-// an edge chunk.
-void ShuffleColumn(const double* data, std::size_t cols, std::size_t col, std::size_t count,
-                   std::size_t n, unsigned char* out) {
-  for (std::size_t e = 0; e < count; ++e) {
-    const auto bits = std::bit_cast<std::uint64_t>(data[e * cols + col]);
-    for (std::size_t b = 0; b < sizeof(double); ++b) {
-      out[b * n + e] = static_cast<unsigned char>(bits >> (8 * b));
-    }
-  }
-  for (std::size_t b = 0; b < sizeof(double); ++b) {
-    std::fill(out + b * n + count, out + (b + 1) * n, static_cast<unsigned char>(0));
-  }
-}
-
-// Whether deflate would gain less than ~6 % on a byte plane: its order-0 entropy, estimated from
-// every 4th byte with the Miller–Madow bias correction ((K − 1)/(2m ln 2) for K distinct values
-// in m samples), above 7.5 bits per byte. The low mantissa bytes of simulated doubles are such
-// planes: deflate spends most of its time on them for next to nothing (on the shipped matrix 7.5
-// instead of 7.9 costs 0.2 % of size and saves ~9 % of the encoding: README).
-bool LooksIncompressible(const unsigned char* plane, std::size_t n) {
-  constexpr std::size_t kStride = 4;
-  std::uint32_t count[256] = {};
-  std::size_t m = 0;
-  for (std::size_t i = 0; i < n; i += kStride, ++m) ++count[plane[i]];
-  double bits = 0.0;
-  int distinct = 0;
-  for (const std::uint32_t c : count) {
-    if (c == 0) continue;
-    ++distinct;
-    const double p = static_cast<double>(c) / static_cast<double>(m);
-    bits -= p * std::log2(p);
-  }
-  bits += (distinct - 1) / (2.0 * static_cast<double>(m) * std::numbers::ln2);
-  return bits > 7.5;
-}
-
-// The layout's chunk rows (see the header): the fewest chunks of ≤ 65536 rows (one column,
-// ≤ 512 KiB), rows spread evenly over them so the zero-padded tail of the last is under one row
-// per chunk.
-std::size_t RowsPerChunk(std::size_t rows) {
-  if (rows == 0) return 1;
-  const std::size_t chunks = (rows + kMaxChunkRows - 1) / kMaxChunkRows;
-  return (rows + chunks - 1) / chunks;
-}
-
 }  // namespace
 
-// One zlib stream (RFC 1950) of `bytes` shuffled bytes of n-element planes: the leading planes
-// that look incompressible as stored deflate blocks (RFC 1951 §3.2.4, BTYPE 00), the rest
-// deflated by libdeflate as the final block(s), then the Adler-32 of the whole chunk. Any
-// inflater, HDF5's deflate filter among them, decodes it; only the encoder's effort is spared.
-std::vector<unsigned char> EncodeShuffledChunk(libdeflate_compressor* compressor,
-                                               const unsigned char* in, std::size_t n) {
-  constexpr std::size_t kMaxStoredBlock = 65535;
-  const std::size_t bytes = n * sizeof(double);
-  std::size_t planes = 0;
-  while (planes < sizeof(double) && LooksIncompressible(in + planes * n, n)) ++planes;
-  const std::size_t stored = planes * n, rest = bytes - stored;
-  const std::size_t blocks = (stored + kMaxStoredBlock - 1) / kMaxStoredBlock;
-  // Assembled in a per-thread buffer that only grows, then copied out at its exact size: a
-  // zero-filled vector of the bound per chunk cost a memset and fresh pages for nothing.
-  thread_local std::vector<unsigned char> scratch;
-  const std::size_t bound =
-      2 + stored + 5 * blocks + libdeflate_deflate_compress_bound(compressor, rest) + 4;
-  if (scratch.size() < bound) scratch.resize(bound);
-  unsigned char* out = scratch.data();
-  std::size_t k = 0;
-  out[k++] = 0x78;  // CMF: deflate, 32 KiB window
-  out[k++] = 0x01;  // FLG: fastest, no dictionary; (0x78·256 + 0x01) mod 31 = 0
-  for (std::size_t first = 0; first < stored; first += kMaxStoredBlock) {
-    const std::size_t len = std::min(kMaxStoredBlock, stored - first);
-    // BFINAL (set on the last block when nothing is deflated), BTYPE 00, padded to the byte.
-    out[k++] = rest == 0 && first + len == stored ? 1 : 0;
-    out[k++] = static_cast<unsigned char>(len);
-    out[k++] = static_cast<unsigned char>(len >> 8);
-    out[k++] = static_cast<unsigned char>(~len);
-    out[k++] = static_cast<unsigned char>(~len >> 8);
-    std::memcpy(out + k, in + first, len);
-    k += len;
+namespace h5_detail {
+
+hid_t H5FileState::RequireUsable(std::string_view action) const {
+  if (!file.valid()) throw std::logic_error("H5File used after Commit, a failed Commit or a move");
+  if (guard->error_number != 0) {
+    throw OutputError("cannot write output file '" + final_path.string() +
+                      "': " + std::string(action) + ": an earlier " + guard->failed_call +
+                      " failed: " + std::generic_category().message(guard->error_number));
   }
-  if (rest > 0) {
-    // 0 means the output did not fit, which the bound rules out; checked all the same.
-    const std::size_t size =
-        libdeflate_deflate_compress(compressor, in + stored, rest, out + k, bound - k);
-    if (size == 0)
-      throw std::runtime_error("libdeflate_deflate_compress: output exceeds its bound");
-    k += size;
-  }
-  const std::uint32_t adler = libdeflate_adler32(1, in, bytes);
-  for (int shift = 24; shift >= 0; shift -= 8)
-    out[k++] = static_cast<unsigned char>(adler >> shift);
-  return std::vector<unsigned char>(out, out + k);
+  return file.get();
 }
 
-EncodedDataset EncodedDataset::Matrix(const double* data, std::size_t rows, std::size_t cols) {
-  return EncodedDataset(data, rows, cols, /*as_vector=*/false);
+void H5FileState::RequireNoIoFailure(std::string_view action, std::string_view object) const {
+  if (guard->error_number != 0) ThrowIoFailure({final_path, guard.get(), action, object});
 }
 
-EncodedDataset EncodedDataset::Vector(const double* data, std::size_t length) {
-  return EncodedDataset(data, length, 1, /*as_vector=*/true);
-}
-
-EncodedDataset::EncodedDataset(const double* data, std::size_t rows, std::size_t cols,
-                               bool as_vector)
-    : rows_(rows), cols_(cols), as_vector_(as_vector) {
-  if (cols == 0) throw std::invalid_argument("cols must be >= 1");
-  if (data == nullptr && rows > 0) {
-    throw std::invalid_argument("null data for " + std::to_string(rows) + " rows");
+H5GroupId H5FileState::OpenOrCreateGroup(std::string_view group_path) {
+  const hid_t file_id = RequireUsable("creating group");
+  const std::vector<std::string> parts = SplitPath(group_path);
+  H5GroupId current(Check(H5Gopen2(file_id, "/", H5P_DEFAULT),
+                          {final_path, guard.get(), "opening group", "/"}, "H5Gopen2"));
+  for (std::size_t i = 0; i < parts.size(); ++i) {
+    const std::string path = JoinPath(parts, i + 1);
+    const Where where{final_path, guard.get(), "creating group", path};
+    const char* part = parts[i].c_str();
+    const htri_t exists = Check(H5Lexists(current.get(), part, H5P_DEFAULT), where, "H5Lexists");
+    current =
+        H5GroupId(exists > 0 ? Check(H5Gopen2(current.get(), part, H5P_DEFAULT), where, "H5Gopen2")
+                             : Check(H5Gcreate2(current.get(), part, link_create.get(),
+                                                group_create.get(), H5P_DEFAULT),
+                                     where, "H5Gcreate2"));
   }
-  if (rows > std::numeric_limits<std::size_t>::max() / sizeof(double) / cols) {
-    throw std::invalid_argument("rows * cols overflows");
-  }
-  rows_per_chunk_ = RowsPerChunk(rows);
-  if (rows == 0) return;
-  const std::size_t n = rows_per_chunk_;
-  thread_local std::vector<unsigned char> shuffled;  // grows only, like EncodeChunk's buffer
-  if (shuffled.size() < n * sizeof(double)) shuffled.resize(n * sizeof(double));
-  chunks_.reserve(((rows + n - 1) / n) * cols);
-  for (std::size_t first = 0; first < rows; first += n) {
-    for (std::size_t col = 0; col < cols; ++col) {
-      ShuffleColumn(data + first * cols, cols, col, std::min(n, rows - first), n, shuffled.data());
-      chunks_.push_back(EncodeShuffledChunk(ThreadCompressor(), shuffled.data(), n));
-    }
-  }
+  return current;
 }
 
-std::size_t EncodedDataset::stored_bytes() const {
-  std::size_t total = 0;
-  for (const std::vector<unsigned char>& c : chunks_) total += c.size();
-  return total;
-}
-
-void DisableHdf5ErrorPrinting() {
-  const Hdf5Lock lock(Hdf5Mutex());
-  (void)H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
-}
-
-std::string TakeHdf5ErrorStack() {
-  const Hdf5Lock lock(Hdf5Mutex());
-  // Taking a copy clears the default stack.
-  const hid_t stack = H5Eget_current_stack();
-  if (stack < 0) return "(HDF5 error stack unavailable)";
-  std::vector<ErrorEntry> entries;
-  (void)H5Ewalk2(stack, H5E_WALK_DOWNWARD, CollectErrorEntry, &entries);
-  (void)H5Eclose_stack(stack);
-  if (entries.empty()) return "";
-  std::string out = OneLine(entries.front().description);
-  if (entries.size() > 1) {
-    out += ": " + entries.back().function + "(): " + OneLine(entries.back().description);
+H5ObjectId H5FileState::OpenOrCreateObject(std::string_view object_path) {
+  const hid_t file_id = RequireUsable("opening object");
+  std::vector<std::string> parts = SplitPath(object_path);
+  if (parts.empty()) {
+    return H5ObjectId(Check(H5Oopen(file_id, "/", H5P_DEFAULT),
+                            {final_path, guard.get(), "opening object", "/"}, "H5Oopen"));
   }
-  return out;
+  const std::string path = JoinPath(parts, parts.size());
+  const std::string leaf = parts.back();
+  parts.pop_back();
+  const H5GroupId parent = OpenOrCreateGroup(JoinPath(parts, parts.size()));
+  const Where where{final_path, guard.get(), "opening object", path};
+  const htri_t exists =
+      Check(H5Lexists(parent.get(), leaf.c_str(), H5P_DEFAULT), where, "H5Lexists");
+  if (exists > 0) {
+    return H5ObjectId(Check(H5Oopen(parent.get(), leaf.c_str(), H5P_DEFAULT), where, "H5Oopen"));
+  }
+  // A group id is an object id: H5Oclose closes it.
+  return H5ObjectId(Check(
+      H5Gcreate2(parent.get(), leaf.c_str(), link_create.get(), group_create.get(), H5P_DEFAULT),
+      {final_path, guard.get(), "creating group", path}, "H5Gcreate2"));
 }
+
+}  // namespace h5_detail
 
 H5File::H5File(std::filesystem::path final_path)
-    : temp_(PrepareHdf5(std::move(final_path))), guard_(std::make_unique<IoGuard>()) {
-  const Hdf5Lock lock(Hdf5Mutex());
+    : temp_(PrepareHdf5(std::move(final_path))),
+      state_(std::make_unique<H5FileState>(temp_.final_path())) {
+  const Hdf5Lock lock;
   try {
     Open();
   } catch (...) {
@@ -685,27 +289,30 @@ H5File::H5File(std::filesystem::path final_path)
 }
 
 void H5File::Open() {
+  H5FileState& state = *state_;
   const std::string temp = temp_.temp_path().string();
-  const Where where{temp_.final_path(), guard_.get(), "creating", temp};
+  const Where where{temp_.final_path(), state.guard.get(), "creating", temp};
 
   H5PropertyListId file_create(Check(H5Pcreate(H5P_FILE_CREATE), where, "H5Pcreate"));
   // The file creation list is also the root group's: no time stamps there either.
   Check(H5Pset_obj_track_times(file_create.get(), 0), where, "H5Pset_obj_track_times");
   H5PropertyListId file_access(Check(H5Pcreate(H5P_FILE_ACCESS), where, "H5Pcreate"));
-  const DriverConfig config{temp_.descriptor(), guard_.get()};
-  Check(H5Pset_driver(file_access.get(), Check(GuardedDriverId(), where, "H5FDregister"), &config),
+  const h5_detail::DriverConfig config{temp_.descriptor(), state.guard.get()};
+  Check(H5Pset_driver(file_access.get(), Check(h5_detail::GuardedDriverId(), where, "H5FDregister"),
+                      &config),
         where, "H5Pset_driver");
   // Closing the file closes everything in it: Commit() never renames a half-closed file.
   Check(H5Pset_fclose_degree(file_access.get(), H5F_CLOSE_STRONG), where, "H5Pset_fclose_degree");
-  file_ =
+  state.file =
       H5FileId(Check(H5Fcreate(temp.c_str(), H5F_ACC_TRUNC, file_create.get(), file_access.get()),
                      where, "H5Fcreate"));
-  RequireNoIoFailure("creating", temp);
+  state.RequireNoIoFailure("creating", temp);
 
-  group_create_ = H5PropertyListId(Check(H5Pcreate(H5P_GROUP_CREATE), where, "H5Pcreate"));
-  Check(H5Pset_obj_track_times(group_create_.get(), 0), where, "H5Pset_obj_track_times");
-  link_create_ = H5PropertyListId(Check(H5Pcreate(H5P_LINK_CREATE), where, "H5Pcreate"));
-  Check(H5Pset_char_encoding(link_create_.get(), H5T_CSET_UTF8), where, "H5Pset_char_encoding");
+  state.group_create = H5PropertyListId(Check(H5Pcreate(H5P_GROUP_CREATE), where, "H5Pcreate"));
+  Check(H5Pset_obj_track_times(state.group_create.get(), 0), where, "H5Pset_obj_track_times");
+  state.link_create = H5PropertyListId(Check(H5Pcreate(H5P_LINK_CREATE), where, "H5Pcreate"));
+  Check(H5Pset_char_encoding(state.link_create.get(), H5T_CSET_UTF8), where,
+        "H5Pset_char_encoding");
 }
 
 H5File::~H5File() {
@@ -718,89 +325,37 @@ H5File& H5File::operator=(H5File&& other) noexcept {
   if (this != &other) {
     Discard();
     temp_ = std::move(other.temp_);
-    guard_ = std::move(other.guard_);
-    file_ = std::move(other.file_);
-    group_create_ = std::move(other.group_create_);
-    link_create_ = std::move(other.link_create_);
+    state_ = std::move(other.state_);
   }
   return *this;
 }
 
 void H5File::Discard() noexcept {
-  const Hdf5Lock lock(Hdf5Mutex());
-  group_create_ = H5PropertyListId();
-  link_create_ = H5PropertyListId();
-  if (!file_.valid()) return;
-  guard_->diverted = true;  // what the close flushes stays in memory
-  if (file_.Close() < 0) {
+  if (!state_) return;  // moved from
+  const Hdf5Lock lock;
+  state_->group_create = H5PropertyListId();
+  state_->link_create = H5PropertyListId();
+  if (!state_->file.valid()) return;
+  state_->guard->diverted = true;  // what the close flushes stays in memory
+  if (state_->file.Close() < 0) {
     // Cannot happen with the guarded driver. If it did, HDF5 would keep the half-closed file and
     // call into the driver again at exit: keep its guard alive rather than leave it dangling.
-    (void)guard_.release();
+    (void)state_->guard.release();
   }
   (void)TakeHdf5ErrorStack();
 }
 
-hid_t H5File::RequireUsable(std::string_view action) const {
-  if (!file_.valid()) throw std::logic_error("H5File used after Commit, a failed Commit or a move");
-  if (guard_->error_number != 0) {
-    throw OutputError("cannot write output file '" + final_path().string() +
-                      "': " + std::string(action) + ": an earlier " + guard_->failed_call +
-                      " failed: " + std::generic_category().message(guard_->error_number));
-  }
-  return file_.get();
-}
-
-void H5File::RequireNoIoFailure(std::string_view action, std::string_view object) const {
-  if (guard_->error_number != 0) ThrowIoFailure({final_path(), guard_.get(), action, object});
-}
-
-H5GroupId H5File::OpenOrCreateGroup(std::string_view group_path) {
-  const hid_t file_id = RequireUsable("creating group");
-  const std::vector<std::string> parts = SplitPath(group_path);
-  H5GroupId current(Check(H5Gopen2(file_id, "/", H5P_DEFAULT),
-                          {final_path(), guard_.get(), "opening group", "/"}, "H5Gopen2"));
-  for (std::size_t i = 0; i < parts.size(); ++i) {
-    const std::string path = JoinPath(parts, i + 1);
-    const Where where{final_path(), guard_.get(), "creating group", path};
-    const char* part = parts[i].c_str();
-    const htri_t exists = Check(H5Lexists(current.get(), part, H5P_DEFAULT), where, "H5Lexists");
-    current =
-        H5GroupId(exists > 0 ? Check(H5Gopen2(current.get(), part, H5P_DEFAULT), where, "H5Gopen2")
-                             : Check(H5Gcreate2(current.get(), part, link_create_.get(),
-                                                group_create_.get(), H5P_DEFAULT),
-                                     where, "H5Gcreate2"));
-  }
-  return current;
-}
-
-H5ObjectId H5File::OpenOrCreateObject(std::string_view object_path) {
-  const hid_t file_id = RequireUsable("opening object");
-  std::vector<std::string> parts = SplitPath(object_path);
-  if (parts.empty()) {
-    return H5ObjectId(Check(H5Oopen(file_id, "/", H5P_DEFAULT),
-                            {final_path(), guard_.get(), "opening object", "/"}, "H5Oopen"));
-  }
-  const std::string path = JoinPath(parts, parts.size());
-  const std::string leaf = parts.back();
-  parts.pop_back();
-  const H5GroupId parent = OpenOrCreateGroup(JoinPath(parts, parts.size()));
-  const Where where{final_path(), guard_.get(), "opening object", path};
-  const htri_t exists =
-      Check(H5Lexists(parent.get(), leaf.c_str(), H5P_DEFAULT), where, "H5Lexists");
-  if (exists > 0) {
-    return H5ObjectId(Check(H5Oopen(parent.get(), leaf.c_str(), H5P_DEFAULT), where, "H5Oopen"));
-  }
-  // A group id is an object id: H5Oclose closes it.
-  return H5ObjectId(Check(
-      H5Gcreate2(parent.get(), leaf.c_str(), link_create_.get(), group_create_.get(), H5P_DEFAULT),
-      {final_path(), guard_.get(), "creating group", path}, "H5Gcreate2"));
+H5FileState& H5File::State() const {
+  if (!state_) throw std::logic_error("H5File used after Commit, a failed Commit or a move");
+  return *state_;
 }
 
 void H5File::CreateGroup(std::string_view group_path) {
-  const Hdf5Lock lock(Hdf5Mutex());
-  H5GroupId group = OpenOrCreateGroup(group_path);
-  Check(group.Close(), {final_path(), guard_.get(), "creating group", group_path}, "H5Gclose");
-  RequireNoIoFailure("creating group", group_path);
+  const Hdf5Lock lock;
+  H5FileState& state = State();
+  H5GroupId group = state.OpenOrCreateGroup(group_path);
+  Check(group.Close(), {final_path(), state.guard.get(), "creating group", group_path}, "H5Gclose");
+  state.RequireNoIoFailure("creating group", group_path);
 }
 
 void H5File::WriteMatrix(std::string_view group_path, std::string_view name, const double* data,
@@ -824,17 +379,18 @@ void H5File::WriteVector(std::string_view group_path, std::string_view name, con
 void H5File::WriteEncoded(std::string_view group_path, std::string_view name,
                           const EncodedDataset& encoded, std::string_view units,
                           const std::vector<std::string>& columns) {
-  const Hdf5Lock lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   RequireName(name, "dataset");
   const std::string dataset_name(name);
   RequireColumns(name, encoded.cols(), columns);
-  RequireUsable("writing dataset");
+  H5FileState& state = State();
+  state.RequireUsable("writing dataset");
 
   std::vector<std::string> parts = SplitPath(group_path);
   parts.push_back(dataset_name);
   const std::string path = JoinPath(parts, parts.size());
-  const Where where{final_path(), guard_.get(), "writing dataset", path};
-  const H5GroupId group = OpenOrCreateGroup(group_path);
+  const Where where{final_path(), state.guard.get(), "writing dataset", path};
+  const H5GroupId group = state.OpenOrCreateGroup(group_path);
 
   const std::size_t rows = encoded.rows();
   const int rank = encoded.as_vector() ? 1 : 2;
@@ -848,11 +404,11 @@ void H5File::WriteEncoded(std::string_view group_path, std::string_view name,
   // The filter pipeline readers apply; the chunks were encoded with exactly these filters.
   Check(H5Pset_chunk(dcpl, rank, chunk), where, "H5Pset_chunk");
   Check(H5Pset_shuffle(dcpl), where, "H5Pset_shuffle");
-  Check(H5Pset_deflate(dcpl, kDeflateLevel), where, "H5Pset_deflate");
+  Check(H5Pset_deflate(dcpl, kTraceDeflateLevel), where, "H5Pset_deflate");
   Check(H5Pset_obj_track_times(dcpl, 0), where, "H5Pset_obj_track_times");
 
   H5DatasetId dataset(Check(H5Dcreate2(group.get(), dataset_name.c_str(), H5T_IEEE_F64LE,
-                                       space.get(), link_create_.get(), dcpl, H5P_DEFAULT),
+                                       space.get(), state.link_create.get(), dcpl, H5P_DEFAULT),
                             where, "H5Dcreate2"));
   for (std::size_t k = 0; k < encoded.chunks().size(); ++k) {
     const std::vector<unsigned char>& bytes = encoded.chunks()[k];
@@ -864,19 +420,20 @@ void H5File::WriteEncoded(std::string_view group_path, std::string_view name,
   WriteStringAttribute(dataset.get(), where, "units", units);
   WriteStringArrayAttribute(dataset.get(), where, "columns", columns);
   Check(dataset.Close(), where, "H5Dclose");
-  RequireNoIoFailure("writing dataset", path);
+  state.RequireNoIoFailure("writing dataset", path);
 }
 
 template <typename Write>
 void H5File::SetAttribute(std::string_view object_path, std::string_view name, const Write& write) {
-  const Hdf5Lock lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   RequireName(name, "attribute");
-  const H5ObjectId object = OpenOrCreateObject(object_path);
+  H5FileState& state = State();
+  const H5ObjectId object = state.OpenOrCreateObject(object_path);
   const std::string action = "writing attribute '" + std::string(name) + "' of";
   const std::vector<std::string> parts = SplitPath(object_path);
   const std::string path = JoinPath(parts, parts.size());
-  write(object.get(), Where{final_path(), guard_.get(), action, path});
-  RequireNoIoFailure(action, path);
+  write(object.get(), Where{final_path(), state.guard.get(), action, path});
+  state.RequireNoIoFailure(action, path);
 }
 
 void H5File::SetStringAttribute(std::string_view object_path, std::string_view name,
@@ -912,21 +469,22 @@ void H5File::Commit() {
 }
 
 void H5File::Finish() {
-  const Hdf5Lock lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   if (temp_.finished()) return;
-  const hid_t file_id = RequireUsable("committing");
-  const Where where{final_path(), guard_.get(), "committing", ""};
+  H5FileState& state = State();
+  const hid_t file_id = state.RequireUsable("committing");
+  const Where where{final_path(), state.guard.get(), "committing", ""};
   try {
     Check(H5Fflush(file_id, H5F_SCOPE_GLOBAL), where, "H5Fflush");
-    RequireNoIoFailure("committing", "");
-    group_create_ = H5PropertyListId();
-    link_create_ = H5PropertyListId();
-    if (file_.Close() < 0) {
+    state.RequireNoIoFailure("committing", "");
+    state.group_create = H5PropertyListId();
+    state.link_create = H5PropertyListId();
+    if (state.file.Close() < 0) {
       // See Discard: HDF5 may call into the driver again, so its guard must stay valid.
-      const IoGuard* kept = guard_.release();
+      const IoGuard* kept = state.guard.release();
       ThrowHdf5({final_path(), kept, "committing", ""}, "H5Fclose");
     }
-    RequireNoIoFailure("committing", "");
+    state.RequireNoIoFailure("committing", "");
     temp_.Finish();
   } catch (...) {
     Discard();
@@ -935,7 +493,7 @@ void H5File::Finish() {
 }
 
 bool Hdf5LibraryIsThreadSafe() {
-  const Hdf5Lock lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   hbool_t threadsafe = false;
   if (H5is_library_threadsafe(&threadsafe) < 0) return false;
   return threadsafe > 0;
@@ -943,7 +501,7 @@ bool Hdf5LibraryIsThreadSafe() {
 
 std::string CheckTraceFile(const std::filesystem::path& path,
                            const std::vector<std::string>& groups) {
-  const Hdf5Lock lock(Hdf5Mutex());
+  const Hdf5Lock lock;
   std::error_code ec;
   if (!std::filesystem::is_regular_file(path, ec)) return "missing";
   H5FileId file(H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));

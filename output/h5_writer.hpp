@@ -13,12 +13,12 @@
 //     exponent bytes deflate far better than those of several interleaved ones. Filters shuffle,
 //     then deflate level 1. An empty dataset (rows == 0) gets one-row chunks and an unlimited row
 //     dimension, since HDF5 rejects zero-sized chunks;
-//   - the chunks are encoded outside HDF5 (EncodedDataset: the same byte shuffle as HDF5's filter,
-//     then a zlib-format stream, which HDF5's deflate filter and every other zlib inflater decode:
-//     the shuffled byte planes that look incompressible (the low mantissa bytes, by a sampled
-//     entropy estimate) go into stored blocks, the others are deflated by libdeflate) and stored
-//     with H5Dwrite_chunk, so that the costly part runs on any thread and the serialized HDF5 work
-//     per dataset is a few small metadata writes;
+//   - the chunks are encoded outside HDF5 (EncodedDataset, trace_encoding.hpp: the same byte
+//     shuffle as HDF5's filter, then a zlib-format stream, which HDF5's deflate filter and every
+//     other zlib inflater decode: the shuffled byte planes that look incompressible (the low
+//     mantissa bytes, by a sampled entropy estimate) go into stored blocks, the others are
+//     deflated by libdeflate) and stored with H5Dwrite_chunk, so that the costly part runs on any
+//     thread and the serialized HDF5 work per dataset is a few small metadata writes;
 //   - every string (attribute values, `columns` elements) is a variable-length UTF-8 string, which
 //     h5py reads as `str` (a string array as a list of `str`), of any length (the resolved scenario
 //     JSON). A string is stored up to its first NUL byte;
@@ -32,16 +32,17 @@
 //
 // I/O failures (disk full, quota, EIO): HDF5 1.10 does not survive a failed write during a flush
 // or close: its metadata cache is left inconsistent, the file can never be closed, and the process
-// crashes in HDF5's atexit handler. So the file goes through a small private driver (sec2-like,
-// same feature flags, hence the same bytes) that never reports an I/O error to HDF5: it records
-// the first failing call and errno, and from then on keeps writes in memory (reads see them), so
-// HDF5 stays consistent and the file can be discarded cleanly. H5File checks the record after
-// every call and throws OutputError with the OS reason; all later calls on that H5File are refused.
+// crashes in HDF5's atexit handler. So the file goes through a small private driver
+// (output/detail/guarded_driver.hpp: sec2-like, same feature flags, hence the same bytes) that
+// never reports an I/O error to HDF5: it records the first failing call and errno, and from then on
+// keeps writes in memory (reads see them), so HDF5 stays consistent and the file can be discarded
+// cleanly. H5File checks the record after every call and throws OutputError with the OS reason; all
+// later calls on that H5File are refused.
 //
 // Errors: every HDF5 call is checked. HDF5's automatic error printing to stderr is switched off
 // (H5Eset_auto2 on the default error stack) on each thread before its first HDF5 call here: the
-// thread-safe build keeps that setting per thread. Messages
-// name the final path, what was being done and why, e.g.:
+// thread-safe build keeps that setting per thread (hdf5_errors.hpp). Messages name the final path,
+// what was being done and why, e.g.:
 //   cannot create output file 'out/traces.h5': Permission denied
 //   cannot write output file 'out/traces.h5': writing dataset '/runs/harsh/asmc/q': write failed:
 //     No space left on device
@@ -54,15 +55,17 @@
 // MPI) is built thread-safe: its headers define H5_HAVE_THREADSAFE and H5is_library_threadsafe
 // reports true, so HDF5 serializes its own API calls. Hdf5LibraryIsThreadSafe() asks the linked
 // library, and a test checks that it agrees with the headers this was compiled against. Every HDF5
-// call of this header (H5File's members, DisableHdf5ErrorPrinting, TakeHdf5ErrorStack) holds one
-// process-wide lock all the same: a build without thread safety (HDF5's default, as on other
-// distributions) needs it, and with it the call sequences of this header (a failed call, then the
-// error stack it left) never interleave with another thread's. So different H5File objects may be
-// used on different threads (one H5File by one thread at a time). EncodedDataset calls no HDF5
+// call of the output layer (H5File's members, hdf5_errors.hpp) holds one process-wide lock
+// (output/detail/hdf5_lock.hpp) all the same: a build without thread safety (HDF5's default, as on
+// other distributions) needs it, and with it the call sequences of the layer (a failed call, then
+// the error stack it left) never interleave with another thread's. So different H5File objects may
+// be used on different threads (one H5File by one thread at a time). EncodedDataset calls no HDF5
 // function: encode on any number of threads, then write on one.
+//
+// <hdf5.h> stays out of this header (and of every header a user of the output layer includes):
+// the HDF5 identifiers of an H5File live in h5_detail::H5FileState, defined in h5_writer.cpp;
+// the RAII handles (output/detail/hdf5_handles.hpp), the driver and the lock are private headers.
 #pragma once
-
-#include <hdf5.h>
 
 #include <cstddef>
 #include <cstdint>
@@ -70,89 +73,12 @@
 #include <memory>
 #include <string>
 #include <string_view>
-#include <utility>
 #include <vector>
 
 #include "output/atomic_file.hpp"
-
-struct libdeflate_compressor;
+#include "output/trace_encoding.hpp"
 
 namespace cranebench {
-
-// Move-only owner of one HDF5 identifier, closed with the function of its kind. The destructor
-// ignores the close result; call Close() where a failure matters.
-template <typename Closer>
-class H5Id {
- public:
-  H5Id() noexcept = default;
-  explicit H5Id(hid_t id) noexcept : id_(id) {}
-  ~H5Id() { (void)Close(); }
-
-  H5Id(H5Id&& other) noexcept : id_(std::exchange(other.id_, H5I_INVALID_HID)) {}
-  H5Id& operator=(H5Id&& other) noexcept {
-    if (this != &other) {
-      (void)Close();
-      id_ = std::exchange(other.id_, H5I_INVALID_HID);
-    }
-    return *this;
-  }
-  H5Id(const H5Id&) = delete;
-  H5Id& operator=(const H5Id&) = delete;
-
-  hid_t get() const noexcept { return id_; }
-  bool valid() const noexcept { return id_ >= 0; }
-  explicit operator bool() const noexcept { return valid(); }
-
-  // Gives up ownership without closing.
-  hid_t release() noexcept { return std::exchange(id_, H5I_INVALID_HID); }
-
-  // Closes now; returns the H5*close result (0 when nothing was held). The id is invalid
-  // afterwards whatever the result.
-  herr_t Close() noexcept {
-    if (id_ < 0) return 0;
-    return Closer::Close(std::exchange(id_, H5I_INVALID_HID));
-  }
-
- private:
-  hid_t id_ = H5I_INVALID_HID;
-};
-
-namespace h5_closers {
-struct File {
-  static herr_t Close(hid_t id) { return H5Fclose(id); }
-};
-struct Group {
-  static herr_t Close(hid_t id) { return H5Gclose(id); }
-};
-struct Dataset {
-  static herr_t Close(hid_t id) { return H5Dclose(id); }
-};
-struct Dataspace {
-  static herr_t Close(hid_t id) { return H5Sclose(id); }
-};
-struct PropertyList {
-  static herr_t Close(hid_t id) { return H5Pclose(id); }
-};
-struct Attribute {
-  static herr_t Close(hid_t id) { return H5Aclose(id); }
-};
-struct Datatype {
-  static herr_t Close(hid_t id) { return H5Tclose(id); }
-};
-// Any object opened with H5Oopen (group, dataset or named datatype).
-struct Object {
-  static herr_t Close(hid_t id) { return H5Oclose(id); }
-};
-}  // namespace h5_closers
-
-using H5FileId = H5Id<h5_closers::File>;
-using H5GroupId = H5Id<h5_closers::Group>;
-using H5DatasetId = H5Id<h5_closers::Dataset>;
-using H5DataspaceId = H5Id<h5_closers::Dataspace>;
-using H5PropertyListId = H5Id<h5_closers::PropertyList>;
-using H5AttributeId = H5Id<h5_closers::Attribute>;
-using H5DatatypeId = H5Id<h5_closers::Datatype>;
-using H5ObjectId = H5Id<h5_closers::Object>;
 
 // Why `path` is not a complete trace file holding every group of `groups` ("/runs/harsh/
 // proposed-asmc"): "cannot open it as an HDF5 file: ...", "no group /runs/...", or "" when it is.
@@ -162,58 +88,9 @@ std::string CheckTraceFile(const std::filesystem::path& path,
 // What the linked libhdf5 says of itself (H5is_library_threadsafe).
 bool Hdf5LibraryIsThreadSafe();
 
-// Switches off HDF5's automatic printing of error stacks on the default stack, for the calling
-// thread (the thread-safe build keeps it per thread). Every function of this header does it for
-// its thread; code reading files back with the C API on another thread may call it too.
-void DisableHdf5ErrorPrinting();
-
-// Summarizes the current default error stack, then clears it: the outermost entry (what the API
-// call failed to do) and the innermost one (why), e.g. "unable to create dataset:
-// H5L__link_cb(): name already exists". Empty when the stack is empty.
-std::string TakeHdf5ErrorStack();
-
 namespace h5_detail {
-struct IoGuard;  // the private driver's record of I/O failures, owned by H5File
+struct H5FileState;  // the HDF5 identifiers and the I/O failure record of an H5File (h5_writer.cpp)
 }
-
-// A dataset's values as they are stored: its chunks (see the layout above) shuffled and deflated,
-// each a complete zlib stream (stored and deflated blocks) of a full chunk (the last one
-// zero-padded, as HDF5 pads an edge chunk). Making one calls no HDF5 function, so it is safe on any
-// thread, concurrently with the writer: RunBatch encodes each run's traces on the worker that
-// simulated it.
-class EncodedDataset {
- public:
-  // Row-major rows×cols doubles (cols ≥ 1; data may be null iff rows == 0), stored as a 2-D
-  // dataset, or with Vector as a 1-D one of `length` values. Throws std::invalid_argument for the
-  // same caller mistakes as H5File::WriteMatrix, std::bad_alloc when memory runs out.
-  static EncodedDataset Matrix(const double* data, std::size_t rows, std::size_t cols);
-  static EncodedDataset Vector(const double* data, std::size_t length);
-
-  std::size_t rows() const { return rows_; }
-  std::size_t cols() const { return cols_; }
-  bool as_vector() const { return as_vector_; }
-  std::size_t rows_per_chunk() const { return rows_per_chunk_; }
-  // Every chunk is one column of rows_per_chunk() rows, in the row-major order of the chunk
-  // grid: chunk k holds rows [chunk_first_row(k), + rows_per_chunk()) of column chunk_column(k).
-  const std::vector<std::vector<unsigned char>>& chunks() const { return chunks_; }
-  std::size_t chunk_first_row(std::size_t k) const { return (k / cols_) * rows_per_chunk_; }
-  std::size_t chunk_column(std::size_t k) const { return k % cols_; }
-  std::size_t stored_bytes() const;
-
- private:
-  EncodedDataset(const double* data, std::size_t rows, std::size_t cols, bool as_vector);
-
-  std::size_t rows_ = 0, cols_ = 0;
-  bool as_vector_ = false;
-  std::size_t rows_per_chunk_ = 1;
-  std::vector<std::vector<unsigned char>> chunks_;
-};
-
-// One shuffled chunk of n doubles (HDF5's shuffle: n-byte planes, lowest byte first) as the
-// layout's zlib stream, deflating with `compressor` (EncodedDataset: a level-1 one per thread;
-// bench/trace_encoding_study.cpp tries other levels). No HDF5 call.
-std::vector<unsigned char> EncodeShuffledChunk(libdeflate_compressor* compressor,
-                                               const unsigned char* shuffled, std::size_t n);
 
 // One HDF5 output file under construction. Group and object paths are absolute or relative to
 // the root ("/runs/harsh/proposed-asmc" == "runs/harsh/proposed-asmc"); "/" is the root group.
@@ -278,28 +155,21 @@ class H5File {
   TemporaryOutputFile& temporary() { return temp_; }
 
  private:
-  H5GroupId OpenOrCreateGroup(std::string_view group_path);
-  H5ObjectId OpenOrCreateObject(std::string_view object_path);
+  // Throws std::logic_error when moved from (the state's RequireUsable covers a closed file).
+  h5_detail::H5FileState& State() const;
   // Opens or creates the object, then calls write(object id, error context) for attribute `name`.
   template <typename Write>
   void SetAttribute(std::string_view object_path, std::string_view name, const Write& write);
-  // Throws std::logic_error when closed or moved-from, OutputError after an I/O failure.
-  hid_t RequireUsable(std::string_view action) const;
-  // Throws OutputError if the driver recorded an I/O failure during `action` on `object`.
-  void RequireNoIoFailure(std::string_view action, std::string_view object) const;
   // Creates the temporary HDF5 file and the property lists (the constructor's work).
   void Open();
   // Closes the HDF5 file with all further writes kept in memory, so nothing more reaches the
   // temporary (which the destructor removes).
   void Discard() noexcept;
 
-  // Declaration order matters: file_ is closed before temp_ removes the temporary, and the guard
-  // outlives the HDF5 file that reports into it.
+  // Declaration order matters: the HDF5 file (in state_) is closed before temp_ removes the
+  // temporary. Null when moved from.
   TemporaryOutputFile temp_;
-  std::unique_ptr<h5_detail::IoGuard> guard_;
-  H5FileId file_;
-  H5PropertyListId group_create_;  // gcpl of every group: no time tracking
-  H5PropertyListId link_create_;   // lcpl of every group and dataset: UTF-8 names
+  std::unique_ptr<h5_detail::H5FileState> state_;
 };
 
 }  // namespace cranebench

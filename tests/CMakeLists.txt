@@ -28,6 +28,12 @@ cranebench_layer_tests(json cranebench_json)
 cranebench_layer_tests(output cranebench_output)
 cranebench_layer_tests(harness "cranebench_batch;cranebench_tune")
 cranebench_layer_tests(cli "cranebench_tune;cranebench_check")
+# These read trace files back with HDF5's C API (cranebench_output keeps HDF5 PRIVATE).
+foreach(reader test_output test_harness test_cli)
+  if(TARGET ${reader})
+    target_link_libraries(${reader} PRIVATE HDF5::HDF5)
+  endif()
+endforeach()
 
 # Script tests (figure tool).
 if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/tools/CMakeLists.txt AND TARGET cranebench)

@@ -21,7 +21,8 @@
 
 #include <nlohmann/json.hpp>
 
-#include "output/h5_writer.hpp"
+#include "output/detail/hdf5_handles.hpp"
+#include "output/hdf5_errors.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "sim/run_recorder.hpp"
 #include "support/binary.hpp"

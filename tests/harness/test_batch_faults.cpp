@@ -20,7 +20,8 @@
 
 #include "core/error.hpp"
 #include "harness/batch/batch.hpp"
-#include "output/h5_writer.hpp"
+#include "output/detail/hdf5_handles.hpp"
+#include "output/hdf5_errors.hpp"
 #include "sim/run_recorder.hpp"
 #include "support/output_files.hpp"
 #include "support/scratch_dir.hpp"

@@ -25,7 +25,9 @@
 #include <vector>
 
 #include "core/error.hpp"
+#include "output/detail/hdf5_handles.hpp"
 #include "output/h5_writer.hpp"
+#include "output/hdf5_errors.hpp"
 #include "support/errors.hpp"
 #include "support/file_size_limit.hpp"
 #include "support/output_files.hpp"
