@@ -4,7 +4,6 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
-#include <vector>
 
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -35,13 +34,6 @@ void SimulationSettings::Validate(double sample_period_s) const {
   integrator.Validate();
 }
 
-void ActuatorSettings::Validate() const {
-  if (std::isnan(rate_limit_N_per_s) || !(rate_limit_N_per_s > 0.0)) {
-    throw ParameterError("rate_limit_N_per_s",
-                         "must be > 0 (inf = no limit), got " + FormatNumber(rate_limit_N_per_s));
-  }
-}
-
 RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
   const auto wall_start = std::chrono::steady_clock::now();
   const ControllerGains& g = p.gains;
@@ -57,11 +49,7 @@ RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
   PlantIntegrator integrator(plant, p.simulation.integrator, 0.0, p.initial_state);
   ControllerMemory memory = InitialMemory(g);
   SensorState sensor_state(p.sensors);
-  const bool rate_limited = std::isfinite(p.actuator.rate_limit_N_per_s);
-  const double max_step_N = p.actuator.rate_limit_N_per_s * ts;
-  Vec2 rate_limited_force = Vec2::Zero();  // the drive starts at rest
-  // Ring buffer for the actuator delay: the force applied at sample k was commanded at k − d.
-  std::vector<Vec2> delay_line(static_cast<std::size_t>(g.delay_samples) + 1, Vec2::Zero());
+  Actuator actuator(g, p.actuator);
 
   RunOutcome outcome;
   SampleRecord rec;
@@ -109,18 +97,8 @@ RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
     rec.control = ControllerStep(p.law, g, &memory, meas, controller_reference,
                                  true_angles ? &angles : nullptr);
 
-    const Vec2 limited = SaturateForce(rec.control.u_cmd, g.force_limit_N);
-    if (rate_limited) {
-      rate_limited_force +=
-          (limited - rate_limited_force).cwiseMax(-max_step_N).cwiseMin(max_step_N);
-    } else {
-      rate_limited_force = limited;
-    }
-    delay_line[static_cast<std::size_t>(k % static_cast<long>(delay_line.size()))] =
-        rate_limited_force;
-    // (k − d) mod (d + 1) = (k + 1) mod (d + 1); slots not yet written hold zero.
-    rec.u_applied =
-        delay_line[static_cast<std::size_t>((k + 1) % static_cast<long>(delay_line.size()))];
+    const ActuatorOutput drive = actuator.Step(rec.control.u_cmd);
+    rec.u_applied = drive.applied;
 
     if (sink != nullptr) sink->OnSample(rec);
     ++outcome.samples;
@@ -128,7 +106,7 @@ RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
     // The limit applies to the force reaching the plant: with an actuator limit a huge (finite)
     // command saturates; without one it is a blow-up. A non-finite command always is.
     if (!rec.control.u_cmd.allFinite() ||
-        limited.cwiseAbs().maxCoeff() > p.simulation.max_force_N) {
+        drive.saturated.cwiseAbs().maxCoeff() > p.simulation.max_force_N) {
       fail(t, "control force non-finite or above " + FormatNumber(p.simulation.max_force_N) +
                   " N (u_cmd = [" + FormatNumber(rec.control.u_cmd[0]) + ", " +
                   FormatNumber(rec.control.u_cmd[1]) + "] N)");

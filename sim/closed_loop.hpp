@@ -1,12 +1,7 @@
 // Sampled-data closed loop (docs/design.md#controllers and #simulation): at each sample instant t_k
 // = k T_s the sensors measure the plant (sim/sensors.hpp: exact by default), the controller
-// computes u_cmd; the actuator limits it per axis, limits its rate, and delays it by whole samples;
-// the plant integrates with that force held over [t_k, t_{k+1}).
-//
-//   applied_k = D_d[ R(S(u_cmd,k)) ],  S: |u_i| ≤ u_max,
-//   R: u_k = u_{k−1} + clamp(S_k − u_{k−1}, −ρ T_s, ρ T_s) per axis (u_{−1} = 0; ρ = ∞: none),
-//   D_d: d whole samples of delay (zeros before the first command arrives).
-// R and D_d commute (both start from zero), and R keeps |u_i| ≤ u_max.
+// computes u_cmd; the actuator (sim/actuator.hpp) limits it per axis, limits its rate, and delays
+// it by whole samples; the plant integrates with that force held over [t_k, t_{k+1}).
 //
 // A run ends early, with status kFailed and a reason, when the integrator fails, the state or the
 // commanded force becomes non-finite or exceeds 1e9 N, or a swing angle leaves ±1.45 rad. A
@@ -17,11 +12,11 @@
 #pragma once
 
 #include <atomic>
-#include <limits>
 #include <string>
 
 #include "controllers/controller.hpp"
 #include "plant/integrator.hpp"
+#include "sim/actuator.hpp"
 #include "sim/sensors.hpp"
 
 namespace cranebench {
@@ -33,13 +28,6 @@ struct SimulationSettings {
   double max_force_N = 1e9;
 
   void Validate(double sample_period_s) const;  // ParameterError naming the field
-};
-
-// The rig's actuator beyond the gain set's force limit and delay.
-struct ActuatorSettings {
-  double rate_limit_N_per_s = std::numeric_limits<double>::infinity();  // ρ; ∞ = none
-
-  void Validate() const;  // ParameterError "rate_limit_N_per_s"
 };
 
 // Everything known at one sample instant t_k (after the controller ran, before integrating).
