@@ -1,12 +1,7 @@
 // Sampled-data closed loop (docs/design.md#controllers and #simulation): at each sample instant t_k
 // = k T_s the sensors measure the plant (sim/sensors.hpp: exact by default), the controller
-// computes u_cmd; the actuator limits it per axis, limits its rate, and delays it by whole samples;
-// the plant integrates with that force held over [t_k, t_{k+1}).
-//
-//   applied_k = D_d[ R(S(u_cmd,k)) ],  S: |u_i| ≤ u_max,
-//   R: u_k = u_{k−1} + clamp(S_k − u_{k−1}, −ρ T_s, ρ T_s) per axis (u_{−1} = 0; ρ = ∞: none),
-//   D_d: d whole samples of delay (zeros before the first command arrives).
-// R and D_d commute (both start from zero), and R keeps |u_i| ≤ u_max.
+// computes u_cmd; the actuator (sim/actuator.hpp) limits it per axis, limits its rate, and delays
+// it by whole samples; the plant integrates with that force held over [t_k, t_{k+1}).
 //
 // A run ends early, with status kFailed and a reason, when the integrator fails, the state or the
 // commanded force becomes non-finite or exceeds max_force_N (1e9 N), or a swing angle leaves
@@ -18,12 +13,12 @@
 
 #include <atomic>
 #include <concepts>
-#include <limits>
 #include <string>
 #include <type_traits>
 
 #include "controllers/controller.hpp"
 #include "plant/integrator.hpp"
+#include "sim/actuator.hpp"
 #include "sim/sensors.hpp"
 
 namespace cranebench {
@@ -59,23 +54,6 @@ void VisitFields(Self& s, Visitor&& visit) {
             .Range(Positive()),
         s.max_force_N);
   visit(Field("integrator", "the plant's integrator"), s.integrator);
-}
-
-// The rig's actuator beyond the gain set's force limit and delay.
-struct ActuatorSettings {
-  double rate_limit_N_per_s = std::numeric_limits<double>::infinity();  // ρ; ∞ = none
-
-  void Validate() const;  // ParameterError "rate_limit_N_per_s" (the table's range)
-};
-
-// The keys of "actuator" (core/fields.hpp).
-template <class Self, class Visitor>
-requires std::same_as<std::remove_const_t<Self>, ActuatorSettings>
-void VisitFields(Self& s, Visitor&& visit) {
-  visit(Field("rate_limit_N_per_s", "ρ, the slew-rate limit of each axis's force")
-            .Range(PositiveOrInfinity("(inf = no limit)"))
-            .WhenAbsent("no limit"),
-        s.rate_limit_N_per_s);
 }
 
 // Everything known at one sample instant t_k (after the controller ran, before integrating).
