@@ -184,9 +184,8 @@ int CommandList() {
     std::cout << "  " << name << "\n      " << s.description << "\n";
   }
   std::cout << "controllers:\n";
-  for (ControlLaw law : {ControlLaw::kProposedAsmc, ControlLaw::kZhuKhayatiAsmc,
-                         ControlLaw::kNgoHongSmc, ControlLaw::kPassive}) {
-    std::cout << "  " << ControlLawName(law) << "\n";
+  for (const LawSpec& law : ControlLaws()) {
+    std::cout << "  " << law.name << "\n      " << law.description << "\n";
   }
   std::cout << "gain sets (" << (ShippedDataDir() / "gains").string() << "):\n";
   for (const std::string& name : ShippedGainSetNames()) {
@@ -210,8 +209,7 @@ Command AddRunCommand(CLI::App& app) {
   run->add_option("scenarios", o->scenarios,
                   "Scenario files, directories of them, or shipped names (default: the paper set)");
   run->add_option("--controllers", o->controllers,
-                  "Comma-separated: proposed-asmc,zhu-khayati-asmc,ngo-hong-smc,passive "
-                  "(default: each scenario's list)");
+                  "Comma-separated: " + ControlLawNames(",") + " (default: each scenario's list)");
   run->add_option("--gains", o->gains, GainsHelp());
   run->add_option("--jobs,-j", o->jobs, "Parallel runs (default: hardware threads)");
   run->add_option("--out,-o", o->out_dir, "Output directory (default: out)");

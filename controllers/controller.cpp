@@ -10,51 +10,6 @@
 
 namespace cranebench {
 
-std::string_view ControlLawName(ControlLaw law) {
-  switch (law) {
-    case ControlLaw::kPassive:
-      return "passive";
-    case ControlLaw::kNgoHongSmc:
-      return "ngo-hong-smc";
-    case ControlLaw::kZhuKhayatiAsmc:
-      return "zhu-khayati-asmc";
-    case ControlLaw::kProposedAsmc:
-      return "proposed-asmc";
-  }
-  return "unknown";
-}
-
-namespace {
-// Every law, in the order the messages list them.
-constexpr ControlLaw kControlLaws[] = {ControlLaw::kProposedAsmc, ControlLaw::kZhuKhayatiAsmc,
-                                       ControlLaw::kNgoHongSmc, ControlLaw::kPassive};
-}  // namespace
-
-bool ParseControlLaw(std::string_view name, ControlLaw* law) {
-  for (ControlLaw l : kControlLaws) {
-    if (ControlLawName(l) == name) {
-      *law = l;
-      return true;
-    }
-  }
-  return false;
-}
-
-bool HasAdaptiveGain(ControlLaw law) {
-  return law == ControlLaw::kZhuKhayatiAsmc || law == ControlLaw::kProposedAsmc;
-}
-
-std::string UnknownControllerReason(std::string_view name) {
-  std::string known;
-  for (ControlLaw l : kControlLaws)
-    known += (known.empty() ? "" : ", ") + std::string(ControlLawName(l));
-  return "unknown controller '" + std::string(name) + "' (known: " + known + ")";
-}
-
-std::string RepeatedControllerReason(std::string_view name) {
-  return "controller '" + std::string(name) + "' listed twice";
-}
-
 void ControllerGains::Validate() const {
   try {
     nominal.Validate();
@@ -149,14 +104,17 @@ Vec2 Saturation(const Vec2& v) {
   return v.cwiseMax(-1.0).cwiseMin(1.0);
 }
 
-}  // namespace
+// What the three sliding-mode laws share at a sample: σ, Ψ, Γ⁻¹ of (13), (16) from the nominal
+// model, with out.sigma, out.psi and out.psi_hat (= Ψ unless the law adapts it) filled in.
+struct SlidingStep {
+  SlidingTerms terms;
+  Mat2 gamma_inv;
+  double sigma_norm;
+};
 
-ControlOutput ControllerStep(ControlLaw law, const ControllerGains& g, ControllerMemory* mem,
-                             const Measurement& m, const ReferenceSample& ref,
-                             const CraneAngles* angles) {
-  ControlOutput out;
-  if (law == ControlLaw::kPassive) return out;
-
+SlidingStep PrepareSlidingStep(const ControllerGains& g, const Measurement& m,
+                               const ReferenceSample& ref, const CraneAngles* angles,
+                               ControlOutput* out) {
   CraneModel model;
   if (angles != nullptr) {
     ComputeCraneModel(g.nominal, m.q, m.qd, m.ship, *angles, &model);
@@ -164,43 +122,66 @@ ControlOutput ControllerStep(ControlLaw law, const ControllerGains& g, Controlle
     ComputeCraneModel(g.nominal, m.q, m.qd, m.ship, &model);
   }
   const DecoupledModel decoupled = Decouple(model);
-  const SlidingTerms terms =
-      ComputeSlidingTerms(decoupled, g.surface, m, ref, g.include_reference_acceleration);
+  SlidingStep s;
+  s.terms = ComputeSlidingTerms(decoupled, g.surface, m, ref, g.include_reference_acceleration);
   // Γ is 2×2: its closed-form inverse is exact to rounding and far cheaper than a pivoted LU.
-  const Mat2 gamma_inv = terms.gamma.inverse();
-  out.sigma = terms.sigma;
-  out.psi = terms.psi;
-  out.psi_hat = terms.psi;
-  const double sigma_norm = terms.sigma.norm();
+  s.gamma_inv = s.terms.gamma.inverse();
+  s.sigma_norm = s.terms.sigma.norm();
+  out->sigma = s.terms.sigma;
+  out->psi = s.terms.psi;
+  out->psi_hat = s.terms.psi;
+  return s;
+}
 
-  switch (law) {
-    case ControlLaw::kNgoHongSmc:
-      // (38) with sgn → sat(σ/Φ), (39)
-      out.u_eq = -gamma_inv * terms.psi;
-      out.u_sw = -gamma_inv *
-                 g.k_smc_N.cwiseProduct(Saturation(terms.sigma.cwiseQuotient(g.boundary_layer)));
-      break;
-    case ControlLaw::kZhuKhayatiAsmc:
-      // (17), (18), (20)
-      AdaptSwitchingGain(g, mem, sigma_norm, &out);
-      out.u_eq = -gamma_inv * terms.psi;
-      out.u_sw = UnitVectorSwitching(terms.sigma, sigma_norm, out.k_N);
-      break;
-    case ControlLaw::kProposedAsmc: {
-      // (21)–(22): Ψ̂ = Ψ + 2κ∫σ dt, with ∫σ up to the previous sample (explicit Euler).
-      AdaptSwitchingGain(g, mem, sigma_norm, &out);
-      out.psi_hat = terms.psi + 2.0 * g.kappa.cwiseProduct(mem->sigma_integral);
-      out.u_eq = -gamma_inv * out.psi_hat;
-      out.u_sw = UnitVectorSwitching(terms.sigma, sigma_norm, out.k_N);
-      const Vec2 u = out.u_eq + out.u_sw;
-      const bool saturated = (u.cwiseAbs().array() > g.force_limit_N).any();
-      if (!(g.anti_windup && saturated)) mem->sigma_integral += g.sample_period_s * terms.sigma;
-      break;
-    }
-    case ControlLaw::kPassive:
-      break;
-  }
+// What both ASMCs do with their Ψ̂ (out->psi_hat), (17)–(18): K adapted,
+// u = −Γ⁻¹Ψ̂ − K σ/‖σ‖.
+void AdaptiveSwitchingControl(const ControllerGains& g, ControllerMemory* mem, const SlidingStep& s,
+                              ControlOutput* out) {
+  AdaptSwitchingGain(g, mem, s.sigma_norm, out);
+  out->u_eq = -s.gamma_inv * out->psi_hat;
+  out->u_sw = UnitVectorSwitching(s.terms.sigma, s.sigma_norm, out->k_N);
+  out->u_cmd = out->u_eq + out->u_sw;
+}
+
+}  // namespace
+
+ControlOutput PassiveStep(const ControllerGains&, ControllerMemory*, const Measurement&,
+                          const ReferenceSample&, const CraneAngles*) {
+  return ControlOutput{};
+}
+
+ControlOutput NgoHongSmcStep(const ControllerGains& g, ControllerMemory*, const Measurement& m,
+                             const ReferenceSample& ref, const CraneAngles* angles) {
+  ControlOutput out;
+  const SlidingStep s = PrepareSlidingStep(g, m, ref, angles, &out);
+  // (38) with sgn → sat(σ/Φ), (39)
+  out.u_eq = -s.gamma_inv * s.terms.psi;
+  out.u_sw = -s.gamma_inv *
+             g.k_smc_N.cwiseProduct(Saturation(s.terms.sigma.cwiseQuotient(g.boundary_layer)));
   out.u_cmd = out.u_eq + out.u_sw;
+  return out;
+}
+
+ControlOutput ZhuKhayatiAsmcStep(const ControllerGains& g, ControllerMemory* mem,
+                                 const Measurement& m, const ReferenceSample& ref,
+                                 const CraneAngles* angles) {
+  // (17), (18), (20): Ψ̂ = Ψ.
+  ControlOutput out;
+  const SlidingStep s = PrepareSlidingStep(g, m, ref, angles, &out);
+  AdaptiveSwitchingControl(g, mem, s, &out);
+  return out;
+}
+
+ControlOutput ProposedAsmcStep(const ControllerGains& g, ControllerMemory* mem,
+                               const Measurement& m, const ReferenceSample& ref,
+                               const CraneAngles* angles) {
+  ControlOutput out;
+  const SlidingStep s = PrepareSlidingStep(g, m, ref, angles, &out);
+  // (21)–(22): Ψ̂ = Ψ + 2κ∫σ dt, with ∫σ up to the previous sample (explicit Euler).
+  out.psi_hat = s.terms.psi + 2.0 * g.kappa.cwiseProduct(mem->sigma_integral);
+  AdaptiveSwitchingControl(g, mem, s, &out);
+  const bool saturated = (out.u_cmd.cwiseAbs().array() > g.force_limit_N).any();
+  if (!(g.anti_windup && saturated)) mem->sigma_integral += g.sample_period_s * s.terms.sigma;
   return out;
 }
 

@@ -27,25 +27,12 @@
 #include <limits>
 #include <string_view>
 
+#include "controllers/law_table.hpp"
 #include "controllers/reference.hpp"
 #include "controllers/sliding_mode.hpp"
 #include "plant/crane_parameters.hpp"
 
 namespace cranebench {
-
-enum class ControlLaw { kPassive, kNgoHongSmc, kZhuKhayatiAsmc, kProposedAsmc };
-
-// "passive", "ngo-hong-smc", "zhu-khayati-asmc", "proposed-asmc".
-std::string_view ControlLawName(ControlLaw law);
-bool ParseControlLaw(std::string_view name, ControlLaw* law);
-// The laws with an adapted switching gain K (and K*): the two ASMCs. Their runs record two more
-// full-rate channels and trace K, K*.
-bool HasAdaptiveGain(ControlLaw law);
-// "unknown controller 'pid' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)": the
-// reason every reader of a controller name gives.
-std::string UnknownControllerReason(std::string_view name);
-// "controller 'passive' listed twice": two runs would need the same output group.
-std::string RepeatedControllerReason(std::string_view name);
 
 struct ControllerGains {
   CraneParameters nominal;  // what the controller believes (paper: 3 kg, 0.73 kg, 0.32 m, 0.9 m)
@@ -99,13 +86,23 @@ struct ControlOutput {
 };
 
 // One control step at a sample instant: computes the output and advances the memory to the next
-// sample.
+// sample; the step of the law's row in the law table (controllers/law_table.hpp).
 // `angles`, when given, must be ComputeCraneAngles(measurement.q, measurement.ship) bit for bit
 // (the closed loop passes the plant's own when the measured angles are the true ones): the law's
 // model then skips its four sines and cosines, and the output is the same.
-ControlOutput ControllerStep(ControlLaw law, const ControllerGains& gains, ControllerMemory* memory,
-                             const Measurement& measurement, const ReferenceSample& reference,
-                             const CraneAngles* angles = nullptr);
+inline ControlOutput ControllerStep(ControlLaw law, const ControllerGains& gains,
+                                    ControllerMemory* memory, const Measurement& measurement,
+                                    const ReferenceSample& reference,
+                                    const CraneAngles* angles = nullptr) {
+  return LawOf(law).step(gains, memory, measurement, reference, angles);
+}
+
+// The steps of the law table, one per law (the equations at the top of this file), each a
+// LawStep (controllers/law_table.hpp).
+LawStepSignature PassiveStep;
+LawStepSignature NgoHongSmcStep;
+LawStepSignature ZhuKhayatiAsmcStep;
+LawStepSignature ProposedAsmcStep;
 
 // Per-axis saturation |u_i| ≤ limit.
 inline Vec2 SaturateForce(const Vec2& u, double limit) {

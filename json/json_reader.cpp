@@ -248,6 +248,10 @@ std::string JsonReader::String(std::string_view key, std::string default_value) 
 
 std::string JsonReader::Enum(std::string_view key,
                              std::initializer_list<std::string_view> allowed) {
+  return Enum(key, std::vector<std::string_view>(allowed));
+}
+
+std::string JsonReader::Enum(std::string_view key, const std::vector<std::string_view>& allowed) {
   std::string value = String(key);
   if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return value;
   std::string list;

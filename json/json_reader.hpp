@@ -81,6 +81,8 @@ class JsonReader {
   std::string String(std::string_view key, std::string default_value);
   // A string from `allowed`: "expected one of 'a', 'b', got 'c'".
   std::string Enum(std::string_view key, std::initializer_list<std::string_view> allowed);
+  // The same, from a list built at run time (a table's names).
+  std::string Enum(std::string_view key, const std::vector<std::string_view>& allowed);
   std::string Enum(std::string_view key, std::initializer_list<std::string_view> allowed,
                    std::string_view default_value);
   // Arrays of finite numbers: free size, exact size, compile-time size.

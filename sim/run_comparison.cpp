@@ -57,7 +57,7 @@ ComparedRun RecordComparedRun(const ClosedLoopProblem& problem,
   ComparedRun run;
   const double duration_s = problem.simulation.duration_s;
   const long expected = std::lround(duration_s / problem.gains.sample_period_s) + 1;
-  run.trajectory = std::make_unique<TrajectoryRecorder>(expected, HasAdaptiveGain(problem.law));
+  run.trajectory = std::make_unique<TrajectoryRecorder>(expected, LawOf(problem.law).adaptive);
   run.outcome = RunClosedLoop(problem, run.trajectory.get());
   const double end = run.outcome.status == RunStatus::kOk ? duration_s : run.outcome.failure_time_s;
   run.metrics = ListMetrics(run.trajectory->recorder().ComputeMetrics(window_starts_s, end));

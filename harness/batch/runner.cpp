@@ -68,7 +68,7 @@ std::size_t InFlightWindow(unsigned jobs, std::size_t tasks) {
 
 TaskMemory RunMemory(const Scenario& scenario, ControlLaw law, int trace_every) {
   const long samples = RunSamples(scenario);
-  return {EstimatedRunBytes(samples, trace_every, HasAdaptiveGain(law)), samples, scenario.file};
+  return {EstimatedRunBytes(samples, trace_every, LawOf(law).adaptive), samples, scenario.file};
 }
 
 void CheckInFlightMemory(std::vector<TaskMemory> tasks, std::size_t in_flight, int trace_every,
@@ -95,7 +95,7 @@ FinishedRun SimulateRun(const RunSpec& run, const RunnerSettings& settings) {
   r.summary.scenario = run.scenario->name;
   r.summary.controller = std::string(ControlLawName(run.law));
   r.summary.gains = run.gains->name;
-  const bool adaptive = HasAdaptiveGain(run.law);
+  const bool adaptive = LawOf(run.law).adaptive;
   std::unique_ptr<RunRecorder> recorder;
   SampleCount count;
   try {

@@ -542,8 +542,7 @@ Scenario LoadScenario(const std::filesystem::path& path,
     }
   }
 
-  sc.controllers = {ControlLaw::kProposedAsmc, ControlLaw::kZhuKhayatiAsmc,
-                    ControlLaw::kNgoHongSmc};
+  sc.controllers = DefaultControllers();
   if (root.Has("controllers")) {
     sc.controllers.clear();
     for (const std::string& name : root.Strings("controllers")) {

@@ -599,10 +599,13 @@ TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset
   TuneDefinition t;
   t.file = path.string();
   t.description = root.String("description", "");
-  if (root.Has("law") && root.value().at("law") == "passive") {
-    root.Fail("law", "the passive crane has no gains to tune");
+  if (root.Has("law") && root.value().at("law").is_string()) {
+    const LawSpec* named = FindLaw(root.value().at("law").get<std::string>());
+    if (named != nullptr && !named->untunable_reason.empty()) {
+      root.Fail("law", std::string(named->untunable_reason));
+    }
   }
-  const std::string law = root.Enum("law", {"proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc"});
+  const std::string law = root.Enum("law", TunableLawNames());
   (void)ParseControlLaw(law, &t.law);
   t.gains_ref = root.String("gains", "paper-saturated");
   root.Require(!t.gains_ref.empty(), "gains", "must not be empty");

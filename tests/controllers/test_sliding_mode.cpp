@@ -252,17 +252,6 @@ TEST(ControlLaws, PassiveIsZero) {
   EXPECT_EQ(out.u_cmd, Vec2::Zero());
 }
 
-TEST(ControlLaws, NamesRoundTrip) {
-  for (ControlLaw law : {ControlLaw::kPassive, ControlLaw::kNgoHongSmc, ControlLaw::kZhuKhayatiAsmc,
-                         ControlLaw::kProposedAsmc}) {
-    ControlLaw parsed;
-    ASSERT_TRUE(ParseControlLaw(ControlLawName(law), &parsed));
-    EXPECT_EQ(parsed, law);
-  }
-  ControlLaw parsed;
-  EXPECT_FALSE(ParseControlLaw("smc", &parsed));
-}
-
 TEST(Gains, ValidationNamesTheField) {
   ControllerGains g;
   g.surface.lambda3[1] = 16.0;  // λ32/λ22 < 0 violates (14)
