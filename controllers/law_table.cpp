@@ -83,6 +83,15 @@ std::string ControlLawNames(std::string_view separator) {
   return out;
 }
 
+std::vector<std::string_view> GainKeysOf(ControlLaw law) {
+  std::vector<std::string_view> keys;
+  const ControllerGains defaults;
+  VisitFields(defaults, [&](const FieldSpec& spec, const auto&) {
+    if (UsesField(spec, law)) keys.push_back(spec.key);
+  });
+  return keys;
+}
+
 std::string UnknownControllerReason(std::string_view name) {
   return "unknown controller '" + std::string(name) + "' (known: " + ControlLawNames(", ") + ")";
 }

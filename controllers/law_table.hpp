@@ -58,6 +58,10 @@ std::vector<std::string_view> TunableLawNames();
 // Every name, joined by `separator`: "proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive".
 std::string ControlLawNames(std::string_view separator);
 
+// The gain-set keys the law uses: the gain fields whose laws include it
+// (controllers/controller.hpp), in table order.
+std::vector<std::string_view> GainKeysOf(ControlLaw law);
+
 // "unknown controller 'pid' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)": the
 // reason every reader of a controller name gives.
 std::string UnknownControllerReason(std::string_view name);

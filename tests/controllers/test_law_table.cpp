@@ -2,6 +2,7 @@
 // step does.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <random>
 #include <set>
 #include <string>
@@ -106,6 +107,23 @@ TEST(LawTable, AdaptiveIsWhetherTheStepAdaptsK) {
       EXPECT_EQ(out.k_N, 0.0) << spec.name;
       EXPECT_EQ(memory.k_star_N, g.k_star_initial_N) << spec.name;
     }
+  }
+}
+
+// The gain keys of a law come from the gain table's laws bits; the adaptive laws are those that
+// use the adaptation's gains (18).
+TEST(LawTable, GainKeysOfALawAreTheGainFieldsItUses) {
+  EXPECT_EQ(GainKeysOf(ControlLaw::kNgoHongSmc),
+            (std::vector<std::string_view>{"lambda1", "lambda2", "lambda3",
+                                           "include_reference_acceleration", "k_smc_N",
+                                           "boundary_layer", "force_limit_N", "delay_samples"}));
+  EXPECT_EQ(GainKeysOf(ControlLaw::kPassive),
+            (std::vector<std::string_view>{"force_limit_N", "delay_samples"}));
+  for (const LawSpec& spec : ControlLaws()) {
+    const std::vector<std::string_view> keys = GainKeysOf(spec.law);
+    const bool uses_adaptation = std::find(keys.begin(), keys.end(), "alpha") != keys.end();
+    EXPECT_EQ(uses_adaptation, spec.adaptive) << spec.name;
+    EXPECT_EQ(UsesField(Field("k", "").Laws(kAdaptiveLaws), spec.law), spec.adaptive) << spec.name;
   }
 }
 
