@@ -43,6 +43,7 @@ Command AddMergeCommand(CLI::App& app);     // cli/sweep_command.cpp
 Command AddCheckCommand(CLI::App& app);     // cli/check_command.cpp
 Command AddAnalyzeCommand(CLI::App& app);   // cli/analyze_command.cpp
 Command AddTuneCommand(CLI::App& app);      // cli/tune_command.cpp
+Command AddSchemaCommand(CLI::App& app);    // cli/schema_command.cpp
 
 // `--integrator NAME` (cli/integrator_option.cpp): an integrator preset
 // (scenarios/reader/integrator_presets.hpp) by name; `applies_to` says what it replaces.

@@ -55,11 +55,13 @@ int main(int argc, char** argv) {
       "  cranebench check out/metrics.json --baseline results/baseline.json\n"
       "  cranebench validate my-scenario.json\n"
       "  cranebench list\n"
+      "  cranebench schema gain-set                   # the JSON Schema of a file kind\n"
       "  cranebench <command> --help                  # each command's options and examples\n"
       "Exit codes: 0 all runs ok, 1 a run failed, 2 bad input or usage, 130 interrupted.");
   const std::vector<Command> commands = {
-      AddRunCommand(app),   AddSweepCommand(app),    AddMergeCommand(app), AddTuneCommand(app),
-      AddCheckCommand(app), AddValidateCommand(app), AddListCommand(app),  AddAnalyzeCommand(app)};
+      AddRunCommand(app),  AddSweepCommand(app),   AddMergeCommand(app),
+      AddTuneCommand(app), AddCheckCommand(app),   AddValidateCommand(app),
+      AddListCommand(app), AddAnalyzeCommand(app), AddSchemaCommand(app)};
 
   // CLI11 would say "A subcommand is required" for a mistyped one.
   if (argc > 1 && argv[1][0] != '-') {

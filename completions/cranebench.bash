@@ -2,13 +2,14 @@
 # Installed as <prefix>/share/bash-completion/completions/cranebench (loaded on demand by
 # bash-completion); or source it from ~/.bashrc. Completes the subcommands, each subcommand's
 # options, the shipped scenario names (run, validate) and gain-set names (--gains), the controller
-# names (--controllers, comma-separated), directories after --out and for merge, files otherwise.
+# names (--controllers, comma-separated) and the kinds of `schema`, directories after --out and for
+# merge, files otherwise. Every name comes from the binary being completed: no list is written here.
 # The shipped names are the *.json files of the folders `cranebench list` prints: the same folders
 # the binary being completed reads (CRANEBENCH_DATA_DIR, its share/cranebench, or its source tree).
 # tests/install/test_completion.sh checks the option lists against `cranebench <sub> --help`.
 # shellcheck disable=SC2207  # COMPREPLY=($(compgen ...)): the completion idiom; words have no spaces
 
-_cranebench_subcommands="run validate list sweep merge tune check analyze"
+_cranebench_subcommands="run validate list sweep merge tune check analyze schema"
 
 # The options of a subcommand ("" for the top level), as `cranebench <sub> --help` lists them.
 _cranebench_options() {
@@ -22,6 +23,7 @@ _cranebench_options() {
     tune) echo "-h --help -j --jobs -o --out --check --integrator -q --quiet" ;;
     check) echo "-h --help --baseline --update --description --command --allow-extra --allow-missing" ;;
     analyze) echo "-h --help --gains --rope-length --place --write-gains --json" ;;
+    schema) echo "-h --help --markdown" ;;
   esac
 }
 
@@ -58,6 +60,19 @@ _cranebench_shipped() {
 _cranebench_integrators() {
   "$1" run --help 2>/dev/null |
     sed -n 's/.*--integrator [A-Z]*.*replacing[^:]*: \([^(]*\) (.*/\1/p' | tr -d ','
+}
+
+# The controller names, as `cranebench run --help` lists them after --controllers (the law table),
+# for the binary $1.
+_cranebench_controllers() {
+  "$1" run --help 2>/dev/null |
+    sed -n 's/.*--controllers [A-Z]*.*Comma-separated: \([^ ]*\) .*/\1/p' | tr ',' ' '
+}
+
+# The file kinds of `cranebench schema`, as its --help lists them ("kind TEXT:{a,b}"), for the
+# binary $1.
+_cranebench_schema_kinds() {
+  "$1" schema --help 2>/dev/null | sed -n 's/^ *kind [A-Z]*:{\([^}]*\)}.*/\1/p' | tr ',' ' '
 }
 
 # Files matching $cur, appended to COMPREPLY: all, those with extension $1 and folders, or folders
@@ -121,7 +136,7 @@ _cranebench() {
         local prefix=""
         [[ $cur == *,* ]] && prefix=${cur%,*},
         COMPREPLY=($(compgen -P "$prefix" \
-          -W "proposed-asmc zhu-khayati-asmc ngo-hong-smc passive" -- "${cur##*,}"))
+          -W "$(_cranebench_controllers "$binary")" -- "${cur##*,}"))
         compopt -o nospace 2> /dev/null
         ;;
       --integrator)
@@ -156,6 +171,7 @@ _cranebench() {
       ;;
     sweep | tune | check) _cranebench_files json ;;
     merge) _cranebench_files -d ;;
+    schema) COMPREPLY=($(compgen -W "$(_cranebench_schema_kinds "$binary")" -- "$cur")) ;;
     *) ;;  # list and analyze take no positional argument
   esac
 } &&

@@ -59,16 +59,19 @@ template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, SlidingSurface>
 void VisitFields(Self& s, Visitor&& visit) {
   visit(Field("lambda1", "λ11, λ12 of (13), on the trolley tracking error (condition (14): > 0)")
+            .Unit("1/s")
             .Range(Positive())
             .Laws(kSlidingLaws)
             .Tunable(),
         s.lambda1);
   visit(Field("lambda2", "λ21, λ22 of (13), on the swing rates (condition (14): the sign of λ3)")
+            .Unit("m/rad")
             .Range(Finite())
             .Laws(kSlidingLaws)
             .Tunable(),
         s.lambda2);
   visit(Field("lambda3", "λ31, λ32 of (13), on the swing angles (condition (14): λ3i/λ2i > 0)")
+            .Unit("m/(rad·s)")
             .Range(Finite())
             .Laws(kSlidingLaws)
             .Tunable(),
@@ -122,48 +125,57 @@ void VisitFields(Self& g, Visitor&& visit) {
             .Laws(kSlidingLaws),
         g.include_reference_acceleration);
   visit(Field("k_smc_N", "K_smc of the Ngo–Hong SMC (39), per axis")
+            .Unit("m/s² (it multiplies Γ⁻¹, despite the _N)")
             .Range(NonNegative())
             .Laws(LawBits({ControlLaw::kNgoHongSmc}))
             .Tunable(),
         g.k_smc_N);
   visit(Field("boundary_layer", "Φ of sat(σ/Φ) in the Ngo–Hong SMC, per axis (not in the paper)")
+            .Unit("m/s")
             .Range(Positive())
             .Laws(LawBits({ControlLaw::kNgoHongSmc}))
             .Tunable(),
         g.boundary_layer);
   visit(Field("k_star_initial_N", "K*(0) of the adaptation (18), (37)")
+            .Unit("N")
             .Range(Finite())
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.k_star_initial_N);
   visit(Field("alpha", "α, the adaptation rate of K* (18)")
+            .Unit("N/m (N/s per m/s)")
             .Range(Positive())
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.alpha);
   visit(Field("beta_N", "β of K = K* + β(e^‖σ‖ − 1) (18)")
+            .Unit("N")
             .Range(Positive())
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.beta_N);
   visit(Field("epsilon_factor", "c_ε of ε = c_ε T_s K (18)")
+            .Unit("1/kg")
             .Range(Positive())
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.epsilon_factor);
   visit(Field("k_star_min_N", "floor on K* (Plestan's μ)")
+            .Unit("N")
             .Range(NotPlusInfinity())
             .WhenAbsent("unbounded (the paper)")
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.k_star_min_N);
   visit(Field("exp_sigma_cap", "cap on the ‖σ‖ inside e^‖σ‖ (18)")
+            .Unit("‖σ‖ as a number")
             .Range(PositiveOrInfinity("(inf = no cap)"))
             .WhenAbsent("no cap (the literal e^‖σ‖)")
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.exp_sigma_cap);
   visit(Field("kappa", "κ of the proposed adaptive equivalent control (21)–(22), per axis")
+            .Unit("1/s²")
             .Range(NonNegative())
             .Laws(LawBits({ControlLaw::kProposedAsmc}))
             .Tunable(),
@@ -172,12 +184,14 @@ void VisitFields(Self& g, Visitor&& visit) {
             .Laws(LawBits({ControlLaw::kProposedAsmc})),
         g.anti_windup);
   visit(Field("force_limit_N", "per-axis actuator limit |u_i| ≤ u_max on the plant input")
+            .Unit("N")
             .Range(PositiveOrInfinity("(inf = no limit)"))
             .WhenAbsent("no limit")
             .Laws(kEveryLaw)
             .NotTunable("is the actuator's limit, the same for every law"),
         g.force_limit_N);
   visit(Field("delay_samples", "whole-sample actuator delay (applied by the closed loop)")
+            .Unit("samples")
             .Range(InRange(0, 10000))
             .Laws(kEveryLaw)
             .NotTunable("is the actuator's delay, the same for every law"),

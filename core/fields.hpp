@@ -129,6 +129,9 @@ struct FieldSpec {
   std::span<const std::string_view> components;  // Vec*: the keys of an object of components
   // What an absent key means when the default cannot be written in JSON (±∞, NaN): "no limit".
   std::string_view absent;
+  // The unit, for documents (schemas, key tables): "1/s", "N"; "-" for a pure number; empty for a
+  // switch or a name.
+  std::string_view unit;
   // Gains: the laws that use the key, and whether `tune` may vary it (else why not, when the type
   // does not say it: a bool is a switch).
   LawMask laws = 0;
@@ -143,6 +146,7 @@ struct FieldSpec {
   constexpr FieldSpec Parts(std::span<const std::string_view> c) const {
     return With(&FieldSpec::components, c);
   }
+  constexpr FieldSpec Unit(std::string_view u) const { return With(&FieldSpec::unit, u); }
   constexpr FieldSpec WhenAbsent(std::string_view meaning) const {
     return With(&FieldSpec::absent, meaning);
   }

@@ -719,7 +719,7 @@ TEST_F(OutputsNeverLost, MessagesNameTheRealSource) {
       // An unknown command said "A subcommand is required".
       {"", "", "frobnicate",
        "unknown command 'frobnicate' (commands: run, sweep, merge, tune, check, validate, "
-       "list, analyze; see cranebench --help)"},
+       "list, analyze, schema; see cranebench --help)"},
       // A UTF-16 file said "invalid literal".
       {"utf16.json", std::string("\xff\xfe{\0}\0", 6), "validate utf16.json",
        "utf16.json:/: not UTF-8 text: the file looks like UTF-16 (save it as UTF-8 JSON)"},

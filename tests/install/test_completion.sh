@@ -92,6 +92,8 @@ expect "erk erk-bs32 erk-dp54" run --integrator e
 expect "reference" tune --integrator re
 expect "" run --jobs ""
 expect "" list ""
+expect "gain-set" schema g
+expect "--markdown" schema --m
 # Files otherwise: sweep and check take JSON files (and folders), merge and --out folders.
 cd "$work/files" || exit 1
 expect "my.json" run --gains m

@@ -1,0 +1,317 @@
+// `cranebench schema KIND [--markdown]`: the JSON Schema of an input file kind, or its key table
+// for scenarios/README.md, generated from the field tables (core/fields.hpp): each key's type,
+// range, default, documentation and unit come from its FieldSpec and the member's default; only
+// what is structural (the document's own description, `extends`, `description`) is written here.
+// The committed scenarios/*.schema.json and the README's key tables are this output
+// (scripts/update_generated.sh writes them; the CTest schema_generated_files_current fails when
+// they differ).
+#include <cmath>
+#include <iostream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <type_traits>
+
+#include <nlohmann/json.hpp>
+
+#include "cli/commands.hpp"
+#include "controllers/controller.hpp"
+#include "controllers/law_table.hpp"
+#include "core/fields.hpp"
+#include "core/format.hpp"
+
+namespace cranebench {
+namespace {
+
+using Schema = nlohmann::ordered_json;
+
+constexpr const char* kDraft = "https://json-schema.org/draft/2020-12/schema";
+
+// A number as JSON: a whole number without ".0" (220, not 220.0); null when JSON cannot write it.
+Schema NumberOf(double v) {
+  if (!std::isfinite(v)) return nullptr;
+  if (v == std::trunc(v) && std::abs(v) < 1e15) return static_cast<long long>(v);
+  return v;
+}
+
+// The JSON Schema keywords of one range rule on a number.
+void AddRuleKeywords(const FieldRule& rule, Schema* number) {
+  switch (rule.kind) {
+    case FieldRule::Kind::kPositive:
+      (*number)["exclusiveMinimum"] = 0;
+      break;
+    case FieldRule::Kind::kNonNegative:
+      (*number)["minimum"] = 0;
+      break;
+    case FieldRule::Kind::kInRange:
+      (*number)["minimum"] = NumberOf(rule.min);
+      (*number)["maximum"] = NumberOf(rule.max);
+      break;
+    case FieldRule::Kind::kAtLeast:
+      (*number)["minimum"] = NumberOf(rule.min);
+      break;
+    case FieldRule::Kind::kAtMost:
+      (*number)["maximum"] = NumberOf(rule.max);
+      break;
+    case FieldRule::Kind::kNone:
+    case FieldRule::Kind::kFinite:      // JSON has no infinity: every number is finite
+    case FieldRule::Kind::kNotPlusInf:  // likewise
+      break;
+  }
+}
+
+// A value the rule accepts, for a key whose default JSON cannot write (±∞): the schema's example.
+double ExampleOf(const FieldRule& rule) {
+  switch (rule.kind) {
+    case FieldRule::Kind::kPositive:
+      return 1.0;
+    case FieldRule::Kind::kInRange:
+    case FieldRule::Kind::kAtLeast:
+      return rule.min;
+    case FieldRule::Kind::kAtMost:
+      return rule.max;
+    default:
+      return 0.0;
+  }
+}
+
+// The JSON of a default member value, or null when JSON cannot write it (±∞).
+template <class T>
+Schema DefaultOf(const T& member) {
+  if constexpr (FieldVector<T>) {
+    Schema values = Schema::array();
+    for (int i = 0; i < member.size(); ++i) {
+      if (!std::isfinite(member[i])) return nullptr;
+      values.push_back(NumberOf(member[i]));
+    }
+    return values;
+  } else if constexpr (std::is_floating_point_v<T>) {
+    return NumberOf(member);
+  } else {
+    return Schema(member);
+  }
+}
+
+// The laws that use a gain key, in the law table's order ("every law" when all do).
+std::string LawsOf(const FieldSpec& spec) {
+  std::string laws;
+  std::size_t count = 0;
+  for (const LawSpec& law : ControlLaws()) {
+    if (!UsesField(spec, law.law)) continue;
+    laws += (laws.empty() ? "" : ", ") + std::string(law.name);
+    ++count;
+  }
+  return count == ControlLaws().size() ? "every law" : laws;
+}
+
+// "doc [unit]. Absent: meaning." — the description of a key's property.
+std::string DescriptionOf(const FieldSpec& spec) {
+  std::string text(spec.doc);
+  if (!spec.unit.empty()) text += " [" + std::string(spec.unit) + "]";
+  text += ".";
+  if (!spec.absent.empty()) text += " Absent: " + std::string(spec.absent) + ".";
+  if (spec.laws != 0) text += " Used by: " + LawsOf(spec) + ".";
+  return text;
+}
+
+// The property of one key: a member of a document that a merge patch may delete, so its type also
+// allows null when `nullable`.
+template <class T>
+Schema PropertyOf(const FieldSpec& spec, const T& member, bool nullable) {
+  Schema p;
+  p["description"] = DescriptionOf(spec);
+  auto type = [nullable](const char* name) {
+    return nullable ? Schema::array({name, "null"}) : Schema(name);
+  };
+  Schema number = {{"type", std::is_integral_v<T> ? "integer" : "number"}};
+  AddRuleKeywords(spec.rule, &number);
+  AddRuleKeywords(spec.also, &number);
+  if constexpr (std::is_same_v<T, bool>) {
+    p["type"] = type("boolean");
+  } else if constexpr (FieldVector<T>) {
+    p["type"] = type("array");
+    p["items"] = number;
+    p["minItems"] = T::RowsAtCompileTime;
+    p["maxItems"] = T::RowsAtCompileTime;
+  } else if constexpr (std::is_arithmetic_v<T>) {
+    p["type"] = type(number["type"].template get<std::string>().c_str());
+    for (const auto& [key, value] : number.items()) {
+      if (key != "type") p[key] = value;
+    }
+  }
+  const Schema default_value = DefaultOf(member);
+  if (!default_value.is_null()) {
+    p["default"] = default_value;
+  } else {
+    p["examples"] = Schema::array({NumberOf(ExampleOf(spec.rule))});
+  }
+  return p;
+}
+
+// Every key of a field table, as the properties of an object.
+template <class S>
+Schema PropertiesOf(const S& defaults, bool nullable) {
+  Schema properties = Schema::object();
+  VisitFields(defaults, [&](const FieldSpec& spec, const auto& member) {
+    properties[std::string(spec.key)] = PropertyOf(spec, member, nullable);
+  });
+  return properties;
+}
+
+// `extends` of a file kind that has parents: `what` names a bare name's kind.
+Schema ExtendsProperty(const std::string& what, const std::string& example) {
+  const Schema name = {{"type", "string"}, {"minLength", 1}};
+  return {{"description",
+           "Parent " + what +
+               "(s), resolved by RFC 7386 JSON merge patch, a list applied in order, then this "
+               "file. A name with '/' or a '.json' suffix is a path relative to this file's "
+               "folder; a bare name (\"" +
+               example + "\") is a shipped " + what + "."},
+          {"oneOf", Schema::array({name, {{"type", "array"}, {"items", name}}})},
+          {"examples", Schema::array({example})}};
+}
+
+Schema DescriptionProperty() {
+  return {{"description", "Free text, shown by `cranebench list`."},
+          {"type", Schema::array({"string", "null"})},
+          {"default", ""}};
+}
+
+Schema GainSetSchema() {
+  Schema s;
+  s["$schema"] = kDraft;
+  s["$id"] = "https://cranebench.invalid/scenarios/gain-set.schema.json";
+  s["title"] = "cranebench gain set";
+  s["description"] =
+      "A gain set (docs/design.md#controllers), as read by LoadGainSet in "
+      "scenarios/reader/scenario.cpp; generated by `cranebench schema gain-set` from the gain "
+      "table of controllers/controller.hpp (do not edit: scripts/update_generated.sh). Equation "
+      "numbers refer to the paper. Every key is optional: an absent key takes the default given "
+      "here, which is the paper's (37)/(39); a null member deletes the member (RFC 7386: an "
+      "inherited value, or nothing), so every key but extends also allows null. The nominal model "
+      "and T_s come from the scenario. Per-axis pairs are (x, y). Cross-field rules the schema "
+      "cannot express (condition (14) lambda3_i/lambda2_i > 0, k_star_initial_N >= k_star_min_N) "
+      "are checked by the loader; `cranebench validate FILE` is the authority.";
+  s["type"] = "object";
+  s["additionalProperties"] = false;
+  Schema properties = {{"extends", ExtendsProperty("gain set", "paper")},
+                       {"description", DescriptionProperty()}};
+  properties.update(PropertiesOf(ControllerGains{}, /*nullable=*/true));
+  s["properties"] = properties;
+  return s;
+}
+
+// ---- The key tables of scenarios/README.md
+
+// A cell of a Markdown table: '|' escaped.
+std::string Cell(std::string text) {
+  std::string out;
+  for (char c : text) {
+    if (c == '|') out += '\\';
+    out += c;
+  }
+  return out;
+}
+
+std::string TypeCell(const Schema& p) {
+  const Schema& type = p.contains("type") ? p["type"] : Schema();
+  const std::string name = type.is_array()    ? type[0].get<std::string>()
+                           : type.is_string() ? type.get<std::string>()
+                                              : "string";
+  if (name == "array" && p.contains("maxItems")) {
+    return std::to_string(p["maxItems"].get<int>()) + " " + p["items"]["type"].get<std::string>() +
+           "s";
+  }
+  return name;
+}
+
+// The range rules of a key as the reader's messages say them: "> 0", "each in [0, 10000]".
+template <class T>
+std::string AllowedCell(const FieldSpec& spec) {
+  std::string out;
+  for (const FieldRule* rule : {&spec.rule, &spec.also}) {
+    std::string relation = fields_internal::Relation(*rule, std::is_integral_v<T>);
+    if (relation.empty()) continue;
+    if (!rule->note.empty()) relation += " " + std::string(rule->note);
+    out += (out.empty() ? "" : "; ") + relation;
+  }
+  if constexpr (FieldVector<T>) {
+    if (!out.empty()) out = "each " + out;
+  }
+  return out;
+}
+
+// A default as the table writes it: [220, 150], 0.1, true.
+std::string DefaultCell(const Schema& value) {
+  if (!value.is_array()) return value.dump();
+  std::string out;
+  for (const Schema& v : value) out += (out.empty() ? "" : ", ") + v.dump();
+  return "[" + out + "]";
+}
+
+// The table of one field table: key, unit, type, default, allowed, description.
+template <class S>
+std::string KeyTable(const S& defaults, const std::string& marker) {
+  std::ostringstream out;
+  out << "<!-- schema: " << marker << " -->\n"
+      << "| key | unit | type | default | allowed | description |\n"
+      << "|---|---|---|---|---|---|\n";
+  VisitFields(defaults, [&](const FieldSpec& spec, const auto& member) {
+    const Schema p = PropertyOf(spec, member, false);
+    const std::string default_cell =
+        p.contains("default") ? DefaultCell(p["default"]) : "absent = " + std::string(spec.absent);
+    const std::string doc =
+        std::string(spec.doc) + (spec.laws != 0 ? " (used by " + LawsOf(spec) + ")" : "");
+    out << "| `" << spec.key << "` | " << Cell(std::string(spec.unit)) << " | " << TypeCell(p)
+        << " | " << Cell(default_cell) << " | "
+        << Cell(AllowedCell<std::remove_cvref_t<decltype(member)>>(spec)) << " | " << Cell(doc)
+        << " |\n";
+  });
+  return out.str();
+}
+
+std::string GainSetKeyTable() {
+  std::string table = KeyTable(ControllerGains{}, "gain-set /");
+  // The structural keys, before the gains (as in the schema).
+  const std::string header_end = "|---|---|---|---|---|---|\n";
+  table.insert(table.find(header_end) + header_end.size(),
+               "| `extends` | | string or list of strings | — | non-empty names; a bare name is a "
+               "shipped gain set | parent gain sets |\n"
+               "| `description` | | string | `\"\"` | | shown by `cranebench list` |\n");
+  return table;
+}
+
+struct SchemaOptions {
+  std::string kind;
+  bool markdown = false;
+};
+
+int RunSchema(const SchemaOptions& o) {
+  if (o.markdown) {
+    std::cout << GainSetKeyTable();
+  } else {
+    std::cout << GainSetSchema().dump(2, ' ', false) << "\n";
+  }
+  return kExitOk;
+}
+
+}  // namespace
+
+Command AddSchemaCommand(CLI::App& app) {
+  auto o = std::make_shared<SchemaOptions>();
+  CLI::App* schema = app.add_subcommand(
+      "schema", "Print the JSON Schema of an input file kind, generated from the field tables");
+  schema->add_option("kind", o->kind, "File kind: gain-set")
+      ->required()
+      ->check(CLI::IsMember({"gain-set"}));
+  schema->add_flag("--markdown", o->markdown,
+                   "Print the kind's key table (Markdown, as in scenarios/README.md) instead");
+  schema->footer(
+      "Examples:\n"
+      "  cranebench schema gain-set > scenarios/gain-set.schema.json\n"
+      "  cranebench schema gain-set --markdown\n"
+      "scripts/update_generated.sh writes every generated file from this command.");
+  return {schema, [o](const CommandContext&) { return RunSchema(*o); }};
+}
+
+}  // namespace cranebench

@@ -1,0 +1,98 @@
+// `cranebench schema` through the real binary: the gain-set schema and key table are the gain
+// table's keys, defaults and ranges (the committed files are held equal to this output by the
+// CTest schema_generated_files_current, and to the loader's verdicts by schema_agrees_with_loader).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <string>
+#include <type_traits>
+
+#include <nlohmann/json.hpp>
+
+#include "controllers/controller.hpp"
+#include "support/binary.hpp"
+#include "support/scratch_dir.hpp"
+
+namespace cranebench {
+namespace {
+
+using nlohmann::json;
+using test_support::CliResult;
+using test_support::RunCranebench;
+
+class SchemaCli : public test_support::ScratchTest {};
+
+TEST_F(SchemaCli, GainSetSchemaHoldsEveryGainKeyWithItsDefaultAndType) {
+  const CliResult r = RunCranebench("schema gain-set", dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json schema = json::parse(r.out);
+  EXPECT_EQ(schema["$schema"], "https://json-schema.org/draft/2020-12/schema");
+  EXPECT_EQ(schema["additionalProperties"], false);
+  const json& properties = schema["properties"];
+  std::size_t keys = 0;
+  VisitFields(ControllerGains{}, [&](const FieldSpec& spec, const auto& member) {
+    using T = std::remove_cvref_t<decltype(member)>;
+    const std::string key(spec.key);
+    ++keys;
+    ASSERT_TRUE(properties.contains(key)) << key;
+    const json& p = properties[key];
+    // Every key may be null (a merge patch deletes it) and names its unit.
+    EXPECT_EQ(p["type"][1], "null") << key;
+    EXPECT_NE(p["description"].get<std::string>().find("[" + std::string(spec.unit) + "]"),
+              std::string::npos)
+        << key;
+    if constexpr (FieldVector<T>) {
+      EXPECT_EQ(p["type"][0], "array") << key;
+      EXPECT_EQ(p["minItems"], member.size()) << key;
+      EXPECT_EQ(p["default"], json::array({member[0], member[1]})) << key;
+    } else if constexpr (std::is_same_v<T, bool>) {
+      EXPECT_EQ(p["type"][0], "boolean") << key;
+      EXPECT_EQ(p["default"], member) << key;
+    } else if constexpr (std::is_integral_v<T>) {
+      EXPECT_EQ(p["type"][0], "integer") << key;
+      EXPECT_EQ(p["default"], member) << key;
+    } else {
+      EXPECT_EQ(p["type"][0], "number") << key;
+      // ±∞ has no JSON: the key then has an example instead of a default.
+      if (std::isfinite(member)) {
+        EXPECT_EQ(p["default"], member) << key;
+      } else {
+        EXPECT_FALSE(p.contains("default")) << key;
+        EXPECT_TRUE(p.contains("examples")) << key;
+      }
+    }
+  });
+  EXPECT_EQ(properties.size(), keys + 2);  // + extends, description
+  // The ranges: > 0 is exclusive, [0, 10000] inclusive and integral.
+  EXPECT_EQ(properties["alpha"]["exclusiveMinimum"], 0);
+  EXPECT_EQ(properties["lambda1"]["items"]["exclusiveMinimum"], 0);
+  EXPECT_EQ(properties["kappa"]["items"]["minimum"], 0);
+  EXPECT_EQ(properties["delay_samples"]["minimum"], 0);
+  EXPECT_EQ(properties["delay_samples"]["maximum"], 10000);
+  EXPECT_FALSE(properties["lambda2"]["items"].contains("minimum"));
+}
+
+TEST_F(SchemaCli, GainSetKeyTableHasARowPerKey) {
+  const CliResult r = RunCranebench("schema gain-set --markdown", dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.out.rfind("<!-- schema: gain-set / -->\n| key | unit | type | default |", 0), 0u)
+      << r.out;
+  VisitFields(ControllerGains{}, [&](const FieldSpec& spec, const auto&) {
+    EXPECT_NE(r.out.find("\n| `" + std::string(spec.key) + "` | "), std::string::npos) << spec.key;
+  });
+  EXPECT_NE(r.out.find("| `delay_samples` | samples | integer | 0 | in [0, 10000] |"),
+            std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("| `lambda1` | 1/s | 2 numbers | [220, 150] | each > 0 |"),
+            std::string::npos)
+      << r.out;
+}
+
+TEST_F(SchemaCli, AnUnknownKindIsExit2) {
+  const CliResult r = RunCranebench("schema gains", dir_);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("gains not in {gain-set}"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace cranebench
