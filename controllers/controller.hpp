@@ -28,26 +28,13 @@
 #include <limits>
 #include <string_view>
 
+#include "controllers/law_table.hpp"
 #include "controllers/reference.hpp"
 #include "controllers/sliding_mode.hpp"
 #include "core/fields.hpp"
 #include "plant/crane_parameters.hpp"
 
 namespace cranebench {
-
-enum class ControlLaw { kPassive, kNgoHongSmc, kZhuKhayatiAsmc, kProposedAsmc };
-
-// "passive", "ngo-hong-smc", "zhu-khayati-asmc", "proposed-asmc".
-std::string_view ControlLawName(ControlLaw law);
-bool ParseControlLaw(std::string_view name, ControlLaw* law);
-// The laws with an adapted switching gain K (and K*): the two ASMCs. Their runs record two more
-// full-rate channels and trace K, K*.
-bool HasAdaptiveGain(ControlLaw law);
-// "unknown controller 'pid' (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)": the
-// reason every reader of a controller name gives.
-std::string UnknownControllerReason(std::string_view name);
-// "controller 'passive' listed twice": two runs would need the same output group.
-std::string RepeatedControllerReason(std::string_view name);
 
 // The set of `laws` as a FieldSpec::laws mask (bit static_cast<int>(law)).
 constexpr LawMask LawBits(std::initializer_list<ControlLaw> laws) {
@@ -72,16 +59,19 @@ template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, SlidingSurface>
 void VisitFields(Self& s, Visitor&& visit) {
   visit(Field("lambda1", "λ11, λ12 of (13), on the trolley tracking error (condition (14): > 0)")
+            .Unit("1/s")
             .Range(Positive())
             .Laws(kSlidingLaws)
             .Tunable(),
         s.lambda1);
   visit(Field("lambda2", "λ21, λ22 of (13), on the swing rates (condition (14): the sign of λ3)")
+            .Unit("m/rad")
             .Range(Finite())
             .Laws(kSlidingLaws)
             .Tunable(),
         s.lambda2);
   visit(Field("lambda3", "λ31, λ32 of (13), on the swing angles (condition (14): λ3i/λ2i > 0)")
+            .Unit("m/(rad·s)")
             .Range(Finite())
             .Laws(kSlidingLaws)
             .Tunable(),
@@ -135,48 +125,57 @@ void VisitFields(Self& g, Visitor&& visit) {
             .Laws(kSlidingLaws),
         g.include_reference_acceleration);
   visit(Field("k_smc_N", "K_smc of the Ngo–Hong SMC (39), per axis")
+            .Unit("m/s² (it multiplies Γ⁻¹, despite the _N)")
             .Range(NonNegative())
             .Laws(LawBits({ControlLaw::kNgoHongSmc}))
             .Tunable(),
         g.k_smc_N);
   visit(Field("boundary_layer", "Φ of sat(σ/Φ) in the Ngo–Hong SMC, per axis (not in the paper)")
+            .Unit("m/s")
             .Range(Positive())
             .Laws(LawBits({ControlLaw::kNgoHongSmc}))
             .Tunable(),
         g.boundary_layer);
   visit(Field("k_star_initial_N", "K*(0) of the adaptation (18), (37)")
+            .Unit("N")
             .Range(Finite())
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.k_star_initial_N);
   visit(Field("alpha", "α, the adaptation rate of K* (18)")
+            .Unit("N/m (N/s per m/s)")
             .Range(Positive())
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.alpha);
   visit(Field("beta_N", "β of K = K* + β(e^‖σ‖ − 1) (18)")
+            .Unit("N")
             .Range(Positive())
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.beta_N);
   visit(Field("epsilon_factor", "c_ε of ε = c_ε T_s K (18)")
+            .Unit("1/kg")
             .Range(Positive())
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.epsilon_factor);
   visit(Field("k_star_min_N", "floor on K* (Plestan's μ)")
+            .Unit("N")
             .Range(NotPlusInfinity())
             .WhenAbsent("unbounded (the paper)")
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.k_star_min_N);
   visit(Field("exp_sigma_cap", "cap on the ‖σ‖ inside e^‖σ‖ (18)")
+            .Unit("‖σ‖ as a number")
             .Range(PositiveOrInfinity("(inf = no cap)"))
             .WhenAbsent("no cap (the literal e^‖σ‖)")
             .Laws(kAdaptiveLaws)
             .Tunable(),
         g.exp_sigma_cap);
   visit(Field("kappa", "κ of the proposed adaptive equivalent control (21)–(22), per axis")
+            .Unit("1/s²")
             .Range(NonNegative())
             .Laws(LawBits({ControlLaw::kProposedAsmc}))
             .Tunable(),
@@ -185,12 +184,14 @@ void VisitFields(Self& g, Visitor&& visit) {
             .Laws(LawBits({ControlLaw::kProposedAsmc})),
         g.anti_windup);
   visit(Field("force_limit_N", "per-axis actuator limit |u_i| ≤ u_max on the plant input")
+            .Unit("N")
             .Range(PositiveOrInfinity("(inf = no limit)"))
             .WhenAbsent("no limit")
             .Laws(kEveryLaw)
             .NotTunable("is the actuator's limit, the same for every law"),
         g.force_limit_N);
   visit(Field("delay_samples", "whole-sample actuator delay (applied by the closed loop)")
+            .Unit("samples")
             .Range(InRange(0, 10000))
             .Laws(kEveryLaw)
             .NotTunable("is the actuator's delay, the same for every law"),
@@ -219,13 +220,23 @@ struct ControlOutput {
 };
 
 // One control step at a sample instant: computes the output and advances the memory to the next
-// sample.
+// sample; the step of the law's row in the law table (controllers/law_table.hpp).
 // `angles`, when given, must be ComputeCraneAngles(measurement.q, measurement.ship) bit for bit
 // (the closed loop passes the plant's own when the measured angles are the true ones): the law's
 // model then skips its four sines and cosines, and the output is the same.
-ControlOutput ControllerStep(ControlLaw law, const ControllerGains& gains, ControllerMemory* memory,
-                             const Measurement& measurement, const ReferenceSample& reference,
-                             const CraneAngles* angles = nullptr);
+inline ControlOutput ControllerStep(ControlLaw law, const ControllerGains& gains,
+                                    ControllerMemory* memory, const Measurement& measurement,
+                                    const ReferenceSample& reference,
+                                    const CraneAngles* angles = nullptr) {
+  return LawOf(law).step(gains, memory, measurement, reference, angles);
+}
+
+// The steps of the law table, one per law (the equations at the top of this file), each a
+// LawStep (controllers/law_table.hpp).
+LawStepSignature PassiveStep;
+LawStepSignature NgoHongSmcStep;
+LawStepSignature ZhuKhayatiAsmcStep;
+LawStepSignature ProposedAsmcStep;
 
 // Per-axis saturation |u_i| ≤ limit.
 inline Vec2 SaturateForce(const Vec2& u, double limit) {
