@@ -30,17 +30,21 @@ TEST_F(SchemaCli, GainSetSchemaHoldsEveryGainKeyWithItsDefaultAndType) {
   EXPECT_EQ(schema["additionalProperties"], false);
   const json& properties = schema["properties"];
   std::size_t keys = 0;
-  VisitFields(ControllerGains{}, [&](const FieldSpec& spec, const auto& member) {
+  const ControllerGains defaults;
+  VisitFields(defaults, [&](const FieldSpec& spec, const auto& member) {
     using T = std::remove_cvref_t<decltype(member)>;
     const std::string key(spec.key);
     ++keys;
     ASSERT_TRUE(properties.contains(key)) << key;
     const json& p = properties[key];
-    // Every key may be null (a merge patch deletes it) and names its unit.
+    // Every key may be null (a merge patch deletes it); a number names its unit, a switch has none.
     EXPECT_EQ(p["type"][1], "null") << key;
-    EXPECT_NE(p["description"].get<std::string>().find("[" + std::string(spec.unit) + "]"),
-              std::string::npos)
-        << key;
+    EXPECT_EQ(spec.unit.empty(), (std::is_same_v<T, bool>)) << key;
+    if constexpr (!std::is_same_v<T, bool>) {
+      EXPECT_NE(p["description"].get<std::string>().find("[" + std::string(spec.unit) + "]"),
+                std::string::npos)
+          << key;
+    }
     if constexpr (FieldVector<T>) {
       EXPECT_EQ(p["type"][0], "array") << key;
       EXPECT_EQ(p["minItems"], member.size()) << key;
@@ -77,7 +81,8 @@ TEST_F(SchemaCli, GainSetKeyTableHasARowPerKey) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_EQ(r.out.rfind("<!-- schema: gain-set / -->\n| key | unit | type | default |", 0), 0u)
       << r.out;
-  VisitFields(ControllerGains{}, [&](const FieldSpec& spec, const auto&) {
+  const ControllerGains defaults;
+  VisitFields(defaults, [&](const FieldSpec& spec, const auto&) {
     EXPECT_NE(r.out.find("\n| `" + std::string(spec.key) + "` | "), std::string::npos) << spec.key;
   });
   EXPECT_NE(r.out.find("| `delay_samples` | samples | integer | 0 | in [0, 10000] |"),
