@@ -170,11 +170,10 @@ constexpr FieldSpec Field(std::string_view key, std::string_view doc) {
   return spec;
 }
 
+// A fixed-size Eigen column vector (Vec2, Vec3, Vec4).
 template <class T>
-concept FieldVector = requires {
-  typename T::Scalar;
-}
-&&(T::ColsAtCompileTime == 1) && (T::RowsAtCompileTime > 0);
+concept FieldVector = std::is_base_of_v<Eigen::MatrixBase<T>, T> && T::ColsAtCompileTime == 1 &&
+                      T::RowsAtCompileTime > 0;
 
 template <class T>
 concept FieldStruct = requires(T& s) {

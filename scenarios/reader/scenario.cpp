@@ -363,8 +363,7 @@ Scenario LoadScenario(const std::filesystem::path& path,
 
   if (auto r = root.OptionalObject("simulation")) {
     JsonReader sim = *r;
-    ReadFields(sim, sc.simulation);
-    sc.sample_period_s = sim.Number(kSamplePeriodField.key, sc.sample_period_s);
+    ReadTableFields(sim, sc, SimulationSectionFields{});
     ValidateAt(sim, [&] {
       CheckFieldValue(kSamplePeriodField, std::string(kSamplePeriodField.key), sc.sample_period_s);
       sc.simulation.Validate(sc.sample_period_s);

@@ -75,6 +75,16 @@ struct InitialStateFields {
   }
 };
 
+// The keys of "simulation" (core/fields.hpp): the simulation's table and the controllers' T_s.
+struct SimulationSectionFields {
+  template <class Self, class Visitor>
+  requires std::same_as<std::remove_const_t<Self>, Scenario>
+  void operator()(Self& sc, Visitor&& visit) const {
+    VisitFields(sc.simulation, visit);
+    visit(kSamplePeriodField, sc.sample_period_s);
+  }
+};
+
 // Loads, resolves extends, applies the --set overrides (each "/pointer=value"), and validates.
 Scenario LoadScenario(const std::filesystem::path& path,
                       const std::vector<std::string>& set_overrides = {});

@@ -50,6 +50,9 @@ TEST(FieldTables, EveryTableHasUniqueDocumentedKeys) {
   EXPECT_EQ(simulation.back(), "integrator/initial_step_s");
   const Scenario defaults;
   EXPECT_EQ(KeysOf(defaults.initial_state, InitialStateFields{}).size(), 8u);
+  const std::vector<std::string> section = KeysOf(defaults, SimulationSectionFields{});
+  EXPECT_EQ(section.size(), simulation.size() + 1);
+  EXPECT_EQ(section.back(), "sample_period_s");
 }
 
 TEST(FieldTables, TheGainSetHintIsTheGainTable) {
