@@ -3,17 +3,17 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <ctime>
 #include <map>
 #include <set>
 #include <sstream>
 #include <stdexcept>
 
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
+#include "json/json_text.hpp"
 #include "output/atomic_file.hpp"
 #include "output/output_commit.hpp"
-#include "json/json_text.hpp"
 
 namespace cranebench {
 namespace {
@@ -37,12 +37,6 @@ nlohmann::json SolverJson(const SolverStats& s) {
 }
 
 }  // namespace
-
-double ThreadCpuSeconds() {
-  timespec ts{};
-  if (::clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts) != 0) return 0.0;
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
 
 std::string_view StatusName(RunStatus status) {
   switch (status) {

@@ -45,9 +45,6 @@ struct EncodedRun {
 // Encodes and frees the trace dataset by dataset; failures are returned in `error`.
 EncodedRun EncodeTrace(std::vector<TraceDataset> trace);
 
-// CPU time of the calling thread (what encoding and writing cost, whatever else the machine runs).
-double ThreadCpuSeconds();
-
 // The group /runs/<scenario>/<controller> of one run: its datasets and attributes.
 void WriteRunGroup(H5File& file, const Scenario& scenario, const GainSet& gains, ControlLaw law,
                    const RunSummary& summary, const EncodedRun& encoded);

@@ -7,15 +7,12 @@
 #include <memory>
 #include <set>
 
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 
 namespace cranebench {
 namespace {
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // What a batch runs: the gain set and plant of each scenario, and one run per (scenario, law).
 struct BatchPlan {

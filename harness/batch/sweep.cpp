@@ -9,15 +9,16 @@
 #include <system_error>
 #include <utility>
 
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "harness/batch/runner.hpp"
+#include "json/json_document.hpp"
+#include "json/json_text.hpp"
 #include "output/atomic_file.hpp"
 #include "output/folder_lock.hpp"
 #include "output/h5_writer.hpp"
 #include "output/output_commit.hpp"
-#include "json/json_document.hpp"
-#include "json/json_text.hpp"
 
 namespace cranebench {
 
@@ -114,10 +115,6 @@ PointRecord StorePoint(const SweepDefinition& sweep, const SweepPoint& p, const 
   PointRecord record = ParsePointRecord(text, file.string(), plan);
   WriteFileAtomically(file, text);
   return record;
-}
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace

@@ -11,14 +11,15 @@
 
 #include <nlopt.hpp>
 
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "core/parallel.hpp"
 #include "harness/batch/batch.hpp"
+#include "json/json_text.hpp"
 #include "output/atomic_file.hpp"
 #include "output/folder_lock.hpp"
 #include "output/output_commit.hpp"
-#include "json/json_text.hpp"
 
 namespace cranebench {
 
@@ -27,10 +28,6 @@ using nlohmann::json;
 using nlohmann::ordered_json;
 
 namespace {
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 nlopt::algorithm AlgorithmNamed(const std::string& name) {
   static const std::vector<std::pair<std::string, nlopt::algorithm>> table = {
