@@ -3,6 +3,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <iostream>
 #include <memory>
@@ -111,6 +112,10 @@ int CommandRun(const RunOptions& o, const CommandContext& context) {
                  "outputs in '"
               << o.out_dir << "' are as they were\n";
     return kExitInterrupted;
+  }
+  // Where the output time went (README "Output cost and parallel scaling"; scripts/time_matrix.sh).
+  if (const char* env = std::getenv("CRANEBENCH_OUTPUT_TIMING"); env != nullptr && *env != '\0') {
+    std::cerr << OutputTimingLine(result);
   }
   std::cout << MetricsTable(result.runs);
   std::cout << "\nwrote " << result.metrics_json.string() << ", " << result.metrics_csv.string();

@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <set>
 
@@ -155,9 +154,6 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
   }
   result.output.commit_s = SecondsSince(commit_start);
   result.output.batch_s = SecondsSince(start);
-  if (const char* env = std::getenv("CRANEBENCH_OUTPUT_TIMING"); env != nullptr && *env != '\0') {
-    std::fputs(OutputTimingLine(result).c_str(), stderr);
-  }
   return result;
 }
 

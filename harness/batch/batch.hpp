@@ -58,8 +58,9 @@ struct BatchProgress {
 };
 
 // Where a batch's output time goes (wall-clock and CPU figures, so never part of any output file).
-// With CRANEBENCH_OUTPUT_TIMING set to a non-empty value RunBatch prints OutputTimingLine to
-// stderr; scripts/time_matrix.sh uses it.
+// RunBatch returns it and prints nothing; `cranebench run` prints OutputTimingLine to stderr when
+// CRANEBENCH_OUTPUT_TIMING is set to a non-empty value (cli/run_command.cpp; scripts/time_matrix.sh
+// uses it).
 struct BatchOutputTiming {
   double encode_cpu_s = 0.0;  // thread CPU time the workers spent encoding the written runs' traces
   double write_s = 0.0;       // wall time of the serialized HDF5 writes of the written runs

@@ -471,6 +471,20 @@ json WithoutTiming(json metrics) {
   return metrics;
 }
 
+// RunBatch returns the output timing; the command line prints it, on request only
+// (scripts/time_matrix.sh reads the line).
+TEST_F(Cli, OutputTimingIsPrintedOnlyWhenAsked) {
+  const std::string args =
+      "run c1-waves --controllers passive --quiet --set /simulation/duration_s=0.1 --out timing";
+  const CliResult quiet = Run(args);
+  ASSERT_EQ(quiet.exit_code, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("output timing"), std::string::npos) << quiet.err;
+  const test_support::ScopedEnvironment timing("CRANEBENCH_OUTPUT_TIMING", "1");
+  const CliResult timed = Run(args);
+  ASSERT_EQ(timed.exit_code, 0) << timed.err;
+  EXPECT_EQ(timed.err.rfind("cranebench: output timing: 1 run(s) in ", 0), 0u) << timed.err;
+}
+
 TEST_F(Cli, OutputsDoNotDependOnTheNumberOfJobs) {
   const std::string args = "run --set /simulation/duration_s=2 --trace-every 10";
   const CliResult one = Run(args + " --jobs 1 --out jobs1");
