@@ -57,7 +57,7 @@ EncodedRun EncodeTrace(std::vector<TraceDataset> trace) {
     r.datasets.reserve(trace.size());
     for (TraceDataset& d : trace) {
       const std::size_t rows = d.rows();
-      if (d.spec->name == "t") {
+      if (d.spec->one_dimensional) {
         r.datasets.push_back(EncodedDataset::Vector(d.data.data(), rows));
       } else {
         r.datasets.push_back(EncodedDataset::Matrix(d.data.data(), rows, d.spec->columns.size()));

@@ -1,38 +1,108 @@
 #include "sim/run_recorder.hpp"
 
 #include <algorithm>
+#include <array>
+#include <cstddef>
 #include <utility>
 
 namespace cranebench {
 
+namespace {
+
+// Copies n values to a row.
+template <std::size_t n>
+void Put(double* row, const std::array<double, n>& values) {
+  std::copy(values.begin(), values.end(), row);
+}
+
+void PutVec2(double* row, const Vec2& v) {
+  Put<2>(row, {v[0], v[1]});
+}
+
+}  // namespace
+
+std::string_view TraceSourceText(TraceSource source) {
+  switch (source) {
+    case TraceSource::kEveryRun:
+      return "every run";
+    case TraceSource::kEveryLaw:
+      return "every law (0 when passive)";
+    case TraceSource::kAdaptiveLaws:
+      return "adaptive laws (0 otherwise)";
+  }
+  return "?";
+}
+
 const std::vector<TraceDatasetSpec>& TraceDatasets() {
+  using S = SampleRecord;
+  constexpr TraceSource kRun = TraceSource::kEveryRun;
+  constexpr TraceSource kLaw = TraceSource::kEveryLaw;
+  constexpr TraceSource kAdaptive = TraceSource::kAdaptiveLaws;
+  // A table: one dataset per entry, laid out by hand (clang-format would put every field on a
+  // line of its own).
+  // clang-format off
   static const std::vector<TraceDatasetSpec> specs = {
-      {"t", "s", {"t"}},
-      {"q", "m, m, rad, rad", {"x", "y", "delta", "theta"}},
-      {"qd", "m/s, m/s, rad/s, rad/s", {"x_rate", "y_rate", "delta_rate", "theta_rate"}},
-      {"u_cmd", "N", {"ux", "uy"}},
-      {"u", "N", {"ux", "uy"}},
-      {"u_eq", "N", {"ux", "uy"}},
-      {"u_sw", "N", {"ux", "uy"}},
-      {"sigma", "m/s", {"sigma1", "sigma2"}},
-      {"K", "N", {"K"}},
-      {"K_star", "N", {"K_star"}},
-      {"epsilon", "m/s", {"epsilon"}},
-      {"psi", "m/s^2", {"psi1", "psi2"}},
-      {"psi_hat", "m/s^2", {"psi_hat1", "psi_hat2"}},
-      {"target",
-       "m, m, m/s, m/s, m/s^2, m/s^2",
-       {"x_d", "y_d", "x_d_rate", "y_d_rate", "x_d_acc", "y_d_acc"}},
-      {"target_inertial", "m", {"X_d", "Y_d"}},
-      {"ship",
-       "rad, rad/s, rad/s^2, rad, rad/s, rad/s^2, m, m/s, m/s^2",
+      {"t", "s", {"t"}, true, kRun, "sample instant t_k = k T_s",
+       [](const S& r, double* row) { row[0] = r.t; }},
+      {"q", "m, m, rad, rad", {"x", "y", "delta", "theta"}, false, kRun,
+       "trolley position and swing angles",
+       [](const S& r, double* row) { Put<4>(row, {r.q[0], r.q[1], r.q[2], r.q[3]}); }},
+      {"qd", "m/s, m/s, rad/s, rad/s", {"x_rate", "y_rate", "delta_rate", "theta_rate"}, false,
+       kRun, "their rates",
+       [](const S& r, double* row) { Put<4>(row, {r.qd[0], r.qd[1], r.qd[2], r.qd[3]}); }},
+      {"u_cmd", "N", {"ux", "uy"}, false, kLaw, "commanded force, before the actuator",
+       [](const S& r, double* row) { PutVec2(row, r.control.u_cmd); }},
+      {"u", "N", {"ux", "uy"}, false, kLaw,
+       "applied force (limited, rate-limited, delayed: sim/actuator.hpp)",
+       [](const S& r, double* row) { PutVec2(row, r.u_applied); }},
+      {"u_eq", "N", {"ux", "uy"}, false, kLaw, "equivalent part of the command",
+       [](const S& r, double* row) { PutVec2(row, r.control.u_eq); }},
+      {"u_sw", "N", {"ux", "uy"}, false, kLaw, "switching part of the command",
+       [](const S& r, double* row) { PutVec2(row, r.control.u_sw); }},
+      {"sigma", "m/s", {"sigma1", "sigma2"}, false, kLaw, "sliding variable σ (13)",
+       [](const S& r, double* row) { PutVec2(row, r.control.sigma); }},
+      {"K", "N", {"K"}, false, kAdaptive, "switching gain K (18)",
+       [](const S& r, double* row) { row[0] = r.control.k_N; }},
+      {"K_star", "N", {"K_star"}, false, kAdaptive, "adaptive gain K* (18)",
+       [](const S& r, double* row) { row[0] = r.control.k_star_N; }},
+      {"epsilon", "m/s", {"epsilon"}, false, kAdaptive, "boundary ε = c_ε T_s K (18)",
+       [](const S& r, double* row) { row[0] = r.control.epsilon; }},
+      {"psi", "m/s^2", {"psi1", "psi2"}, false, kLaw, "Ψ (16)",
+       [](const S& r, double* row) { PutVec2(row, r.control.psi); }},
+      {"psi_hat", "m/s^2", {"psi_hat1", "psi_hat2"}, false, kLaw,
+       "the estimate Ψ̂ (21); Ψ but for proposed-asmc",
+       [](const S& r, double* row) { PutVec2(row, r.control.psi_hat); }},
+      {"target", "m, m, m/s, m/s, m/s^2, m/s^2",
+       {"x_d", "y_d", "x_d_rate", "y_d_rate", "x_d_acc", "y_d_acc"}, false, kRun,
+       "crane-frame target, its rates and accelerations",
+       [](const S& r, double* row) {
+         const ReferenceSample& ref = r.reference;
+         Put<6>(row, {ref.position[0], ref.position[1], ref.velocity[0], ref.velocity[1],
+                      ref.acceleration[0], ref.acceleration[1]});
+       }},
+      {"target_inertial", "m", {"X_d", "Y_d"}, false, kRun, "inertial target (35)",
+       [](const S& r, double* row) { PutVec2(row, r.reference.inertial); }},
+      {"ship", "rad, rad/s, rad/s^2, rad, rad/s, rad/s^2, m, m/s, m/s^2",
        {"roll", "roll_rate", "roll_acc", "pitch", "pitch_rate", "pitch_acc", "heave", "heave_rate",
-        "heave_acc"}},
-      {"payload_position", "m", {"X", "Y", "Z"}},
-      {"disturbance",
-       "N, N, N, N, N, N*m, N*m",
-       {"Fx", "Fy", "Fz", "Qx", "Qy", "Qdelta", "Qtheta"}},
+        "heave_acc"}, false, kRun,
+       "ship roll, pitch and heave with their rates and accelerations",
+       [](const S& r, double* row) {
+         const ShipState& s = r.ship;
+         Put<9>(row, {s.roll, s.roll_rate, s.roll_acc, s.pitch, s.pitch_rate, s.pitch_acc, s.heave,
+                      s.heave_rate, s.heave_acc});
+       }},
+      {"payload_position", "m", {"X", "Y", "Z"}, false, kRun, "inertial payload position",
+       [](const S& r, double* row) {
+         Put<3>(row, {r.payload_position[0], r.payload_position[1], r.payload_position[2]});
+       }},
+      {"disturbance", "N, N, N, N, N, N*m, N*m", {"Fx", "Fy", "Fz", "Qx", "Qy", "Qdelta", "Qtheta"},
+       false, kRun, "payload force F (inertial) and generalized Q_d = Δ + J_lᵀ F",
+       [](const S& r, double* row) {
+         Put<7>(row, {r.payload_force[0], r.payload_force[1], r.payload_force[2], r.disturbance[0],
+                      r.disturbance[1], r.disturbance[2], r.disturbance[3]});
+       }},
   };
+  // clang-format on
   return specs;
 }
 
@@ -67,34 +137,11 @@ void RunRecorder::OnSample(const SampleRecord& r) {
     k_.push_back(r.control.k_N);
   }
   if (trace_every_ > 0 && count_ % trace_every_ == 0) {
-    auto put = [](TraceDataset& d, std::initializer_list<double> values) {
-      d.data.insert(d.data.end(), values);
-    };
-    const ControlOutput& c = r.control;
-    const ShipState& s = r.ship;
-    std::size_t i = 0;
-    put(datasets_[i++], {r.t});
-    put(datasets_[i++], {r.q[0], r.q[1], r.q[2], r.q[3]});
-    put(datasets_[i++], {r.qd[0], r.qd[1], r.qd[2], r.qd[3]});
-    put(datasets_[i++], {c.u_cmd[0], c.u_cmd[1]});
-    put(datasets_[i++], {r.u_applied[0], r.u_applied[1]});
-    put(datasets_[i++], {c.u_eq[0], c.u_eq[1]});
-    put(datasets_[i++], {c.u_sw[0], c.u_sw[1]});
-    put(datasets_[i++], {c.sigma[0], c.sigma[1]});
-    put(datasets_[i++], {c.k_N});
-    put(datasets_[i++], {c.k_star_N});
-    put(datasets_[i++], {c.epsilon});
-    put(datasets_[i++], {c.psi[0], c.psi[1]});
-    put(datasets_[i++], {c.psi_hat[0], c.psi_hat[1]});
-    const ReferenceSample& ref = r.reference;
-    put(datasets_[i++], {ref.position[0], ref.position[1], ref.velocity[0], ref.velocity[1],
-                         ref.acceleration[0], ref.acceleration[1]});
-    put(datasets_[i++], {ref.inertial[0], ref.inertial[1]});
-    put(datasets_[i++], {s.roll, s.roll_rate, s.roll_acc, s.pitch, s.pitch_rate, s.pitch_acc,
-                         s.heave, s.heave_rate, s.heave_acc});
-    put(datasets_[i++], {r.payload_position[0], r.payload_position[1], r.payload_position[2]});
-    put(datasets_[i++], {r.payload_force[0], r.payload_force[1], r.payload_force[2],
-                         r.disturbance[0], r.disturbance[1], r.disturbance[2], r.disturbance[3]});
+    for (TraceDataset& d : datasets_) {
+      const std::size_t end = d.data.size();
+      d.data.resize(end + d.spec->columns.size());
+      d.spec->record(r, d.data.data() + end);
+    }
   }
   ++count_;
 }

@@ -1,7 +1,8 @@
 // Recording one closed-loop run: a SampleSink that keeps the traced datasets of
 // docs/design.md#outputs (every `trace_every`-th sample, row-major) and, always at the full rate,
-// the channels the metrics need. The dataset table below is the single definition of the HDF5
-// layout (names, units, columns); README.md "HDF5 layout" documents it.
+// the channels the metrics need. TraceDatasets() is the single definition of the HDF5 layout of a
+// run (names, units, columns, shapes, what each holds and how it is recorded); README.md "HDF5
+// layout" documents it, and a test fails when the two disagree.
 #pragma once
 
 #include <array>
@@ -14,11 +15,30 @@
 
 namespace cranebench {
 
+// Which runs put values into a dataset; the others record zeros there (every dataset is written
+// for every run, so that every group has the same layout).
+enum class TraceSource {
+  kEveryRun,      // the plant, the reference and the applied force: passive runs included
+  kEveryLaw,      // what a control law computes: zero in passive runs
+  kAdaptiveLaws,  // the adaptive gain (18): zhu-khayati-asmc and proposed-asmc only
+};
+
+// One traced dataset: the single definition of its name, its `units` and `columns` attributes,
+// its shape, what it holds (README "HDF5 layout" is checked against these, tests/sim), and how
+// one row is taken from a sample.
 struct TraceDatasetSpec {
   std::string_view name;
   std::string_view units;
   std::vector<std::string_view> columns;
+  bool one_dimensional;  // (N) rather than (N, columns): the time vector
+  TraceSource source;
+  std::string_view description;
+  // Writes the row of `record`: exactly columns.size() values at `row`.
+  void (*record)(const SampleRecord& record, double* row);
 };
+
+// The words README "HDF5 layout" uses for a TraceSource in its "recorded by" column.
+std::string_view TraceSourceText(TraceSource source);
 
 // The traced datasets, in file order: t, q, qd, u_cmd, u, u_eq, u_sw, sigma, K, K_star, epsilon,
 // psi, psi_hat, target, target_inertial, ship, payload_position, disturbance.
