@@ -4,7 +4,8 @@
 // integrated from its true start time.
 //
 // Methods (results/INTEGRATOR_STUDY.md has the measured cost and accuracy of each; README
-// "Accuracy bar" the bar every default meets):
+// "Accuracy bar" the bar every default meets; clang-format off: its reflow breaks the columns):
+// clang-format off
 //   adams       SUNDIALS CVODE 6.x Adams–Moulton with the fixed-point nonlinear solver (the crane
 //               is not stiff). The default of `run` and of the shipped paper scenarios.
 //   bdf         CVODE BDF with Newton and a dense linear solver.
@@ -18,6 +19,7 @@
 //   arkode-erk  SUNDIALS ARKODE ERKStep with the same tableaux, ERKStepReset at every sample (so
 //               the input jump costs no history), for the study.
 //   rk4         classical fixed-step RK4 with `rk4_substeps` steps per sample (cross-check).
+// clang-format on
 //
 // The local error estimate of erk and arkode-erk is the weighted RMS norm of the embedded
 // difference, ‖e‖ = sqrt(mean_i (e_i / (rtol |y_i| + atol))²), 1 = exactly at tolerance; its

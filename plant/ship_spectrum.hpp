@@ -3,12 +3,15 @@
 // response. The result is a ShipMotion in the harmonics representation, so rates and accelerations
 // are analytic.
 //
+// The formulas below are laid out by hand (clang-format off: its comment reflow breaks them).
+// clang-format off
 // Spectra, one-sided, ω in rad/s, S in m²·s/rad, ωp = 2π/Tp:
 //   modified Pierson–Moskowitz (ITTC two-parameter / Bretschneider form, written with Tp):
 //     S_PM(ω) = (5/16) Hs² ωp⁴ ω⁻⁵ exp(−(5/4)(ωp/ω)⁴),              ∫₀^∞ S_PM dω = Hs²/16
 //   JONSWAP:
-//     S_J(ω) = C(γ) S_PM(ω) γ^r,  r = exp(−(ω − ωp)² / (2 σ² ωp²)),  σ = 0.07 (ω ≤ ωp), 0.09 (ω >
-//     ωp) C(γ) normalises ∫₀^∞ S_J dω = Hs²/16 exactly (by quadrature at construction; the
+//     S_J(ω) = C(γ) S_PM(ω) γ^r,  r = exp(−(ω − ωp)² / (2 σ² ωp²)),
+//              σ = 0.07 (ω ≤ ωp), 0.09 (ω > ωp),
+//     C(γ) normalises ∫₀^∞ S_J dω = Hs²/16 exactly (by quadrature at construction; the
 //     DNV-RP-C205 approximation 1 − 0.287 ln γ is within 2 % of it for 1 ≤ γ ≤ 7). γ = 1 is S_PM.
 //
 // Synthesis (random frequencies, deterministic amplitudes): N equal bins of width
@@ -27,6 +30,7 @@
 // G is the static gain (rad/m for roll and pitch, m/m for heave), Tn the natural period, ζ the
 // damping ratio. All three channels are driven by the same long-crested wave train; they differ
 // only through their responses (a simplification: no heading, no separate slope excitation).
+// clang-format on
 #pragma once
 
 #include <complex>

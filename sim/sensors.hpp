@@ -1,6 +1,8 @@
 // Rig sensors (docs/design.md#plant): what a controller measures instead of the true state. All
 // effects are off by default, and then the measurement is the true state, bit for bit.
 //
+// The table below is laid out by hand (clang-format off: its comment reflow breaks the columns).
+// clang-format off
 // Per axis i of q = [x, y, δ, θ], at each sample k (T_s apart):
 //   position   q̃_i = Q_i(q_i + n_i),  n_i ~ N(0, σ_i²),  Q_i(v) = r_i · round(v / r_i)
 //              (r_i = 0: no quantization). The noise stands for mechanical jitter and electrical
@@ -9,18 +11,17 @@
 //   velocity   exact q̇_i when axis i has neither noise nor quantization; otherwise the way a real
 //              controller gets it, a first-order low-pass of the backward difference:
 //                 d_k = (q̃_k − q̃_{k−1}) / T_s,   v̂_k = v̂_{k−1} + α (d_k − v̂_{k−1}),
-//                 α = 1 − exp(−2π f_c T_s)   (the pole of 1/(1 + s/(2π f_c)) mapped by z =
-//                 e^{sT_s},
-//                                             unit gain at DC)
+//                 α = 1 − exp(−2π f_c T_s)   (the pole of 1/(1 + s/(2π f_c)) mapped by
+//                                             z = e^{sT_s}, unit gain at DC)
 //              with v̂_0 = 0 and q̃_{−1} = q̃_0: the controller starts believing the crane at rest.
 //              The estimate lags about atan(f/f_c) at frequency f (the difference's half-sample
 //              delay is cancelled by the filter's direct feed-through) with gain
 //              ≈ 1/√(1 + (f/f_c)²). White position noise of deviation σ reaches it with deviation
 //              α σ/T_s · √(2/(2 − α)) ≈ α σ/T_s (0.12 σ/T_s at 20 Hz and 1 kHz).
 //   ship       φ̃ = φ + n_φ, ψ̃ = ψ + n_ψ, n ~ N(0, σ_s²) (an IMU's attitude noise); the ship's
-//   rates,
-//              accelerations and heave pass exact (gyro rates; an assumption, not a measurement
-//              model).
+//              rates, accelerations and heave pass exact (gyro rates; an assumption, not a
+//              measurement model).
+// clang-format on
 // Noise: a std::mt19937_64 seeded from the scenario, mapped to normals by core/random.hpp's
 // GaussianNoise (Box–Muller pairs; portable, unlike std::normal_distribution). Draw order
 // per sample: the axes x, y, δ, θ whose σ_i > 0, then roll and pitch if σ_s > 0. The generator
