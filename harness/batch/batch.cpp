@@ -3,19 +3,15 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <cstdlib>
 #include <memory>
 #include <set>
 
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 
 namespace cranebench {
 namespace {
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-}
 
 // What a batch runs: the gain set and plant of each scenario, and one run per (scenario, law).
 struct BatchPlan {
@@ -158,9 +154,6 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
   }
   result.output.commit_s = SecondsSince(commit_start);
   result.output.batch_s = SecondsSince(start);
-  if (const char* env = std::getenv("CRANEBENCH_OUTPUT_TIMING"); env != nullptr && *env != '\0') {
-    std::fputs(OutputTimingLine(result).c_str(), stderr);
-  }
   return result;
 }
 

@@ -9,6 +9,7 @@
 #include <system_error>
 #include <utility>
 
+#include "core/clock.hpp"
 #include "core/error.hpp"
 #include "core/parallel.hpp"
 #include "harness/batch/runner.hpp"
@@ -114,10 +115,6 @@ PointRecord StorePoint(const SweepDefinition& sweep, const SweepPoint& p, const 
   PointRecord record = ParsePointRecord(text, file.string(), plan);
   WriteFileAtomically(file, text);
   return record;
-}
-
-double SecondsSince(std::chrono::steady_clock::time_point start) {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 // A point an earlier (or a concurrent) invocation finished: its point file, read back and checked
