@@ -43,8 +43,7 @@ if(CRANEBENCH_TSAN)
   target_link_options(cranebench_options INTERFACE -fsanitize=thread)
 endif()
 
-# One library per folder. A folder whose sources are not written yet becomes an INTERFACE target so
-# the tree still configures while it grows.
+# One library per folder.
 function(cranebench_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;PUBLIC_LIBS;PRIVATE_LIBS;DEFINITIONS" ${ARGN})
   if(ARG_SOURCES)
@@ -54,10 +53,7 @@ function(cranebench_library name)
                           PRIVATE cranebench_options ${ARG_PRIVATE_LIBS})
     target_compile_definitions(${name} PUBLIC ${ARG_DEFINITIONS})
   else()
-    add_library(${name} INTERFACE)
-    target_include_directories(${name} INTERFACE ${PROJECT_SOURCE_DIR})
-    target_link_libraries(${name} INTERFACE ${ARG_PUBLIC_LIBS})
-    target_compile_definitions(${name} INTERFACE ${ARG_DEFINITIONS})
+    message(FATAL_ERROR "cranebench_library(${name}): no sources")
   endif()
 endfunction()
 

@@ -71,7 +71,7 @@ std::optional<double> SwingReductionTimeImpl(Span t, Span magnitude, double wind
   return reduction_time;
 }
 
-std::optional<double> EnvelopeDecayTimeConstantImpl(Span t, Span s, const MetricsOptions& options) {
+std::optional<double> EnvelopeDecayTimeConstant(Span t, Span s, const MetricsOptions& options) {
   // 1. Envelope peaks.
   std::vector<std::size_t> peaks;
   for (std::size_t k = 1; k + 1 < s.size(); ++k) {
@@ -146,7 +146,7 @@ WindowMetrics ComputeWindow(Span t, Span swing, Span abs_delta, Span abs_theta, 
   const double peak = *std::max_element(swing.begin(), swing.end());
   w.peak_swing_rad = peak;
   w.rms_swing_rad = Rms(swing);
-  w.decay_time_constant_s = EnvelopeDecayTimeConstantImpl(t, swing, options);
+  w.decay_time_constant_s = EnvelopeDecayTimeConstant(t, swing, options);
   for (std::size_t j = 0; j < kSwingThresholdsRad.size(); ++j) {
     const double a = kSwingThresholdsRad[j];
     const double hold = options.settle_hold_s;
@@ -189,14 +189,6 @@ std::optional<double> SwingReductionTime(Span time_s, Span magnitude, double win
   CheckStrictlyIncreasing(time_s, "time_s");
   return SwingReductionTimeImpl(time_s, magnitude, window_start_s, window_end_s, threshold,
                                 settle_hold_s);
-}
-
-std::optional<double> EnvelopeDecayTimeConstant(Span time_s, Span swing,
-                                                const MetricsOptions& options) {
-  options.Validate();
-  CheckSameLength(time_s, "time_s", swing, "swing");
-  CheckStrictlyIncreasing(time_s, "time_s");
-  return EnvelopeDecayTimeConstantImpl(time_s, swing, options);
 }
 
 std::optional<double> TotalVariationPerSecond(Span time_s, Span signal) {

@@ -235,11 +235,6 @@ std::optional<double> SwingReductionTime(std::span<const double> time_s,
                                          double window_end_s, double threshold,
                                          double settle_hold_s);
 
-// Envelope decay time constant τ of the swing s as defined above.
-std::optional<double> EnvelopeDecayTimeConstant(std::span<const double> time_s,
-                                                std::span<const double> swing,
-                                                const MetricsOptions& options = {});
-
 // Σ|u_{k+1} − u_k| / (t_last − t_first); null with fewer than 2 samples.
 std::optional<double> TotalVariationPerSecond(std::span<const double> time_s,
                                               std::span<const double> signal);
