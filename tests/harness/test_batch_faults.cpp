@@ -314,7 +314,7 @@ TEST_F(BatchFaults, ABatchBeyondTheMemoryLimitIsRefusedBeforeAnyOutput) {
 
 // What a run holds: 7 full-rate metric channels (9 for the adaptive laws), twice, and the
 // decimated trace rows of all datasets (53 columns; rows reserved: samples / trace_every + 1).
-TEST(BatchMemoryTest, EstimateCountsTheMetricChannelsAndTheTraceRows) {
+TEST(BatchMemory, EstimateCountsTheMetricChannelsAndTheTraceRows) {
   EXPECT_EQ(EstimatedRunBytes(1001, 0, false), 8u * 2 * 7 * 1001);
   EXPECT_EQ(EstimatedRunBytes(1001, 0, true), 8u * 2 * 9 * 1001);
   EXPECT_EQ(EstimatedRunBytes(1001, 10, false), 8u * (2 * 7 * 1001 + 53 * 101));

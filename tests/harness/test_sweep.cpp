@@ -29,7 +29,7 @@ using test_support::ErrorOf;
 using test_support::ReadText;
 using test_support::WithoutTiming;
 
-TEST(SweepStatisticsTest, PercentileInterpolatesBetweenOrderStatistics) {
+TEST(SweepStatistics, PercentileInterpolatesBetweenOrderStatistics) {
   // NumPy: np.percentile([1, 2, 3, 4], [5, 50, 95, 100]) = 1.15, 2.5, 3.85, 4.
   const std::vector<double> v = {1, 2, 3, 4};
   EXPECT_DOUBLE_EQ(Percentile(v, 0.05), 1.15);
@@ -39,7 +39,7 @@ TEST(SweepStatisticsTest, PercentileInterpolatesBetweenOrderStatistics) {
   EXPECT_DOUBLE_EQ(Percentile({5.0}, 0.95), 5.0);
 }
 
-TEST(SweepShardTest, ParsesKOverNAndRejectsTheRest) {
+TEST(SweepShard, ParsesKOverNAndRejectsTheRest) {
   const Shard s = ParseShard("2/3");
   EXPECT_EQ(s.index, 2u);
   EXPECT_EQ(s.count, 3u);
@@ -52,7 +52,7 @@ TEST(SweepShardTest, ParsesKOverNAndRejectsTheRest) {
   }
 }
 
-TEST(SweepExamplesTest, EveryShippedSweepLoadsWithItsPointCount) {
+TEST(SweepExamples, EveryShippedSweepLoadsWithItsPointCount) {
   const fs::path dir = fs::path(CRANEBENCH_SOURCE_DIR) / "scenarios" / "sweeps";
   const std::vector<std::pair<std::string, std::size_t>> expected = {
       {"payload-rope.json", 16},

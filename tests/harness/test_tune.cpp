@@ -85,7 +85,7 @@ TEST(TuneObjective, NeverCountsTheWindowLengthAndPenaltiesAreRelativeExcesses) {
 
 // --- The search on real runs ------------------------------------------------------------------
 
-class TuneTest : public test_support::ScratchTest {
+class Tuning : public test_support::ScratchTest {
  protected:
   TuneDefinition Load(const std::string& name, const std::string& text) {
     return LoadTune(Write(name, text));
@@ -113,7 +113,7 @@ constexpr const char* kOneKey = R"({
   "budget": {"evaluations": 80}
 })";
 
-TEST_F(TuneTest, FindsTheOptimumOfAOneKeyProblemThatADenseScanFinds) {
+TEST_F(Tuning, FindsTheOptimumOfAOneKeyProblemThatADenseScanFinds) {
   const TuneDefinition t = Load("one.json", kOneKey);
   ASSERT_EQ(t.parameters.size(), 1u);
   const TuneParameter& p = t.parameters[0];
@@ -179,7 +179,7 @@ constexpr const char* kTwoKeys = R"({
   "budget": {"evaluations": 24}
 })";
 
-TEST_F(TuneTest, TheSameFileGivesTheSameLogAndGainsOnOneAndTwoWorkers) {
+TEST_F(Tuning, TheSameFileGivesTheSameLogAndGainsOnOneAndTwoWorkers) {
   const TuneDefinition t = Load("two.json", kTwoKeys);
   const TuneResult one = Tune(t, "jobs1", 1);
   const TuneResult two = Tune(t, "jobs2", 2);
@@ -211,7 +211,7 @@ std::string LogPrefix(const std::string& log, std::size_t lines, std::size_t ext
   return log.substr(0, end + extra);
 }
 
-TEST_F(TuneTest, ResumingATruncatedOrTornLogGivesExactlyTheUninterruptedResult) {
+TEST_F(Tuning, ResumingATruncatedOrTornLogGivesExactlyTheUninterruptedResult) {
   const TuneDefinition t = Load("two.json", kTwoKeys);
   const TuneResult full = Tune(t, "full", 2);
   const std::string log = ReadText(dir_ / "full" / "tune-log.jsonl");
@@ -234,7 +234,7 @@ TEST_F(TuneTest, ResumingATruncatedOrTornLogGivesExactlyTheUninterruptedResult) 
   EXPECT_EQ(full.evaluations.size(), again.evaluations.size());
 }
 
-TEST_F(TuneTest, ALogOfAnotherTuneOrOneThatDoesNotContinueTheSearchIsRefused) {
+TEST_F(Tuning, ALogOfAnotherTuneOrOneThatDoesNotContinueTheSearchIsRefused) {
   const TuneDefinition t = Load("two.json", kTwoKeys);
   (void)Tune(t, "out", 1);
   const std::string log_file = (dir_ / "out" / "tune-log.jsonl").string();
@@ -283,7 +283,7 @@ std::string WithLogLine(const std::string& log, std::size_t n, const std::string
 // refused at its own line (the file, the line, the member), before anything is written, instead
 // of being trusted into best-gains.json (gains) or steering the search until a later line no
 // longer matches ("another build of NLopt?"). Malformed members are named by their pointer.
-TEST_F(TuneTest, AnEditedOrMalformedLogLineIsRefusedAtItsOwnLine) {
+TEST_F(Tuning, AnEditedOrMalformedLogLineIsRefusedAtItsOwnLine) {
   const TuneDefinition t = Load("two.json", kTwoKeys);
   const TuneResult full = Tune(t, "full", 1);
   const std::string log = ReadText(dir_ / "full" / "tune-log.jsonl");
@@ -337,7 +337,7 @@ TEST_F(TuneTest, AnEditedOrMalformedLogLineIsRefusedAtItsOwnLine) {
 
 // A non-finite objective (an overflowing penalty) is data: the log holds it as "inf" and reading
 // the line gives it back, so a resume does not fail on a null where a number belongs.
-TEST(TuneLogTest, ANonFiniteObjectiveIsWrittenAndReadBack) {
+TEST(TuneLog, ANonFiniteObjectiveIsWrittenAndReadBack) {
   TuneEvaluation e;
   e.index = 1;
   e.stage = "start";
@@ -377,7 +377,7 @@ TEST(TuneLogTest, ANonFiniteObjectiveIsWrittenAndReadBack) {
 
 // Every local algorithm runs with the largest first step the reader accepts for it (BOBYQA's is
 // 0.5: NLopt refuses more), so what --check accepts the tune does not fail on.
-TEST_F(TuneTest, EveryLocalAlgorithmRunsWithTheLargestInitialStepTheReaderAccepts) {
+TEST_F(Tuning, EveryLocalAlgorithmRunsWithTheLargestInitialStepTheReaderAccepts) {
   for (const std::string& algorithm : LocalTuneAlgorithms()) {
     const std::string step = algorithm == "LN_BOBYQA" ? "0.5" : "1";
     const TuneDefinition t = Load(algorithm + ".json", R"({
@@ -408,7 +408,7 @@ TEST_F(TuneTest, EveryLocalAlgorithmRunsWithTheLargestInitialStepTheReaderAccept
 
 // The counts of an invocation: a point asked for again (CRS2 starts its population with the
 // start point) is answered, not run, and is not counted as simulated.
-TEST_F(TuneTest, APointAskedForAgainIsCountedAsCachedNotSimulated) {
+TEST_F(Tuning, APointAskedForAgainIsCountedAsCachedNotSimulated) {
   const TuneDefinition t = Load("two.json", kTwoKeys);
   const TuneResult r = Tune(t, "out", 1);
   EXPECT_GT(r.cached, 0u);
@@ -422,7 +422,7 @@ TEST_F(TuneTest, APointAskedForAgainIsCountedAsCachedNotSimulated) {
   EXPECT_EQ(r.simulated, points.size());
 }
 
-TEST_F(TuneTest, CancelledBeforeTheFirstEvaluationWritesOnlyTheLogHeader) {
+TEST_F(Tuning, CancelledBeforeTheFirstEvaluationWritesOnlyTheLogHeader) {
   const TuneDefinition t = Load("two.json", kTwoKeys);
   const std::atomic<bool> cancel{true};
   const TuneResult r = Tune(t, "out", 1, &cancel);
@@ -436,7 +436,7 @@ TEST_F(TuneTest, CancelledBeforeTheFirstEvaluationWritesOnlyTheLogHeader) {
 // A parent's relative paths are the parent's (as its own extends are, and as a scenario's are):
 // its "gains" and its training entries name files beside it, even when the extending file's
 // folder holds files of the same names.
-TEST_F(TuneTest, AParentsRelativePathsResolveFromTheParentsFolder) {
+TEST_F(Tuning, AParentsRelativePathsResolveFromTheParentsFolder) {
   Write("g1/start.json", R"({"extends": "retuned", "k_smc_N": [70, 70]})");
   Write("g2/start.json", R"({"extends": "retuned", "k_smc_N": [60, 60]})");
   Write("g1/s.json", R"({"extends": "c3-initial-swing", "simulation": {"duration_s": 2}})");
@@ -469,7 +469,7 @@ TEST_F(TuneTest, AParentsRelativePathsResolveFromTheParentsFolder) {
 
 // The shipped fair-comparison study (b) extended from another folder: its "gains" is still the
 // study (a) result beside the repository's results/, named from the shipped file's folder.
-TEST_F(TuneTest, AShippedTuneFileExtendedFromElsewhereKeepsItsOwnPaths) {
+TEST_F(Tuning, AShippedTuneFileExtendedFromElsewhereKeepsItsOwnPaths) {
   const fs::path shipped =
       fs::path(CRANEBENCH_SOURCE_DIR) / "scenarios" / "tune" / "fair" / "b-zhu-khayati-asmc.json";
   ASSERT_TRUE(fs::exists(shipped));
@@ -484,7 +484,7 @@ TEST_F(TuneTest, AShippedTuneFileExtendedFromElsewhereKeepsItsOwnPaths) {
   EXPECT_EQ(t.gains, expected);
 }
 
-TEST(TuneParameterTest, MapsTheUnitIntervalOntoTheBoundsAndTheStartExactly) {
+TEST(TuneParameter, MapsTheUnitIntervalOntoTheBoundsAndTheStartExactly) {
   TuneParameter p;
   p.min = 0.5;
   p.max = 400.0;

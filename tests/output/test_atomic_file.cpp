@@ -28,7 +28,7 @@ std::string MessageOf(const fs::path& path, std::string_view content) {
   return ErrorOf<OutputError>([&] { WriteFileAtomically(path, content); });
 }
 
-TEST(AtomicFileTest, WritesContentAndLeavesNoTemporary) {
+TEST(AtomicFile, WritesContentAndLeavesNoTemporary) {
   ScratchDir dir;
   const fs::path path = dir.path() / "metrics.json";
   WriteFileAtomically(path, "{\"ok\": true}\n");
@@ -36,7 +36,7 @@ TEST(AtomicFileTest, WritesContentAndLeavesNoTemporary) {
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.json"});
 }
 
-TEST(AtomicFileTest, ReplacesAnEarlierFileAndWritesEmptyContent) {
+TEST(AtomicFile, ReplacesAnEarlierFileAndWritesEmptyContent) {
   ScratchDir dir;
   const fs::path path = dir.path() / "metrics.csv";
   WriteFileAtomically(path, "a,b\n1,2\n");
@@ -46,7 +46,7 @@ TEST(AtomicFileTest, ReplacesAnEarlierFileAndWritesEmptyContent) {
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.csv"});
 }
 
-TEST(AtomicFileTest, RelativePathWritesInTheCurrentDirectory) {
+TEST(AtomicFile, RelativePathWritesInTheCurrentDirectory) {
   ScratchDir dir;
   const fs::path previous = fs::current_path();
   fs::current_path(dir.path());
@@ -56,7 +56,7 @@ TEST(AtomicFileTest, RelativePathWritesInTheCurrentDirectory) {
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.json"});
 }
 
-TEST(AtomicFileTest, MissingDirectoryNamesPathAndReason) {
+TEST(AtomicFile, MissingDirectoryNamesPathAndReason) {
   ScratchDir dir;
   const fs::path path = dir.path() / "no-such-dir" / "metrics.json";
   EXPECT_EQ(MessageOf(path, "x"),
@@ -64,7 +64,7 @@ TEST(AtomicFileTest, MissingDirectoryNamesPathAndReason) {
   EXPECT_TRUE(Entries(dir.path()).empty());
 }
 
-TEST(AtomicFileTest, ParentThatIsARegularFileNamesPathAndReason) {
+TEST(AtomicFile, ParentThatIsARegularFileNamesPathAndReason) {
   ScratchDir dir;
   WriteFileAtomically(dir.path() / "plain", "not a directory");
   const fs::path path = dir.path() / "plain" / "metrics.json";
@@ -75,7 +75,7 @@ TEST(AtomicFileTest, ParentThatIsARegularFileNamesPathAndReason) {
 
 // A dangling symbolic link on the way to an output directory is named, with its target (the OS
 // says only "File exists").
-TEST(AtomicFileTest, DanglingLinkOnTheWayToADirectoryIsNamed) {
+TEST(AtomicFile, DanglingLinkOnTheWayToADirectoryIsNamed) {
   ScratchDir dir;
   fs::create_symlink("gone", dir.path() / "out");
   for (const fs::path& directory : {dir.path() / "out", dir.path() / "out" / "points"}) {
@@ -89,7 +89,7 @@ TEST(AtomicFileTest, DanglingLinkOnTheWayToADirectoryIsNamed) {
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"out"});
 }
 
-TEST(AtomicFileTest, UnwritableDirectoryKeepsTheEarlierFile) {
+TEST(AtomicFile, UnwritableDirectoryKeepsTheEarlierFile) {
   if (::geteuid() == 0) GTEST_SKIP() << "root ignores permission bits; see WriteFailure test";
   ScratchDir dir;
   const fs::path path = dir.path() / "metrics.json";
@@ -102,7 +102,7 @@ TEST(AtomicFileTest, UnwritableDirectoryKeepsTheEarlierFile) {
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.json"});
 }
 
-TEST(AtomicFileTest, WriteFailureRemovesTemporaryAndKeepsTheEarlierFile) {
+TEST(AtomicFile, WriteFailureRemovesTemporaryAndKeepsTheEarlierFile) {
   ScratchDir dir;
   const fs::path path = dir.path() / "metrics.json";
   WriteFileAtomically(path, "old complete file");
@@ -117,7 +117,7 @@ TEST(AtomicFileTest, WriteFailureRemovesTemporaryAndKeepsTheEarlierFile) {
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"metrics.json"});
 }
 
-TEST(AtomicFileTest, RenameFailureRemovesTemporary) {
+TEST(AtomicFile, RenameFailureRemovesTemporary) {
   ScratchDir dir;
   // The final name is a non-empty directory: rename(2) refuses to replace it.
   const fs::path path = dir.path() / "taken";
@@ -130,7 +130,7 @@ TEST(AtomicFileTest, RenameFailureRemovesTemporary) {
   EXPECT_EQ(ReadText(path / "inside"), "keep");
 }
 
-TEST(AtomicFileTest, TemporaryIsASiblingAndIsRemovedWithoutCommit) {
+TEST(AtomicFile, TemporaryIsASiblingAndIsRemovedWithoutCommit) {
   ScratchDir dir;
   const fs::path path = dir.path() / "out.h5";
   fs::path temp;
@@ -150,7 +150,7 @@ TEST(AtomicFileTest, TemporaryIsASiblingAndIsRemovedWithoutCommit) {
   EXPECT_TRUE(Entries(dir.path()).empty());
 }
 
-TEST(AtomicFileTest, TwoPendingFilesForOnePathDoNotCollide) {
+TEST(AtomicFile, TwoPendingFilesForOnePathDoNotCollide) {
   ScratchDir dir;
   const fs::path path = dir.path() / "out.txt";
   TemporaryOutputFile first(path);
@@ -164,7 +164,7 @@ TEST(AtomicFileTest, TwoPendingFilesForOnePathDoNotCollide) {
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"out.txt"});
 }
 
-TEST(AtomicFileTest, MoveTransfersOwnershipAndCommitTwiceIsALogicError) {
+TEST(AtomicFile, MoveTransfersOwnershipAndCommitTwiceIsALogicError) {
   ScratchDir dir;
   const fs::path path = dir.path() / "out.txt";
   TemporaryOutputFile original(path);

@@ -206,7 +206,7 @@ void WriteExampleFile(const fs::path& path) {
   file.Commit();
 }
 
-TEST(H5WriterTest, WritesGroupsDatasetsAndAttributesReadableByTheCApi) {
+TEST(H5Writer, WritesGroupsDatasetsAndAttributesReadableByTheCApi) {
   ScratchDir dir;
   const fs::path path = dir.path() / "traces.h5";
   WriteExampleFile(path);
@@ -252,7 +252,7 @@ TEST(H5WriterTest, WritesGroupsDatasetsAndAttributesReadableByTheCApi) {
   EXPECT_EQ(ReadFilters(t.get()).chunk, (std::vector<hsize_t>{kRows}));
 }
 
-TEST(H5WriterTest, CommitLeavesOnlyTheFinalFile) {
+TEST(H5Writer, CommitLeavesOnlyTheFinalFile) {
   ScratchDir dir;
   const fs::path path = dir.path() / "traces.h5";
   fs::path temp;
@@ -272,7 +272,7 @@ TEST(H5WriterTest, CommitLeavesOnlyTheFinalFile) {
   EXPECT_GT(H5Fis_hdf5(path.c_str()), 0);
 }
 
-TEST(H5WriterTest, DestroyingWithoutCommitLeavesNothing) {
+TEST(H5Writer, DestroyingWithoutCommitLeavesNothing) {
   ScratchDir dir;
   const fs::path path = dir.path() / "traces.h5";
   const std::vector<double> t = MakeTime(100);
@@ -283,7 +283,7 @@ TEST(H5WriterTest, DestroyingWithoutCommitLeavesNothing) {
   EXPECT_TRUE(Entries(dir.path()).empty());
 }
 
-TEST(H5WriterTest, ExceptionUnwindingLeavesNothing) {
+TEST(H5Writer, ExceptionUnwindingLeavesNothing) {
   ScratchDir dir;
   const fs::path path = dir.path() / "traces.h5";
   const std::vector<double> t = MakeTime(100);
@@ -301,7 +301,7 @@ std::string CreationMessage(const fs::path& path) {
   return ErrorOf<OutputError>([&] { H5File file(path); });
 }
 
-TEST(H5WriterTest, MissingDirectoryIsReportedBeforeAnyWork) {
+TEST(H5Writer, MissingDirectoryIsReportedBeforeAnyWork) {
   ScratchDir dir;
   const fs::path path = dir.path() / "missing" / "traces.h5";
   EXPECT_EQ(CreationMessage(path),
@@ -309,7 +309,7 @@ TEST(H5WriterTest, MissingDirectoryIsReportedBeforeAnyWork) {
   EXPECT_TRUE(Entries(dir.path()).empty());
 }
 
-TEST(H5WriterTest, ParentThatIsARegularFileIsReported) {
+TEST(H5Writer, ParentThatIsARegularFileIsReported) {
   ScratchDir dir;
   std::ofstream(dir.path() / "plain") << "x";
   const fs::path path = dir.path() / "plain" / "traces.h5";
@@ -317,7 +317,7 @@ TEST(H5WriterTest, ParentThatIsARegularFileIsReported) {
             "cannot create output file '" + path.string() + "': Not a directory");
 }
 
-TEST(H5WriterTest, UnwritableDirectoryIsReported) {
+TEST(H5Writer, UnwritableDirectoryIsReported) {
   if (::geteuid() == 0) GTEST_SKIP() << "root ignores permission bits";
   ScratchDir dir;
   fs::permissions(dir.path(), fs::perms::owner_read | fs::perms::owner_exec);
@@ -377,9 +377,9 @@ std::string WriteWithFailure(const fs::path& path, Failure failure, std::size_t 
   });
 }
 
-class H5WriterFailureTest : public ::testing::TestWithParam<FailureCase> {};
+class H5WriterFailure : public ::testing::TestWithParam<FailureCase> {};
 
-TEST_P(H5WriterFailureTest, KeepsTheEarlierFileAndLeavesHdf5Healthy) {
+TEST_P(H5WriterFailure, KeepsTheEarlierFileAndLeavesHdf5Healthy) {
   ScratchDir dir;
   const fs::path path = dir.path() / "traces.h5";
   WriteExampleFile(path);
@@ -400,7 +400,7 @@ TEST_P(H5WriterFailureTest, KeepsTheEarlierFileAndLeavesHdf5Healthy) {
 // cache inside H5Dwrite, 10 rows are flushed by H5Dclose, and an empty dataset's metadata is first
 // written by Commit's H5Fflush (the case that leaves HDF5's own metadata cache unusable).
 INSTANTIATE_TEST_SUITE_P(
-    H5Writer, H5WriterFailureTest,
+    H5Writer, H5WriterFailure,
     ::testing::Values(
         FailureCase{"DiskFullInWrite", Failure::kDiskFull, 100000,
                     "writing dataset '/runs/harsh/proposed-asmc/q': write failed: No space left "
@@ -415,7 +415,7 @@ INSTANTIATE_TEST_SUITE_P(
                     "large"}),
     [](const ::testing::TestParamInfo<FailureCase>& param_info) { return param_info.param.name; });
 
-TEST(H5WriterTest, CallsAfterAnIoFailureAreRefused) {
+TEST(H5Writer, CallsAfterAnIoFailureAreRefused) {
   ScratchDir dir;
   const fs::path path = dir.path() / "traces.h5";
   const std::vector<double> data = MakeTrace(100000, kCols, 7);
@@ -457,7 +457,7 @@ TEST(H5WriterDeathTest, ProcessExitsCleanlyAfterIoFailures) {
       ::testing::ExitedWithCode(0), "");
 }
 
-TEST(H5WriterTest, EmptyDatasetsAreChunkedAndFiltered) {
+TEST(H5Writer, EmptyDatasetsAreChunkedAndFiltered) {
   ScratchDir dir;
   const fs::path path = dir.path() / "empty.h5";
   {
@@ -479,7 +479,7 @@ TEST(H5WriterTest, EmptyDatasetsAreChunkedAndFiltered) {
   EXPECT_EQ(Shape(t.get()), (std::vector<hsize_t>{0}));
 }
 
-TEST(H5WriterTest, SingleColumnMatrixStaysTwoDimensional) {
+TEST(H5Writer, SingleColumnMatrixStaysTwoDimensional) {
   ScratchDir dir;
   const fs::path path = dir.path() / "k.h5";
   const std::vector<double> k = MakeTime(10);
@@ -519,7 +519,7 @@ bool SameBits(const std::vector<double>& a, const std::vector<double>& b) {
 // H5Dwrite_chunk read back bit for bit through the normal H5Dread path, i.e. HDF5's own shuffle
 // and deflate decoders, for one chunk, an exact multiple, a padded last chunk and wide data, and
 // the file holds exactly the chunks that were encoded (one column each).
-TEST(H5WriterTest, EncodedChunksReadBackBitExactlyThroughHdf5sFilters) {
+TEST(H5Writer, EncodedChunksReadBackBitExactlyThroughHdf5sFilters) {
   struct Shape2 {
     std::size_t rows, cols;
     bool vector;
@@ -599,7 +599,7 @@ TEST(H5WriterTest, EncodedChunksReadBackBitExactlyThroughHdf5sFilters) {
 }
 
 // Encoding is deterministic: the same values give the same chunk bytes on any thread.
-TEST(H5WriterTest, EncodingIsDeterministicAcrossThreads) {
+TEST(H5Writer, EncodingIsDeterministicAcrossThreads) {
   const std::vector<double> v = AwkwardValues(10001 * 4, 7);
   const EncodedDataset here = EncodedDataset::Matrix(v.data(), 10001, 4);
   std::vector<std::vector<unsigned char>> there;
@@ -611,7 +611,7 @@ TEST(H5WriterTest, EncodingIsDeterministicAcrossThreads) {
 // zlib stream per chunk: every mix decodes bit for bit through HDF5's filters. Random 64-bit
 // patterns (every plane stored, the stream ends on a stored block), zeros (every plane deflated),
 // a smooth signal (low planes stored, high ones deflated), and the three side by side.
-TEST(H5WriterTest, StoredAndDeflatedPlanesReadBackBitExactly) {
+TEST(H5Writer, StoredAndDeflatedPlanesReadBackBitExactly) {
   constexpr std::size_t kN = 20000;
   std::mt19937_64 engine(11);
   std::vector<double> random(kN), zeros(kN, 0.0), smooth(kN), mixed(3 * kN);
@@ -656,7 +656,7 @@ TEST(H5WriterTest, StoredAndDeflatedPlanesReadBackBitExactly) {
 }
 
 // Written one second apart so that any recorded timestamp would differ.
-TEST(H5WriterTest, RepeatedWritesAreByteIdentical) {
+TEST(H5Writer, RepeatedWritesAreByteIdentical) {
   ScratchDir dir;
   WriteExampleFile(dir.path() / "first.h5");
   std::this_thread::sleep_for(std::chrono::milliseconds(1100));
@@ -668,7 +668,7 @@ TEST(H5WriterTest, RepeatedWritesAreByteIdentical) {
                                << " bytes";
 }
 
-TEST(H5WriterTest, ReplacingAnAttributeKeepsTheLastValue) {
+TEST(H5Writer, ReplacingAnAttributeKeepsTheLastValue) {
   ScratchDir dir;
   const fs::path path = dir.path() / "a.h5";
   const std::vector<double> t = MakeTime(3);
@@ -689,7 +689,7 @@ TEST(H5WriterTest, ReplacingAnAttributeKeepsTheLastValue) {
   EXPECT_TRUE(ReadStringArrayAttribute(file.get(), "empty").empty());
 }
 
-TEST(H5WriterTest, HdfErrorsNameTheFileTheObjectAndTheFunction) {
+TEST(H5Writer, HdfErrorsNameTheFileTheObjectAndTheFunction) {
   ScratchDir dir;
   const fs::path path = dir.path() / "dup.h5";
   const std::vector<double> t = MakeTime(3);
@@ -712,7 +712,7 @@ TEST(H5WriterTest, HdfErrorsNameTheFileTheObjectAndTheFunction) {
   EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"dup.h5"});
 }
 
-TEST(H5WriterTest, CallerMistakesAreInvalidArguments) {
+TEST(H5Writer, CallerMistakesAreInvalidArguments) {
   ScratchDir dir;
   H5File file(dir.path() / "bad.h5");
   const std::vector<double> q = MakeTrace(2, 2, 1);
@@ -729,7 +729,7 @@ TEST(H5WriterTest, CallerMistakesAreInvalidArguments) {
   EXPECT_THROW(file.SetDoubleAttribute("/r", "", 1.0), std::invalid_argument);
 }
 
-TEST(H5WriterTest, MovedFromAndCommittedFilesRejectUse) {
+TEST(H5Writer, MovedFromAndCommittedFilesRejectUse) {
   ScratchDir dir;
   const fs::path path = dir.path() / "moved.h5";
   H5File original(path);
@@ -743,7 +743,7 @@ TEST(H5WriterTest, MovedFromAndCommittedFilesRejectUse) {
 }
 
 // The standard tool must read the layout: types, shapes, chunking and filters.
-TEST(H5WriterTest, H5dumpReadsTheLayout) {
+TEST(H5Writer, H5dumpReadsTheLayout) {
   if (std::system("command -v h5dump > /dev/null 2>&1") != 0) GTEST_SKIP() << "no h5dump";
   ScratchDir dir;
   const fs::path path = dir.path() / "traces.h5";

@@ -26,7 +26,7 @@ using test_support::ErrorOf;
 using test_support::ReadText;
 using test_support::ScratchTest;
 
-class OutputCommitTest : public ScratchTest {
+class OutputCommits : public ScratchTest {
  protected:
   // An earlier output: points/{a,b} and metrics.json.
   void EarlierOutput() const {
@@ -50,7 +50,7 @@ class OutputCommitTest : public ScratchTest {
   }
 };
 
-TEST_F(OutputCommitTest, StagedFolderReplacesTheEarlierFolderWhole) {
+TEST_F(OutputCommits, StagedFolderReplacesTheEarlierFolderWhole) {
   EarlierOutput();
   CommitNewOutput();
   EXPECT_EQ(Entries(dir_ / "out" / "points"), (std::set<std::string>{"c.json"}));
@@ -59,7 +59,7 @@ TEST_F(OutputCommitTest, StagedFolderReplacesTheEarlierFolderWhole) {
   EXPECT_EQ(Entries(dir_ / "out"), (std::set<std::string>{"metrics.json", "points"}));
 }
 
-TEST_F(OutputCommitTest, StagedFolderIsRemovedWhenNotCommitted) {
+TEST_F(OutputCommits, StagedFolderIsRemovedWhenNotCommitted) {
   fs::path temp;
   {
     StagingFolder points(dir_ / "out" / "points");
@@ -71,7 +71,7 @@ TEST_F(OutputCommitTest, StagedFolderIsRemovedWhenNotCommitted) {
 }
 
 // A file in the way of a staged folder: nothing changes, before any step is taken.
-TEST_F(OutputCommitTest, FileInTheWayOfAFolderChangesNothing) {
+TEST_F(OutputCommits, FileInTheWayOfAFolderChangesNothing) {
   Write("out/points", "a file");
   Write("out/metrics.json", "old metrics");
   EXPECT_EQ(ErrorOf<OutputError>([&] { CommitNewOutput(); }),
@@ -84,7 +84,7 @@ TEST_F(OutputCommitTest, FileInTheWayOfAFolderChangesNothing) {
 
 // The folder is exchanged first; a file that then cannot be replaced (immutable) undoes the
 // exchange: the earlier folder is back, byte for byte, and the staged one is gone with its object.
-TEST_F(OutputCommitTest, FailureAfterTheFolderExchangeRestoresTheEarlierFolder) {
+TEST_F(OutputCommits, FailureAfterTheFolderExchangeRestoresTheEarlierFolder) {
   EarlierOutput();
   const std::string metrics_path = (dir_ / "out" / "metrics.json").string();
   if (std::system(("chattr +i '" + metrics_path + "' 2>/dev/null").c_str()) != 0) {
@@ -101,7 +101,7 @@ TEST_F(OutputCommitTest, FailureAfterTheFolderExchangeRestoresTheEarlierFolder) 
   EXPECT_EQ(Entries(dir_ / "out"), (std::set<std::string>{"metrics.json", "points"}));
 }
 
-TEST_F(OutputCommitTest, RemovedFolderGoesInTheSameCommit) {
+TEST_F(OutputCommits, RemovedFolderGoesInTheSameCommit) {
   EarlierOutput();
   Write("out/traces/p0000/traces.h5", "old traces");
   TemporaryOutputFile metrics(dir_ / "out" / "metrics.json");
@@ -116,7 +116,7 @@ TEST_F(OutputCommitTest, RemovedFolderGoesInTheSameCommit) {
 
 // A staged file shares its input's bytes (a hard link on one file system); an error names the
 // output the user named, not the staging folder's temporary name.
-TEST_F(OutputCommitTest, AddedFileSharesTheBytesOfItsInputUnderTheFinalName) {
+TEST_F(OutputCommits, AddedFileSharesTheBytesOfItsInputUnderTheFinalName) {
   Write("a/x.json", "content");
   StagingFolder points(dir_ / "b" / "points");
   points.AddFile(dir_ / "a" / "x.json", "x.json");
@@ -134,7 +134,7 @@ TEST_F(OutputCommitTest, AddedFileSharesTheBytesOfItsInputUnderTheFinalName) {
 
 // An input that is a symbolic link (relative, as a user makes one) goes in as its target's
 // content: the staged file is not a link, and outlives the input.
-TEST_F(OutputCommitTest, AddedLinkIsItsTargetsContent) {
+TEST_F(OutputCommits, AddedLinkIsItsTargetsContent) {
   Write("shard/real.json", "content");
   fs::create_directories(dir_ / "links");
   fs::create_symlink("../shard/real.json", dir_ / "links" / "x.json");
@@ -162,7 +162,7 @@ TEST_F(OutputCommitTest, AddedLinkIsItsTargetsContent) {
 // A staging folder a dead process left (SIGKILL between staging and commit) is removed by the next
 // invocation, with everything in it; a live process's is kept, and so is a folder of that name
 // without the staging marker (a user's, or one this tool did not make).
-TEST_F(OutputCommitTest, StaleStagingFolderOfADeadProcessIsRemoved) {
+TEST_F(OutputCommits, StaleStagingFolderOfADeadProcessIsRemoved) {
   const pid_t child = ::fork();
   if (child == 0) ::_exit(0);
   ASSERT_GT(child, 0);
@@ -181,7 +181,7 @@ TEST_F(OutputCommitTest, StaleStagingFolderOfADeadProcessIsRemoved) {
 }
 
 // A staging folder is made with its marker, and goes in place without it.
-TEST_F(OutputCommitTest, StagingFolderIsMarkedUntilItIsInPlace) {
+TEST_F(OutputCommits, StagingFolderIsMarkedUntilItIsInPlace) {
   StagingFolder points(dir_ / "out" / "points");
   EXPECT_EQ(Entries(points.temp_path()), (std::set<std::string>{kStagingMarker}));
   EXPECT_EQ(points.temp_path().filename().string().rfind(
