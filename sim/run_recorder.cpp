@@ -25,9 +25,9 @@ std::string_view TraceSourceText(TraceSource source) {
   switch (source) {
     case TraceSource::kEveryRun:
       return "every run";
-    case TraceSource::kEveryLaw:
+    case TraceSource::kLawSignals:
       return "every law (0 when passive)";
-    case TraceSource::kAdaptiveLaws:
+    case TraceSource::kAdaptiveGain:
       return "adaptive laws (0 otherwise)";
   }
   return "?";
@@ -36,8 +36,8 @@ std::string_view TraceSourceText(TraceSource source) {
 const std::vector<TraceDatasetSpec>& TraceDatasets() {
   using S = SampleRecord;
   constexpr TraceSource kRun = TraceSource::kEveryRun;
-  constexpr TraceSource kLaw = TraceSource::kEveryLaw;
-  constexpr TraceSource kAdaptive = TraceSource::kAdaptiveLaws;
+  constexpr TraceSource kLaw = TraceSource::kLawSignals;
+  constexpr TraceSource kAdaptive = TraceSource::kAdaptiveGain;
   // A table: one dataset per entry, laid out by hand (clang-format would put every field on a
   // line of its own).
   // clang-format off

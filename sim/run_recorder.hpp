@@ -19,8 +19,8 @@ namespace cranebench {
 // for every run, so that every group has the same layout).
 enum class TraceSource {
   kEveryRun,      // the plant, the reference and the applied force: passive runs included
-  kEveryLaw,      // what a control law computes: zero in passive runs
-  kAdaptiveLaws,  // the adaptive gain (18): zhu-khayati-asmc and proposed-asmc only
+  kLawSignals,    // what a control law computes: zero in passive runs
+  kAdaptiveGain,  // the adaptive gain (18): zhu-khayati-asmc and proposed-asmc only
 };
 
 // One traced dataset: the single definition of its name, its `units` and `columns` attributes,

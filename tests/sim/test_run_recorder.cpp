@@ -155,9 +155,9 @@ bool Records(TraceSource source, ControlLaw law) {
   switch (source) {
     case TraceSource::kEveryRun:
       return true;
-    case TraceSource::kEveryLaw:
+    case TraceSource::kLawSignals:
       return law != ControlLaw::kPassive;
-    case TraceSource::kAdaptiveLaws:
+    case TraceSource::kAdaptiveGain:
       return law == ControlLaw::kZhuKhayatiAsmc || law == ControlLaw::kProposedAsmc;
   }
   return false;
