@@ -126,6 +126,17 @@ std::optional<PointRecord> ReadFinishedPoint(const fs::path& out, const PlannedP
   return ParsePointRecord(ReadUserFile(file, kMaxJsonFileBytes), file.string(), planned);
 }
 
+// The sweep's folder before any point runs: stale temporaries gone, the plan written (or checked
+// against the one there: shards may share a folder, one at a time under the lock), points/ made.
+void PrepareSweepFolder(const fs::path& out, const std::string& plan_text,
+                        const std::string& sweep_file, const std::atomic<bool>* cancel) {
+  const FolderLock lock(out, OutputKind::kSweep, FolderLock::Mode::kWait, cancel);
+  RemoveStaleTemporaries(out);
+  WriteOrCheckPlan(out, plan_text, "'" + sweep_file + "'");
+  CreateOutputDirectory(out / "points");
+  RemoveStaleTemporaries(out / "points");
+}
+
 }  // namespace
 
 SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings,
@@ -136,14 +147,7 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
   const json plan = json::parse(plan_text);
   const std::vector<PlannedPoint> planned = PlannedPoints(plan);
   const fs::path& out = settings.out_dir;
-  {
-    // Shards may share a folder: the plan is written (or checked) by one at a time.
-    const FolderLock lock(out, OutputKind::kSweep, FolderLock::Mode::kWait, settings.cancel);
-    RemoveStaleTemporaries(out);
-    WriteOrCheckPlan(out, plan_text, "'" + sweep.file + "'");
-    CreateOutputDirectory(out / "points");
-    RemoveStaleTemporaries(out / "points");
-  }
+  PrepareSweepFolder(out, plan_text, sweep.file, settings.cancel);
 
   // The shard's points: finished ones are read back (and checked), the others run.
   SweepResult result;
