@@ -7,8 +7,8 @@
 #include "cli/commands.hpp"
 #include "core/error.hpp"
 #include "harness/check/regression_check.hpp"
-#include "output/atomic_file.hpp"
 #include "json/json_document.hpp"
+#include "output/atomic_file.hpp"
 
 namespace cranebench {
 namespace {

@@ -14,10 +14,10 @@
 
 #include "core/error.hpp"
 #include "core/format.hpp"
-#include "output/atomic_file.hpp"
-#include "output/output_commit.hpp"
 #include "json/json_reader.hpp"
 #include "json/json_text.hpp"
+#include "output/atomic_file.hpp"
+#include "output/output_commit.hpp"
 
 namespace cranebench {
 

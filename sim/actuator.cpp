@@ -7,7 +7,9 @@
 
 namespace cranebench {
 
-void ActuatorSettings::Validate() const { CheckFieldRanges(*this); }
+void ActuatorSettings::Validate() const {
+  CheckFieldRanges(*this);
+}
 
 Actuator::Actuator(const ControllerGains& gains, const ActuatorSettings& settings)
     : force_limit_N_(gains.force_limit_N),

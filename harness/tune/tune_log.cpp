@@ -12,8 +12,8 @@
 #include <utility>
 
 #include "core/error.hpp"
-#include "output/atomic_file.hpp"
 #include "json/json_text.hpp"
+#include "output/atomic_file.hpp"
 
 namespace cranebench {
 

@@ -315,8 +315,8 @@ void RequireRunnableName(const std::filesystem::path& path, const std::string& n
   }
   if (const std::optional<std::size_t> bad = InvalidUtf8At(name)) {
     throw InputError(path.string(), "",
-                     "the scenario name (the file name without .json) " +
-                         NotUtf8(name, *bad) + ": rename the file");
+                     "the scenario name (the file name without .json) " + NotUtf8(name, *bad) +
+                         ": rename the file");
   }
 }
 

@@ -47,9 +47,9 @@
 
 #include "controllers/controller.hpp"
 #include "core/error.hpp"
-#include "scenarios/reader/integrator_presets.hpp"
 #include "json/json_document.hpp"
 #include "json/json_reader.hpp"
+#include "scenarios/reader/integrator_presets.hpp"
 #include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {

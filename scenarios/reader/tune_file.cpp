@@ -10,8 +10,8 @@
 
 #include "core/format.hpp"
 #include "json/json_document.hpp"
-#include "json/json_support.hpp"
 #include "json/json_reader.hpp"
+#include "json/json_support.hpp"
 #include "scenarios/reader/sweep_file.hpp"
 
 namespace cranebench {

@@ -17,9 +17,9 @@
 #include <utility>
 #include <vector>
 
+#include "json/json_document.hpp"
 #include "plant/ship_table.hpp"
 #include "scenarios/reader/document_kind.hpp"
-#include "json/json_document.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "support/scratch_dir.hpp"
 
