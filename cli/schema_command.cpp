@@ -1,12 +1,14 @@
 // `cranebench schema KIND [--markdown]`: the JSON Schema of an input file kind, or its key table
 // for scenarios/README.md, generated from the field tables (core/fields.hpp): each key's type,
 // range, default, documentation and unit come from its FieldSpec and the member's default; only
-// what is structural (the document's own description, `extends`, `description`) is written here.
-// The committed scenarios/*.schema.json and the README's key tables are this output
-// (scripts/update_generated.sh writes them; the CTest schema_generated_files_current fails when
-// they differ).
+// what is structural (the document's own description, `extends`, `description`; for a scenario the
+// sections without a table and the conditions between keys, cli/scenario_schema_structure.cpp) is
+// written by hand. The committed scenarios/*.schema.json and the README's key tables are this
+// output (scripts/update_generated.sh writes them; the CTest schema_generated_files_current fails
+// when they differ).
 #include <cmath>
 #include <iostream>
+#include <limits>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -15,10 +17,13 @@
 #include <nlohmann/json.hpp>
 
 #include "cli/commands.hpp"
+#include "cli/scenario_schema_structure.hpp"
 #include "controllers/controller.hpp"
 #include "controllers/law_table.hpp"
 #include "core/fields.hpp"
 #include "core/format.hpp"
+#include "plant/ship_spectrum.hpp"
+#include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {
 namespace {
@@ -60,19 +65,47 @@ void AddRuleKeywords(const FieldRule& rule, Schema* number) {
   }
 }
 
-// A value the rule accepts, for a key whose default JSON cannot write (±∞): the schema's example.
-double ExampleOf(const FieldRule& rule) {
-  switch (rule.kind) {
-    case FieldRule::Kind::kPositive:
-      return 1.0;
-    case FieldRule::Kind::kInRange:
-    case FieldRule::Kind::kAtLeast:
-      return rule.min;
-    case FieldRule::Kind::kAtMost:
-      return rule.max;
-    default:
-      return 0.0;
+// A value the rules accept, for a key without a default JSON can write (±∞, NaN, a required key):
+// the schema's example, from the first rule that bounds the value.
+double ExampleOf(const FieldSpec& spec) {
+  for (const FieldRule* rule : {&spec.rule, &spec.also, &spec.validated}) {
+    switch (rule->kind) {
+      case FieldRule::Kind::kPositive:
+        return 1.0;
+      case FieldRule::Kind::kInRange:
+      case FieldRule::Kind::kAtLeast:
+        return rule->min;
+      case FieldRule::Kind::kAtMost:
+        return rule->max;
+      case FieldRule::Kind::kNonNegative:
+        return 0.0;
+      default:
+        break;
+    }
   }
+  return 0.0;
+}
+
+// The range keywords of a number: its rules, and for an integer the bounds of its type (at most
+// the largest int64, what the reader takes) where no rule sets one.
+template <class T>
+Schema NumberSchema(const FieldSpec& spec) {
+  Schema number = {{"type", std::is_integral_v<T> ? "integer" : "number"}};
+  AddRuleKeywords(spec.rule, &number);
+  AddRuleKeywords(spec.also, &number);
+  AddRuleKeywords(spec.validated, &number);
+  if constexpr (std::is_integral_v<T>) {
+    if (!number.contains("minimum") && !number.contains("exclusiveMinimum")) {
+      number["minimum"] = static_cast<long long>(std::numeric_limits<T>::lowest());
+    }
+    if (!number.contains("maximum")) {
+      // std::uint64_t (a seed): the reader takes what an int64 holds.
+      number["maximum"] = std::numeric_limits<T>::digits > std::numeric_limits<long long>::digits
+                              ? std::numeric_limits<long long>::max()
+                              : static_cast<long long>(std::numeric_limits<T>::max());
+    }
+  }
+  return number;
 }
 
 // The JSON of a default member value, or null when JSON cannot write it (±∞).
@@ -114,45 +147,82 @@ std::string DescriptionOf(const FieldSpec& spec) {
   return text;
 }
 
+template <class S, class Table = VisitFieldsOf>
+Schema PropertiesOf(const S& defaults, bool nullable, Table table = {});
+
 // The property of one key: a member of a document that a merge patch may delete, so its type also
-// allows null when `nullable`.
+// allows null when `nullable` and the key is not required (a required key has no default to fall
+// back on: it has an example instead).
 template <class T>
 Schema PropertyOf(const FieldSpec& spec, const T& member, bool nullable) {
+  nullable = nullable && !spec.required;
   Schema p;
   p["description"] = DescriptionOf(spec);
   auto type = [nullable](const char* name) {
     return nullable ? Schema::array({name, "null"}) : Schema(name);
   };
-  Schema number = {{"type", std::is_integral_v<T> ? "integer" : "number"}};
-  AddRuleKeywords(spec.rule, &number);
-  AddRuleKeywords(spec.also, &number);
+  Schema default_value;
   if constexpr (std::is_same_v<T, bool>) {
     p["type"] = type("boolean");
+    default_value = member;
+  } else if constexpr (std::is_enum_v<T>) {
+    Schema names = Schema::array();
+    for (const FieldChoice& c : spec.choices) names.push_back(c.name);
+    if (nullable) names.push_back(nullptr);
+    p["enum"] = names;
+    default_value = std::string(ChoiceName(spec.choices, member));
   } else if constexpr (FieldVector<T>) {
+    const Schema number = NumberSchema<typename T::Scalar>(spec);
+    if (!spec.components.empty()) {
+      // An object of named components, each a number that may be null (its default).
+      p["type"] = type("object");
+      p["additionalProperties"] = false;
+      Schema parts = Schema::object();
+      for (int i = 0; i < member.size(); ++i) {
+        Schema part = {{"description", ComponentName(spec, i) + ": " + DescriptionOf(spec)}};
+        part.update(number);
+        if (nullable) part["type"] = type("number");
+        if (std::isfinite(member[i])) part["default"] = NumberOf(member[i]);
+        parts[ComponentName(spec, i)] = part;
+      }
+      p["properties"] = parts;
+      return p;
+    }
     p["type"] = type("array");
     p["items"] = number;
     p["minItems"] = T::RowsAtCompileTime;
     p["maxItems"] = T::RowsAtCompileTime;
+    default_value = DefaultOf(member);
   } else if constexpr (std::is_arithmetic_v<T>) {
+    const Schema number = NumberSchema<T>(spec);
     p["type"] = type(number["type"].template get<std::string>().c_str());
     for (const auto& [key, value] : number.items()) {
       if (key != "type") p[key] = value;
     }
+    default_value = DefaultOf(member);
+  } else {
+    static_assert(FieldStruct<T>, "a field is a number, a bool, an enum, a vector or a table");
+    p["type"] = type("object");
+    p["additionalProperties"] = false;
+    p["properties"] = PropertiesOf(member, nullable);
+    return p;
   }
-  const Schema default_value = DefaultOf(member);
-  if (!default_value.is_null()) {
+  if (spec.required) {
+    p["examples"] = Schema::array({NumberOf(ExampleOf(spec))});
+  } else if (!default_value.is_null()) {
     p["default"] = default_value;
   } else {
-    p["examples"] = Schema::array({NumberOf(ExampleOf(spec.rule))});
+    p["examples"] = Schema::array({NumberOf(ExampleOf(spec))});
   }
   return p;
 }
 
-// Every key of a field table, as the properties of an object.
-template <class S>
-Schema PropertiesOf(const S& defaults, bool nullable) {
+// Every key of a field table (a struct's VisitFields, or a table over another type), as the
+// properties of an object.
+template <class S, class Table>
+Schema PropertiesOf(const S& defaults, bool nullable, Table table) {
   Schema properties = Schema::object();
-  VisitFields(defaults, [&](const FieldSpec& spec, const auto& member) {
+  table(defaults, [&](const FieldSpec& spec, const auto& member) {
     properties[std::string(spec.key)] = PropertyOf(spec, member, nullable);
   });
   return properties;
@@ -198,6 +268,36 @@ Schema GainSetSchema() {
                        {"description", DescriptionProperty()}};
   properties.update(PropertiesOf(ControllerGains{}, /*nullable=*/true));
   s["properties"] = properties;
+  return s;
+}
+
+// The scenario schema: the structure of cli/scenario_schema_structure.cpp with the properties of
+// every section that has a field table filled from that table, and $defs/gainSet the gain-set
+// schema without $schema and $id (so the scenario schema is usable from its file alone).
+Schema ScenarioSchema() {
+  Schema s = Schema::parse(ScenarioSchemaStructure());
+  Schema& properties = s["properties"];
+  const Scenario scenario;
+  properties["simulation"]["properties"] =
+      PropertiesOf(scenario, /*nullable=*/true, SimulationSectionFields{});
+  properties["reference"]["properties"] = PropertiesOf(ReferenceSettings{}, true);
+  properties["initial"]["properties"] =
+      PropertiesOf(scenario.initial_state, true, InitialStateFields{});
+  properties["sensors"]["properties"] = PropertiesOf(SensorSettings{}, true);
+  properties["actuator"]["properties"] = PropertiesOf(ActuatorSettings{}, true);
+  Schema& defs = s["$defs"];
+  defs["crane"]["properties"] = PropertiesOf(CraneParameters{}, true);
+  defs["waveSpectrum"]["properties"] = PropertiesOf(WaveSpectrumSettings{}, true);
+  for (const char* response : {"angleResponse", "heaveResponse"}) {
+    // The table's keys, then the gain, whose key and unit depend on the channel.
+    Schema keys = PropertiesOf(SecondOrderResponse{}, true);
+    keys.update(defs[response]["properties"]);
+    defs[response]["properties"] = keys;
+  }
+  Schema gain_set = GainSetSchema();
+  gain_set.erase("$schema");
+  gain_set.erase("$id");
+  defs["gainSet"] = gain_set;
   return s;
 }
 
@@ -287,7 +387,14 @@ struct SchemaOptions {
 };
 
 int RunSchema(const SchemaOptions& o) {
-  if (o.markdown) {
+  if (o.kind == "scenario") {
+    if (o.markdown) {
+      std::cerr << "cranebench: error: schema scenario has no --markdown: scenarios/README.md "
+                   "describes its keys\n";
+      return kExitBadInput;
+    }
+    std::cout << ScenarioSchema().dump(2, ' ', false) << "\n";
+  } else if (o.markdown) {
     std::cout << GainSetKeyTable();
   } else {
     std::cout << GainSetSchema().dump(2, ' ', false) << "\n";
@@ -301,15 +408,17 @@ Command AddSchemaCommand(CLI::App& app) {
   auto o = std::make_shared<SchemaOptions>();
   CLI::App* schema = app.add_subcommand(
       "schema", "Print the JSON Schema of an input file kind, generated from the field tables");
-  schema->add_option("kind", o->kind, "File kind: gain-set")
+  schema->add_option("kind", o->kind, "File kind: gain-set or scenario")
       ->required()
-      ->check(CLI::IsMember({"gain-set"}));
+      ->check(CLI::IsMember({"gain-set", "scenario"}));
   schema->add_flag("--markdown", o->markdown,
-                   "Print the kind's key table (Markdown, as in scenarios/README.md) instead");
+                   "Print the kind's key table (Markdown, as in scenarios/README.md) instead "
+                   "(gain-set only)");
   schema->footer(
       "Examples:\n"
       "  cranebench schema gain-set > scenarios/gain-set.schema.json\n"
       "  cranebench schema gain-set --markdown\n"
+      "  cranebench schema scenario > scenarios/scenario.schema.json\n"
       "scripts/update_generated.sh writes every generated file from this command.");
   return {schema, [o](const CommandContext&) { return RunSchema(*o); }};
 }

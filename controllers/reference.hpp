@@ -54,13 +54,16 @@ void VisitFields(Self& s, Visitor&& visit) {
   visit(Field("mapping", "inertial target to crane frame: exact inverse of (2), or (12) as printed")
             .Names(kReferenceMappingNames),
         s.mapping);
-  visit(Field("center_m", "circle centre, constant target, or move start (X, Y)").Range(Finite()),
+  visit(Field("center_m", "circle centre, constant target, or move start (X, Y)")
+            .Unit("m")
+            .Range(Finite()),
         s.center_m);
-  visit(Field("radius_m", "circle radius r").Range(NonNegative()), s.radius_m);
-  visit(Field("angular_rate_radps", "circle angular rate ω").Range(Finite()), s.angular_rate_radps);
-  visit(Field("move_to_m", "move end (X, Y)").Range(Finite()), s.move_to_m);
-  visit(Field("move_start_s", "move start time t0").Range(Finite()), s.move_start_s);
-  visit(Field("move_duration_s", "move duration T").Range(Positive()), s.move_duration_s);
+  visit(Field("radius_m", "circle radius r").Unit("m").Range(NonNegative()), s.radius_m);
+  visit(Field("angular_rate_radps", "circle angular rate ω").Unit("rad/s").Range(Finite()),
+        s.angular_rate_radps);
+  visit(Field("move_to_m", "move end (X, Y)").Unit("m").Range(Finite()), s.move_to_m);
+  visit(Field("move_start_s", "move start time t0").Unit("s").Range(Finite()), s.move_start_s);
+  visit(Field("move_duration_s", "move duration T").Unit("s").Range(Positive()), s.move_duration_s);
 }
 
 struct ReferenceSample {

@@ -138,9 +138,13 @@ struct FieldSpec {
   bool tunable = false;
   std::string_view not_tunable_because;
   bool required = false;  // no default: the key must be given
+  // A range documents (schemas) state that CheckTableRanges leaves to the struct's Validate(),
+  // whose message says more (> 0 beside the Nyquist bound; the band's order).
+  FieldRule validated;
 
   constexpr FieldSpec Range(FieldRule r) const { return With(&FieldSpec::rule, r); }
   constexpr FieldSpec ThenRange(FieldRule r) const { return With(&FieldSpec::also, r); }
+  constexpr FieldSpec ValidatedRange(FieldRule r) const { return With(&FieldSpec::validated, r); }
   constexpr FieldSpec Names(std::span<const FieldChoice> c) const {
     return With(&FieldSpec::choices, c);
   }

@@ -34,33 +34,44 @@ template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, CraneParameters>
 void VisitFields(Self& p, Visitor&& visit) {
   visit(Field("trolley_mass_kg", "m_t, the trolley")
+            .Unit("kg")
             .Range(Positive())
             .ThenRange(AtMost(1e7, "(a gantry trolley)")),
         p.trolley_mass_kg);
   visit(Field("payload_mass_kg", "m_p, the container")
+            .Unit("kg")
             .Range(Positive())
             .ThenRange(AtMost(1e6, "(a heavy-lift container)")),
         p.payload_mass_kg);
   visit(Field("rope_length_m", "l, the rope")
+            .Unit("m")
             .Range(Positive())
             .ThenRange(AtMost(1e3, "(a hoisting rope)")),
         p.rope_length_m);
   visit(Field("crane_height_m", "h, the crane above the ship's roll and pitch axes")
+            .Unit("m")
             .Range(Positive())
             .ThenRange(AtMost(1e3, "(a crane boom)")),
         p.crane_height_m);
-  visit(Field("gravity_mps2", "g").Range(Positive()).ThenRange(AtMost(1e3, "(a planet)")),
+  visit(Field("gravity_mps2", "g")
+            .Unit("m/s^2")
+            .Range(Positive())
+            .ThenRange(AtMost(1e3, "(a planet)")),
         p.gravity_mps2);
   visit(Field("trolley_viscous_friction_Nspm", "c_v of the trolley friction on each rail")
+            .Unit("N s/m")
             .Range(NonNegative()),
         p.trolley_viscous_friction_Nspm);
   visit(Field("trolley_coulomb_friction_N", "F_c of the trolley friction on each rail")
+            .Unit("N")
             .Range(NonNegative()),
         p.trolley_coulomb_friction_N);
   visit(Field("coulomb_smoothing_mps", "v_s of the smoothed Coulomb friction F_c tanh(ẋ / v_s)")
+            .Unit("m/s")
             .Range(Positive()),
         p.coulomb_smoothing_mps);
   visit(Field("swing_damping_Nmsprad", "c_s of the damping torque on each swing angle")
+            .Unit("N m s/rad")
             .Range(NonNegative()),
         p.swing_damping_Nmsprad);
 }

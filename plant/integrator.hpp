@@ -93,25 +93,32 @@ void VisitFields(Self& s, Visitor&& visit) {
         s.method);
   visit(Field("tableau", "the pair of erk and arkode-erk").Names(kErkTableauNames), s.tableau);
   visit(Field("relative_tolerance", "rtol (CVODE, erk, arkode-erk)")
+            .Unit("-")
             .Range(Positive())
             .ThenRange(AtLeast(1e-15, "(below double precision)")),
         s.relative_tolerance);
-  visit(Field("absolute_tolerance", "atol (CVODE, erk, arkode-erk)").Range(Positive()),
+  visit(Field("absolute_tolerance", "atol (CVODE, erk, arkode-erk)")
+            .Unit("m, rad, m/s, rad/s")
+            .Range(Positive()),
         s.absolute_tolerance);
-  visit(Field("rk4_substeps", "RK4 steps per sample interval").Range(InRange(1, 100000)),
+  visit(Field("rk4_substeps", "RK4 steps per sample interval").Unit("-").Range(InRange(1, 100000)),
         s.rk4_substeps);
   visit(Field("reinit_on_input_change", "CVodeReInit at every sample with a new input"),
         s.reinit_on_input_change);
   visit(Field("max_steps_per_interval", "steps (erk: attempted steps) per sample interval")
+            .Unit("-")
             .Range(WithoutValue(AtLeast(1))),
         s.max_steps_per_interval);
   visit(Field("max_step_s", "largest step; 0 = no limit")
+            .Unit("s")
             .Range(WithoutValue(NonNegative("(0 = no limit)"))),
         s.max_step_s);
   visit(Field("max_order", "CVODE method order cap; 0 = CVODE's own (12 Adams, 5 BDF)")
+            .Unit("-")
             .Range(InRange(0, 12, "(0 = CVODE default)")),
         s.max_order);
   visit(Field("initial_step_s", "CVODE's first step, at start and after a ReInit; 0 = estimate")
+            .Unit("s")
             .Range(NonNegative("(0 = CVODE's estimate)")),
         s.initial_step_s);
 }

@@ -78,29 +78,37 @@ requires std::same_as<std::remove_const_t<Self>, WaveSpectrumSettings>
 void VisitFields(Self& s, Visitor&& visit) {
   visit(Field("type", "the spectrum").Names(kWaveSpectrumKindNames), s.kind);
   visit(Field("hs_m", "significant wave height Hs")
+            .Unit("m")
             .Range(Positive())
             .ThenRange(AtMost(30.0, "m (beyond any recorded sea)")),
         s.significant_height_m);
   visit(Field("tp_s", "peak period Tp")
+            .Unit("s")
             .Range(Positive())
             .ThenRange(AtMost(60.0, "s (swell at most ~25 s)")),
         s.peak_period_s);
   visit(Field("gamma", "peak enhancement γ (JONSWAP only)")
+            .Unit("-")
             .Range(InRange(1.0, 20.0, "(JONSWAP mean 3.3)")),
         s.peak_enhancement);
-  visit(Field("components", "N, the frequency bins of the synthesis").Range(InRange(1, 10000)),
+  visit(Field("components", "N, the frequency bins of the synthesis")
+            .Unit("-")
+            .Range(InRange(1, 10000)),
         s.components);
   visit(Field("min_frequency_hz", "lower band edge")
+            .Unit("Hz")
             .Range(NanAllowed(Finite()))
             .ThenRange(NanAllowed(NonNegative()))
             .WhenAbsent("0.5 f_p"),
         s.min_frequency_hz);
   visit(Field("max_frequency_hz", "upper band edge")
+            .Unit("Hz")
             .Range(NanAllowed(Finite()))
             .ThenRange(AtMost(1000.0, "Hz (the controller samples at 1 kHz)"))
+            .ValidatedRange(Positive())
             .WhenAbsent("5 f_p"),
         s.max_frequency_hz);
-  visit(Field("seed", "the generator of the bin frequencies and phases"), s.seed);
+  visit(Field("seed", "the generator of the bin frequencies and phases").Unit("-"), s.seed);
 }
 
 class WaveSpectrum {
@@ -137,9 +145,13 @@ struct SecondOrderResponse {
 template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, SecondOrderResponse>
 void VisitFields(Self& s, Visitor&& visit) {
-  visit(Field("natural_period_s", "Tn").Range(Positive()).ThenRange(AtMost(1000.0, "s")).Required(),
+  visit(Field("natural_period_s", "Tn")
+            .Unit("s")
+            .Range(Positive())
+            .ThenRange(AtMost(1000.0, "s"))
+            .Required(),
         s.natural_period_s);
-  visit(Field("damping_ratio", "ζ").Range(Positive()).ThenRange(AtMost(10.0)).Required(),
+  visit(Field("damping_ratio", "ζ").Unit("-").Range(Positive()).ThenRange(AtMost(10.0)).Required(),
         s.damping_ratio);
 }
 

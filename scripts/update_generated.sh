@@ -1,9 +1,11 @@
 #!/usr/bin/env bash
 # Writes the files generated from the field tables by `cranebench schema` (cli/schema_command.cpp):
 #   scenarios/gain-set.schema.json         cranebench schema gain-set
-#   scenarios/scenario.schema.json         its $defs/gainSet: the same schema without $schema and
-#                                          $id (the copy that keeps the scenario schema usable from
-#                                          its file alone)
+#   scenarios/scenario.schema.json         cranebench schema scenario (its $defs/gainSet is the
+#                                          gain-set schema without $schema and $id)
+#   scenarios/tune.schema.json             its $defs/integrator: the scenario schema's
+#                                          /properties/simulation/properties/integrator (the copy
+#                                          that keeps the tune schema usable from its file alone)
 #   scenarios/README.md                    the block between the GENERATED markers:
 #                                          cranebench schema gain-set --markdown
 # Run it after changing a field table and commit the diff. With --check it writes nothing and
@@ -23,6 +25,7 @@ trap 'rm -rf "$tmp"' EXIT
 
 mkdir -p "$tmp/scenarios"
 "$binary" schema gain-set > "$tmp/scenarios/gain-set.schema.json"
+"$binary" schema scenario > "$tmp/scenarios/scenario.schema.json"
 "$binary" schema gain-set --markdown > "$tmp/gain-set-keys.md"
 
 # The splices into the two files that are hand-written around their generated parts.
@@ -32,17 +35,18 @@ tmp = sys.argv[1]
 begin = "<!-- BEGIN GENERATED: cranebench schema gain-set --markdown (scripts/update_generated.sh) -->"
 end = "<!-- END GENERATED -->"
 
-with open(tmp + "/scenarios/gain-set.schema.json", encoding="utf-8") as f:
-    gain_set = json.load(f)
-copy = {k: v for k, v in gain_set.items() if k not in ("$schema", "$id")}
+with open(tmp + "/scenarios/scenario.schema.json", encoding="utf-8") as f:
+    scenario = json.load(f)
+copy = scenario["properties"]["simulation"]["properties"]["integrator"]
 
-with open("scenarios/scenario.schema.json", encoding="utf-8") as f:
+with open("scenarios/tune.schema.json", encoding="utf-8") as f:
     text = f.read()
-key = '\n    "gainSet": '
-at = text.index(key) + len(key)
+key = '\n    "integrator": '
+defs = text.index('\n  "$defs": ')
+at = text.index(key, defs) + len(key)
 _, stop = json.JSONDecoder().raw_decode(text, at)
 value = json.dumps(copy, indent=2, ensure_ascii=False).replace("\n", "\n    ")
-with open(tmp + "/scenarios/scenario.schema.json", "w", encoding="utf-8") as f:
+with open(tmp + "/scenarios/tune.schema.json", "w", encoding="utf-8") as f:
     f.write(text[:at] + value + text[stop:])
 
 with open("scenarios/README.md", encoding="utf-8") as f:
@@ -58,7 +62,8 @@ with open(tmp + "/scenarios/README.md", "w", encoding="utf-8") as f:
 EOF
 
 stale=0
-for file in scenarios/gain-set.schema.json scenarios/scenario.schema.json scenarios/README.md; do
+for file in scenarios/gain-set.schema.json scenarios/scenario.schema.json scenarios/tune.schema.json \
+  scenarios/README.md; do
   if $check; then
     if ! diff -u "$file" "$tmp/$file"; then
       echo "FAIL: $file is not what \`cranebench schema\` generates: run scripts/update_generated.sh" >&2

@@ -36,6 +36,7 @@ template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, ActuatorSettings>
 void VisitFields(Self& s, Visitor&& visit) {
   visit(Field("rate_limit_N_per_s", "ρ, the slew-rate limit of each axis's force")
+            .Unit("N/s")
             .Range(PositiveOrInfinity("(inf = no limit)"))
             .WhenAbsent("no limit"),
         s.rate_limit_N_per_s);

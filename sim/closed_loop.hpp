@@ -46,11 +46,13 @@ struct SimulationSettings {
 template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, SimulationSettings>
 void VisitFields(Self& s, Visitor&& visit) {
-  visit(Field("duration_s", "T_end, the run's length").Range(Positive()), s.duration_s);
+  visit(Field("duration_s", "T_end, the run's length").Unit("s").Range(Positive()), s.duration_s);
   visit(Field("max_swing_rad", "a swing angle beyond it ends the run as diverged")
+            .Unit("rad")
             .Range(InRange(1e-6, 1.5)),
         s.max_swing_rad);
   visit(Field("max_force_N", "a commanded force beyond it ends the run as diverged")
+            .Unit("N")
             .Range(Positive()),
         s.max_force_N);
   visit(Field("integrator", "the plant's integrator"), s.integrator);

@@ -68,18 +68,24 @@ template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, SensorSettings>
 void VisitFields(Self& s, Visitor&& visit) {
   visit(Field("quantization", "encoder resolution r_i per axis (m, m, rad, rad); 0 = none")
+            .Unit("m, m, rad, rad")
             .Range(NonNegative())
             .Parts(kSensorAxisKeys),
         s.quantization);
   visit(Field("noise_std", "position noise σ_i per axis (m, m, rad, rad)")
+            .Unit("m, m, rad, rad")
             .Range(NonNegative())
             .Parts(kSensorAxisKeys),
         s.noise_std);
-  visit(Field("ship_noise_std_rad", "σ_s of the roll and pitch noise").Range(NonNegative()),
+  visit(Field("ship_noise_std_rad", "σ_s of the roll and pitch noise")
+            .Unit("rad")
+            .Range(NonNegative()),
         s.ship_noise_std_rad);
-  visit(Field("velocity_filter_hz", "f_c of the velocity estimate (> 0, below 1/(2 T_s))"),
+  visit(Field("velocity_filter_hz", "f_c of the velocity estimate (> 0, below 1/(2 T_s))")
+            .Unit("Hz")
+            .ValidatedRange(Positive()),
         s.velocity_filter_hz);
-  visit(Field("seed", "the noise generator's seed"), s.seed);
+  visit(Field("seed", "the noise generator's seed").Unit("-"), s.seed);
 }
 
 // The per-run memory of the sensors: generator and velocity filters. Fixed size, no heap.

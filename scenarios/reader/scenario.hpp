@@ -64,14 +64,14 @@ struct InitialStateFields {
   requires std::same_as<std::remove_const_t<Self>, Vec8>
   void operator()(Self& y, Visitor&& visit) const {
     const FieldRule swing = InRange(-kDivergenceSwingRad, kDivergenceSwingRad);
-    visit(Field("x_m", "trolley position x"), y[kX]);
-    visit(Field("y_m", "trolley position y"), y[kY]);
-    visit(Field("delta_rad", "swing angle δ").Range(swing), y[kDelta]);
-    visit(Field("theta_rad", "swing angle θ").Range(swing), y[kTheta]);
-    visit(Field("x_rate_mps", "ẋ"), y[4 + kX]);
-    visit(Field("y_rate_mps", "ẏ"), y[4 + kY]);
-    visit(Field("delta_rate_radps", "δ̇"), y[4 + kDelta]);
-    visit(Field("theta_rate_radps", "θ̇"), y[4 + kTheta]);
+    visit(Field("x_m", "trolley position x").Unit("m"), y[kX]);
+    visit(Field("y_m", "trolley position y").Unit("m"), y[kY]);
+    visit(Field("delta_rad", "swing angle δ").Unit("rad").Range(swing), y[kDelta]);
+    visit(Field("theta_rad", "swing angle θ").Unit("rad").Range(swing), y[kTheta]);
+    visit(Field("x_rate_mps", "ẋ").Unit("m/s"), y[4 + kX]);
+    visit(Field("y_rate_mps", "ẏ").Unit("m/s"), y[4 + kY]);
+    visit(Field("delta_rate_radps", "δ̇").Unit("rad/s"), y[4 + kDelta]);
+    visit(Field("theta_rate_radps", "θ̇").Unit("rad/s"), y[4 + kTheta]);
   }
 };
 

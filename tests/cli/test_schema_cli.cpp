@@ -1,15 +1,18 @@
 // `cranebench schema` through the real binary: the gain-set schema and key table are the gain
-// table's keys, defaults and ranges (the committed files are held equal to this output by the
-// CTest schema_generated_files_current, and to the loader's verdicts by schema_agrees_with_loader).
+// table's keys, defaults and ranges, the scenario schema's sections those of the scenario tables
+// (the committed files are held equal to this output by the CTest schema_generated_files_current,
+// and to the loader's verdicts by schema_agrees_with_loader).
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <type_traits>
 
 #include <nlohmann/json.hpp>
 
 #include "controllers/controller.hpp"
+#include "sim/sensors.hpp"
 #include "support/binary.hpp"
 #include "support/scratch_dir.hpp"
 
@@ -93,10 +96,45 @@ TEST_F(SchemaCli, GainSetKeyTableHasARowPerKey) {
       << r.out;
 }
 
+TEST_F(SchemaCli, ScenarioSchemaSectionsAreTheTablesAndItsGainSetTheGainSetSchema) {
+  const CliResult r = RunCranebench("schema scenario", dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const json schema = json::parse(r.out);
+  EXPECT_EQ(schema["$schema"], "https://json-schema.org/draft/2020-12/schema");
+  const json& sensors = schema["properties"]["sensors"]["properties"];
+  std::size_t keys = 0;
+  const SensorSettings sensor_defaults;
+  VisitFields(sensor_defaults, [&](const FieldSpec& spec, const auto&) {
+    ++keys;
+    EXPECT_TRUE(sensors.contains(std::string(spec.key))) << spec.key;
+  });
+  EXPECT_EQ(sensors.size(), keys);
+  // An object of named parts, a range Validate() checks, an integer's bounds from its type.
+  EXPECT_EQ(sensors["quantization"]["properties"]["theta_rad"]["minimum"], 0);
+  EXPECT_EQ(sensors["quantization"]["additionalProperties"], false);
+  EXPECT_EQ(sensors["velocity_filter_hz"]["exclusiveMinimum"], 0);
+  EXPECT_EQ(sensors["seed"]["minimum"], 0);
+  EXPECT_EQ(sensors["seed"]["maximum"], std::numeric_limits<long long>::max());
+  // A nested table, an enum, a required key (no null, no default).
+  const json& integrator = schema["properties"]["simulation"]["properties"]["integrator"];
+  EXPECT_EQ(integrator["properties"]["method"]["default"], "adams");
+  EXPECT_EQ(integrator["properties"]["method"]["enum"].back(), nullptr);
+  const json& period = schema["$defs"]["angleResponse"]["properties"]["natural_period_s"];
+  EXPECT_EQ(period["type"], "number");
+  EXPECT_FALSE(period.contains("default"));
+  // $defs/gainSet is the gain-set schema without $schema and $id.
+  const CliResult g = RunCranebench("schema gain-set", dir_);
+  ASSERT_EQ(g.exit_code, 0) << g.err;
+  json gain_set = json::parse(g.out);
+  gain_set.erase("$schema");
+  gain_set.erase("$id");
+  EXPECT_EQ(schema["$defs"]["gainSet"], gain_set);
+}
+
 TEST_F(SchemaCli, AnUnknownKindIsExit2) {
   const CliResult r = RunCranebench("schema gains", dir_);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("gains not in {gain-set}"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("gains not in {gain-set,scenario}"), std::string::npos) << r.err;
 }
 
 }  // namespace

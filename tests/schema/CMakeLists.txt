@@ -8,9 +8,10 @@ add_test(NAME schema_agrees_with_loader
 # Bare names ("c1-waves", "paper") are the shipped files of this tree.
 set_tests_properties(schema_agrees_with_loader PROPERTIES TIMEOUT 300
                      ENVIRONMENT "CRANEBENCH_DATA_DIR=")
-# The generated files (gain-set.schema.json, the scenario schema's copy of it under $defs/gainSet,
-# the gain-set key table of scenarios/README.md) are what `cranebench schema` prints: a field-table
-# change without scripts/update_generated.sh fails here, with the diff.
+# The generated files (gain-set.schema.json, scenario.schema.json, the tune schema's copy of the
+# integrator section under $defs/integrator, the gain-set key table of scenarios/README.md) are what
+# `cranebench schema` prints: a field-table change without scripts/update_generated.sh fails here,
+# with the diff.
 add_test(NAME schema_generated_files_current
          COMMAND bash ${PROJECT_SOURCE_DIR}/scripts/update_generated.sh --check
                  $<TARGET_FILE:cranebench>

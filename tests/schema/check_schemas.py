@@ -61,9 +61,9 @@ FOLDER_KINDS = {"gains": "gain-set", "tune": "tune"}
 # Each schema is usable from its file alone, offline (an editor, Draft202012Validator(schema) with
 # no registry): what it takes from another schema is a copy under its own $defs, and every $ref is
 # local. The copies, (kind, $ref) -> (the kind and place of the original): a copy of a whole schema
-# leaves out its $schema and $id. Check 1 holds each copy equal to its original. The gain-set schema
-# and its copy in the scenario schema are generated (`cranebench schema gain-set`,
-# scripts/update_generated.sh, ctest schema_generated_files_current).
+# leaves out its $schema and $id. Check 1 holds each copy equal to its original. The gain-set and
+# scenario schemas and both copies are generated (`cranebench schema gain-set`, `cranebench schema
+# scenario`, scripts/update_generated.sh, ctest schema_generated_files_current).
 BUNDLED = {("scenario", "#/$defs/gainSet"): ("gain-set", ""),
            ("tune", "#/$defs/integrator"): ("scenario", "/properties/simulation/properties/integrator")}
 
