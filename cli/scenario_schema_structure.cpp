@@ -4,8 +4,8 @@
 // and the conditions between keys. The sections that have a field table (simulation with its
 // integrator, plant and nominal, reference, initial, sensors, actuator, the spectrum and the
 // responses) are written here with empty "properties" (a response: only its gain key, which its
-// table does not list); the generator fills them from the tables, and $defs/gainSet from the gain
-// table.
+// table does not list); the generator fills them from the tables, the controller names and the
+// default list from the law table, and $defs/gainSet from the gain table.
 #include "cli/scenario_schema_structure.hpp"
 
 namespace cranebench {
@@ -216,10 +216,10 @@ const char* ScenarioSchemaStructure() {
     "controllers": {
       "description": "The controllers run on this scenario (`cranebench run --controllers` overrides the list), each once.",
       "type": ["array", "null"],
-      "items": {"enum": ["proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc", "passive"]},
+      "items": {"enum": []},
       "minItems": 1,
       "uniqueItems": true,
-      "default": ["proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc"]
+      "default": []
     },
     "gains": {
       "description": "Gain set: a bare shipped name (scenarios/gains/<name>.json) or a path ('/' or '.json' suffix) relative to this file's folder. `cranebench run --gains` overrides it.",

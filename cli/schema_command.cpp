@@ -285,6 +285,13 @@ Schema ScenarioSchema() {
       PropertiesOf(scenario.initial_state, true, InitialStateFields{});
   properties["sensors"]["properties"] = PropertiesOf(SensorSettings{}, true);
   properties["actuator"]["properties"] = PropertiesOf(ActuatorSettings{}, true);
+  // The controller names and the default list from the law table.
+  Schema names = Schema::array();
+  for (const LawSpec& law : ControlLaws()) names.push_back(law.name);
+  Schema defaults = Schema::array();
+  for (ControlLaw law : DefaultControllers()) defaults.push_back(ControlLawName(law));
+  properties["controllers"]["items"]["enum"] = names;
+  properties["controllers"]["default"] = defaults;
   Schema& defs = s["$defs"];
   defs["crane"]["properties"] = PropertiesOf(CraneParameters{}, true);
   defs["waveSpectrum"]["properties"] = PropertiesOf(WaveSpectrumSettings{}, true);
