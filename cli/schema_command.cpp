@@ -388,6 +388,90 @@ std::string GainSetKeyTable() {
   return table;
 }
 
+// The names of an enum's choices, as a sentence: `a`, `b` or `c`.
+std::string ChoicesCell(const FieldSpec& spec) {
+  std::string out;
+  for (std::size_t i = 0; i < spec.choices.size(); ++i) {
+    if (i > 0) out += i + 1 == spec.choices.size() ? " or " : ", ";
+    out += "`" + std::string(spec.choices[i].name) + "`";
+  }
+  return out;
+}
+
+// The key table of one scenario section (scenarios/README.md): a row per key of its field table,
+// in the table's order. Columns: key, unit, type (unless `with_type` is false), default, allowed
+// (the range or the names, then the doc line).
+template <class S, class Table = VisitFieldsOf>
+std::string SectionKeyTable(const std::string& marker, const S& defaults, bool with_type,
+                            Table table = {}) {
+  std::ostringstream out;
+  out << "<!-- schema: " << marker << " -->\n"
+      << (with_type ? "| key | unit | type | default | allowed |\n|---|---|---|---|---|\n"
+                    : "| key | unit | default | allowed |\n|---|---|---|---|\n");
+  table(defaults, [&](const FieldSpec& spec, const auto& member) {
+    using T = std::remove_cvref_t<decltype(member)>;
+    const Schema p = PropertyOf(spec, member, false);
+    std::string type = TypeCell(p);
+    std::string default_cell;
+    std::string allowed;
+    if constexpr (std::is_enum_v<T>) {
+      allowed = ChoicesCell(spec);
+    } else {
+      allowed = AllowedCell<T>(spec);
+      if (spec.validated.kind != FieldRule::Kind::kNone) {
+        const std::string v = fields_internal::Relation(spec.validated, std::is_integral_v<T>);
+        if (allowed.find(v) == std::string::npos) allowed += (allowed.empty() ? "" : "; ") + v;
+      }
+    }
+    if constexpr (FieldStruct<T>) {
+      default_cell = "see below";
+    } else if constexpr (FieldVector<T>) {
+      if (!spec.components.empty()) {
+        std::string names;
+        for (int i = 0; i < member.size(); ++i) {
+          names += (i == 0 ? "" : ", ") + ComponentName(spec, i);
+        }
+        type = "object `{" + names + "}`";
+        bool zeros = true;
+        for (int i = 0; i < member.size(); ++i) zeros = zeros && member[i] == 0;
+        default_cell = zeros ? "zeros" : DefaultCell(DefaultOf(member));
+      }
+    }
+    if (!default_cell.empty()) {
+    } else if (spec.required) {
+      default_cell = "— (required)";
+    } else if (p.contains("default")) {
+      default_cell = "`" + DefaultCell(p["default"]) + "`";
+    } else {
+      default_cell = "absent = " + std::string(spec.absent);
+    }
+    allowed += (allowed.empty() || spec.doc.empty() ? "" : "; ") + std::string(spec.doc);
+    out << "| `" << spec.key << "` | " << Cell(std::string(spec.unit)) << " | ";
+    if (with_type) out << Cell(type) << " | ";
+    out << Cell(default_cell) << " | " << Cell(allowed) << " |\n";
+  });
+  return out.str();
+}
+
+// The key tables of the scenario sections that have a field table, in the README's order, each
+// a block of its own (scripts/update_generated.sh splices each between its GENERATED markers,
+// found by its `<!-- schema: ... -->` line). The responses (their gain keys are not in the table)
+// and the sections without a table stay hand-written.
+std::string ScenarioKeyTables() {
+  const Scenario scenario;
+  std::string out;
+  out += SectionKeyTable("scenario /simulation", scenario, true, SimulationSectionFields{});
+  out += "\n" + SectionKeyTable("scenario /simulation/integrator", IntegratorSettings{}, true);
+  out += "\n" + SectionKeyTable("scenario /plant /nominal", CraneParameters{}, true);
+  out += "\n" + SectionKeyTable("scenario /ship/spectrum", WaveSpectrumSettings{}, true);
+  out += "\n" + SectionKeyTable("scenario /reference", ReferenceSettings{}, true);
+  out += "\n" +
+         SectionKeyTable("scenario /initial", scenario.initial_state, false, InitialStateFields{});
+  out += "\n" + SectionKeyTable("scenario /sensors", SensorSettings{}, true);
+  out += "\n" + SectionKeyTable("scenario /actuator", ActuatorSettings{}, true);
+  return out;
+}
+
 struct SchemaOptions {
   std::string kind;
   bool markdown = false;
@@ -396,9 +480,8 @@ struct SchemaOptions {
 int RunSchema(const SchemaOptions& o) {
   if (o.kind == "scenario") {
     if (o.markdown) {
-      std::cerr << "cranebench: error: schema scenario has no --markdown: scenarios/README.md "
-                   "describes its keys\n";
-      return kExitBadInput;
+      std::cout << ScenarioKeyTables();
+      return kExitOk;
     }
     std::cout << ScenarioSchema().dump(2, ' ', false) << "\n";
   } else if (o.markdown) {
@@ -420,12 +503,14 @@ Command AddSchemaCommand(CLI::App& app) {
       ->check(CLI::IsMember({"gain-set", "scenario"}));
   schema->add_flag("--markdown", o->markdown,
                    "Print the kind's key table (Markdown, as in scenarios/README.md) instead "
-                   "(gain-set only)");
+                   "(scenario: the tables of the sections that have a field table, blank-line "
+                   "separated)");
   schema->footer(
       "Examples:\n"
       "  cranebench schema gain-set > scenarios/gain-set.schema.json\n"
       "  cranebench schema gain-set --markdown\n"
       "  cranebench schema scenario > scenarios/scenario.schema.json\n"
+      "  cranebench schema scenario --markdown\n"
       "scripts/update_generated.sh writes every generated file from this command.");
   return {schema, [o](const CommandContext&) { return RunSchema(*o); }};
 }

@@ -113,7 +113,10 @@ struct ControllerGains {
 // T_s, a key of the scenario's "simulation" (not of a gain set: every law of a scenario samples
 // alike).
 inline constexpr FieldSpec kSamplePeriodField =
-    Field("sample_period_s", "T_s, the controllers' sample period").Unit("s").Range(Positive());
+    Field("sample_period_s",
+          "T_s, the controllers' sample period (zero-order hold); at most duration_s")
+        .Unit("s")
+        .Range(Positive());
 
 // The keys of a gain set, in the order the reader reads them (core/fields.hpp). `nominal` and
 // `sample_period_s` are the scenario's, not a gain set's: not listed.

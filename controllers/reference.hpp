@@ -48,12 +48,20 @@ struct ReferenceSettings {
 template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, ReferenceSettings>
 void VisitFields(Self& s, Visitor&& visit) {
-  visit(Field("kind", "circle (35), constant target, or minimum-jerk move")
-            .Names(kReferenceKindNames),
-        s.kind);
-  visit(Field("mapping", "inertial target to crane frame: exact inverse of (2), or (12) as printed")
-            .Names(kReferenceMappingNames),
-        s.mapping);
+  visit(
+      Field(
+          "kind",
+          "circle (35): X_d = c_X + r sin(ωt), Y_d = c_Y + r cos(ωt); constant: (c_X, c_Y); move: "
+          "minimum-jerk from center_m to move_to_m")
+          .Names(kReferenceKindNames),
+      s.kind);
+  visit(
+      Field(
+          "mapping",
+          "inertial target to crane frame: exact inverse of (2), or (12) as printed (Y_d where y_d "
+          "belongs)")
+          .Names(kReferenceMappingNames),
+      s.mapping);
   visit(Field("center_m", "circle centre, constant target, or move start (X, Y)")
             .Unit("m")
             .Range(Finite()),

@@ -58,7 +58,8 @@ void VisitFields(Self& p, Visitor&& visit) {
             .Range(Positive())
             .ThenRange(AtMost(1e3, "(a planet)")),
         p.gravity_mps2);
-  visit(Field("trolley_viscous_friction_Nspm", "c_v of the trolley friction on each rail")
+  visit(Field("trolley_viscous_friction_Nspm",
+              "c_v in the trolley friction F = c_v ẋ + F_c tanh(ẋ/v_s) on each rail")
             .Unit("N s/m")
             .Range(NonNegative()),
         p.trolley_viscous_friction_Nspm);

@@ -88,9 +88,15 @@ struct IntegratorSettings {
 template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, IntegratorSettings>
 void VisitFields(Self& s, Visitor&& visit) {
-  visit(Field("method", "CVODE Adams or BDF, fixed-step RK4, or an embedded explicit RK pair")
-            .Names(kIntegrationMethodNames),
-        s.method);
+  visit(
+      Field(
+          "method",
+          "adams: CVODE Adams–Moulton, fixed-point; bdf: CVODE BDF, Newton, dense; rk4: fixed-step "
+          "classical RK4; erk: the project's own embedded explicit Runge–Kutta pair (one "
+          "step per sample when its error estimate passes, adaptive sub-steps when not); "
+          "arkode-erk: SUNDIALS ARKODE ERKStep, reset at every sample")
+          .Names(kIntegrationMethodNames),
+      s.method);
   visit(Field("tableau", "the pair of erk and arkode-erk").Names(kErkTableauNames), s.tableau);
   visit(Field("relative_tolerance", "rtol (CVODE, erk, arkode-erk)")
             .Unit("-")
@@ -105,7 +111,8 @@ void VisitFields(Self& s, Visitor&& visit) {
         s.rk4_substeps);
   visit(Field("reinit_on_input_change", "CVodeReInit at every sample with a new input"),
         s.reinit_on_input_change);
-  visit(Field("max_steps_per_interval", "steps (erk: attempted steps) per sample interval")
+  visit(Field("max_steps_per_interval",
+              "steps per sample interval (CVODE mxstep; erk: attempted steps)")
             .Unit("-")
             .Range(WithoutValue(AtLeast(1))),
         s.max_steps_per_interval);
@@ -113,7 +120,7 @@ void VisitFields(Self& s, Visitor&& visit) {
             .Unit("s")
             .Range(WithoutValue(NonNegative("(0 = no limit)"))),
         s.max_step_s);
-  visit(Field("max_order", "CVODE method order cap; 0 = CVODE's own (12 Adams, 5 BDF)")
+  visit(Field("max_order", "CVODE's order cap (CVodeSetMaxOrd); 0 = CVODE's own (12 Adams, 5 BDF)")
             .Unit("-")
             .Range(InRange(0, 12, "(0 = CVODE default)")),
         s.max_order);

@@ -76,8 +76,12 @@ struct WaveSpectrumSettings {
 template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, WaveSpectrumSettings>
 void VisitFields(Self& s, Visitor&& visit) {
-  visit(Field("type", "the spectrum").Names(kWaveSpectrumKindNames), s.kind);
-  visit(Field("hs_m", "significant wave height Hs")
+  visit(
+      Field("type",
+            "the spectrum: JONSWAP, or the modified (ITTC two-parameter) Pierson–Moskowitz with Tp")
+          .Names(kWaveSpectrumKindNames),
+      s.kind);
+  visit(Field("hs_m", "significant wave height Hs (WMO sea state 3: 0.5–1.25 m)")
             .Unit("m")
             .Range(Positive())
             .ThenRange(AtMost(30.0, "m (beyond any recorded sea)")),
@@ -87,7 +91,7 @@ void VisitFields(Self& s, Visitor&& visit) {
             .Range(Positive())
             .ThenRange(AtMost(60.0, "s (swell at most ~25 s)")),
         s.peak_period_s);
-  visit(Field("gamma", "peak enhancement γ (JONSWAP only)")
+  visit(Field("gamma", "JONSWAP peak enhancement γ, refused with pierson-moskowitz")
             .Unit("-")
             .Range(InRange(1.0, 20.0, "(JONSWAP mean 3.3)")),
         s.peak_enhancement);
@@ -101,14 +105,18 @@ void VisitFields(Self& s, Visitor&& visit) {
             .ThenRange(NanAllowed(NonNegative()))
             .WhenAbsent("0.5 f_p"),
         s.min_frequency_hz);
-  visit(Field("max_frequency_hz", "upper band edge")
+  visit(Field("max_frequency_hz", "upper band edge, above min_frequency_hz")
             .Unit("Hz")
             .Range(NanAllowed(Finite()))
             .ThenRange(AtMost(1000.0, "Hz (the controller samples at 1 kHz)"))
             .ValidatedRange(Positive())
             .WhenAbsent("5 f_p"),
         s.max_frequency_hz);
-  visit(Field("seed", "the generator of the bin frequencies and phases").Unit("-"), s.seed);
+  visit(Field("seed",
+              "the generator of the bin frequencies and phases (>= 0): the same seed gives the "
+              "same sea on every platform")
+            .Unit("-"),
+        s.seed);
 }
 
 class WaveSpectrum {

@@ -6,8 +6,11 @@
 #   scenarios/tune.schema.json             its $defs/integrator: the scenario schema's
 #                                          /properties/simulation/properties/integrator (the copy
 #                                          that keeps the tune schema usable from its file alone)
-#   scenarios/README.md                    the block between the GENERATED markers:
-#                                          cranebench schema gain-set --markdown
+#   scenarios/README.md                    each block between GENERATED markers: the gain-set
+#                                          key table (cranebench schema gain-set --markdown) and
+#                                          the key table of every scenario section with a field
+#                                          table (cranebench schema scenario --markdown, a table
+#                                          per block, matched by its <!-- schema: ... --> line)
 # Run it after changing a field table and commit the diff. With --check it writes nothing and
 # fails (exit 1, with the diff) when a committed file differs from what it would write: the CTest
 # schema_generated_files_current, as results/baseline.json is guarded by the regression gate.
@@ -27,12 +30,16 @@ mkdir -p "$tmp/scenarios"
 "$binary" schema gain-set > "$tmp/scenarios/gain-set.schema.json"
 "$binary" schema scenario > "$tmp/scenarios/scenario.schema.json"
 "$binary" schema gain-set --markdown > "$tmp/gain-set-keys.md"
+"$binary" schema scenario --markdown > "$tmp/scenario-keys.md"
 
 # The splices into the two files that are hand-written around their generated parts.
 /usr/bin/python3 - "$tmp" <<'EOF'
 import json, sys
 tmp = sys.argv[1]
-begin = "<!-- BEGIN GENERATED: cranebench schema gain-set --markdown (scripts/update_generated.sh) -->"
+gain_set_begin = ("<!-- BEGIN GENERATED: cranebench schema gain-set --markdown "
+                  "(scripts/update_generated.sh) -->")
+scenario_begin = ("<!-- BEGIN GENERATED: cranebench schema scenario --markdown "
+                  "(scripts/update_generated.sh) -->")
 end = "<!-- END GENERATED -->"
 
 with open(tmp + "/scenarios/scenario.schema.json", encoding="utf-8") as f:
@@ -51,14 +58,42 @@ with open(tmp + "/scenarios/tune.schema.json", "w", encoding="utf-8") as f:
 
 with open("scenarios/README.md", encoding="utf-8") as f:
     readme = f.read()
-with open(tmp + "/gain-set-keys.md", encoding="utf-8") as f:
-    table = f.read()
-if readme.count(begin) != 1 or readme.count(end) != 1:
-    sys.exit("scenarios/README.md: expected one '%s' and one '%s' line" % (begin, end))
-head, rest = readme.split(begin + "\n")
-_, tail = rest.split(end + "\n")
+# The tables, each found by its "<!-- schema: ... -->" line (the first line of a table).
+tables = {}
+for command, name in ((gain_set_begin, "gain-set-keys.md"), (scenario_begin, "scenario-keys.md")):
+    with open(tmp + "/" + name, encoding="utf-8") as f:
+        for table in f.read().split("\n\n"):
+            table = table.strip("\n") + "\n"
+            tables[table.split("\n", 1)[0]] = (command, table)
+# Every block between a BEGIN GENERATED line and the next END line is replaced by the table of
+# the same schema line; every table must have exactly one block.
+out, placed, at = [], set(), 0
+while True:
+    starts = [(readme.find(b, at), b) for b in (gain_set_begin, scenario_begin)]
+    starts = [(i, b) for i, b in starts if i >= 0]
+    if not starts:
+        out.append(readme[at:])
+        break
+    start, begin = min(starts)
+    body_at = start + len(begin) + 1
+    stop = readme.find(end + "\n", body_at)
+    if readme[start + len(begin)] != "\n" or stop < 0:
+        sys.exit("scenarios/README.md: '%s' without an '%s' line after it" % (begin, end))
+    marker = readme[body_at:stop].split("\n", 1)[0]
+    if marker not in tables or tables[marker][0] != begin:
+        sys.exit("scenarios/README.md: the block '%s' after '%s' is not a table `cranebench "
+                 "schema` generates" % (marker, begin))
+    if marker in placed:
+        sys.exit("scenarios/README.md: the table '%s' is generated twice" % marker)
+    placed.add(marker)
+    out.append(readme[at:body_at] + tables[marker][1])
+    at = stop
+missing = sorted(set(tables) - placed)
+if missing:
+    sys.exit("scenarios/README.md: no GENERATED block for %s: add '%s', the table's "
+             "'<!-- schema: ... -->' line and '%s'" % (", ".join(missing), scenario_begin, end))
 with open(tmp + "/scenarios/README.md", "w", encoding="utf-8") as f:
-    f.write(head + begin + "\n" + table + end + "\n" + tail)
+    f.write("".join(out))
 EOF
 
 stale=0

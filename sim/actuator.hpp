@@ -35,7 +35,9 @@ struct ActuatorSettings {
 template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, ActuatorSettings>
 void VisitFields(Self& s, Visitor&& visit) {
-  visit(Field("rate_limit_N_per_s", "ρ, the slew-rate limit of each axis's force")
+  visit(Field("rate_limit_N_per_s",
+              "ρ, the per-axis slew-rate limit on the applied force, after the force limit and "
+              "before the delay")
             .Unit("N/s")
             .Range(PositiveOrInfinity("(inf = no limit)"))
             .WhenAbsent("no limit"),

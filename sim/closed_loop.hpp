@@ -46,12 +46,17 @@ struct SimulationSettings {
 template <class Self, class Visitor>
 requires std::same_as<std::remove_const_t<Self>, SimulationSettings>
 void VisitFields(Self& s, Visitor&& visit) {
-  visit(Field("duration_s", "T_end, the run's length").Unit("s").Range(Positive()), s.duration_s);
-  visit(Field("max_swing_rad", "a swing angle beyond it ends the run as diverged")
+  visit(Field("duration_s",
+              "T_end, the run's length; at most 1e8 samples (duration_s / sample_period_s)")
+            .Unit("s")
+            .Range(Positive()),
+        s.duration_s);
+  visit(Field("max_swing_rad", "|δ| or |θ| beyond it ends the run as diverged")
             .Unit("rad")
             .Range(InRange(1e-6, 1.5)),
         s.max_swing_rad);
-  visit(Field("max_force_N", "a commanded force beyond it ends the run as diverged")
+  visit(Field("max_force_N",
+              "the (limited) force beyond it, or a non-finite command, ends the run as diverged")
             .Unit("N")
             .Range(Positive()),
         s.max_force_N);

@@ -77,7 +77,9 @@ void VisitFields(Self& s, Visitor&& visit) {
             .Range(NonNegative())
             .Parts(kSensorAxisKeys),
         s.noise_std);
-  visit(Field("ship_noise_std_rad", "σ_s of the roll and pitch noise")
+  visit(Field("ship_noise_std_rad",
+              "σ_s of the noise on the measured roll and pitch (their rates and accelerations stay "
+              "exact)")
             .Unit("rad")
             .Range(NonNegative()),
         s.ship_noise_std_rad);
@@ -85,7 +87,12 @@ void VisitFields(Self& s, Visitor&& visit) {
             .Unit("Hz")
             .ValidatedRange(Positive()),
         s.velocity_filter_hz);
-  visit(Field("seed", "the noise generator's seed").Unit("-"), s.seed);
+  visit(
+      Field(
+          "seed",
+          "the noise generator's seed (>= 0): every controller of the scenario sees the same noise")
+          .Unit("-"),
+      s.seed);
 }
 
 // The per-run memory of the sensors: generator and velocity filters. Fixed size, no heap.

@@ -4,6 +4,7 @@
 // and to the loader's verdicts by schema_agrees_with_loader).
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -129,6 +130,43 @@ TEST_F(SchemaCli, ScenarioSchemaSectionsAreTheTablesAndItsGainSetTheGainSetSchem
   gain_set.erase("$schema");
   gain_set.erase("$id");
   EXPECT_EQ(schema["$defs"]["gainSet"], gain_set);
+}
+
+TEST_F(SchemaCli, ScenarioKeyTablesListEveryKeyOfASectionInTableOrder) {
+  const CliResult r = RunCranebench("schema scenario --markdown", dir_);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const std::string header =
+      "<!-- schema: scenario /sensors -->\n| key | unit | type | default | allowed |\n";
+  const std::size_t table = r.out.find(header);
+  ASSERT_NE(table, std::string::npos) << r.out;
+  const std::size_t table_end = r.out.find("\n\n", table);
+  const std::string sensors = r.out.substr(table, table_end - table);
+  std::size_t at = 0;
+  std::size_t rows = 0;
+  const SensorSettings defaults;
+  VisitFields(defaults, [&](const FieldSpec& spec, const auto&) {
+    const std::size_t row = sensors.find("\n| `" + std::string(spec.key) + "` | ", at);
+    EXPECT_NE(row, std::string::npos) << spec.key << " (in table order)\n" << sensors;
+    if (row != std::string::npos) at = row + 1;
+    ++rows;
+  });
+  // The header, the rule and a row per key, nothing else.
+  EXPECT_EQ(static_cast<std::size_t>(std::count(sensors.begin(), sensors.end(), '\n')), rows + 2)
+      << sensors;
+  // The unit, the type, the default, the range and the doc line of the table.
+  EXPECT_NE(sensors.find("| `velocity_filter_hz` | Hz | number | `20` | > 0; "), std::string::npos)
+      << sensors;
+  EXPECT_NE(sensors.find("| `quantization` | m, m, rad, rad | object `{x_m, y_m, delta_rad, "
+                         "theta_rad}` | zeros | each >= 0; encoder resolution"),
+            std::string::npos)
+      << sensors;
+  // The other sections with a field table, each with its schema line.
+  for (const char* marker :
+       {"/simulation -->", "/simulation/integrator -->", "/plant /nominal -->",
+        "/ship/spectrum -->", "/reference -->", "/initial -->", "/actuator -->"}) {
+    EXPECT_NE(r.out.find(std::string("<!-- schema: scenario ") + marker), std::string::npos)
+        << marker;
+  }
 }
 
 TEST_F(SchemaCli, AnUnknownKindIsExit2) {
