@@ -142,6 +142,17 @@ struct FieldSpec {
   // whose message says more (> 0 beside the Nyquist bound; the band's order).
   FieldRule validated;
 
+ private:
+  // A copy with one member changed (the builders below). Defined before its callers: clang 14
+  // cannot evaluate a member template defined later in the class in a constant expression.
+  template <class M>
+  constexpr FieldSpec With(M FieldSpec::*member, M value) const {
+    FieldSpec copy = *this;
+    copy.*member = value;
+    return copy;
+  }
+
+ public:
   constexpr FieldSpec Range(FieldRule r) const { return With(&FieldSpec::rule, r); }
   constexpr FieldSpec ThenRange(FieldRule r) const { return With(&FieldSpec::also, r); }
   constexpr FieldSpec ValidatedRange(FieldRule r) const { return With(&FieldSpec::validated, r); }
@@ -161,14 +172,6 @@ struct FieldSpec {
     return With(&FieldSpec::not_tunable_because, because);
   }
   constexpr FieldSpec Required() const { return With(&FieldSpec::required, true); }
-
- private:
-  template <class M>
-  constexpr FieldSpec With(M FieldSpec::*member, M value) const {
-    FieldSpec copy = *this;
-    copy.*member = value;
-    return copy;
-  }
 };
 
 constexpr FieldSpec Field(std::string_view key, std::string_view doc) {
