@@ -146,7 +146,7 @@ class Fixture {
     }
   }
 
-  const ControllerRing& ring(ControlLaw law) const { return rings_[static_cast<std::size_t>(law)]; }
+  const ControllerRing& ring(ControlLaw law) const { return rings_[static_cast<std::size_t>(law.index())]; }
   const Plant& plant() const { return *setup_.plant; }
   const ControllerGains& gains() const { return gains_; }
   const ReferenceSettings& reference() const { return reference_; }

@@ -14,6 +14,8 @@
 #include <string>
 #include <vector>
 
+#include "controllers/law_table.hpp"
+
 namespace cranebench {
 
 inline constexpr int kExitOk = 0;
@@ -34,6 +36,9 @@ struct Command {
 // The help of a --gains option: "Gain set: shipped name (paper, ...) or JSON file", the names
 // those of the data folder's gains/ (cli/run_command.cpp).
 std::string GainsHelp();
+// `--controllers a,b,...`: built-in names, law library paths (relative to the working directory)
+// or installed law names (controllers/plugin_law.hpp); InputError naming --controllers.
+std::vector<ControlLaw> ParseControllers(const std::string& list);  // cli/run_command.cpp
 
 Command AddRunCommand(CLI::App& app);       // cli/run_command.cpp
 Command AddValidateCommand(CLI::App& app);  // cli/run_command.cpp

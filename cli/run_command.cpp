@@ -11,12 +11,32 @@
 #include <vector>
 
 #include "cli/commands.hpp"
+#include "controllers/plugin_law.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "harness/batch/batch.hpp"
 #include "json/json_document.hpp"
 #include "scenarios/reader/shipped_data.hpp"
 
 namespace cranebench {
+
+std::vector<ControlLaw> ParseControllers(const std::string& list) {
+  std::vector<ControlLaw> out;
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = list.find(',', start);
+    const std::string name =
+        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
+    ControlLaw law;
+    std::string reason;  // a law library's path is relative to the working directory
+    if (!ResolveControlLaw(name, {}, &law, &reason)) throw InputError("--controllers", "", reason);
+    out.push_back(law);
+    if (comma == std::string::npos) break;
+    start = comma + 1;
+  }
+  return out;
+}
+
 namespace {
 
 namespace fs = std::filesystem;
@@ -53,24 +73,6 @@ std::vector<fs::path> ExpandScenarioArgs(const std::vector<std::string>& args) {
     } else {
       out.emplace_back(a);  // LoadScenario names the file if it cannot be opened
     }
-  }
-  return out;
-}
-
-std::vector<ControlLaw> ParseControllers(const std::string& list) {
-  std::vector<ControlLaw> out;
-  std::size_t start = 0;
-  while (start <= list.size()) {
-    const std::size_t comma = list.find(',', start);
-    const std::string name =
-        list.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    ControlLaw law;
-    if (!ParseControlLaw(name, &law)) {
-      throw InputError("--controllers", "", UnknownControllerReason(name));
-    }
-    out.push_back(law);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
   }
   return out;
 }
@@ -177,6 +179,27 @@ int CommandValidate(const ValidateOptions& o) {
   return kExitOk;
 }
 
+// A loaded law's library, gain fields and traced signals, under its row in `cranebench list`.
+void PrintLawLibrary(const PluginLaw& law) {
+  std::cout << "      library " << law.path.string() << "\n";
+  for (const PluginField& f : law.fields) {
+    const std::size_t width = f.per_axis ? 2 : 1;
+    std::string value;
+    for (std::size_t k = 0; k < width; ++k) {
+      value += (k == 0 ? "" : ", ") + FormatNumber(law.default_gains[f.slot + k]);
+    }
+    if (f.per_axis) value = "[" + value + "]";
+    std::cout << "      gain " << f.spec.key << " = " << value << " (" << f.spec.unit << ", "
+              << FieldRuleText(f.spec.rule)
+              << (f.spec.tunable ? ", tunable" : ", not tunable") << "): " << f.spec.doc << "\n";
+  }
+  for (const PluginSignal& signal : law.signals) {
+    std::cout << "      signal law_signals/" << signal.name << " (" << signal.columns.size()
+              << (signal.columns.size() == 1 ? " column, " : " columns, ") << signal.unit
+              << "): " << signal.doc << "\n";
+  }
+}
+
 int CommandList() {
   for (const ShippedKind kind : {ShippedKind::kScenario, ShippedKind::kGainSet}) {
     if (const auto problem = ShippedFolderProblem(kind)) {
@@ -188,9 +211,21 @@ int CommandList() {
     const Scenario s = LoadScenario(ShippedScenario(name));
     std::cout << "  " << name << "\n      " << s.description << "\n";
   }
+  // The law libraries on the search path are loaded first, so that they are listed with the
+  // built-in laws; a library the loader refuses is listed with the reason.
+  const std::vector<FoundLaw> found = DiscoverLaws();
   std::cout << "controllers:\n";
   for (const LawSpec& law : ControlLaws()) {
     std::cout << "  " << law.name << "\n      " << law.description << "\n";
+    if (law.plugin != nullptr) PrintLawLibrary(*law.plugin);
+  }
+  std::string folders;
+  for (const std::filesystem::path& dir : LawSearchPath()) {
+    folders += (folders.empty() ? "" : ", ") + dir.string();
+  }
+  std::cout << "law libraries searched in: " << folders << "\n";
+  for (const FoundLaw& law : found) {
+    if (law.spec == nullptr) std::cout << "  refused: " << law.error << "\n";
   }
   std::cout << "gain sets (" << (ShippedDataDir() / "gains").string() << "):\n";
   for (const std::string& name : ShippedGainSetNames()) {

@@ -20,6 +20,7 @@
 #include "cli/scenario_schema_structure.hpp"
 #include "controllers/controller.hpp"
 #include "controllers/law_table.hpp"
+#include "controllers/plugin_law.hpp"
 #include "core/fields.hpp"
 #include "core/format.hpp"
 #include "plant/ship_spectrum.hpp"
@@ -57,6 +58,14 @@ void AddRuleKeywords(const FieldRule& rule, Schema* number) {
       break;
     case FieldRule::Kind::kAtMost:
       (*number)["maximum"] = NumberOf(rule.max);
+      break;
+    case FieldRule::Kind::kBounded:
+      if (std::isfinite(rule.min)) {
+        (*number)[rule.min_exclusive ? "exclusiveMinimum" : "minimum"] = NumberOf(rule.min);
+      }
+      if (std::isfinite(rule.max)) {
+        (*number)[rule.max_exclusive ? "exclusiveMaximum" : "maximum"] = NumberOf(rule.max);
+      }
       break;
     case FieldRule::Kind::kNone:
     case FieldRule::Kind::kFinite:      // JSON has no infinity: every number is finite
@@ -247,7 +256,18 @@ Schema DescriptionProperty() {
           {"default", ""}};
 }
 
-Schema GainSetSchema() {
+// The section of a loaded law in a gain set: its declared fields (controllers/plugin_law.hpp).
+Schema LawSectionSchema(const LawSpec& law) {
+  const PluginGainTable table{law.plugin};
+  return {{"description", "The gains of " + std::string(law.name) + " (" +
+                              law.plugin->path.string() + "): " + std::string(law.description)},
+          {"type", Schema::array({"object", "null"})},
+          {"additionalProperties", false},
+          {"properties", PropertiesOf(law.plugin->default_gains, /*nullable=*/true, table)}};
+}
+
+// `laws`: the loaded laws whose sections the schema spells out (`schema gain-set --controllers`).
+Schema GainSetSchema(const std::vector<ControlLaw>& laws = {}) {
   Schema s;
   s["$schema"] = kDraft;
   s["$id"] = "https://cranebench.invalid/scenarios/gain-set.schema.json";
@@ -267,7 +287,18 @@ Schema GainSetSchema() {
   Schema properties = {{"extends", ExtendsProperty("gain set", "paper")},
                        {"description", DescriptionProperty()}};
   properties.update(PropertiesOf(ControllerGains{}, /*nullable=*/true));
+  for (ControlLaw law : laws) {
+    if (LawOf(law).plugin != nullptr) properties[std::string(LawOf(law).name)] = LawSectionSchema(LawOf(law));
+  }
   s["properties"] = properties;
+  // Any other key is a loaded law's section, which the loader checks against the law's fields.
+  s["patternProperties"] = {
+      {"^[a-z0-9-]+$",
+       {{"description",
+         "The gains of a control law loaded from a library (include/cranebench/law.h), under the "
+         "law's name: its declared fields. `cranebench schema gain-set --controllers LAW` spells "
+         "them out."},
+        {"type", Schema::array({"object", "null"})}}}};
   return s;
 }
 
@@ -475,7 +506,9 @@ std::string ScenarioKeyTables() {
 struct SchemaOptions {
   std::string kind;
   bool markdown = false;
+  std::string controllers;  // law libraries whose gain-set sections to spell out
 };
+
 
 int RunSchema(const SchemaOptions& o) {
   if (o.kind == "scenario") {
@@ -487,7 +520,7 @@ int RunSchema(const SchemaOptions& o) {
   } else if (o.markdown) {
     std::cout << GainSetKeyTable();
   } else {
-    std::cout << GainSetSchema().dump(2, ' ', false) << "\n";
+    std::cout << GainSetSchema(o.controllers.empty() ? std::vector<ControlLaw>() : ParseControllers(o.controllers)).dump(2, ' ', false) << "\n";
   }
   return kExitOk;
 }
@@ -505,6 +538,9 @@ Command AddSchemaCommand(CLI::App& app) {
                    "Print the kind's key table (Markdown, as in scenarios/README.md) instead "
                    "(scenario: the tables of the sections that have a field table, blank-line "
                    "separated)");
+  schema->add_option("--controllers", o->controllers,
+                     "gain-set: comma-separated law libraries (paths or installed names) whose "
+                     "gain-set sections the schema spells out");
   schema->footer(
       "Examples:\n"
       "  cranebench schema gain-set > scenarios/gain-set.schema.json\n"

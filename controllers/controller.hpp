@@ -36,14 +36,17 @@
 
 namespace cranebench {
 
-// The set of `laws` as a FieldSpec::laws mask (bit static_cast<int>(law)).
+// The set of built-in `laws` as a FieldSpec::laws mask (bit law.index()).
 constexpr LawMask LawBits(std::initializer_list<ControlLaw> laws) {
   LawMask mask = 0;
-  for (ControlLaw law : laws) mask |= LawMask{1} << static_cast<int>(law);
+  for (ControlLaw law : laws) mask |= LawMask{1} << law.index();
   return mask;
 }
+// Every law, the loaded ones included: the actuator's keys, which the closed loop applies to any
+// law's command.
+inline constexpr LawMask kEveryLaw = ~LawMask{0};
 constexpr bool UsesField(const FieldSpec& spec, ControlLaw law) {
-  return (spec.laws & LawBits({law})) != 0;
+  return law.built_in() ? (spec.laws & LawBits({law})) != 0 : spec.laws == kEveryLaw;
 }
 
 // The laws of the sliding surface (13) and of Ψ: all but passive.
@@ -51,7 +54,6 @@ inline constexpr LawMask kSlidingLaws =
     LawBits({ControlLaw::kNgoHongSmc, ControlLaw::kZhuKhayatiAsmc, ControlLaw::kProposedAsmc});
 inline constexpr LawMask kAdaptiveLaws =
     LawBits({ControlLaw::kZhuKhayatiAsmc, ControlLaw::kProposedAsmc});
-inline constexpr LawMask kEveryLaw = kSlidingLaws | LawBits({ControlLaw::kPassive});
 
 // The sliding surface's gains, keys of a gain set (core/fields.hpp). (14) is checked by
 // ControllerGains::Validate: λ1i > 0 here, the sign of λ3i/λ2i between fields.

@@ -3,8 +3,13 @@
 // whether a scenario without a `controllers` list runs it, why `tune` refuses it (if it does) and
 // its step. Every reader of a law name, every list of laws (`cranebench list`, --help, the
 // messages, the schemas) and the step dispatch read this table; the gain keys a law uses are the
-// gain-set fields whose laws include it. Adding a law: its step (controllers/controller.hpp), a
-// row in law_table.cpp, its tests.
+// gain-set fields whose laws include it. Adding a built-in law: its step
+// (controllers/controller.hpp), a row in law_table.cpp, its tests.
+//
+// The table grows at run time: a law loaded from a shared library through the C interface
+// (include/cranebench/law.h, controllers/plugin_law.hpp) gets a row of its own, after the built-in
+// ones, and from then on every reader, list and message sees it like a built-in law. Rows are
+// never removed or moved, so a LawSpec reference and a ControlLaw stay valid for the process.
 #pragma once
 
 #include <span>
@@ -14,8 +19,31 @@
 
 namespace cranebench {
 
-// The identity of a law; its row in ControlLaws() says everything else.
-enum class ControlLaw { kPassive, kNgoHongSmc, kZhuKhayatiAsmc, kProposedAsmc };
+// The identity of a law, a small value (its index in the table); its row in ControlLaws() says
+// everything else. The built-in laws are the constants below; a loaded law's comes from
+// RegisterPluginLaw.
+class ControlLaw {
+ public:
+  static const ControlLaw kPassive, kNgoHongSmc, kZhuKhayatiAsmc, kProposedAsmc;
+  // The number of built-in laws: indices [0, kBuiltInLaws) are theirs.
+  static constexpr int kBuiltInLaws = 4;
+
+  constexpr ControlLaw() = default;  // passive
+  constexpr int index() const { return index_; }
+  constexpr bool built_in() const { return index_ < kBuiltInLaws; }
+  constexpr auto operator<=>(const ControlLaw&) const = default;
+
+  // For the table only (RegisterPluginLaw).
+  static constexpr ControlLaw FromIndex(int index) { return ControlLaw(index); }
+
+ private:
+  constexpr explicit ControlLaw(int index) : index_(index) {}
+  int index_ = 0;
+};
+inline constexpr ControlLaw ControlLaw::kPassive{0};
+inline constexpr ControlLaw ControlLaw::kNgoHongSmc{1};
+inline constexpr ControlLaw ControlLaw::kZhuKhayatiAsmc{2};
+inline constexpr ControlLaw ControlLaw::kProposedAsmc{3};
 
 struct ControllerGains;
 struct ControllerMemory;
@@ -23,6 +51,7 @@ struct ControlOutput;
 struct Measurement;
 struct ReferenceSample;
 struct CraneAngles;
+struct PluginLaw;
 
 // One control step (see ControllerStep in controllers/controller.hpp).
 using LawStepSignature = ControlOutput(const ControllerGains& gains, ControllerMemory* memory,
@@ -40,11 +69,17 @@ struct LawSpec {
   bool runs_by_default;
   // Empty when `tune` may search the law's gains; else the reason it refuses the law.
   std::string_view untunable_reason;
-  LawStep step;
+  LawStep step;  // built-in laws; null for a loaded law
+  // A law loaded through the C interface (controllers/plugin_law.hpp); null for a built-in law.
+  const PluginLaw* plugin = nullptr;
 };
 
-// Every law, in the order the messages, `cranebench list` and --help give them.
+// Every law, in the order the messages, `cranebench list` and --help give them: the built-in laws,
+// then the loaded ones in the order they were loaded. Safe to call while another thread loads.
 std::span<const LawSpec> ControlLaws();
+// Adds the row of a loaded law (its `law` member is assigned here) and returns it. Called by the
+// plugin loader only, under its lock; throws std::length_error past 240 loaded laws.
+const LawSpec& RegisterPluginLaw(LawSpec spec);
 const LawSpec& LawOf(ControlLaw law);
 // nullptr for a name that is no law's.
 const LawSpec* FindLaw(std::string_view name);

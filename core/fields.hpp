@@ -51,6 +51,9 @@ struct FieldRule {
     kAtLeast,      // ">= min"
     kAtMost,       // "<= max"
     kNotPlusInf,   // "a number or -inf" (a floor: −∞ means none)
+    // Finite, within [min, max], either end strict (min_exclusive, max_exclusive) and either end
+    // infinite for none: "in (0, 10]", "> 0", "<= 5", "finite". A loaded law's gain fields.
+    kBounded,
   };
   Kind kind = Kind::kNone;
   double min = 0.0;
@@ -59,6 +62,8 @@ struct FieldRule {
   bool allow_infinity = false;  // kPositive: +∞ passes (a limit that is "none")
   bool allow_nan = false;       // NaN passes (a default resolved elsewhere, e.g. a band edge)
   bool show_value = true;       // the message ends ", got <value>"
+  bool min_exclusive = false;   // kBounded: min itself refused
+  bool max_exclusive = false;   // kBounded: max itself refused
 };
 
 namespace fields_internal {
@@ -95,6 +100,12 @@ constexpr FieldRule AtLeast(double min, std::string_view note = {}) {
 }
 constexpr FieldRule AtMost(double max, std::string_view note = {}) {
   return fields_internal::Rule(FieldRule::Kind::kAtMost, 0.0, max, note);
+}
+constexpr FieldRule Bounded(double min, bool min_exclusive, double max, bool max_exclusive) {
+  FieldRule rule = fields_internal::Rule(FieldRule::Kind::kBounded, min, max, {});
+  rule.min_exclusive = min_exclusive;
+  rule.max_exclusive = max_exclusive;
+  return rule;
 }
 constexpr FieldRule NotPlusInfinity() {
   return fields_internal::Rule(FieldRule::Kind::kNotPlusInf, 0.0, 0.0, {});
@@ -223,6 +234,16 @@ inline std::string Relation(const FieldRule& rule, bool integral) {
       return "<= " + number(rule.max);
     case FieldRule::Kind::kNotPlusInf:
       return "a number or -inf";
+    case FieldRule::Kind::kBounded: {
+      const bool low = std::isfinite(rule.min), high = std::isfinite(rule.max);
+      if (low && high) {
+        return "in " + std::string(rule.min_exclusive ? "(" : "[") + number(rule.min) + ", " +
+               number(rule.max) + (rule.max_exclusive ? ")" : "]");
+      }
+      if (low) return (rule.min_exclusive ? "> " : ">= ") + number(rule.min);
+      if (high) return (rule.max_exclusive ? "< " : "<= ") + number(rule.max);
+      return "finite";
+    }
   }
   return "";
 }
@@ -246,11 +267,21 @@ inline bool Satisfies(const FieldRule& rule, double v) {
       return !(v > rule.max);
     case FieldRule::Kind::kNotPlusInf:
       return !std::isnan(v) && v != std::numeric_limits<double>::infinity();
+    case FieldRule::Kind::kBounded:
+      return std::isfinite(v) && (rule.min_exclusive ? v > rule.min : v >= rule.min) &&
+             (rule.max_exclusive ? v < rule.max : v <= rule.max);
   }
   return true;
 }
 
 }  // namespace fields_internal
+
+// "in (0, 10]", "> 0 (inf = no limit)": what `rule` requires, for documents and listings.
+inline std::string FieldRuleText(const FieldRule& rule) {
+  std::string text = fields_internal::Relation(rule, false);
+  if (!rule.note.empty()) text += " " + std::string(rule.note);
+  return text;
+}
 
 // The reason `rule` refuses `value` ("must be > 0 (inf = no limit), got -1"), or "" when it holds.
 template <class T>

@@ -81,14 +81,19 @@ void WriteRunGroup(H5File& file, const Scenario& scenario, const GainSet& gains,
   }
   file.CreateGroup(group);
   // No traces at all when the run kept none (trace_every 0, or a failure before any sample).
-  const std::vector<TraceDatasetSpec>& specs = TraceDatasets();
+  const std::vector<TraceDatasetSpec>& specs = TraceDatasetsOf(law);
   if (!encoded.datasets.empty() && encoded.datasets.size() != specs.size()) {
     throw std::logic_error("WriteRunGroup: " + std::to_string(encoded.datasets.size()) +
                            " encoded traces for " + std::to_string(specs.size()) + " datasets");
   }
+  const std::string law_signals = group + "/law_signals";  // a loaded law's signals
+  if (!encoded.datasets.empty() && specs.size() > TraceDatasets().size()) {
+    file.CreateGroup(law_signals);
+  }
   for (std::size_t k = 0; k < encoded.datasets.size(); ++k) {
     const std::vector<std::string> columns(specs[k].columns.begin(), specs[k].columns.end());
-    file.WriteEncoded(group, specs[k].name, encoded.datasets[k], specs[k].units, columns);
+    file.WriteEncoded(specs[k].law_signal ? law_signals : group, specs[k].name,
+                      encoded.datasets[k], specs[k].units, columns);
   }
   const RunOutcome& o = summary.outcome;
   file.SetStringAttribute(group, "status", StatusName(o.status));

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdint>
 
+#include "controllers/law_run.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 
@@ -47,7 +48,7 @@ RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
   const long n_intervals = std::lround(p.simulation.duration_s / ts);
 
   PlantIntegrator integrator(plant, p.simulation.integrator, 0.0, p.initial_state);
-  ControllerMemory memory = InitialMemory(g);
+  LawRun law(p.law, g, p.law_gains);
   SensorState sensor_state(p.sensors);
   Actuator actuator(g, p.actuator);
 
@@ -58,8 +59,10 @@ RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
     outcome.reason = std::move(reason);
     outcome.failure_time_s = t;
   };
+  rec.law_signals = law.signals();
+  if (!law.ok()) fail(0.0, law.error());
 
-  for (long k = 0; k <= n_intervals; ++k) {
+  for (long k = 0; law.ok() && k <= n_intervals; ++k) {
     const double t = static_cast<double>(k) * ts;  // exact sample instants, no accumulated drift
     const Vec8& y = integrator.state();
     rec.t = t;
@@ -94,8 +97,10 @@ RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
     const bool true_angles =
         SameBits(meas.q[kDelta], rec.q[kDelta]) && SameBits(meas.q[kTheta], rec.q[kTheta]) &&
         SameBits(meas.ship.roll, snap.ship.roll) && SameBits(meas.ship.pitch, snap.ship.pitch);
-    rec.control = ControllerStep(p.law, g, &memory, meas, controller_reference,
-                                 true_angles ? &angles : nullptr);
+    if (!law.Step(meas, controller_reference, true_angles ? &angles : nullptr, &rec.control)) {
+      fail(t, law.error());
+      break;
+    }
 
     const ActuatorOutput drive = actuator.Step(rec.control.u_cmd);
     rec.u_applied = drive.applied;

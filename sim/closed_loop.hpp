@@ -13,8 +13,10 @@
 
 #include <atomic>
 #include <concepts>
+#include <span>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include "controllers/controller.hpp"
 #include "plant/integrator.hpp"
@@ -75,6 +77,8 @@ struct SampleRecord {
   Vec3 payload_position = Vec3::Zero();
   Vec3 payload_force = Vec3::Zero();  // F(t), inertial
   Vec4 disturbance = Vec4::Zero();    // Q_d(t) = Δ + J_lᵀ F
+  // A loaded law's traced signals at this sample (controllers/plugin_law.hpp); empty otherwise.
+  std::span<const double> law_signals;
 };
 
 class SampleSink {
@@ -98,7 +102,9 @@ struct RunOutcome {
 struct ClosedLoopProblem {
   const Plant* plant = nullptr;
   ControlLaw law = ControlLaw::kPassive;
-  ControllerGains gains;
+  ControllerGains gains;  // a loaded law: the nominal parameters, T_s and the actuator's keys
+  // A loaded law's own gains, one per slot (PluginGainTable), checked; empty: its defaults.
+  std::vector<double> law_gains;
   ReferenceSettings reference;
   SimulationSettings simulation;
   Vec8 initial_state = Vec8::Zero();

@@ -3,7 +3,11 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <map>
+#include <mutex>
 #include <utility>
+
+#include "controllers/plugin_law.hpp"
 
 namespace cranebench {
 
@@ -106,7 +110,28 @@ const std::vector<TraceDatasetSpec>& TraceDatasets() {
   return specs;
 }
 
-RunRecorder::RunRecorder(int trace_every, long expected_samples, bool adaptive_gains)
+const std::vector<TraceDatasetSpec>& TraceDatasetsOf(ControlLaw law) {
+  const PluginLaw* plugin = LawOf(law).plugin;
+  if (plugin == nullptr || plugin->signals.empty()) return TraceDatasets();
+  // One list per loaded law, made once: a map's nodes stay put, and laws are never unloaded.
+  static std::mutex mutex;
+  static std::map<const PluginLaw*, std::vector<TraceDatasetSpec>> lists;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto [it, added] = lists.try_emplace(plugin, TraceDatasets());
+  if (added) {
+    for (const PluginSignal& signal : plugin->signals) {
+      TraceDatasetSpec spec{signal.name, signal.unit, signal.columns, false,
+                            TraceSource::kLawSignals, signal.doc, nullptr};
+      spec.law_signal = true;
+      spec.law_signal_offset = signal.offset;
+      it->second.push_back(std::move(spec));
+    }
+  }
+  return it->second;
+}
+
+RunRecorder::RunRecorder(int trace_every, long expected_samples, bool adaptive_gains,
+                         ControlLaw law)
     : trace_every_(trace_every), adaptive_(adaptive_gains) {
   const auto n = static_cast<std::size_t>(std::max(0L, expected_samples));
   for (auto* v : {&t_, &delta_, &theta_, &ex_, &ey_, &ux_, &uy_}) v->reserve(n);
@@ -116,7 +141,7 @@ RunRecorder::RunRecorder(int trace_every, long expected_samples, bool adaptive_g
   }
   if (trace_every_ > 0) {
     const std::size_t rows = n / static_cast<std::size_t>(trace_every_) + 1;
-    for (const TraceDatasetSpec& spec : TraceDatasets()) {
+    for (const TraceDatasetSpec& spec : TraceDatasetsOf(law)) {
       TraceDataset d{&spec, {}};
       d.data.reserve(rows * spec.columns.size());
       datasets_.push_back(std::move(d));
@@ -140,7 +165,12 @@ void RunRecorder::OnSample(const SampleRecord& r) {
     for (TraceDataset& d : datasets_) {
       const std::size_t end = d.data.size();
       d.data.resize(end + d.spec->columns.size());
-      d.spec->record(r, d.data.data() + end);
+      if (d.spec->record != nullptr) {
+        d.spec->record(r, d.data.data() + end);
+      } else {
+        std::copy_n(r.law_signals.begin() + static_cast<std::ptrdiff_t>(d.spec->law_signal_offset),
+                    d.spec->columns.size(), d.data.begin() + static_cast<std::ptrdiff_t>(end));
+      }
     }
   }
   ++count_;

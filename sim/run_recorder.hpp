@@ -33,8 +33,12 @@ struct TraceDatasetSpec {
   bool one_dimensional;  // (N) rather than (N, columns): the time vector
   TraceSource source;
   std::string_view description;
-  // Writes the row of `record`: exactly columns.size() values at `row`.
+  // Writes the row of `record`: exactly columns.size() values at `row`. Null for a loaded law's
+  // signal, whose row is SampleRecord::law_signals from law_signal_offset.
   void (*record)(const SampleRecord& record, double* row);
+  // A loaded law's signal (controllers/plugin_law.hpp): the dataset law_signals/<name>.
+  bool law_signal = false;
+  std::size_t law_signal_offset = 0;
 };
 
 // The words README "HDF5 layout" uses for a TraceSource in its "recorded by" column.
@@ -43,6 +47,9 @@ std::string_view TraceSourceText(TraceSource source);
 // The traced datasets, in file order: t, q, qd, u_cmd, u, u_eq, u_sw, sigma, K, K_star, epsilon,
 // psi, psi_hat, target, target_inertial, ship, payload_position, disturbance.
 const std::vector<TraceDatasetSpec>& TraceDatasets();
+// The datasets of a run of `law`: TraceDatasets(), then for a loaded law one per declared signal
+// (law_signals/<name>, its unit, source kLawSignals), in declaration order.
+const std::vector<TraceDatasetSpec>& TraceDatasetsOf(ControlLaw law);
 
 struct TraceDataset {
   const TraceDatasetSpec* spec;
@@ -55,7 +62,8 @@ struct TraceDataset {
 class RunRecorder : public SampleSink {
  public:
   // trace_every = 0 records no trace (metrics only). expected_samples reserves memory once.
-  RunRecorder(int trace_every, long expected_samples, bool adaptive_gains);
+  RunRecorder(int trace_every, long expected_samples, bool adaptive_gains,
+              ControlLaw law = ControlLaw::kPassive);
 
   void OnSample(const SampleRecord& r) override;
 

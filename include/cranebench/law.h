@@ -51,7 +51,7 @@ enum cranebench_shape { CRANEBENCH_SCALAR = 1, CRANEBENCH_PER_AXIS = 2 };
 
 /* One gain field, a key of the law's section of a gain set. */
 typedef struct cranebench_field {
-  const char* key;  /* the JSON key, unit suffix included: "kp_N_per_m"; [a-z0-9_], 1-64 chars */
+  const char* key;  /* the JSON key, unit suffix included: "kp_N_per_m"; [A-Za-z0-9_], 1-64 chars */
   const char* unit; /* for documents: "N/m"; "-" for a pure number */
   const char* doc;  /* one line */
   uint32_t shape;   /* CRANEBENCH_SCALAR or CRANEBENCH_PER_AXIS */
@@ -67,7 +67,7 @@ typedef struct cranebench_field {
 
 /* One traced signal: a dataset /runs/<scenario>/<law>/law_signals/<name> of shape (N, columns). */
 typedef struct cranebench_signal {
-  const char* name; /* [a-z0-9_], 1-64 chars */
+  const char* name; /* [A-Za-z0-9_], 1-64 chars */
   const char* unit; /* the dataset's `units` attribute */
   const char* doc;  /* one line */
   uint32_t columns; /* 1-16; the values of one sample */

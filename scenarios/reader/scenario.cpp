@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "controllers/plugin_law.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
 #include "json/json_reader.hpp"
@@ -393,9 +394,13 @@ Scenario LoadScenario(const std::filesystem::path& path,
   sc.controllers = DefaultControllers();
   if (root.Has("controllers")) {
     sc.controllers.clear();
+    // A law library's path is relative to the file that lists it.
+    const std::filesystem::path base = doc.DirectoryOf("/controllers");
     for (const std::string& name : root.Strings("controllers")) {
       ControlLaw law;
-      root.Require(ParseControlLaw(name, &law), "controllers", UnknownControllerReason(name));
+      std::string reason;
+      const bool found = ResolveControlLaw(name, base, &law, &reason);
+      root.Require(found, "controllers", reason);
       // The message of RunBatch, so `validate` refuses what `run` refuses: two runs would need
       // the same /runs/<scenario>/<controller> group.
       root.Require(
@@ -444,6 +449,27 @@ struct GainSetRequest {
 
 // Loads and validates the gain set of a request.
 GainSet LoadRequestedGainSet(const GainSetRequest& request);
+
+// The sections of loaded laws: every object-valued key that names a law library (loaded, or found
+// by name on the law search path) read through the law's field table, with the strict reader's
+// messages. A key that names no law is left for Finish ("unknown key", did-you-mean); one that
+// names a library the loader refuses is refused with the loader's reason.
+void ReadLawSections(JsonReader& r, GainSet* gs) {
+  for (const std::string& key : r.Keys()) {
+    if (!r.value()[key].is_object()) continue;
+    ControlLaw law;
+    std::string reason;
+    const LawLookup found = LookUpControlLaw(key, {}, &law, &reason);
+    if (found == LawLookup::kRefused) throw r.Error(key, reason);
+    if (found == LawLookup::kUnknown || LawOf(law).plugin == nullptr) continue;
+    const PluginGainTable table{LawOf(law).plugin};
+    std::vector<double> values = table.law->default_gains;
+    JsonReader section = r.Object(key);
+    ReadTableFields(section, values, table);
+    ValidateAt(section, [&] { CheckTableRanges(values, table); });
+    gs->law_gains.emplace(key, std::move(values));
+  }
+}
 
 }  // namespace
 
@@ -533,11 +559,19 @@ GainSet LoadRequestedGainSet(const GainSetRequest& request) {
   r.Skip("description");
   ReadFields(r, gs.gains);
   ValidateAt(r, [&] { gs.gains.Validate(); });
+  ReadLawSections(r, &gs);
   FinishWithKindHint(r, doc, DocumentKind::kGainSet);
   return gs;
 }
 
 }  // namespace
+
+std::vector<double> GainSet::LawGainsOf(ControlLaw law) const {
+  const LawSpec& spec = LawOf(law);
+  if (spec.plugin == nullptr) return {};
+  const auto it = law_gains.find(spec.name);
+  return it == law_gains.end() ? spec.plugin->default_gains : it->second;
+}
 
 ClosedLoopProblem MakeProblem(const Scenario& sc, const Plant& plant, ControlLaw law,
                               const GainSet& gains) {
@@ -545,6 +579,7 @@ ClosedLoopProblem MakeProblem(const Scenario& sc, const Plant& plant, ControlLaw
   p.plant = &plant;
   p.law = law;
   p.gains = gains.gains;
+  if (LawOf(law).plugin != nullptr) p.law_gains = gains.LawGainsOf(law);
   p.gains.nominal = sc.nominal;
   p.gains.sample_period_s = sc.sample_period_s;
   p.reference = sc.reference;

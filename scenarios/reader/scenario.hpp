@@ -27,6 +27,12 @@ struct GainSet {
   std::string file;
   nlohmann::json resolved;  // after extends and overrides, for the trace attributes
   ControllerGains gains;    // nominal parameters and T_s come from the scenario
+  // The gains of loaded laws (controllers/plugin_law.hpp), by law name: the gain set's section
+  // under the law's name, one value per slot (PluginGainTable), checked. A loaded law without a
+  // section runs with its declared defaults.
+  std::map<std::string, std::vector<double>, std::less<>> law_gains;
+  // The gain vector of a loaded law: its section, else its defaults.
+  std::vector<double> LawGainsOf(ControlLaw law) const;
 };
 
 struct Scenario {

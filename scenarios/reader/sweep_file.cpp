@@ -11,6 +11,7 @@
 #include <system_error>
 #include <utility>
 
+#include "controllers/plugin_law.hpp"
 #include "core/format.hpp"
 #include "core/metrics.hpp"
 #include "core/random.hpp"
@@ -508,8 +509,10 @@ SweepDefinition LoadSweep(const fs::path& path, std::string_view integrator_pres
     root.Require(!names.empty(), "controllers", "must not be empty (omit it for each base's list)");
     for (std::size_t i = 0; i < names.size(); ++i) {
       ControlLaw law;
-      if (!ParseControlLaw(names[i], &law)) {
-        FailAt(doc, AppendPointer("/controllers", i), UnknownControllerReason(names[i]));
+      const std::string pointer = AppendPointer("/controllers", i);
+      std::string reason;
+      if (!ResolveControlLaw(names[i], doc.DirectoryOf(pointer), &law, &reason)) {
+        FailAt(doc, pointer, reason);
       }
       if (std::find(controllers.begin(), controllers.end(), law) != controllers.end()) {
         FailAt(doc, AppendPointer("/controllers", i), RepeatedControllerReason(names[i]));

@@ -43,7 +43,9 @@ using test_support::TreeNames;
 const fs::path kSource = CRANEBENCH_SOURCE_DIR;
 const std::vector<std::string> kLaws = {"proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc"};
 const std::string kKnownControllers =
-    "(known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)";
+    "(known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive); a law library is named by "
+    "its path, or by <name> for <name>.so on CRANEBENCH_LAW_PATH or in the installed laws folder "
+    "(`cranebench list` shows the folders)";
 
 // "--gains:/: unknown gain set 'NAME' (shipped: paper, paper-saturated, ...)", from the shipped
 // folder.

@@ -367,7 +367,9 @@ TEST_F(SweepFiles, EveryBadInputNamesFilePointerAndReason) {
   Write("bad.json", R"({"base": "c1-waves", "controllers": ["proposed-asmc", "pid"], "axes": []})");
   EXPECT_EQ(ErrorOf([&] { LoadSweep(f); }),
             f + ":/controllers/1: unknown controller 'pid' (known: proposed-asmc, "
-                "zhu-khayati-asmc, ngo-hong-smc, passive)");
+                "zhu-khayati-asmc, ngo-hong-smc, passive); a law library is named by its path, or "
+                "by <name> for <name>.so on CRANEBENCH_LAW_PATH or in the installed laws folder "
+                "(`cranebench list` shows the folders)");
   Write("bad.json", R"({"base": "c1-waves", "set": ["/simulation/duration_s=1",
       "/plant/rope_length_m=0"], "axes": []})");
   EXPECT_EQ(ErrorOf([&] { LoadSweep(f); }),

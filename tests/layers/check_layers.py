@@ -99,6 +99,9 @@ def main() -> int:
             target = room_of(header)
             where = f"{rel}:{line_of(text, match.start())}"
             if target is None:
+                # The public C interface of a law (include/cranebench/), below every room.
+                if header.startswith("cranebench/"):
+                    continue
                 if "/" in header:
                     problems.append(f'{where}: includes "{header}", which is in no room of the layer order')
                 continue

@@ -28,7 +28,9 @@ using test_support::ErrorOf;
 using test_support::kNoError;
 
 const std::string kKnownControllers =
-    " (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive)";
+    " (known: proposed-asmc, zhu-khayati-asmc, ngo-hong-smc, passive); a law library is named by "
+    "its path, or by <name> for <name>.so on CRANEBENCH_LAW_PATH or in the installed laws folder "
+    "(`cranebench list` shows the folders)";
 
 // " (shipped: paper, paper-saturated, ...)": every file in scenarios/gains/.
 std::string ShippedGainList() {
