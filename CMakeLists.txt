@@ -10,7 +10,8 @@ set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_CXX_EXTENSIONS OFF)
 set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
-# Install layout (bin/, share/cranebench, share/doc/cranebench, share/man): packaging/CMakeLists.txt.
+# Install layout (bin/, share/cranebench, share/doc/cranebench, share/man, include/cranebench,
+# lib/cmake/cranebench, lib/cranebench/laws): packaging/CMakeLists.txt.
 include(GNUInstallDirs)
 
 option(CRANEBENCH_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
@@ -82,6 +83,20 @@ add_subdirectory(scenarios)
 add_subdirectory(output)
 add_subdirectory(harness)
 add_subdirectory(cli)
+
+# The C interface of a control law, include/cranebench/law.h, as a target: cranebench::law, an
+# INTERFACE library carrying the include folder and nothing else (no room of the stack: a law
+# library includes the header and nothing of cranebench). The same target is installed in the CMake
+# package (packaging/: find_package(cranebench)), with the helper cranebench_add_law that builds a
+# law as cranebench loads it (<name>.so, hidden visibility).
+add_library(cranebench-law INTERFACE)
+add_library(cranebench::law ALIAS cranebench-law)
+set_target_properties(cranebench-law PROPERTIES EXPORT_NAME law)
+target_include_directories(cranebench-law INTERFACE $<BUILD_INTERFACE:${PROJECT_SOURCE_DIR}/include>
+                                                    $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+include(packaging/cmake/cranebench-law.cmake)
+# Example laws written against the header alone, as a user writes one (examples/laws/README.md).
+add_subdirectory(examples/laws)
 
 # cmake --install, the man page (help2man), the bash completion and the Debian package (CPack);
 # before tests/, whose install test needs to know whether there is a man page.
