@@ -36,6 +36,9 @@ foreach(reader test_output test_harness test_cli)
   endif()
 endforeach()
 
+# The example laws through the law interface (tests/laws).
+add_subdirectory(laws)
+
 # The layer order (tests/layers).
 add_subdirectory(layers)
 

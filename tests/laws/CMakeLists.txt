@@ -1,0 +1,28 @@
+# The example laws (examples/laws) as cranebench sees them, through include/cranebench/law.h:
+# test_laws opens the built libraries with dlopen (their paths as compile definitions) and checks
+# their descriptions, the C twin of the Ngo–Hong SMC bit for bit against the built-in law (it links
+# cranebench_controllers for that), pd-swing's rules and its damping in a closed loop on the crane
+# model, broken's failure modes. The header alone as C99 and C++20, and the libraries' exports.
+file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
+add_executable(test_laws ${sources})
+target_link_libraries(test_laws PRIVATE cranebench_controllers cranebench::law GTest::gtest
+                      GTest::gtest_main cranebench_options ${CMAKE_DL_LIBS})
+target_compile_definitions(test_laws PRIVATE
+  CRANEBENCH_LAW_NGO_HONG_SMC_C="$<TARGET_FILE:ngo-hong-smc-c>"
+  CRANEBENCH_LAW_PD_SWING="$<TARGET_FILE:pd-swing>"
+  CRANEBENCH_LAW_BROKEN="$<TARGET_FILE:broken>")
+add_dependencies(test_laws ngo-hong-smc-c pd-swing broken)
+gtest_discover_tests(test_laws DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 600)
+
+# The header compiles alone, first and only include, with every warning an error: as C99 and as
+# C++20, as a law's author compiles it.
+set(header_flags -Wall -Wextra -pedantic -Werror -fsyntax-only -I${PROJECT_SOURCE_DIR}/include)
+add_test(NAME law_header_c99
+         COMMAND ${CMAKE_C_COMPILER} -std=c99 ${header_flags} -Wstrict-prototypes
+                 -Wmissing-prototypes -x c ${CMAKE_CURRENT_SOURCE_DIR}/header_alone.c)
+add_test(NAME law_header_cxx20
+         COMMAND ${CMAKE_CXX_COMPILER} -std=c++20 ${header_flags} -x c++
+                 ${CMAKE_CURRENT_SOURCE_DIR}/header_alone.c)
+add_test(NAME law_exports
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:ngo-hong-smc-c>
+                 $<TARGET_FILE:pd-swing> $<TARGET_FILE:broken>)

@@ -1,0 +1,110 @@
+// Between the project's types and the law interface's, and a small closed loop on the project's
+// crane model for the tests of the example laws: the measured state is the true one, the force is
+// limited per axis and held over each sample, the plant integrated by classical RK4 at T_s (the
+// laws, not the integrator, are under test). The ship is the shipped Sea State 3 record and the
+// reference the paper's circle (35): c1-waves and c3-initial-swing but for the integrator.
+#pragma once
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+#include <vector>
+
+#include "controllers/controller.hpp"
+#include "controllers/reference.hpp"
+#include "cranebench/law.h"
+#include "plant/crane_model.hpp"
+#include "plant/crane_parameters.hpp"
+#include "plant/ship_motion.hpp"
+
+namespace cranebench::law_test {
+
+inline cranebench_crane ToCrane(const CraneParameters& p) {
+  cranebench_crane c{};
+  c.trolley_mass_kg = p.trolley_mass_kg;
+  c.payload_mass_kg = p.payload_mass_kg;
+  c.rope_length_m = p.rope_length_m;
+  c.crane_height_m = p.crane_height_m;
+  c.gravity_mps2 = p.gravity_mps2;
+  c.trolley_viscous_friction_Nspm = p.trolley_viscous_friction_Nspm;
+  c.trolley_coulomb_friction_N = p.trolley_coulomb_friction_N;
+  c.coulomb_smoothing_mps = p.coulomb_smoothing_mps;
+  c.swing_damping_Nmsprad = p.swing_damping_Nmsprad;
+  return c;
+}
+
+inline cranebench_measurement ToMeasurement(const Measurement& m) {
+  cranebench_measurement out{};
+  out.t_s = m.t;
+  for (int i = 0; i < 4; ++i) {
+    out.q[i] = m.q[i];
+    out.qd[i] = m.qd[i];
+  }
+  const ShipState& s = m.ship;
+  out.ship = {s.roll,      s.roll_rate, s.roll_acc,   s.pitch,    s.pitch_rate,
+              s.pitch_acc, s.heave,     s.heave_rate, s.heave_acc};
+  return out;
+}
+
+inline cranebench_reference ToReference(const ReferenceSample& r) {
+  cranebench_reference out{};
+  for (int i = 0; i < 2; ++i) {
+    out.position_m[i] = r.position[i];
+    out.velocity_mps[i] = r.velocity[i];
+    out.acceleration_mps2[i] = r.acceleration[i];
+    out.inertial_m[i] = r.inertial[i];
+  }
+  return out;
+}
+
+// The commanded force at a sample, before the limit.
+using LoopController = std::function<Vec2(const Measurement&, const ReferenceSample&)>;
+
+struct LoopSample {
+  Measurement measurement;
+  ReferenceSample reference;
+};
+
+// The samples t = 0, T_s, ..., up to duration_s, from q(0) = q0 at rest; the force limited to
+// ±force_limit_N per axis.
+inline std::vector<LoopSample> RunCraneLoop(const CraneParameters& plant, const Vec4& q0,
+                                            double duration_s, double sample_period_s,
+                                            double force_limit_N, const LoopController& control) {
+  const ShipMotion ship = ShipMotion::SeaState3();
+  const ReferenceSettings reference;  // the paper's circle (35): centre (0.3, 0.3), 0.12 m
+  auto derivative = [&](double t, const Vec4& q, const Vec4& qd, const Vec2& u, Vec4* qdd) {
+    CraneModel model;
+    ComputeCraneModel(plant, q, qd, ship.Sample(t), &model);
+    *qdd = SolveAcceleration(model, Vec4(u[0], u[1], 0.0, 0.0));
+  };
+  std::vector<LoopSample> samples;
+  Vec4 q = q0, qd = Vec4::Zero();
+  const long steps = std::lround(duration_s / sample_period_s);
+  for (long k = 0; k <= steps; ++k) {
+    const double t = static_cast<double>(k) * sample_period_s;
+    LoopSample s;
+    s.measurement.t = t;
+    s.measurement.q = q;
+    s.measurement.qd = qd;
+    s.measurement.ship = ship.Sample(t);
+    s.reference = EvaluateReference(reference, plant.crane_height_m, t, s.measurement.ship);
+    samples.push_back(s);
+    const Vec2 u = SaturateForce(control(s.measurement, s.reference), force_limit_N);
+    if (!u.allFinite() || !q.allFinite()) break;
+    // RK4 over (q, q̇) with u held.
+    const double h = sample_period_s;
+    Vec4 a1, a2, a3, a4;
+    derivative(t, q, qd, u, &a1);
+    const Vec4 q2 = q + 0.5 * h * qd, v2 = qd + 0.5 * h * a1;
+    derivative(t + 0.5 * h, q2, v2, u, &a2);
+    const Vec4 q3 = q + 0.5 * h * v2, v3 = qd + 0.5 * h * a2;
+    derivative(t + 0.5 * h, q3, v3, u, &a3);
+    const Vec4 q4 = q + h * v3, v4 = qd + h * a3;
+    derivative(t + h, q4, v4, u, &a4);
+    q += (h / 6.0) * (qd + 2.0 * v2 + 2.0 * v3 + v4);
+    qd += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+  }
+  return samples;
+}
+
+}  // namespace cranebench::law_test
