@@ -14,6 +14,14 @@
 #                                these files resolves (tests/install/check_doc_links.py)
 #   share/man/man1/cranebench.1.gz   (when help2man is found)
 #   share/bash-completion/completions/cranebench
+#   include/cranebench/law.h     the C interface of a control law (a law library's only header)
+#   lib/cmake/cranebench/        its CMake package: find_package(cranebench), the target
+#                                cranebench::law, cranebench_add_law (cmake/)
+#   lib/cranebench/laws/         the installed laws folder (empty: cranebench finds a law named
+#                                <name> there as <name>.so; the example laws are not installed
+#                                there, they are examples)
+#   share/doc/cranebench/examples/laws/   the example laws' sources with a CMakeLists.txt of their
+#                                own, built against the installed package
 # The Debian package adds a postinst and a prerm (deb/): byte-compile the Python reader, remove its
 # bytecode. The tests: tests/install (an install into a temporary prefix with the maintainer
 # scripts run on it, the completion, the fallback Depends), scripts/package.sh (the package
@@ -104,6 +112,54 @@ install(FILES ${PROJECT_SOURCE_DIR}/results/REPORT.md ${PROJECT_SOURCE_DIR}/resu
 install(DIRECTORY ${PROJECT_SOURCE_DIR}/results/figures DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/results
         FILES_MATCHING PATTERN "*.png")
 
+# The law interface: the header, the CMake package (an INTERFACE target carrying the include folder,
+# exported so that its include folder is relative to the installed prefix; the helper
+# cranebench_add_law; a version file, arch-independent: the package holds no binary), the laws
+# folder, and the example laws as documentation. The laws folder is not GNUInstallDirs' LIBDIR
+# (lib/<multiarch> with a /usr prefix on Debian): cranebench finds it from its own bin/ as
+# ../lib/cranebench/laws. Folders 0755: cranebench refuses a law that anyone but its owner (and
+# root) can write, or whose folder they can.
+set(CRANEBENCH_INSTALL_LAWDIR "lib/cranebench/laws")
+set(CRANEBENCH_INSTALL_CMAKEDIR "${CMAKE_INSTALL_LIBDIR}/cmake/cranebench")
+install(FILES ${PROJECT_SOURCE_DIR}/include/cranebench/law.h
+        DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/cranebench)
+install(TARGETS cranebench-law EXPORT cranebench-targets)
+install(EXPORT cranebench-targets NAMESPACE cranebench:: FILE cranebench-targets.cmake
+        DESTINATION ${CRANEBENCH_INSTALL_CMAKEDIR})
+include(CMakePackageConfigHelpers)
+# The ABI version as the header defines it, for CRANEBENCH_LAW_ABI_VERSION in the package.
+set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS
+             ${PROJECT_SOURCE_DIR}/include/cranebench/law.h)
+file(STRINGS ${PROJECT_SOURCE_DIR}/include/cranebench/law.h abi_line
+     REGEX "^#define CRANEBENCH_LAW_ABI_VERSION [0-9]+u$")
+if(NOT abi_line MATCHES "^#define CRANEBENCH_LAW_ABI_VERSION ([0-9]+)u$")
+  message(FATAL_ERROR "include/cranebench/law.h: no '#define CRANEBENCH_LAW_ABI_VERSION <n>u' line")
+endif()
+set(CRANEBENCH_LAW_ABI_VERSION ${CMAKE_MATCH_1})
+configure_package_config_file(cmake/cranebench-config.cmake.in
+                              ${CMAKE_CURRENT_BINARY_DIR}/cranebench-config.cmake
+                              INSTALL_DESTINATION ${CRANEBENCH_INSTALL_CMAKEDIR}
+                              PATH_VARS CMAKE_INSTALL_INCLUDEDIR CMAKE_INSTALL_BINDIR
+                                        CRANEBENCH_INSTALL_LAWDIR)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cranebench-config-version.cmake
+                                 VERSION ${PROJECT_VERSION} COMPATIBILITY SameMajorVersion
+                                 ARCH_INDEPENDENT)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cranebench-config.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/cranebench-config-version.cmake
+              ${CMAKE_CURRENT_SOURCE_DIR}/cmake/cranebench-law.cmake
+        DESTINATION ${CRANEBENCH_INSTALL_CMAKEDIR})
+install(DIRECTORY DESTINATION ${CRANEBENCH_INSTALL_LAWDIR}
+        DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE OWNER_EXECUTE GROUP_READ GROUP_EXECUTE
+                              WORLD_READ WORLD_EXECUTE)
+install(FILES ${PROJECT_SOURCE_DIR}/examples/laws/ngo_hong_smc.c
+              ${PROJECT_SOURCE_DIR}/examples/laws/pd_swing.cpp
+              ${PROJECT_SOURCE_DIR}/examples/laws/broken.c
+              ${PROJECT_SOURCE_DIR}/examples/laws/bench_law.cpp
+              ${PROJECT_SOURCE_DIR}/examples/laws/CMakeLists.txt
+              ${PROJECT_SOURCE_DIR}/examples/laws/README.md
+        DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/examples/laws)
+set(CRANEBENCH_INSTALL_LAWDIR "${CRANEBENCH_INSTALL_LAWDIR}" PARENT_SCOPE)
+
 # The man page, generated from the binary's own --help and --version by help2man, with the sections
 # of cranebench.h2m and one subsection per subcommand (its --help: man_include.sh).
 find_program(CRANEBENCH_HELP2MAN help2man DOC "help2man, for the man page cranebench.1")
@@ -175,7 +231,10 @@ Disturbances\", the Ngo-Hong SMC and the Zhu-Khayati ASMC: batches of runs
 and parameter sweeps in parallel, HDF5 traces, swing-reduction metrics (JSON,
 CSV), a regression gate and an analysis of the sliding dynamics. It ships the
 paper's scenarios and gain sets, the JSON Schemas of its input files and a
-Python reader of its outputs (/usr/share/cranebench/python).")
+Python reader of its outputs (/usr/share/cranebench/python). Any control law can be
+added as a shared library written against the C header cranebench/law.h,
+installed with its CMake package (find_package(cranebench)) and example laws
+(/usr/share/doc/cranebench/examples/laws).")
 set(CPACK_RESOURCE_FILE_LICENSE ${PROJECT_SOURCE_DIR}/LICENSE)
 set(CPACK_STRIP_FILES ON)
 set(CPACK_PACKAGING_INSTALL_PREFIX /usr)

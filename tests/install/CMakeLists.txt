@@ -7,6 +7,14 @@
 add_test(NAME install_tree
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_install.sh ${CMAKE_COMMAND} ${PROJECT_BINARY_DIR}
                  ${PROJECT_SOURCE_DIR} $<TARGET_FILE:cranebench> $<BOOL:${CRANEBENCH_HELP2MAN}>)
+# The law interface installed: the header, the CMake package and the examples, built out of tree
+# against the installed prefix (test_law_package.sh), then run by the installed binary (skipped
+# until the host loads laws).
+add_test(NAME install_law_package
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_law_package.sh ${CMAKE_COMMAND}
+                 ${PROJECT_BINARY_DIR} ${PROJECT_SOURCE_DIR} ${CMAKE_C_COMPILER}
+                 ${CMAKE_CXX_COMPILER})
+set_tests_properties(install_law_package PROPERTIES TIMEOUT 300 ENVIRONMENT "CRANEBENCH_DATA_DIR=")
 # The package's fallback Depends against the libraries the binary links. Not under the sanitizers:
 # their runtime libraries are linked too, and the package is built without them.
 add_test(NAME package_fallback_depends
