@@ -39,6 +39,13 @@ for script in postinst prerm; do
 done
 grep -q ' \./usr/share/doc/cranebench/copyright$' <<< "$contents" ||
   fail "$deb has no /usr/share/doc/cranebench/copyright"
+# The law interface (docs/writing-a-law.md): the header, the CMake package, the laws folder, the
+# example laws' sources.
+for entry in ./usr/include/cranebench/law.h ./usr/lib/cmake/cranebench/cranebench-config.cmake \
+  ./usr/lib/cmake/cranebench/cranebench-targets.cmake ./usr/lib/cranebench/laws/ \
+  ./usr/share/doc/cranebench/examples/laws/pd_swing.cpp; do
+  grep -q " ${entry//./\\.}\$" <<< "$contents" || fail "$deb has no ${entry#.}"
+done
 
 share=/usr/share/cranebench
 python_dir=$share/python
