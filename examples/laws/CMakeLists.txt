@@ -33,7 +33,8 @@ endforeach()
 # as cranebench's own code does: cranebench sets no -ffp-contract and no -march, and g++ on x86-64
 # without -march has no fused multiply-add to contract to (its objects hold no vfmadd). Contracted,
 # as with -mfma and g++'s default -ffp-contract=fast, the twin differs from the built-in law by
-# 1 ulp or more in about a third of the values of tests/laws/test_ngo_hong_smc_c.cpp.
+# 1 ulp or more in 40 % (random samples) to 75 % (the closed loop) of the values compared by
+# tests/laws/test_ngo_hong_smc_c.cpp.
 target_compile_options(ngo-hong-smc-c PRIVATE -ffp-contract=off)
 
 # bench-law LAW.so: a law's step timed through the header (Google Benchmark; in the cranebench tree
