@@ -78,6 +78,14 @@ void ValidateAt(const JsonReader& r, Check&& check) {
   }
 }
 
+// ReadFields then the table's ranges, for the structs without rules between their fields.
+template <FieldStruct S>
+S ReadRanged(JsonReader r, S s) {
+  ReadFields(r, s);
+  ValidateAt(r, [&] { CheckFieldRanges(s); });
+  return s;
+}
+
 // ReadFields then the struct's Validate(args...), for the structs whose checks are all there.
 template <FieldStruct S, class... Args>
 S ReadValidated(JsonReader r, S s, const Args&... args) {

@@ -15,6 +15,7 @@
 #include "core/metrics.hpp"
 #include "core/random.hpp"
 #include "json/json_reader.hpp"
+#include "scenarios/reader/field_reader.hpp"
 
 namespace cranebench {
 
@@ -151,8 +152,7 @@ SweepAxis ReadAxis(JsonReader axis, const JsonDocument& doc) {
   }
   a.name = axis.String("name", a.pointers.front());
   axis.Require(!a.name.empty(), "name", "must not be empty");
-  a.operation = axis.Enum("operation", {"set", "scale"}, "set") == "scale" ? AxisOperation::kScale
-                                                                           : AxisOperation::kSet;
+  ReadFields(axis, a);
   const int sources = int{axis.Has("values")} + int{axis.Has("linspace")} + int{axis.Has("random")};
   if (sources != 1) {
     axis.Fail(sources == 0 ? "values" : "random",
@@ -525,10 +525,9 @@ SweepDefinition LoadSweep(const fs::path& path, std::string_view integrator_pres
                   : ResolveReference(s.gains_ref, doc.DirectoryOf("/gains"), ShippedKind::kGainSet)
                         .string();
   }
-  const std::int64_t seed = root.Integer<std::int64_t>("seed", 1);
-  root.Require(seed >= 0, "seed", "must be >= 0, got " + std::to_string(seed));
-  s.seed = static_cast<std::uint64_t>(seed);
-  s.mode = root.Enum("mode", {"grid", "zip"}, "grid") == "zip" ? SweepMode::kZip : SweepMode::kGrid;
+  const SweepFileSettings settings = ReadRanged(root, SweepFileSettings{});
+  s.seed = static_cast<std::uint64_t>(settings.seed);
+  s.mode = settings.mode;
   if (root.Has("axes")) {
     for (JsonReader axis : root.Objects("axes")) s.axes.push_back(ReadAxis(axis, doc));
   }

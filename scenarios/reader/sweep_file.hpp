@@ -35,18 +35,21 @@
 // that module's.
 #pragma once
 
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "controllers/controller.hpp"
 #include "core/error.hpp"
+#include "core/fields.hpp"
 #include "json/json_document.hpp"
 #include "json/json_reader.hpp"
 #include "scenarios/reader/integrator_presets.hpp"
@@ -73,6 +76,22 @@ struct SweepAxis {
   bool is_random() const { return random.has_value(); }
 };
 
+inline constexpr FieldChoice kAxisOperationNames[] = {
+    {"set", static_cast<int>(AxisOperation::kSet)},
+    {"scale", static_cast<int>(AxisOperation::kScale)}};
+
+// The scalar keys of an axis (core/fields.hpp); its pointers, name and values are structural
+// (ReadAxis in sweep_file.cpp, the schema's structure in cli/sweep_schema_structure.cpp).
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, SweepAxis>
+void VisitFields(Self& a, Visitor&& visit) {
+  visit(Field("operation",
+              "set: write the value; scale: write the base's value at each pointer times the "
+              "axis value")
+            .Names(kAxisOperationNames),
+        a.operation);
+}
+
 struct SweepBase {
   std::string ref;  // as written in the sweep file
   std::filesystem::path path;
@@ -84,6 +103,27 @@ struct SweepBase {
 };
 
 enum class SweepMode { kGrid, kZip };
+
+inline constexpr FieldChoice kSweepModeNames[] = {{"grid", static_cast<int>(SweepMode::kGrid)},
+                                                  {"zip", static_cast<int>(SweepMode::kZip)}};
+
+// The scalar keys of a sweep file's top level as written (LoadSweep copies them into the
+// SweepDefinition); the rest of the file is structural.
+struct SweepFileSettings {
+  std::int64_t seed = 1;
+  SweepMode mode = SweepMode::kGrid;
+};
+
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, SweepFileSettings>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("seed", "the seed of the random axes").Unit("-").Range(NonNegative()), s.seed);
+  visit(Field("mode",
+              "grid: the Cartesian product of the grid axes, each point repeated `samples` times "
+              "for the random axes; zip: point i takes the i-th value of every axis")
+            .Names(kSweepModeNames),
+        s.mode);
+}
 
 struct SweepDefinition {
   std::string file;  // the sweep file as given

@@ -5,6 +5,7 @@
 #include <limits>
 #include <map>
 #include <set>
+#include <span>
 #include <type_traits>
 #include <utility>
 
@@ -12,6 +13,7 @@
 #include "json/json_document.hpp"
 #include "json/json_reader.hpp"
 #include "json/json_support.hpp"
+#include "scenarios/reader/field_reader.hpp"
 #include "scenarios/reader/sweep_file.hpp"
 
 namespace cranebench {
@@ -23,10 +25,6 @@ namespace {
 
 // At most this many training runs per evaluation: each evaluation is one batch of them.
 constexpr std::size_t kMaxTrainingRuns = 10000;
-constexpr std::int64_t kMaxEvaluations = 1000000;
-// The objective's limits and weights (ReadObjective).
-constexpr double kMinObjectiveLimit = 1e-6;
-constexpr double kMaxObjectiveWeight_s = 1e6;
 
 // A gain-set key a tune may search: the gain table's tunable keys (controllers/controller.hpp)
 // with the laws that use them. Its value in the starting gain set starts the search when the tune
@@ -108,17 +106,6 @@ std::string OneOf(const std::vector<std::string>& names) {
   std::string out;
   for (const std::string& n : names) out += (out.empty() ? "'" : ", '") + n + "'";
   return out;
-}
-
-std::string ReadChoice(JsonReader& r, std::string_view key, const std::vector<std::string>& allowed,
-                       const std::string& default_value) {
-  if (!r.Has(key)) return default_value;
-  const std::string value = r.String(key);
-  if (std::find(allowed.begin(), allowed.end(), value) == allowed.end()) {
-    r.Fail(key, "expected one of " + OneOf(allowed) + ", got '" + value + "'" +
-                    Suggestion(value, allowed));
-  }
-  return value;
 }
 
 // A bound or start: one number (every searched axis), or for a pair searched on both axes [x, y].
@@ -323,28 +310,8 @@ void CheckBoundsWithTheLoader(const TuneDefinition& t, const std::vector<KeyEntr
 TuneObjective ReadObjective(std::optional<JsonReader> r) {
   TuneObjective o;
   if (!r) return o;
-  o.threshold_name = r->Enum("threshold", {"0.02rad", "0.05rad", "10pct"}, "0.02rad");
-  o.threshold = o.threshold_name == "0.02rad"   ? TuneObjective::Threshold::k002Rad
-                : o.threshold_name == "0.05rad" ? TuneObjective::Threshold::k005Rad
-                                                : TuneObjective::Threshold::k10Pct;
-  // A penalty is weight × metric / limit: with limits >= kMinObjectiveLimit and weights <=
-  // kMaxObjectiveWeight_s it is at most 1e12 × the metric, finite for any metric a run has (a
-  // limit of 1e-308 made every chattering an infinite objective).
-  const auto limit = [&](std::string_view key, double fallback) {
-    const double v = r->Number(key, fallback);
-    r->Require(v >= kMinObjectiveLimit, key,
-               "must be >= " + FormatNumber(kMinObjectiveLimit) +
-                   " (a smaller limit makes the penalty overflow), got " + FormatNumber(v));
-    return v;
-  };
-  const auto weight = [&](std::string_view key, double fallback) {
-    return r->InRange(key, r->Number(key, fallback), 0.0, kMaxObjectiveWeight_s);
-  };
-  o.chattering_limit_N_per_s = limit("chattering_limit_N_per_s", o.chattering_limit_N_per_s);
-  o.chattering_weight_s = weight("chattering_weight_s", o.chattering_weight_s);
-  o.tracking_limit_m = limit("tracking_limit_m", o.tracking_limit_m);
-  o.tracking_weight_s = weight("tracking_weight_s", o.tracking_weight_s);
-  o.failure_weight_s = weight("failure_weight_s", o.failure_weight_s);
+  o = ReadRanged(*r, o);
+  o.threshold_name = std::string(ChoiceName(kTuneThresholdNames, o.threshold));
   return o;
 }
 
@@ -426,48 +393,36 @@ void ReadTraining(JsonReader& root, const JsonDocument& doc, TuneDefinition& t) 
   }
 }
 
-TuneStage ReadGlobal(std::optional<JsonReader> r, std::size_t budget, std::size_t parameters) {
-  TuneStage s;
-  const auto& algorithms = GlobalTuneAlgorithms();
+// The "search" section against the budget and the number of parameters: the seed and the two
+// stages.
+void ReadSearch(std::optional<JsonReader> r, TuneDefinition& t) {
+  TuneSearchSection search;
   // 60 % of the budget after the start point to the global stage, the rest to the local one.
-  s.evaluations = (budget - 1) * 3 / 5;
-  s.algorithm = algorithms.front();
-  if (!r) return s;
-  s.algorithm = ReadChoice(*r, "algorithm", algorithms, algorithms.front());
-  const auto evaluations =
-      r->Integer<std::int64_t>("evaluations", static_cast<std::int64_t>(s.evaluations));
-  r->Require(
-      evaluations >= 0 && evaluations <= static_cast<std::int64_t>(budget) - 1, "evaluations",
-      "must be in [0, " + std::to_string(budget - 1) +
-          "] (the budget less the start point's evaluation), got " + std::to_string(evaluations));
-  s.evaluations = static_cast<std::size_t>(evaluations);
-  if (r->Has("population") && s.algorithm.rfind("GN_DIRECT", 0) == 0) {
-    r->Fail("population", s.algorithm + " has no population: remove 'population'");
+  search.global.evaluations = static_cast<std::int64_t>((t.evaluations - 1) * 3 / 5);
+  if (r) {
+    const nlohmann::json& raw = r->value();
+    const bool population_given = raw.contains("global") && raw.at("global").is_object() &&
+                                  raw.at("global").contains("population");
+    ReadFields(*r, search);
+    ValidateAt(*r, [&] {
+      search.Validate(static_cast<std::int64_t>(t.evaluations), t.parameters.size(),
+                      population_given);
+    });
   }
-  const auto population = r->Integer<std::int64_t>("population", 0);
-  r->Require(population == 0 ||
-                 (population >= static_cast<std::int64_t>(parameters) + 1 && population <= 100000),
-             "population",
-             "must be 0 (NLopt's default) or in [parameters + 1, 100000] = [" +
-                 std::to_string(parameters + 1) + ", 100000], got " + std::to_string(population));
-  s.population = static_cast<std::size_t>(population);
-  return s;
+  t.seed = static_cast<std::uint64_t>(search.seed);
+  t.global.algorithm = ChoiceName(kGlobalTuneAlgorithmNames, search.global.algorithm);
+  t.global.evaluations = static_cast<std::size_t>(search.global.evaluations);
+  t.global.population = static_cast<std::size_t>(search.global.population);
+  t.local.algorithm = ChoiceName(kLocalTuneAlgorithmNames, search.local.algorithm);
+  t.local.xtol = search.local.xtol;
+  t.local.initial_step = search.local.initial_step;
 }
 
-TuneStage ReadLocal(std::optional<JsonReader> r) {
-  TuneStage s;
-  const auto& algorithms = LocalTuneAlgorithms();
-  s.algorithm = algorithms.front();
-  if (!r) return s;
-  s.algorithm = ReadChoice(*r, "algorithm", algorithms, algorithms.front());
-  s.xtol = r->Positive("xtol", r->Number("xtol", s.xtol));
-  s.initial_step = r->InRange("initial_step", r->Number("initial_step", s.initial_step), 1e-9, 1.0);
-  // NLopt's BOBYQA refuses a first step of more than half the width of the bounds ("insufficient
-  // space between the bounds"), 1 on the unit cube; the other local algorithms take up to 1.
-  r->Require(s.algorithm != "LN_BOBYQA" || s.initial_step <= 0.5, "initial_step",
-             "LN_BOBYQA needs initial_step <= 0.5 (half the unit cube's width), got " +
-                 FormatNumber(s.initial_step));
-  return s;
+void ReadBudget(std::optional<JsonReader> r, TuneDefinition& t) {
+  if (!r) return;
+  const TuneBudgetSection budget = ReadRanged(*r, TuneBudgetSection{});
+  t.evaluations = static_cast<std::size_t>(budget.evaluations);
+  if (!std::isnan(budget.wall_time_s)) t.wall_time_s = budget.wall_time_s;
 }
 
 nlohmann::ordered_json ResolvedDefinition(const TuneDefinition& t) {
@@ -533,16 +488,54 @@ double TuneParameter::UnitOf(double value) const {
   return std::clamp(u, 0.0, 1.0);
 }
 
+namespace {
+
+std::vector<std::string> NamesOf(std::span<const FieldChoice> choices) {
+  std::vector<std::string> names;
+  for (const FieldChoice& c : choices) names.emplace_back(c.name);
+  return names;
+}
+
+}  // namespace
+
 const std::vector<std::string>& GlobalTuneAlgorithms() {
-  static const std::vector<std::string> names = {"GN_CRS2_LM", "GN_ESCH", "GN_DIRECT_L",
-                                                 "GN_DIRECT_L_RAND", "GN_ISRES"};
+  static const std::vector<std::string> names = NamesOf(kGlobalTuneAlgorithmNames);
   return names;
 }
 
 const std::vector<std::string>& LocalTuneAlgorithms() {
-  static const std::vector<std::string> names = {"LN_BOBYQA", "LN_SBPLX", "LN_NELDERMEAD",
-                                                 "LN_COBYLA"};
+  static const std::vector<std::string> names = NamesOf(kLocalTuneAlgorithmNames);
   return names;
+}
+
+void TuneSearchSection::Validate(std::int64_t budget, std::size_t parameters,
+                                 bool population_given) const {
+  CheckFieldRanges(*this);
+  if (global.evaluations < 0 || global.evaluations > budget - 1) {
+    throw ParameterError("global/evaluations",
+                         "must be in [0, " + std::to_string(budget - 1) +
+                             "] (the budget less the start point's evaluation), got " +
+                             std::to_string(global.evaluations));
+  }
+  const std::string_view algorithm = ChoiceName(kGlobalTuneAlgorithmNames, global.algorithm);
+  if (population_given && algorithm.rfind("GN_DIRECT", 0) == 0) {
+    throw ParameterError("global/population",
+                         std::string(algorithm) + " has no population: remove 'population'");
+  }
+  const std::int64_t floor = static_cast<std::int64_t>(parameters) + 1;
+  if (global.population != 0 && (global.population < floor || global.population > 100000)) {
+    throw ParameterError("global/population",
+                         "must be 0 (NLopt's default) or in [parameters + 1, 100000] = [" +
+                             std::to_string(floor) + ", 100000], got " +
+                             std::to_string(global.population));
+  }
+  // NLopt's BOBYQA refuses a first step of more than half the width of the bounds ("insufficient
+  // space between the bounds"), 1 on the unit cube; the other local algorithms take up to 1.
+  if (local.algorithm == LocalTuneAlgorithm::kBobyqa && local.initial_step > 0.5) {
+    throw ParameterError("local/initial_step",
+                         "LN_BOBYQA needs initial_step <= 0.5 (half the unit cube's width), got " +
+                             FormatNumber(local.initial_step));
+  }
 }
 
 json TuneGainPatch(const TuneDefinition& t, const std::vector<double>& values) {
@@ -616,26 +609,8 @@ TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset
   }
 
   t.objective = ReadObjective(root.OptionalObject("objective"));
-  if (auto budget = root.OptionalObject("budget")) {
-    const auto evaluations = budget->Integer<std::int64_t>("evaluations", 300);
-    budget->Require(evaluations >= 1 && evaluations <= kMaxEvaluations, "evaluations",
-                    "must be in [1, " + std::to_string(kMaxEvaluations) + "], got " +
-                        std::to_string(evaluations));
-    t.evaluations = static_cast<std::size_t>(evaluations);
-    if (budget->Has("wall_time_s")) {
-      t.wall_time_s = budget->Positive("wall_time_s", budget->Number("wall_time_s"));
-    }
-  }
-  if (auto search = root.OptionalObject("search")) {
-    const std::int64_t seed = search->Integer<std::int64_t>("seed", 1);
-    search->Require(seed >= 0, "seed", "must be >= 0, got " + std::to_string(seed));
-    t.seed = static_cast<std::uint64_t>(seed);
-    t.global = ReadGlobal(search->OptionalObject("global"), t.evaluations, t.parameters.size());
-    t.local = ReadLocal(search->OptionalObject("local"));
-  } else {
-    t.global = ReadGlobal(std::nullopt, t.evaluations, t.parameters.size());
-    t.local = ReadLocal(std::nullopt);
-  }
+  ReadBudget(root.OptionalObject("budget"), t);
+  ReadSearch(root.OptionalObject("search"), t);
   t.local.evaluations = t.evaluations - 1 - t.global.evaluations;
   // The training set last: the keys are checked against it.
   ReadTraining(root, doc, t);

@@ -38,17 +38,21 @@
 // gain_overrides setting a tuned key (the tuned value would not reach that run).
 #pragma once
 
+#include <concepts>
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <optional>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include <nlohmann/json.hpp>
 
 #include "controllers/controller.hpp"
+#include "core/fields.hpp"
 #include "scenarios/reader/scenario.hpp"
 
 namespace cranebench {
@@ -86,6 +90,49 @@ struct TuneObjective {
   double failure_weight_s = 100.0;
 };
 
+inline constexpr FieldChoice kTuneThresholdNames[] = {
+    {"0.02rad", static_cast<int>(TuneObjective::Threshold::k002Rad)},
+    {"0.05rad", static_cast<int>(TuneObjective::Threshold::k005Rad)},
+    {"10pct", static_cast<int>(TuneObjective::Threshold::k10Pct)}};
+
+// A penalty is weight × metric / limit: with limits >= kMinObjectiveLimit and weights <=
+// kMaxObjectiveWeight_s it is at most 1e12 × the metric, finite for any metric a run has (a limit
+// of 1e-308 made every chattering an infinite objective).
+inline constexpr double kMinObjectiveLimit = 1e-6;
+inline constexpr double kMaxObjectiveWeight_s = 1e6;
+
+// The keys of "objective" (core/fields.hpp); threshold_name follows threshold.
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, TuneObjective>
+void VisitFields(Self& o, Visitor&& visit) {
+  constexpr FieldRule kLimit =
+      AtLeast(kMinObjectiveLimit, "(a smaller limit makes the penalty overflow)");
+  constexpr FieldRule kWeight = InRange(0.0, kMaxObjectiveWeight_s);
+  visit(Field("threshold",
+              "the t_red threshold A: 0.02 rad, 0.05 rad or 10 % of the window's peak swing")
+            .Names(kTuneThresholdNames),
+        o.threshold);
+  visit(Field("chattering_limit_N_per_s", "C_lim: chattering (x+y) above it is penalised")
+            .Unit("N/s")
+            .Range(kLimit),
+        o.chattering_limit_N_per_s);
+  visit(Field("chattering_weight_s", "w_C: per 100 % excess over C_lim, averaged over the runs")
+            .Unit("s")
+            .Range(kWeight),
+        o.chattering_weight_s);
+  visit(Field("tracking_limit_m", "E_lim: RMS tracking error after 5 s above it is penalised")
+            .Unit("m")
+            .Range(kLimit),
+        o.tracking_limit_m);
+  visit(Field("tracking_weight_s", "w_E: per 100 % excess over E_lim, averaged over the runs")
+            .Unit("s")
+            .Range(kWeight),
+        o.tracking_weight_s);
+  visit(
+      Field("failure_weight_s", "w_F: times the fraction of failed runs").Unit("s").Range(kWeight),
+      o.failure_weight_s);
+}
+
 // One stage of the search: an NLopt algorithm by its NLopt name ("GN_CRS2_LM", "LN_BOBYQA").
 struct TuneStage {
   std::string algorithm;
@@ -95,9 +142,105 @@ struct TuneStage {
   double initial_step = 0.1;    // local: first step on the unit cube
 };
 
-// The NLopt algorithms a stage may name.
+// The NLopt algorithms a stage may name, by their NLopt names.
+enum class GlobalTuneAlgorithm { kCrs2Lm, kEsch, kDirectL, kDirectLRand, kIsres };
+enum class LocalTuneAlgorithm { kBobyqa, kSbplx, kNelderMead, kCobyla };
+inline constexpr FieldChoice kGlobalTuneAlgorithmNames[] = {
+    {"GN_CRS2_LM", static_cast<int>(GlobalTuneAlgorithm::kCrs2Lm)},
+    {"GN_ESCH", static_cast<int>(GlobalTuneAlgorithm::kEsch)},
+    {"GN_DIRECT_L", static_cast<int>(GlobalTuneAlgorithm::kDirectL)},
+    {"GN_DIRECT_L_RAND", static_cast<int>(GlobalTuneAlgorithm::kDirectLRand)},
+    {"GN_ISRES", static_cast<int>(GlobalTuneAlgorithm::kIsres)}};
+inline constexpr FieldChoice kLocalTuneAlgorithmNames[] = {
+    {"LN_BOBYQA", static_cast<int>(LocalTuneAlgorithm::kBobyqa)},
+    {"LN_SBPLX", static_cast<int>(LocalTuneAlgorithm::kSbplx)},
+    {"LN_NELDERMEAD", static_cast<int>(LocalTuneAlgorithm::kNelderMead)},
+    {"LN_COBYLA", static_cast<int>(LocalTuneAlgorithm::kCobyla)}};
 const std::vector<std::string>& GlobalTuneAlgorithms();  // GN_CRS2_LM first (the default)
 const std::vector<std::string>& LocalTuneAlgorithms();   // LN_BOBYQA first (the default)
+
+// The "search" and "budget" sections of a tune file as written (LoadTune turns them into
+// TuneDefinition's seed, global, local, evaluations and wall_time_s): their field tables are the
+// reader's, the schema's and the key tables'. The rules that involve the budget or the number of
+// parameters are Validate's; the ranges they bound are documented as validated ranges.
+struct TuneGlobalSection {
+  GlobalTuneAlgorithm algorithm = GlobalTuneAlgorithm::kCrs2Lm;
+  std::int64_t evaluations = 0;  // absent: 60 % of the budget less 1 (the caller's)
+  std::int64_t population = 0;   // 0 = NLopt's default
+};
+struct TuneLocalSection {
+  LocalTuneAlgorithm algorithm = LocalTuneAlgorithm::kBobyqa;
+  double xtol = 1e-4;
+  double initial_step = 0.1;
+};
+struct TuneSearchSection {
+  std::int64_t seed = 1;
+  TuneGlobalSection global;
+  TuneLocalSection local;
+
+  // ParameterError "global/evaluations", "global/population", "local/initial_step", ...: the
+  // table's ranges, then the rules of the stages (`population_given`: the file names one).
+  void Validate(std::int64_t budget, std::size_t parameters, bool population_given) const;
+};
+inline constexpr std::int64_t kMaxTuneEvaluations = 1000000;
+struct TuneBudgetSection {
+  std::int64_t evaluations = 300;  // the start point's evaluation included
+  double wall_time_s = std::numeric_limits<double>::quiet_NaN();  // NaN: none
+};
+
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, TuneGlobalSection>
+void VisitFields(Self& g, Visitor&& visit) {
+  visit(Field("algorithm", "NLopt global algorithm").Names(kGlobalTuneAlgorithmNames), g.algorithm);
+  visit(Field("evaluations", "its evaluations, at most the budget less 1 (0: no global stage)")
+            .Unit("-")
+            .ValidatedRange(NonNegative())
+            .WhenAbsent("60 % of the budget less 1"),
+        g.evaluations);
+  visit(Field("population",
+              "0 = NLopt's default, else at least parameters + 1; not for the DIRECT algorithms")
+            .Unit("-")
+            .ValidatedRange(InRange(0, 100000)),
+        g.population);
+}
+
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, TuneLocalSection>
+void VisitFields(Self& l, Visitor&& visit) {
+  visit(Field("algorithm", "NLopt local algorithm").Names(kLocalTuneAlgorithmNames), l.algorithm);
+  visit(Field("xtol", "stop when a step moves every u by less (unit cube)")
+            .Unit("-")
+            .Range(Positive()),
+        l.xtol);
+  visit(Field("initial_step",
+              "its first step on the unit cube; at most 0.5 for LN_BOBYQA (NLopt's rule)")
+            .Unit("-")
+            .Range(InRange(1e-9, 1.0)),
+        l.initial_step);
+}
+
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, TuneSearchSection>
+void VisitFields(Self& s, Visitor&& visit) {
+  visit(Field("seed", "nlopt::srand seed").Unit("-").Range(NonNegative()), s.seed);
+  visit(Field("global", "the global stage"), s.global);
+  visit(Field("local", "the local stage, from the best point, with the rest of the budget"),
+        s.local);
+}
+
+template <class Self, class Visitor>
+requires std::same_as<std::remove_const_t<Self>, TuneBudgetSection>
+void VisitFields(Self& b, Visitor&& visit) {
+  visit(Field("evaluations", "evaluations in all, the start point's included")
+            .Unit("-")
+            .Range(InRange(1, kMaxTuneEvaluations)),
+        b.evaluations);
+  visit(Field("wall_time_s", "wall time of one invocation; the log resumes a tune it ended")
+            .Unit("s")
+            .Range(NanAllowed(Positive()))
+            .WhenAbsent("no limit"),
+        b.wall_time_s);
+}
 
 struct TuneDefinition {
   std::string file;  // as given
