@@ -6,6 +6,7 @@
 // written by hand. The committed scenarios/*.schema.json and the README's key tables are this
 // output (scripts/update_generated.sh writes them; the CTest schema_generated_files_current fails
 // when they differ).
+#include <algorithm>
 #include <cmath>
 #include <iostream>
 #include <limits>
@@ -13,6 +14,7 @@
 #include <sstream>
 #include <string>
 #include <type_traits>
+#include <vector>
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +26,8 @@
 #include "core/format.hpp"
 #include "plant/ship_spectrum.hpp"
 #include "scenarios/reader/scenario.hpp"
+#include "scenarios/reader/sweep_file.hpp"
+#include "scenarios/reader/tune_file.hpp"
 
 namespace cranebench {
 namespace {
@@ -207,9 +211,9 @@ Schema PropertyOf(const FieldSpec& spec, const T& member, bool nullable) {
     p["properties"] = PropertiesOf(member, nullable);
     return p;
   }
-  if (spec.required) {
-    p["examples"] = Schema::array({NumberOf(ExampleOf(spec))});
-  } else if (!default_value.is_null()) {
+  // What an absent key means, when the table says it, is not the member's default: a key that
+  // states it (or has none JSON can write, or is required) gets an example instead.
+  if (!spec.required && spec.absent.empty() && !default_value.is_null()) {
     p["default"] = default_value;
   } else {
     p["examples"] = Schema::array({NumberOf(ExampleOf(spec))});
@@ -305,6 +309,133 @@ Schema ScenarioSchema() {
   gain_set.erase("$schema");
   gain_set.erase("$id");
   defs["gainSet"] = gain_set;
+  return s;
+}
+
+// The scenario schema's integrator section: what a tune or sweep file's "integrator" object is
+// ($defs/integrator, the copy that keeps their schemas usable from their files alone).
+Schema IntegratorSection() {
+  return ScenarioSchema()["properties"]["simulation"]["properties"]["integrator"];
+}
+
+// Each property the table describes, written over its placeholder in `properties` (or added).
+template <class S, class Table = VisitFieldsOf>
+void FillProperties(Schema* properties, const S& defaults, bool nullable, Table table = {}) {
+  const Schema filled = PropertiesOf(defaults, nullable, table);
+  for (const auto& [key, value] : filled.items()) (*properties)[key] = value;
+}
+
+// Calls visit(spec, is_pair) for each gain a tune may search, in the gain table's order: the
+// tunable numbers and per-axis pairs.
+template <class Visit>
+void ForEachTunableGain(Visit&& visit) {
+  const ControllerGains defaults;
+  VisitFields(defaults, [&](const FieldSpec& spec, const auto& member) {
+    using T = std::remove_cvref_t<decltype(member)>;
+    if constexpr (std::is_same_v<T, double> || std::is_same_v<T, Vec2>) {
+      if (spec.tunable) visit(spec, std::is_same_v<T, Vec2>);
+    }
+  });
+}
+
+// The member of a tune file's "keys" for one gain: TuneKeySchemaStructure with the gain's doc
+// and unit, its range on min and max, and for a pair the form [x, y] of min, max and start.
+Schema TuneKeyProperty(const FieldSpec& spec, bool pair) {
+  Schema p = Schema::parse(TuneKeySchemaStructure());
+  std::string doc(spec.doc);
+  if (!spec.unit.empty()) doc += " [" + std::string(spec.unit) + "]";
+  p["description"] = doc + ". Searched within [min, max].";
+  Schema& properties = p["properties"];
+  for (const char* key : {"min", "max", "start"}) {
+    const Schema number =
+        std::string_view(key) == "start" ? Schema{{"type", "number"}} : NumberSchema<double>(spec);
+    Schema& property = properties[key];
+    Schema out = {{"description", property["description"]}};
+    if (pair) {
+      out["description"] = property["description"].get<std::string>() +
+                           " A number (the same bound for every axis searched) or [x, y] (axes "
+                           "\"both\" only).";
+      out["oneOf"] = Schema::array(
+          {number, {{"type", "array"}, {"items", number}, {"minItems", 2}, {"maxItems", 2}}});
+    } else {
+      out.update(number);
+    }
+    out["examples"] = property["examples"];
+    property = out;
+  }
+  if (!pair) properties.erase("axes");
+  return p;
+}
+
+// The "set" and "integrator" of a file of batch work (ReadSetOverrides, ReadIntegratorRule in
+// scenarios/reader/sweep_file.hpp): `each`, what the file runs; `integrator`, what its absence and
+// "scenario" mean.
+void FillBatchProperties(Schema* properties, const std::string& each,
+                         const std::string& integrator) {
+  (*properties)["set"] = {
+      {"description", "--set overrides (/json/pointer=value) applied to " + each + "."},
+      {"type", Schema::array({"array", "null"})},
+      {"items", {{"type", "string"}, {"pattern", "^/[^=]*="}}},
+      {"examples", Schema::array({Schema::array({"/simulation/duration_s=20"})})}};
+  (*properties)["integrator"] = {{"description", integrator},
+                                 {"anyOf", Schema::array({{{"const", "scenario"}},
+                                                          {{"type", "null"}},
+                                                          {{"$ref", "#/$defs/integrator"}}})},
+                                 {"examples", Schema::array({"scenario"})}};
+}
+
+// The tune-file schema: the structure of cli/tune_schema_structure.cpp with the law names, the
+// keys of each tunable gain and the keys each law may search, the sections with a field table
+// filled from it, and $defs/integrator.
+Schema TuneSchema() {
+  Schema s = Schema::parse(TuneSchemaStructure());
+  Schema& properties = s["properties"];
+  Schema laws = Schema::array();
+  for (std::string_view name : TunableLawNames()) laws.push_back(name);
+  properties["law"]["enum"] = laws;
+  FillBatchProperties(&properties, "every training scenario",
+                      "The integrator of every training run: absent, the fast path (erk, as "
+                      "sweeps); \"scenario\", each scenario's own; an object, that integrator "
+                      "section (scenario.schema.json /simulation/integrator).");
+  Schema& keys = properties["keys"]["properties"];
+  ForEachTunableGain([&](const FieldSpec& spec, bool pair) {
+    keys[std::string(spec.key)] = TuneKeyProperty(spec, pair);
+  });
+  properties["objective"]["properties"] = PropertiesOf(TuneObjective{}, true);
+  properties["search"]["properties"] = PropertiesOf(TuneSearchSection{}, true);
+  properties["budget"]["properties"] = PropertiesOf(TuneBudgetSection{}, true);
+  // The keys of each law: a key of another law is refused.
+  for (std::string_view name : TunableLawNames()) {
+    const LawSpec* law = FindLaw(name);
+    Schema names = Schema::array();
+    ForEachTunableGain([&](const FieldSpec& spec, bool) {
+      if (UsesField(spec, law->law)) names.push_back(spec.key);
+    });
+    s["allOf"].push_back(
+        {{"if", {{"properties", {{"law", {{"const", name}}}}}, {"required", {"law"}}}},
+         {"then", {{"properties", {{"keys", {{"propertyNames", {{"enum", names}}}}}}}}}});
+  }
+  s["$defs"]["integrator"] = IntegratorSection();
+  return s;
+}
+
+// The sweep-file schema: the structure of cli/sweep_schema_structure.cpp with the keys that have
+// a field table, the controller names and $defs/integrator.
+Schema SweepSchema() {
+  Schema s = Schema::parse(SweepSchemaStructure());
+  Schema& properties = s["properties"];
+  FillProperties(&properties, SweepFileSettings{}, /*nullable=*/true);
+  FillBatchProperties(&properties, "every point, as for `cranebench run --set`",
+                      "The plant integrator of every point: absent, the fast path (erk, "
+                      "scenarios/sweeps/README.md); \"scenario\", each base's own; an object, "
+                      "that integrator section (scenario.schema.json /simulation/integrator), "
+                      "which replaces each base's whole section.");
+  // An axis is an element of an array: a null there is not an absent member.
+  FillProperties(&properties["axes"]["items"]["properties"], SweepAxis{}, /*nullable=*/false);
+  Schema names = Schema::array();
+  for (const LawSpec& law : ControlLaws()) names.push_back(law.name);
+  properties["controllers"]["items"]["enum"] = names;
+  s["$defs"]["integrator"] = IntegratorSection();
   return s;
 }
 
@@ -472,22 +603,124 @@ std::string ScenarioKeyTables() {
   return out;
 }
 
+// The type of a schema property in words: "number", "string or list of strings", "3 numbers".
+std::string TypeWords(const Schema& p) {
+  if (p.contains("enum")) return "string";
+  if (p.contains("const")) return p["const"].dump();
+  if (p.contains("$ref")) return "object";
+  if (p.contains("prefixItems")) return std::to_string(p["prefixItems"].size()) + " numbers";
+  for (const char* alternatives : {"oneOf", "anyOf"}) {
+    if (!p.contains(alternatives)) continue;
+    std::string out;
+    for (const Schema& alternative : p[alternatives]) {
+      const std::string words = TypeWords(alternative);
+      if (words != "null") out += (out.empty() ? "" : " or ") + words;
+    }
+    return out;
+  }
+  if (!p.contains("type")) return "any value";
+  std::string name =
+      p["type"].is_array() ? p["type"][0].get<std::string>() : p["type"].get<std::string>();
+  if (name == "array" && p.contains("items")) {
+    if (p.contains("maxItems")) return TypeCell(p);
+    const std::string items = TypeWords(p["items"]);
+    return "list of " + (items == "any value" ? std::string("values") : items + "s");
+  }
+  return name;
+}
+
+// The key table of an object of a generated schema whose keys have no field table of their own
+// (a structural section, or one that mixes both): key, type, default, description, in the schema's
+// order; `required`: the keys a file without parents must give.
+std::string SchemaKeyTable(const std::string& marker, const Schema& object,
+                           const Schema& required = Schema::array()) {
+  std::ostringstream out;
+  out << "<!-- schema: " << marker << " -->\n"
+      << "| key | type | default | description |\n|---|---|---|---|\n";
+  for (const auto& [key, p] : object["properties"].items()) {
+    const bool is_required =
+        std::find(required.begin(), required.end(), Schema(key)) != required.end() ||
+        (object.contains("required") &&
+         std::find(object["required"].begin(), object["required"].end(), Schema(key)) !=
+             object["required"].end());
+    const std::string default_cell = is_required             ? "— (required)"
+                                     : p.contains("default") ? "`" + DefaultCell(p["default"]) + "`"
+                                                             : "—";
+    out << "| `" << key << "` | " << Cell(TypeWords(p)) << " | " << Cell(default_cell) << " | "
+        << Cell(p.value("description", "")) << " |\n";
+  }
+  return out.str();
+}
+
+// The keys a tune may search (the gain table's tunable gains): unit, whether a pair, the laws.
+std::string TuneKeysTable() {
+  std::ostringstream out;
+  out << "<!-- schema: tune /keys -->\n"
+      << "| key | unit | pair | laws | description |\n|---|---|---|---|---|\n";
+  ForEachTunableGain([&](const FieldSpec& spec, bool pair) {
+    out << "| `" << spec.key << "` | " << Cell(std::string(spec.unit)) << " | "
+        << (pair ? "yes" : "no") << " | " << LawsOf(spec) << " | " << Cell(std::string(spec.doc))
+        << " |\n";
+  });
+  return out.str();
+}
+
+// The key tables of scenarios/README.md "Tune files", each a block of its own.
+std::string TuneKeyTables() {
+  const Schema s = TuneSchema();
+  const Schema& keys = s["properties"]["keys"]["properties"];
+  std::string places;
+  const Schema* pair = nullptr;  // a pair's member has every key (axes too)
+  for (const auto& [key, member] : keys.items()) {
+    places += " /keys/" + key;
+    if (pair == nullptr && member["properties"].contains("axes")) pair = &member;
+  }
+  std::string out = SchemaKeyTable("tune /", s, s["else"]["required"]);
+  out += "\n" + TuneKeysTable();
+  out += "\n" + SchemaKeyTable("tune" + places, *pair);
+  out += "\n" + SectionKeyTable("tune /objective", TuneObjective{}, true);
+  out += "\n" + SectionKeyTable("tune /search", TuneSearchSection{}, true);
+  out += "\n" + SectionKeyTable("tune /search/global", TuneGlobalSection{}, true);
+  out += "\n" + SectionKeyTable("tune /search/local", TuneLocalSection{}, true);
+  out += "\n" + SectionKeyTable("tune /budget", TuneBudgetSection{}, true);
+  return out;
+}
+
+// The key tables of scenarios/sweeps/README.md "Sweep file": the top level, an axis, a random
+// draw.
+std::string SweepKeyTables() {
+  const Schema s = SweepSchema();
+  const Schema& axis = s["properties"]["axes"]["items"];
+  std::string out = SchemaKeyTable("sweep /", s, s["else"]["required"]);
+  out += "\n" + SchemaKeyTable("sweep /axes/*", axis);
+  out += "\n" + SchemaKeyTable("sweep /axes/*/random", axis["properties"]["random"]);
+  return out;
+}
+
 struct SchemaOptions {
   std::string kind;
   bool markdown = false;
 };
 
+// The schema and the key tables of each kind, in the order `schema --help` lists them.
+struct SchemaKind {
+  const char* name;
+  Schema (*schema)();
+  std::string (*key_tables)();
+};
+constexpr SchemaKind kSchemaKinds[] = {{"gain-set", GainSetSchema, GainSetKeyTable},
+                                       {"scenario", ScenarioSchema, ScenarioKeyTables},
+                                       {"tune", TuneSchema, TuneKeyTables},
+                                       {"sweep", SweepSchema, SweepKeyTables}};
+
 int RunSchema(const SchemaOptions& o) {
-  if (o.kind == "scenario") {
+  for (const SchemaKind& kind : kSchemaKinds) {
+    if (o.kind != kind.name) continue;
     if (o.markdown) {
-      std::cout << ScenarioKeyTables();
-      return kExitOk;
+      std::cout << kind.key_tables();
+    } else {
+      std::cout << kind.schema().dump(2, ' ', false) << "\n";
     }
-    std::cout << ScenarioSchema().dump(2, ' ', false) << "\n";
-  } else if (o.markdown) {
-    std::cout << GainSetKeyTable();
-  } else {
-    std::cout << GainSetSchema().dump(2, ' ', false) << "\n";
   }
   return kExitOk;
 }
@@ -498,19 +731,23 @@ Command AddSchemaCommand(CLI::App& app) {
   auto o = std::make_shared<SchemaOptions>();
   CLI::App* schema = app.add_subcommand(
       "schema", "Print the JSON Schema of an input file kind, generated from the field tables");
-  schema->add_option("kind", o->kind, "File kind: gain-set or scenario")
+  std::vector<std::string> kinds;
+  for (const SchemaKind& kind : kSchemaKinds) kinds.emplace_back(kind.name);
+  schema->add_option("kind", o->kind, "File kind: gain-set, scenario, tune or sweep")
       ->required()
-      ->check(CLI::IsMember({"gain-set", "scenario"}));
+      ->check(CLI::IsMember(kinds));
   schema->add_flag("--markdown", o->markdown,
-                   "Print the kind's key table (Markdown, as in scenarios/README.md) instead "
-                   "(scenario: the tables of the sections that have a field table, blank-line "
-                   "separated)");
+                   "Print the kind's key tables (Markdown, as in scenarios/README.md and "
+                   "scenarios/sweeps/README.md) instead (scenario: the tables of the sections "
+                   "that have a field table; tune, sweep: every table; blank-line separated)");
   schema->footer(
       "Examples:\n"
       "  cranebench schema gain-set > scenarios/gain-set.schema.json\n"
       "  cranebench schema gain-set --markdown\n"
       "  cranebench schema scenario > scenarios/scenario.schema.json\n"
       "  cranebench schema scenario --markdown\n"
+      "  cranebench schema tune > scenarios/tune.schema.json\n"
+      "  cranebench schema sweep > scenarios/sweep.schema.json\n"
       "scripts/update_generated.sh writes every generated file from this command.");
   return {schema, [o](const CommandContext&) { return RunSchema(*o); }};
 }

@@ -22,6 +22,7 @@ struct SweepOptions {
   std::string shard = "0/1";
   int trace_every = 0;
   bool quiet = false;
+  bool check = false;
 };
 
 struct MergeOptions {
@@ -52,6 +53,13 @@ void PrintFiles(const SweepOutputs& o) {
 
 int RunSweepCommand(const SweepOptions& o, const CommandContext& context) {
   const SweepDefinition sweep = LoadSweep(o.file, o.integrator);
+  if (o.check) {
+    const std::size_t points = ExpandSweep(sweep).size();
+    std::cout << o.file << ": ok (sweep, " << points << " point" << (points == 1 ? "" : "s")
+              << " on " << sweep.bases.size() << " base" << (sweep.bases.size() == 1 ? "" : "s")
+              << ")\n";
+    return kExitOk;
+  }
   SweepSettings settings;
   settings.jobs = o.jobs;
   settings.out_dir = o.out;
@@ -116,10 +124,14 @@ Command AddSweepCommand(CLI::App& app) {
       ->check(CLI::Range(0, 1000000));
   AddIntegratorOption(sweep, &o->integrator, "the sweep file's integrator");
   sweep->add_flag("--quiet,-q", o->quiet, "No progress bar");
+  sweep->add_flag("--check", o->check,
+                  "Load and check the sweep file (every base, axis and grid value) without "
+                  "running it, and print its number of points");
   sweep->footer(
       "Examples:\n"
       "  cranebench sweep scenarios/sweeps/payload-rope.json --jobs 2 --out out/payload-rope\n"
       "  cranebench sweep scenarios/sweeps/payload-rope.json --shard 1/3 --out out/shard-1\n"
+      "  cranebench sweep my-sweep.json --check              # the points, no runs\n"
       "See scenarios/sweeps/README.md for the file format and cluster recipes.");
   return {sweep, [o](const CommandContext& context) { return RunSweepCommand(*o, context); }};
 }

@@ -18,7 +18,7 @@ _cranebench_options() {
     run) echo "-h --help --controllers --gains -j --jobs -o --out --trace-every --integrator --set -q --quiet" ;;
     validate) echo "-h --help --integrator --set --print-resolved" ;;
     list) echo "-h --help" ;;
-    sweep) echo "-h --help -j --jobs -o --out --shard --trace-every --integrator -q --quiet" ;;
+    sweep) echo "-h --help -j --jobs -o --out --shard --trace-every --integrator -q --quiet --check" ;;
     merge) echo "-h --help -o --out --allow-incomplete" ;;
     tune) echo "-h --help -j --jobs -o --out --check --integrator -q --quiet" ;;
     check) echo "-h --help --baseline --update --description --command --allow-extra --allow-missing" ;;

@@ -172,7 +172,7 @@ TEST_F(SchemaCli, ScenarioKeyTablesListEveryKeyOfASectionInTableOrder) {
 TEST_F(SchemaCli, AnUnknownKindIsExit2) {
   const CliResult r = RunCranebench("schema gains", dir_);
   EXPECT_EQ(r.exit_code, 2);
-  EXPECT_NE(r.err.find("gains not in {gain-set,scenario}"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("gains not in {gain-set,scenario,tune,sweep}"), std::string::npos) << r.err;
 }
 
 }  // namespace
