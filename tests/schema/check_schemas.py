@@ -1,5 +1,6 @@
 #!/usr/bin/python3
-"""The JSON Schemas of scenarios, gain sets and tune files against the loader (Debian's validator).
+"""The JSON Schemas of scenarios, gain sets, tune and sweep files against the loader (Debian's
+validator).
 
   check_schemas.py --binary CRANEBENCH --source-dir SOURCE_DIR
 
@@ -11,7 +12,9 @@ Run with Debian's /usr/bin/python3 (python3-jsonschema >= 4.10, Draft 2020-12). 
      Draft202012Validator(schema), no registry, the network disabled;
   2. every shipped file is valid under its schema and accepted by `cranebench validate`:
      scenarios/*.json and scenarios/examples/*.json (scenario), scenarios/gains/*.json (gain set),
-     and by `cranebench tune FILE --check`: scenarios/tune/*.json (tune file), as written; and as the loader resolves it (`cranebench validate FILE... --print-resolved`:
+     by `cranebench tune FILE --check`: scenarios/tune/*.json (tune file), and by `cranebench sweep
+     FILE --check`: scenarios/sweeps/*.json (sweep file), as written; and as the loader resolves
+     it (`cranebench validate FILE... --print-resolved`, scenarios and gain sets:
      extends applied, no `extends` left): a scenario's resolved document under the scenario schema
      and its resolved gain set (gain_overrides applied) under the gain-set schema, a gain set's
      resolved document under the gain-set schema;
@@ -21,12 +24,15 @@ Run with Debian's /usr/bin/python3 (python3-jsonschema >= 4.10, Draft 2020-12). 
      loader-only/ break a rule the schemas say they cannot express (cross-field, inherited, a named
      file that must exist): the schema accepts them and the loader refuses them. Files in a folder
      named gains/ are gain sets, as for `cranebench validate`; in a folder named tune/ tune files,
-     whose loader verdict is `cranebench tune FILE --check`'s;
+     whose loader verdict is `cranebench tune FILE --check`'s; in a folder named sweeps/ sweep
+     files (`cranebench sweep FILE --check`);
   4. cases generated from the scenario and gain-set schemas: every property set to its default
      (or first example), to null, and an unknown key in every object, with the value 1 and null:
-     the two verdicts agree. Not for tune files: whether a bound is valid depends on the key and the
-     starting gain set (the loader's rule), so their corpus covers them;
-  5. the key tables of scenarios/README.md ("Scenario keys", "Gain-set keys", "Tune files"):
+     the two verdicts agree. Not for tune and sweep files: whether a bound is valid depends on the
+     key and the starting gain set, whether an axis is on the base it points into (the loader's
+     rules), so their corpus covers them;
+  5. the key tables of scenarios/README.md ("Scenario keys", "Gain-set keys", "Tune files") and
+     scenarios/sweeps/README.md ("Sweep file"):
      each table's
      `<!-- schema: DOCUMENT /place ... -->` marker names where its keys live; every key in a table
      is a property there, every property of the schemas is in a table, and a default the table
@@ -55,17 +61,19 @@ except ImportError:
     sys.exit(1)
 
 SCHEMAS = {"scenario": "scenario.schema.json", "gain-set": "gain-set.schema.json",
-           "tune": "tune.schema.json"}
+           "tune": "tune.schema.json", "sweep": "sweep.schema.json"}
 # The folder a file sits in says what it is, as for `cranebench validate` (gains/) and tune files.
-FOLDER_KINDS = {"gains": "gain-set", "tune": "tune"}
+FOLDER_KINDS = {"gains": "gain-set", "tune": "tune", "sweeps": "sweep"}
 # Each schema is usable from its file alone, offline (an editor, Draft202012Validator(schema) with
 # no registry): what it takes from another schema is a copy under its own $defs, and every $ref is
 # local. The copies, (kind, $ref) -> (the kind and place of the original): a copy of a whole schema
-# leaves out its $schema and $id. Check 1 holds each copy equal to its original. The gain-set and
-# scenario schemas and both copies are generated (`cranebench schema gain-set`, `cranebench schema
-# scenario`, scripts/update_generated.sh, ctest schema_generated_files_current).
+# leaves out its $schema and $id. Check 1 holds each copy equal to its original. Every schema and
+# copy is generated (`cranebench schema KIND`, scripts/update_generated.sh, ctest
+# schema_generated_files_current).
 BUNDLED = {("scenario", "#/$defs/gainSet"): ("gain-set", ""),
-           ("tune", "#/$defs/integrator"): ("scenario", "/properties/simulation/properties/integrator")}
+           ("tune", "#/$defs/integrator"): ("scenario", "/properties/simulation/properties/integrator"),
+           ("sweep", "#/$defs/integrator"): ("scenario",
+                                             "/properties/simulation/properties/integrator")}
 
 
 def no_network(*args, **kwargs):
@@ -236,7 +244,7 @@ class Loader:
 
     def verdict(self, path, kind):
         """(accepted, stderr or stdout); raises on an exit code other than 0 and 2."""
-        command = ["tune", path, "--check"] if kind == "tune" else ["validate", path]
+        command = [kind, path, "--check"] if kind in ("tune", "sweep") else ["validate", path]
         r = subprocess.run([self.binary, *command], capture_output=True, text=True, timeout=120)
         if r.returncode not in (0, 2):
             raise RuntimeError("cranebench validate %s exited %d: %s%s"
@@ -411,15 +419,16 @@ def check_shipped(report, schemas, loader, source_dir):
     files = []
     for folder in (scenario_dir, os.path.join(scenario_dir, "examples"),
                    os.path.join(scenario_dir, "gains"), os.path.join(scenario_dir, "tune"),
-                   os.path.join(scenario_dir, "tune", "fair")):
+                   os.path.join(scenario_dir, "tune", "fair"), os.path.join(scenario_dir, "sweeps")):
         found = [f for f in json_files(folder) if not f.endswith(".schema.json")]
         report.check(found, "no shipped *.json file in %s" % folder)
         files += found
     compare_all(report, [(os.path.relpath(path, source_dir) + " (shipped, as written)",
                           kind_of(path), read_text(path), path, "accepted") for path in files],
                 loader, schemas)
-    # Tune files have no --print-resolved form.
-    check_resolved(report, schemas, loader, [f for f in files if kind_of(f) != "tune"], source_dir)
+    # Tune and sweep files have no --print-resolved form.
+    check_resolved(report, schemas, loader,
+                   [f for f in files if kind_of(f) not in ("tune", "sweep")], source_dir)
     return len(files)
 
 
@@ -573,7 +582,7 @@ def check_generated(report, schemas, loader):
 # ---------------------------------------------------------------------------------------------
 # 5. The README key tables
 
-MARKER = re.compile(r"^<!-- schema: (?P<kind>scenario|gain-set|tune)(?P<places>( /\S*)+) -->$")
+MARKER = re.compile(r"^<!-- schema: (?P<kind>scenario|gain-set|tune|sweep)(?P<places>( /\S*)+) -->$")
 NO_VALUE = ("—", "none", "see below")
 
 
@@ -732,6 +741,8 @@ def main():
                  ("Scenario keys", "Gain-set keys"), ("scenario", "gain-set"))
     check_readme(report, schemas, os.path.join(scenario_dir, "README.md"), ("Tune files",),
                  ("tune",))
+    check_readme(report, schemas, os.path.join(scenario_dir, "sweeps", "README.md"),
+                 ("Sweep file",), ("sweep",))
     for message in report.failures:
         print("FAIL: " + message)
     print("schemas checked with jsonschema %s (Draft 2020-12): %d shipped files (as written and "
