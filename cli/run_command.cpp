@@ -89,6 +89,7 @@ struct RunOptions {
   std::string controllers, gains, integrator, out_dir = "out";
   unsigned jobs = 0;
   int trace_every = 10;
+  IsolationOptions isolation;
   bool quiet = false;
 };
 
@@ -105,6 +106,8 @@ int CommandRun(const RunOptions& o, const CommandContext& context) {
   settings.trace_every = o.trace_every;
   settings.write_traces_file = o.trace_every > 0;
   settings.cancel = context.interrupted;
+  settings.isolate = o.isolation.isolate;
+  settings.run_timeout_s = o.isolation.run_timeout_s;
   const bool tty = isatty(STDERR_FILENO) == 1 && !o.quiet;
   const BatchResult result = RunBatch(scenarios, settings, tty ? PrintProgress : nullptr);
   if (!result.committed) {
@@ -224,6 +227,7 @@ Command AddRunCommand(CLI::App& app) {
       ->check(CLI::Range(0, 1000000));
   AddIntegratorOption(run, &o->integrator, "each scenario's /simulation/integrator");
   run->add_option("--set", o->sets, "Override a scenario value: /json/pointer=value (repeatable)");
+  AddIsolationOptions(run, &o->isolation);
   run->add_flag("--quiet,-q", o->quiet, "No progress line");
 
   run->footer(
@@ -234,6 +238,7 @@ Command AddRunCommand(CLI::App& app) {
       "  cranebench run scenarios/ --jobs 2 --out out/ --trace-every 1\n"
       "  cranebench run c2-uncertainty --set /plant/payload_mass_kg=2.0\n"
       "  cranebench run harsh --integrator erk          # the fast path of sweeps\n"
+      "  cranebench run harsh --isolate --run-timeout 60  # a crash or a hang fails one run\n"
       "  cranebench run harsh --integrator adams --set "
       "/simulation/integrator/relative_tolerance=1e-10");
   return {run, [o](const CommandContext& context) { return CommandRun(*o, context); }};

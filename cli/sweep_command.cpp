@@ -21,6 +21,7 @@ struct SweepOptions {
   std::string out = "sweep-out";
   std::string shard = "0/1";
   int trace_every = 0;
+  IsolationOptions isolation;
   bool quiet = false;
 };
 
@@ -58,6 +59,8 @@ int RunSweepCommand(const SweepOptions& o, const CommandContext& context) {
   settings.shard = ParseShard(o.shard);
   settings.trace_every = o.trace_every;
   settings.cancel = context.interrupted;
+  settings.isolate = o.isolation.isolate;
+  settings.run_timeout_s = o.isolation.run_timeout_s;
   const bool tty = isatty(STDERR_FILENO) == 1 && !o.quiet;
   const SweepResult r = RunSweep(sweep, settings, tty ? PrintProgress : nullptr);
   std::cout << r.outputs.table;
@@ -115,6 +118,7 @@ Command AddSweepCommand(CLI::App& app) {
                    "(default 0: metrics only)")
       ->check(CLI::Range(0, 1000000));
   AddIntegratorOption(sweep, &o->integrator, "the sweep file's integrator");
+  AddIsolationOptions(sweep, &o->isolation);
   sweep->add_flag("--quiet,-q", o->quiet, "No progress bar");
   sweep->footer(
       "Examples:\n"

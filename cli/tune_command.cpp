@@ -21,6 +21,7 @@ struct TuneOptions {
   unsigned jobs = 0;
   std::string out = "tune-out";
   bool check = false;
+  IsolationOptions isolation;
   bool quiet = false;
 };
 
@@ -162,6 +163,8 @@ int RunTuneCommand(const TuneOptions& o, const CommandContext& context) {
   settings.jobs = o.jobs;
   settings.out_dir = o.out;
   settings.cancel = context.interrupted;
+  settings.isolate = o.isolation.isolate;
+  settings.run_timeout_s = o.isolation.run_timeout_s;
   TuneProgressPrinter printer(isatty(STDERR_FILENO) == 1);
   std::function<void(const TuneProgress&)> progress;
   if (!o.quiet) progress = std::ref(printer);
@@ -209,6 +212,7 @@ Command AddTuneCommand(CLI::App& app) {
                  "Load and check the tune file and its training scenarios, print the search "
                  "plan, run nothing");
   AddIntegratorOption(tune, &o->integrator, "the tune file's integrator");
+  AddIsolationOptions(tune, &o->isolation);
   tune->add_flag("--quiet,-q", o->quiet, "No progress on stderr");
   tune->footer(
       "Examples:\n"

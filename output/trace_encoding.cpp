@@ -13,6 +13,7 @@
 #include <numbers>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace cranebench {
 namespace {
@@ -165,6 +166,23 @@ EncodedDataset::EncodedDataset(const double* data, std::size_t rows, std::size_t
       chunks_.push_back(EncodeShuffledChunk(ThreadCompressor(), shuffled.data(), n));
     }
   }
+}
+
+EncodedDataset EncodedDataset::FromChunks(std::size_t rows, std::size_t cols, bool as_vector,
+                                          std::vector<std::vector<unsigned char>> chunks) {
+  if (cols == 0) throw std::invalid_argument("cols must be >= 1");
+  if (as_vector && cols != 1) throw std::invalid_argument("a vector has one column");
+  EncodedDataset d(nullptr, 0, cols, as_vector);  // no rows: encodes nothing
+  d.rows_ = rows;
+  d.rows_per_chunk_ = RowsPerChunk(rows);
+  const std::size_t row_chunks = rows == 0 ? 0 : (rows + d.rows_per_chunk_ - 1) / d.rows_per_chunk_;
+  if (chunks.size() / cols != row_chunks || chunks.size() % cols != 0) {
+    throw std::invalid_argument(std::to_string(chunks.size()) + " chunks for " +
+                                std::to_string(rows) + " rows of " + std::to_string(cols) +
+                                " column(s)");
+  }
+  d.chunks_ = std::move(chunks);
+  return d;
 }
 
 std::size_t EncodedDataset::stored_bytes() const {

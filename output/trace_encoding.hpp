@@ -34,6 +34,12 @@ class EncodedDataset {
   // same caller mistakes as H5File::WriteMatrix, std::bad_alloc when memory runs out.
   static EncodedDataset Matrix(const double* data, std::size_t rows, std::size_t cols);
   static EncodedDataset Vector(const double* data, std::size_t length);
+  // A dataset encoded elsewhere, from its parts as the accessors below give them (a run isolated in
+  // a worker process sends them to the batch: harness/batch/isolated_run.hpp). Throws
+  // std::invalid_argument when they do not make a dataset of the layout: cols 0, a vector of more
+  // than one column, or not the chunk count of rows × cols.
+  static EncodedDataset FromChunks(std::size_t rows, std::size_t cols, bool as_vector,
+                                   std::vector<std::vector<unsigned char>> chunks);
 
   std::size_t rows() const { return rows_; }
   std::size_t cols() const { return cols_; }

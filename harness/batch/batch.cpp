@@ -110,6 +110,8 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
   runner.trace_every = settings.write_traces_file ? settings.trace_every : 0;
   runner.cancel = settings.cancel;
   runner.sample_hook = settings.sample_hook_for_tests;
+  runner.isolate = settings.isolate;
+  runner.run_timeout_s = settings.run_timeout_s;
   // Memory of the runs in flight at once (see batch.hpp), checked before anything is written.
   std::vector<TaskMemory> memory;
   for (const RunSpec& r : runs) memory.push_back(RunMemory(*r.scenario, r.law, runner.trace_every));

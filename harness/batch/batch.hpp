@@ -46,6 +46,10 @@ struct BatchSettings {
   const std::atomic<bool>* cancel = nullptr;
   // Refuse the batch when the estimated memory of its in-flight runs exceeds this.
   std::size_t memory_limit_bytes = std::size_t{8} << 30;
+  // Each run in a worker process, and a time limit per run (> 0; implies isolate): see
+  // RunnerSettings and harness/batch/isolated_run.hpp.
+  bool isolate = false;
+  double run_timeout_s = 0.0;
   // Test seam (not reachable from the CLI or any input file): called with every sample of every
   // run, inside the run's isolation; an exception it throws stands for an unexpected failure
   // inside a run.

@@ -9,6 +9,7 @@
 
 #include "core/error.hpp"
 #include "core/parallel.hpp"
+#include "harness/batch/isolated_run.hpp"
 
 namespace cranebench {
 namespace {
@@ -27,9 +28,12 @@ class IsolatingSink : public SampleSink {
       : recorder_(recorder), count_(count), settings_(settings), run_(run) {}
   void OnSample(const SampleRecord& record) override {
     count_->last_time_s = record.t;  // a failure in this sample happened at its time
+    RunProgress* progress = settings_.progress;
+    if (progress) progress->last_time_s.store(record.t, std::memory_order_relaxed);
     if (settings_.sample_hook) settings_.sample_hook(run_.scenario->name, run_.law, record.t);
     recorder_->OnSample(record);
     ++count_->samples;
+    if (progress) progress->samples.store(count_->samples, std::memory_order_relaxed);
   }
 
  private:
@@ -91,6 +95,7 @@ void CheckInFlightMemory(std::vector<TaskMemory> tasks, std::size_t in_flight, i
 }
 
 FinishedRun SimulateRun(const RunSpec& run, const RunnerSettings& settings) {
+  if (settings.isolated()) return SimulateRunIsolated(run, settings);
   FinishedRun r;
   r.summary.scenario = run.scenario->name;
   r.summary.controller = std::string(ControlLawName(run.law));

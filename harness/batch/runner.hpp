@@ -26,12 +26,31 @@ struct RunSpec {
   ControlLaw law = ControlLaw::kPassive;
 };
 
+// Where a run is: the time of its latest sample (set before the sample is handed on, so a failure
+// inside a sample happened at its time) and the samples recorded. Lock-free atomics, so that they
+// may live in memory shared with another process (harness/batch/isolated_run.hpp).
+struct RunProgress {
+  std::atomic<double> last_time_s{0.0};
+  std::atomic<long> samples{0};
+};
+static_assert(std::atomic<double>::is_always_lock_free && std::atomic<long>::is_always_lock_free);
+
 struct RunnerSettings {
   int trace_every = 10;  // 0: no trace (metrics only)
   // Set from a signal handler: running runs stop within ~1000 samples (status cancelled).
   const std::atomic<bool>* cancel = nullptr;
+  // Each run in a worker process of its own (harness/batch/isolated_run.hpp): a run that crashes
+  // (a signal), exits or hangs fails alone, as data.
+  bool isolate = false;
+  // > 0: a run still going after this many seconds (wall time) is killed and failed. Implies
+  // isolation: a thread stuck inside a law cannot be stopped, a process can.
+  double run_timeout_s = 0.0;
+  // When set, the run keeps it up to date at every sample (may be null).
+  RunProgress* progress = nullptr;
   // Test seam (see BatchSettings::sample_hook_for_tests).
   std::function<void(const std::string& scenario, ControlLaw law, double t)> sample_hook;
+
+  bool isolated() const { return isolate || run_timeout_s > 0.0; }
 };
 
 struct FinishedRun {
@@ -39,6 +58,7 @@ struct FinishedRun {
   EncodedRun trace;  // empty when trace_every is 0 or the run was cancelled
 };
 
+// In this process, or in a worker process when settings.isolated() (SimulateRunIsolated).
 FinishedRun SimulateRun(const RunSpec& run, const RunnerSettings& settings);
 
 // Samples of a run of `scenario` (t = 0 included): the cost known before it runs.

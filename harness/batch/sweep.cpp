@@ -175,6 +175,9 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
   RunnerSettings runner;
   runner.trace_every = settings.trace_every;
   runner.cancel = settings.cancel;
+  runner.isolate = settings.isolate;
+  runner.run_timeout_s = settings.run_timeout_s;
+  runner.sample_hook = settings.sample_hook_for_tests;
   const auto start = std::chrono::steady_clock::now();
   std::vector<PointRuns> in_flight(pending.size());
   bool cancelled = false;

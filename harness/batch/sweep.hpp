@@ -13,6 +13,7 @@
 #include <cstddef>
 #include <filesystem>
 #include <functional>
+#include <string>
 #include <vector>
 
 #include "output/sweep_store.hpp"
@@ -29,6 +30,12 @@ struct SweepSettings {
   const std::atomic<bool>* cancel = nullptr;
   // Refuse the sweep when the estimated memory of its in-flight points exceeds this.
   std::size_t memory_limit_bytes = std::size_t{8} << 30;
+  // Each run in a worker process, and a time limit per run (> 0; implies isolate): see
+  // RunnerSettings and harness/batch/isolated_run.hpp.
+  bool isolate = false;
+  double run_timeout_s = 0.0;
+  // Test seam, as BatchSettings::sample_hook_for_tests (the scenario named "<base>.<point>").
+  std::function<void(const std::string& scenario, ControlLaw law, double t)> sample_hook_for_tests;
 };
 
 struct SweepProgress {

@@ -82,6 +82,8 @@ class Tuner {
     }
     runner_.trace_every = 0;
     runner_.cancel = settings.cancel;
+    runner_.isolate = settings.isolate;
+    runner_.run_timeout_s = settings.run_timeout_s;
   }
 
   // Why the search must end before the next simulation, if it must.

@@ -58,6 +58,11 @@ struct TuneSettings {
   const std::atomic<bool>* cancel = nullptr;
   // Refuse the tune when the estimated memory of its in-flight training runs exceeds this.
   std::size_t memory_limit_bytes = std::size_t{8} << 30;
+  // Each training run in a worker process, and a time limit per run (> 0; implies isolate): see
+  // harness/batch/runner.hpp RunnerSettings and harness/batch/isolated_run.hpp. A run that
+  // crashes or times out is a failed run, scored as one.
+  bool isolate = false;
+  double run_timeout_s = 0.0;
 };
 
 struct TuneProgress {
