@@ -20,9 +20,7 @@
 
 #include "core/error.hpp"
 #include "harness/batch/batch.hpp"
-#include "output/detail/hdf5_handles.hpp"
-#include "output/hdf5_errors.hpp"
-#include "sim/run_recorder.hpp"
+#include "support/batch_runs.hpp"
 #include "support/output_files.hpp"
 #include "support/scratch_dir.hpp"
 
@@ -31,15 +29,9 @@ namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
+using test_support::ReadRunTraces;
+using test_support::ShippedAs;
 using test_support::WithoutTiming;
-
-// A shipped scenario with overrides, renamed (names must be unique within a batch).
-Scenario Shipped(const std::string& shipped, const std::string& name,
-                 const std::vector<std::string>& sets) {
-  Scenario sc = LoadScenario(ShippedDataDir() / (shipped + ".json"), sets);
-  sc.name = name;
-  return sc;
-}
 
 class BatchFaults : public test_support::ScratchTest {};
 
@@ -48,11 +40,11 @@ std::vector<Scenario> MixedScenarios() {
   const std::string one_second = "/simulation/duration_s=1";
   return {
       // A 1 km crane on the rolling ship: the controlled payload swings beyond ±1.45 rad.
-      Shipped("c1-waves", "tall-crane", {one_second, "/plant/crane_height_m=1e3"}),
+      ShippedAs("c1-waves", "tall-crane", {one_second, "/plant/crane_height_m=1e3"}),
       // A 1e-300 m rope: M⁻¹ overflows and CVODE's first right-hand side fails, for both laws.
-      Shipped("c1-waves", "zero-rope", {one_second, "/plant/rope_length_m=1e-300"}),
+      ShippedAs("c1-waves", "zero-rope", {one_second, "/plant/rope_length_m=1e-300"}),
       // Healthy; the test hook throws inside its ngo-hong-smc run at t = 0.5 s.
-      Shipped("c1-waves", "throws", {one_second}),
+      ShippedAs("c1-waves", "throws", {one_second}),
   };
 }
 
@@ -135,7 +127,7 @@ TEST_F(BatchFaults, ARunThrowingAtItsFirstSampleFailsAloneEvenWhenAllDo) {
   s.sample_hook_for_tests = [](const std::string&, ControlLaw, double) {
     throw std::bad_alloc();  // what a run can really throw
   };
-  const BatchResult r = RunBatch({Shipped("c1-waves", "c1", {"/simulation/duration_s=0.1"})}, s);
+  const BatchResult r = RunBatch({ShippedAs("c1-waves", "c1", {"/simulation/duration_s=0.1"})}, s);
   ASSERT_EQ(r.runs.size(), 3u);
   for (const RunSummary& run : r.runs) {
     SCOPED_TRACE(run.controller);
@@ -155,7 +147,7 @@ TEST_F(BatchFaults, AtMostTwiceJobsRunsAreInFlight) {
   std::vector<Scenario> scenarios;
   for (int i = 0; i < 6; ++i) {
     scenarios.push_back(
-        Shipped("c1-waves", "s" + std::to_string(i), {"/simulation/duration_s=0.1"}));
+        ShippedAs("c1-waves", "s" + std::to_string(i), {"/simulation/duration_s=0.1"}));
   }
   std::mutex mutex;
   std::vector<std::pair<std::string, std::size_t>> starts;  // run, runs written before it started
@@ -194,28 +186,6 @@ TEST_F(BatchFaults, AtMostTwiceJobsRunsAreInFlight) {
   }
 }
 
-// The values of every trace dataset of one run, read with the plain HDF5 C API.
-std::vector<std::vector<double>> ReadRunTraces(const fs::path& file, const std::string& group) {
-  DisableHdf5ErrorPrinting();
-  H5FileId f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  EXPECT_TRUE(f.valid()) << file;
-  std::vector<std::vector<double>> out;
-  if (!f.valid()) return out;
-  for (const TraceDatasetSpec& spec : TraceDatasets()) {
-    H5DatasetId d(H5Dopen2(f.get(), (group + "/" + std::string(spec.name)).c_str(), H5P_DEFAULT));
-    EXPECT_TRUE(d.valid()) << group << "/" << spec.name;
-    if (!d.valid()) return out;
-    H5DataspaceId space(H5Dget_space(d.get()));
-    std::vector<double> values(static_cast<std::size_t>(H5Sget_simple_extent_npoints(space.get())));
-    if (!values.empty()) {
-      EXPECT_GE(H5Dread(d.get(), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()),
-                0);
-    }
-    out.push_back(std::move(values));
-  }
-  return out;
-}
-
 // Runs of different lengths: within the in-flight window the run with the most samples starts
 // first (one job makes the start order exact: window {0, 1}, then {2, 3}, then {4}), yet every
 // output lists and holds the runs in task order, the same for 1 and 2 jobs.
@@ -224,7 +194,7 @@ TEST_F(BatchFaults, LongestRunsStartFirstAndOutputsStayInTaskOrder) {
   std::vector<Scenario> scenarios;
   for (std::size_t i = 0; i < durations.size(); ++i) {
     scenarios.push_back(
-        Shipped("c1-waves", "d" + std::to_string(i), {"/simulation/duration_s=" + durations[i]}));
+        ShippedAs("c1-waves", "d" + std::to_string(i), {"/simulation/duration_s=" + durations[i]}));
   }
   std::mutex mutex;
   std::vector<std::string> starts;
@@ -278,7 +248,7 @@ TEST_F(BatchFaults, LongestRunsStartFirstAndOutputsStayInTaskOrder) {
 
 TEST_F(BatchFaults, ABatchBeyondTheMemoryLimitIsRefusedBeforeAnyOutput) {
   // 27.8 h at 1 kHz (the loader's 1e8-sample cap) traced at the full rate: ~50 GiB per run.
-  const Scenario day = Shipped("c1-waves", "day", {"/simulation/duration_s=1e5"});
+  const Scenario day = ShippedAs("c1-waves", "day", {"/simulation/duration_s=1e5"});
   BatchSettings s;
   s.controllers = {ControlLaw::kNgoHongSmc};
   s.trace_every = 1;
@@ -298,11 +268,12 @@ TEST_F(BatchFaults, ABatchBeyondTheMemoryLimitIsRefusedBeforeAnyOutput) {
 
   // The limit counts the runs in flight: 2 jobs hold 4 runs of 1 s (~2.1 MiB each at the full
   // rate), 1 job 2 of them.
-  const Scenario second = Shipped("c1-waves", "second", {"/simulation/duration_s=1"});
+  const Scenario second = ShippedAs("c1-waves", "second", {"/simulation/duration_s=1"});
   const std::size_t per_run = EstimatedRunBytes(1001, 1, false);
   s.controllers = {ControlLaw::kPassive, ControlLaw::kNgoHongSmc};
   s.memory_limit_bytes = 3 * per_run;
-  std::vector<Scenario> two = {second, Shipped("c1-waves", "third", {"/simulation/duration_s=1"})};
+  std::vector<Scenario> two = {second,
+                               ShippedAs("c1-waves", "third", {"/simulation/duration_s=1"})};
   s.jobs = 2;
   EXPECT_THROW(RunBatch(two, s), InputError);
   EXPECT_FALSE(fs::exists(dir_ / "out"));
