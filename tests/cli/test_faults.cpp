@@ -310,15 +310,28 @@ std::optional<int> WaitUntil(pid_t pid, std::chrono::steady_clock::time_point de
   return std::nullopt;
 }
 
-class Interrupt : public Faults, public ::testing::WithParamInterface<int> {};
+class Interrupt : public Faults, public ::testing::WithParamInterface<int> {
+ protected:
+  // The signal to the cranebench process alone once its first run is written; `isolate`: every
+  // run in a worker process (--isolate), which the parent then kills.
+  void ExpectTheFinishedRunsKept(int signal, bool isolate);
+};
 
 TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
-  const int signal = GetParam();
+  ExpectTheFinishedRunsKept(GetParam(), false);
+}
+
+// Isolated, the same: the parent kills the worker of the run in flight, which is not kept.
+TEST_P(Interrupt, MidIsolatedBatchKeepsTheFinishedRunsAndExits130) {
+  ExpectTheFinishedRunsKept(GetParam(), true);
+}
+
+void Interrupt::ExpectTheFinishedRunsKept(int signal, bool isolate) {
   // 4 scenarios × 2 laws of 20 s on one job: the first run ends long before the last. The
   // integrator is pinned to a deliberately costly fixed-step one (RK4, 20 steps per sample:
   // 80 RHS evaluations, ~0.3 s per run), so the margin does not shrink when the defaults get
   // faster.
-  const std::vector<std::string> args = {
+  std::vector<std::string> args = {
       kCranebench,
       "run",
       "c1-waves",
@@ -335,6 +348,7 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
       "1",
       "--out",
       (dir_ / "out").string()};
+  if (isolate) args.push_back("--isolate");
   constexpr std::size_t kTotal = 8;
   // stderr on a pseudo terminal: the progress line "runs k/8" shows when run k is written.
   const int master = ::posix_openpt(O_RDWR | O_NOCTTY);
