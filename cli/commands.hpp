@@ -53,11 +53,13 @@ Command AddSchemaCommand(CLI::App& app);    // cli/schema_command.cpp
 // `--integrator NAME` (cli/integrator_option.cpp): an integrator preset
 // (scenarios/reader/integrator_presets.hpp) by name; `applies_to` says what it replaces.
 void AddIntegratorOption(CLI::App* command, std::string* name, const char* applies_to);
-// `--isolate` and `--run-timeout SECONDS` (cli/isolation_option.cpp): each run in a worker
-// process, and a wall-time limit per run (finite, > 0; a bad value is a usage error, exit 2).
+// `--isolate`, `--no-isolate` and `--run-timeout SECONDS` (cli/isolation_option.cpp): each run in
+// a worker process (loaded laws' runs by default), and a wall-time limit per run (finite, > 0; a
+// bad value is a usage error, exit 2).
 // run_timeout_s 0: none.
 struct IsolationOptions {
   bool isolate = false;
+  bool in_process = false;  // --no-isolate
   double run_timeout_s = 0.0;
 };
 void AddIsolationOptions(CLI::App* command, IsolationOptions* options);

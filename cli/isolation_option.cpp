@@ -8,10 +8,14 @@
 namespace cranebench {
 
 void AddIsolationOptions(CLI::App* command, IsolationOptions* options) {
-  command->add_flag("--isolate", options->isolate,
+  CLI::Option* isolate = command->add_flag("--isolate", options->isolate,
                     "Each run in a worker process of its own: a run that crashes (a signal), "
                     "exits or hangs fails alone (status failed, reason and time) and the others go "
-                    "on");
+                    "on (the default for the runs of a law loaded from a library)");
+  CLI::Option* in_process = command->add_flag("--no-isolate", options->in_process,
+                    "Run the laws loaded from libraries in this process too (faster; a crash in "
+                    "one ends the invocation)");
+  in_process->excludes(isolate);
   command
       ->add_option("--run-timeout", options->run_timeout_s,
                    "Fail a run still going after SECONDS of wall time (its worker is killed); "
@@ -26,7 +30,8 @@ void AddIsolationOptions(CLI::App* command, IsolationOptions* options) {
             }
             return "";
           },
-          "SECONDS > 0"));
+          "SECONDS > 0"))
+      ->excludes(in_process);
 }
 
 }  // namespace cranebench

@@ -109,6 +109,7 @@ int CommandRun(const RunOptions& o, const CommandContext& context) {
   settings.write_traces_file = o.trace_every > 0;
   settings.cancel = context.interrupted;
   settings.isolate = o.isolation.isolate;
+  settings.in_process = o.isolation.in_process;
   settings.run_timeout_s = o.isolation.run_timeout_s;
   const bool tty = isatty(STDERR_FILENO) == 1 && !o.quiet;
   const BatchResult result = RunBatch(scenarios, settings, tty ? PrintProgress : nullptr);

@@ -68,6 +68,7 @@ int RunSweepCommand(const SweepOptions& o, const CommandContext& context) {
   settings.trace_every = o.trace_every;
   settings.cancel = context.interrupted;
   settings.isolate = o.isolation.isolate;
+  settings.in_process = o.isolation.in_process;
   settings.run_timeout_s = o.isolation.run_timeout_s;
   const bool tty = isatty(STDERR_FILENO) == 1 && !o.quiet;
   const SweepResult r = RunSweep(sweep, settings, tty ? PrintProgress : nullptr);

@@ -164,6 +164,7 @@ int RunTuneCommand(const TuneOptions& o, const CommandContext& context) {
   settings.out_dir = o.out;
   settings.cancel = context.interrupted;
   settings.isolate = o.isolation.isolate;
+  settings.in_process = o.isolation.in_process;
   settings.run_timeout_s = o.isolation.run_timeout_s;
   TuneProgressPrinter printer(isatty(STDERR_FILENO) == 1);
   std::function<void(const TuneProgress&)> progress;

@@ -15,12 +15,12 @@ _cranebench_subcommands="run validate list sweep merge tune check analyze schema
 _cranebench_options() {
   case $1 in
     "") echo "-h --help --version" ;;
-    run) echo "-h --help --controllers --gains -j --jobs -o --out --trace-every --integrator --set --isolate --run-timeout -q --quiet" ;;
+    run) echo "-h --help --controllers --gains -j --jobs -o --out --trace-every --integrator --set --isolate --no-isolate --run-timeout -q --quiet" ;;
     validate) echo "-h --help --integrator --set --print-resolved" ;;
     list) echo "-h --help" ;;
-    sweep) echo "-h --help -j --jobs -o --out --shard --trace-every --integrator --isolate --run-timeout -q --quiet --check" ;;
+    sweep) echo "-h --help -j --jobs -o --out --shard --trace-every --integrator --isolate --no-isolate --run-timeout -q --quiet --check" ;;
     merge) echo "-h --help -o --out --allow-incomplete" ;;
-    tune) echo "-h --help -j --jobs -o --out --check --integrator --isolate --run-timeout -q --quiet" ;;
+    tune) echo "-h --help -j --jobs -o --out --check --integrator --isolate --no-isolate --run-timeout -q --quiet" ;;
     check) echo "-h --help --baseline --update --description --command --allow-extra --allow-missing" ;;
     analyze) echo "-h --help --gains --rope-length --place --write-gains --json" ;;
     schema) echo "-h --help --markdown" ;;

@@ -111,6 +111,7 @@ BatchResult RunBatch(const std::vector<Scenario>& scenarios, const BatchSettings
   runner.cancel = settings.cancel;
   runner.sample_hook = settings.sample_hook_for_tests;
   runner.isolate = settings.isolate;
+  runner.in_process = settings.in_process;
   runner.run_timeout_s = settings.run_timeout_s;
   // Memory of the runs in flight at once (see batch.hpp), checked before anything is written.
   std::vector<TaskMemory> memory;

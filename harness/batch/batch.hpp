@@ -49,6 +49,7 @@ struct BatchSettings {
   // Each run in a worker process, and a time limit per run (> 0; implies isolate): see
   // RunnerSettings and harness/batch/isolated_run.hpp.
   bool isolate = false;
+  bool in_process = false;  // --no-isolate: loaded laws too run in this process
   double run_timeout_s = 0.0;
   // Test seam (not reachable from the CLI or any input file): called with every sample of every
   // run, inside the run's isolation; an exception it throws stands for an unexpected failure

@@ -219,6 +219,7 @@ bool WriteAll(int fd, const std::vector<unsigned char>& bytes) {
   }
   RunnerSettings in_child = settings;
   in_child.isolate = false;
+  in_child.in_process = true;
   in_child.run_timeout_s = 0.0;
   in_child.progress = progress;
   try {
@@ -366,7 +367,7 @@ FinishedRun EndedWithout(const RunSpec& run, const RunnerSettings& settings, Run
   o.samples = progress ? progress->samples.load() : 0;
   o.wall_time_s = wall_time_s;
   if (status == RunStatus::kCancelled) return r;  // never written
-  RunRecorder nothing(settings.trace_every, 0, LawOf(run.law).adaptive);
+  RunRecorder nothing(settings.trace_every, 0, LawOf(run.law).adaptive, run.law);
   try {
     r.summary.metrics = nothing.ComputeMetrics(run.scenario->window_starts_s, o.failure_time_s);
   } catch (const std::exception&) {

@@ -38,7 +38,7 @@
 
 namespace cranebench {
 
-// SimulateRun (which calls this when settings.isolated()) in a worker process.
+// SimulateRun (which calls this when settings.Isolates(run.law)) in a worker process.
 FinishedRun SimulateRunIsolated(const RunSpec& run, const RunnerSettings& settings);
 
 // The worker's message: a header (magic, payload bytes) and the FinishedRun. The child is a fork of

@@ -95,7 +95,7 @@ void CheckInFlightMemory(std::vector<TaskMemory> tasks, std::size_t in_flight, i
 }
 
 FinishedRun SimulateRun(const RunSpec& run, const RunnerSettings& settings) {
-  if (settings.isolated()) return SimulateRunIsolated(run, settings);
+  if (settings.Isolates(run.law)) return SimulateRunIsolated(run, settings);
   FinishedRun r;
   r.summary.scenario = run.scenario->name;
   r.summary.controller = std::string(ControlLawName(run.law));

@@ -42,6 +42,9 @@ struct RunnerSettings {
   // Each run in a worker process of its own (harness/batch/isolated_run.hpp): a run that crashes
   // (a signal), exits or hangs fails alone, as data.
   bool isolate = false;
+  // A run of a loaded law (controllers/plugin_law.hpp) is isolated unless this is set
+  // (--no-isolate): its code is not the project's, and a crash in it must not end the batch.
+  bool in_process = false;
   // > 0: a run still going after this many seconds (wall time) is killed and failed. Implies
   // isolation: a thread stuck inside a law cannot be stopped, a process can.
   double run_timeout_s = 0.0;
@@ -50,7 +53,11 @@ struct RunnerSettings {
   // Test seam (see BatchSettings::sample_hook_for_tests).
   std::function<void(const std::string& scenario, ControlLaw law, double t)> sample_hook;
 
-  bool isolated() const { return isolate || run_timeout_s > 0.0; }
+  // Whether a run of `law` runs in a worker process: --isolate, a --run-timeout, or a loaded law
+  // without --no-isolate.
+  bool Isolates(ControlLaw law) const {
+    return isolate || run_timeout_s > 0.0 || (!in_process && LawOf(law).plugin != nullptr);
+  }
 };
 
 struct FinishedRun {
@@ -58,7 +65,7 @@ struct FinishedRun {
   EncodedRun trace;  // empty when trace_every is 0 or the run was cancelled
 };
 
-// In this process, or in a worker process when settings.isolated() (SimulateRunIsolated).
+// In this process, or in a worker process when settings.Isolates(run.law) (SimulateRunIsolated).
 FinishedRun SimulateRun(const RunSpec& run, const RunnerSettings& settings);
 
 // Samples of a run of `scenario` (t = 0 included): the cost known before it runs.

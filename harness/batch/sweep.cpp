@@ -176,6 +176,7 @@ SweepResult RunSweep(const SweepDefinition& sweep, const SweepSettings& settings
   runner.trace_every = settings.trace_every;
   runner.cancel = settings.cancel;
   runner.isolate = settings.isolate;
+  runner.in_process = settings.in_process;
   runner.run_timeout_s = settings.run_timeout_s;
   runner.sample_hook = settings.sample_hook_for_tests;
   const auto start = std::chrono::steady_clock::now();

@@ -33,6 +33,7 @@ struct SweepSettings {
   // Each run in a worker process, and a time limit per run (> 0; implies isolate): see
   // RunnerSettings and harness/batch/isolated_run.hpp.
   bool isolate = false;
+  bool in_process = false;  // --no-isolate: loaded laws too run in this process
   double run_timeout_s = 0.0;
   // Test seam, as BatchSettings::sample_hook_for_tests (the scenario named "<base>.<point>").
   std::function<void(const std::string& scenario, ControlLaw law, double t)> sample_hook_for_tests;

@@ -83,6 +83,7 @@ class Tuner {
     runner_.trace_every = 0;
     runner_.cancel = settings.cancel;
     runner_.isolate = settings.isolate;
+    runner_.in_process = settings.in_process;
     runner_.run_timeout_s = settings.run_timeout_s;
   }
 

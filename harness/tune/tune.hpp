@@ -62,6 +62,7 @@ struct TuneSettings {
   // harness/batch/runner.hpp RunnerSettings and harness/batch/isolated_run.hpp. A run that
   // crashes or times out is a failed run, scored as one.
   bool isolate = false;
+  bool in_process = false;  // --no-isolate: loaded laws too run in this process
   double run_timeout_s = 0.0;
 };
 

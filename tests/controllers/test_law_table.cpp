@@ -13,10 +13,12 @@
 namespace cranebench {
 namespace {
 
-// The enumerators 0 .. n-1, n the number of rows: the table has a row for each, and no other.
+// The indices 0 .. n-1, n the number of rows: the table has a row for each, and no other.
 std::vector<ControlLaw> EveryEnumerator() {
   std::vector<ControlLaw> laws;
-  for (std::size_t i = 0; i < ControlLaws().size(); ++i) laws.push_back(static_cast<ControlLaw>(i));
+  for (std::size_t i = 0; i < ControlLaws().size(); ++i) {
+    laws.push_back(ControlLaw::FromIndex(static_cast<int>(i)));
+  }
   return laws;
 }
 
@@ -43,7 +45,7 @@ TEST(LawTable, EveryLawHasOneRowAndItsNameParsesBack) {
     EXPECT_TRUE(names.insert(spec.name).second) << spec.name << " twice";
     EXPECT_TRUE(laws.insert(spec.law).second) << spec.name;
     EXPECT_FALSE(spec.description.empty()) << spec.name;
-    EXPECT_NE(spec.step, nullptr) << spec.name;
+    EXPECT_NE(spec.step, nullptr) << spec.name;  // no law is loaded in this test binary
     ASSERT_EQ(FindLaw(spec.name), &spec);
     ControlLaw parsed;
     ASSERT_TRUE(ParseControlLaw(spec.name, &parsed));

@@ -192,23 +192,17 @@ TEST_P(IntegratorAccuracy, EveryDefaultMeetsTheBar) {
             static_cast<double>(run.outcome.samples),
         integrator.users.c_str());
     if (!c.held_to_bar) continue;
-    switch (c.law) {
-      case ControlLaw::kPassive:
-      case ControlLaw::kNgoHongSmc: {
-        const double bar = c.law == ControlLaw::kPassive ? kPassiveBar : kSmcBar;
-        EXPECT_LE(d.angles_rad(), bar) << what;
-        EXPECT_LE(d.trolley_m(), bar) << what;
-        break;
-      }
-      case ControlLaw::kZhuKhayatiAsmc:
-      case ControlLaw::kProposedAsmc: {
-        const double bar =
-            c.law == ControlLaw::kZhuKhayatiAsmc ? kZhuKhayatiMetricBar : kProposedMetricBar;
-        EXPECT_TRUE(m.mismatches.empty())
-            << what << ": a swing metric is null in one run only: " << m.mismatches.front();
-        EXPECT_LE(m.max_swing(), bar) << what << ": worst " << m.worst_swing_metric;
-        break;
-      }
+    if (c.law == ControlLaw::kPassive || c.law == ControlLaw::kNgoHongSmc) {
+      const double bar = c.law == ControlLaw::kPassive ? kPassiveBar : kSmcBar;
+      EXPECT_LE(d.angles_rad(), bar) << what;
+      EXPECT_LE(d.trolley_m(), bar) << what;
+    } else {
+      ASSERT_TRUE(c.law == ControlLaw::kZhuKhayatiAsmc || c.law == ControlLaw::kProposedAsmc);
+      const double bar =
+          c.law == ControlLaw::kZhuKhayatiAsmc ? kZhuKhayatiMetricBar : kProposedMetricBar;
+      EXPECT_TRUE(m.mismatches.empty())
+          << what << ": a swing metric is null in one run only: " << m.mismatches.front();
+      EXPECT_LE(m.max_swing(), bar) << what << ": worst " << m.worst_swing_metric;
     }
   }
 }

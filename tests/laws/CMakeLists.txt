@@ -26,3 +26,23 @@ add_test(NAME law_header_cxx20
 add_test(NAME law_exports
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:ngo-hong-smc-c>
                  $<TARGET_FILE:pd-swing> $<TARGET_FILE:broken>)
+
+# Law libraries the loader refuses (bad_law.c, one per BAD_LAW_* macro) and one it accepts, for the
+# host's tests of loading (tests/harness/test_plugin_laws.cpp, which also runs the example laws).
+set(bad_law_variants ok abi size builtin_name upper_name default twice no_entry)
+foreach(variant ${bad_law_variants})
+  string(REPLACE "_" "-" name "bad-law-${variant}")
+  string(TOUPPER "BAD_LAW_${variant}" macro)
+  add_library(${name} MODULE bad_law.c)
+  set_target_properties(${name} PROPERTIES PREFIX "" C_STANDARD 99 C_VISIBILITY_PRESET hidden)
+  target_compile_definitions(${name} PRIVATE ${macro})
+  target_link_libraries(${name} PRIVATE cranebench::law)
+  list(APPEND bad_law_files "$<TARGET_FILE:${name}>")
+  add_dependencies(test_harness ${name})
+endforeach()
+target_compile_definitions(test_harness PRIVATE
+  CRANEBENCH_BAD_LAW_DIR="$<TARGET_FILE_DIR:bad-law-ok>"
+  CRANEBENCH_LAW_NGO_HONG_SMC_C="$<TARGET_FILE:ngo-hong-smc-c>"
+  CRANEBENCH_LAW_PD_SWING="$<TARGET_FILE:pd-swing>"
+  CRANEBENCH_LAW_BROKEN="$<TARGET_FILE:broken>")
+add_dependencies(test_harness ngo-hong-smc-c pd-swing broken)
