@@ -4,11 +4,13 @@
 #include <cmath>
 #include <limits>
 #include <map>
+#include <mutex>
 #include <set>
 #include <span>
 #include <type_traits>
 #include <utility>
 
+#include "controllers/plugin_law.hpp"
 #include "core/format.hpp"
 #include "json/json_document.hpp"
 #include "json/json_reader.hpp"
@@ -33,11 +35,21 @@ struct TunableGain {
   std::string_view key;
   bool pair;
   LawMask laws;
+  // A loaded law's field (controllers/plugin_law.hpp): its gain-set section (the law's name) and
+  // its first slot in the law's gain vector. Empty for a built-in gain.
+  std::string_view section;
+  std::size_t slot = 0;
 
-  // The key's value in `g`: a pair, or a number in [0] (NaN in [1]).
-  Vec2 Value(const ControllerGains& g) const {
+  // The key's value in `gs` for `law`: a pair, or a number in [0] (NaN in [1]).
+  Vec2 Value(const GainSet& gs, ControlLaw law) const {
     Vec2 value = Vec2::Constant(std::numeric_limits<double>::quiet_NaN());
-    VisitFields(g, [&](const FieldSpec& spec, const auto& member) {
+    if (!section.empty()) {
+      const std::vector<double> gains = gs.LawGainsOf(law);
+      value[0] = gains[slot];
+      if (pair) value[1] = gains[slot + 1];
+      return value;
+    }
+    VisitFields(gs.gains, [&](const FieldSpec& spec, const auto& member) {
       using T = std::remove_cvref_t<decltype(member)>;
       if (spec.key != key) return;
       if constexpr (std::is_same_v<T, Vec2>) {
@@ -86,13 +98,44 @@ const std::map<std::string, std::string, std::less<>>& UntunableKeys() {
   return keys;
 }
 
+// The keys a tune of `law` may search: the gain table's for a built-in law, the law's tunable
+// fields for a loaded one (made once per law; the table's rows never move).
+const std::vector<TunableGain>& TunableGainsOf(ControlLaw law) {
+  const PluginLaw* plugin = LawOf(law).plugin;
+  if (plugin == nullptr) return TunableGains();
+  static std::mutex mutex;
+  static std::map<const PluginLaw*, std::vector<TunableGain>> tables;
+  std::lock_guard<std::mutex> lock(mutex);
+  auto [it, added] = tables.try_emplace(plugin);
+  if (added) {
+    for (const PluginField& f : plugin->fields) {
+      if (f.spec.tunable) it->second.push_back({f.spec.key, f.per_axis, 0, LawOf(law).name, f.slot});
+    }
+  }
+  return it->second;
+}
+
+// A loaded law's fields that are not tunable, and why (UntunableKeys for the built-in laws).
+std::map<std::string, std::string, std::less<>> UntunableKeysOf(ControlLaw law) {
+  const PluginLaw* plugin = LawOf(law).plugin;
+  if (plugin == nullptr) return UntunableKeys();
+  std::map<std::string, std::string, std::less<>> out;
+  for (const PluginField& f : plugin->fields) {
+    if (!f.spec.tunable) {
+      out.emplace(f.spec.key, std::string(f.spec.not_tunable_because) +
+                                  ": not a gain to tune (set it in the starting gain set)");
+    }
+  }
+  return out;
+}
+
 bool UsedBy(const TunableGain& gain, ControlLaw law) {
-  return (gain.laws & LawBits({law})) != 0;
+  return !gain.section.empty() || (law.built_in() && (gain.laws & LawBits({law})) != 0);
 }
 
 std::string KeysOf(ControlLaw law) {
   std::string out;
-  for (const TunableGain& g : TunableGains()) {
+  for (const TunableGain& g : TunableGainsOf(law)) {
     if (UsedBy(g, law)) out += (out.empty() ? "" : ", ") + std::string(g.key);
   }
   return out;
@@ -132,12 +175,13 @@ struct KeyEntry {
 };
 
 KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& name, ControlLaw law,
-                 const ControllerGains& start_gains, const std::string& gains_ref) {
-  const auto& table = TunableGains();
+                 const GainSet& start_gains, const std::string& gains_ref) {
+  const auto& table = TunableGainsOf(law);
   const auto it =
       std::find_if(table.begin(), table.end(), [&](const TunableGain& g) { return name == g.key; });
   if (it == table.end()) {
-    if (const auto why = UntunableKeys().find(name); why != UntunableKeys().end()) {
+    const auto untunable = UntunableKeysOf(law);
+    if (const auto why = untunable.find(name); why != untunable.end()) {
       keys.Fail(name, "'" + name + "' " + why->second);
     }
     std::vector<std::string> known;
@@ -160,6 +204,7 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
   const auto make = [&](int axis, bool tied, std::string pname) {
     TuneParameter p;
     p.key = name;
+    p.section = std::string(it->section);
     p.axis = axis;
     p.tied = tied;
     p.name = std::move(pname);
@@ -178,7 +223,7 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
     const int axis = axes == "x" ? 0 : 1;
     make(axis, false, name + "/" + std::to_string(axis));
   }
-  if (ps.size() == 1 && ps[0].axis >= 0) ps[0].other_axis = it->Value(start_gains)[1 - ps[0].axis];
+  if (ps.size() == 1 && ps[0].axis >= 0) ps[0].other_axis = it->Value(start_gains, law)[1 - ps[0].axis];
   const auto mins = ReadPerAxis(k, "min", ps.size());
   const auto maxs = ReadPerAxis(k, "max", ps.size());
   for (std::size_t j = 0; j < ps.size(); ++j) {
@@ -210,9 +255,9 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
       entry.start_pointers.push_back(pointer);
       double v = 0.0;
       if (!it->pair) {
-        v = it->Value(start_gains)[0];
+        v = it->Value(start_gains, law)[0];
       } else {
-        const Vec2 pair = it->Value(start_gains);
+        const Vec2 pair = it->Value(start_gains, law);
         if (p.tied && pair[0] != pair[1]) {
           keys.Fail(name, "tied axes search one value, and the starting gain set '" + gains_ref +
                               "' has two (" + FormatNumber(pair[0]) + ", " + FormatNumber(pair[1]) +
@@ -428,6 +473,8 @@ void ReadBudget(std::optional<JsonReader> r, TuneDefinition& t) {
 nlohmann::ordered_json ResolvedDefinition(const TuneDefinition& t) {
   nlohmann::ordered_json r;
   r["law"] = ControlLawName(t.law);
+  // A loaded law: which library (a log of another library's law is not this tune's).
+  if (const PluginLaw* plugin = LawOf(t.law).plugin) r["law_library"] = plugin->path.string();
   r["gains"] = t.start_gains;
   r["training"] = nlohmann::ordered_json::array();
   for (const Scenario& sc : t.training) {
@@ -543,15 +590,17 @@ json TuneGainPatch(const TuneDefinition& t, const std::vector<double>& values) {
   for (std::size_t j = 0; j < t.parameters.size(); ++j) {
     const TuneParameter& p = t.parameters[j];
     const double v = values[j];
+    // A loaded law's gain lives in the law's section.
+    json& target = p.section.empty() ? patch : patch[p.section];
     if (p.axis < 0 && !p.tied) {
-      patch[p.key] = v;
+      target[p.key] = v;
     } else if (p.tied) {
-      patch[p.key] = json::array({v, v});
+      target[p.key] = json::array({v, v});
     } else {
       // The axis not searched keeps the starting gain set's value (a pair searched on both axes
       // sets it with its other parameter).
-      if (!patch.contains(p.key)) patch[p.key] = json::array({p.other_axis, p.other_axis});
-      patch[p.key][static_cast<std::size_t>(p.axis)] = v;
+      if (!target.contains(p.key)) target[p.key] = json::array({p.other_axis, p.other_axis});
+      target[p.key][static_cast<std::size_t>(p.axis)] = v;
     }
   }
   return patch;
@@ -567,14 +616,27 @@ TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset
   TuneDefinition t;
   t.file = path.string();
   t.description = root.String("description", "");
+  // A built-in law's name, or a law library (path relative to the file that names it, or an
+  // installed name): controllers/plugin_law.hpp.
+  bool resolved = false;
   if (root.Has("law") && root.value().at("law").is_string()) {
-    const LawSpec* named = FindLaw(root.value().at("law").get<std::string>());
-    if (named != nullptr && !named->untunable_reason.empty()) {
-      root.Fail("law", std::string(named->untunable_reason));
+    const std::string name = root.value().at("law").get<std::string>();
+    std::string reason;
+    const LawLookup found = LookUpControlLaw(name, doc.DirectoryOf("/law"), &t.law, &reason);
+    if (found == LawLookup::kRefused) root.Fail("law", reason);
+    if (found == LawLookup::kFound) {
+      if (!LawOf(t.law).untunable_reason.empty()) {
+        root.Fail("law", std::string(LawOf(t.law).untunable_reason));
+      }
+      root.Skip("law");
+      resolved = true;
     }
   }
-  const std::string law = root.Enum("law", TunableLawNames());
-  (void)ParseControlLaw(law, &t.law);
+  if (!resolved) {
+    // Missing, not a string, or no law of that name: the reader's message, listing the built-in
+    // laws a tune may search.
+    (void)ParseControlLaw(root.Enum("law", TunableLawNames()), &t.law);
+  }
   t.gains_ref = root.String("gains", "paper-saturated");
   root.Require(!t.gains_ref.empty(), "gains", "must not be empty");
   const bool bare = IsShippedName(t.gains_ref);
@@ -604,7 +666,7 @@ TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset
   if (names.empty()) root.Fail("keys", "must name at least one gain-set key to tune");
   std::vector<KeyEntry> entries;
   for (const std::string& name : names) {
-    entries.push_back(ReadKey(keys, doc, name, t.law, start.gains, t.gains_ref));
+    entries.push_back(ReadKey(keys, doc, name, t.law, start, t.gains_ref));
     for (const TuneParameter& p : entries.back().parameters) t.parameters.push_back(p);
   }
 
@@ -620,7 +682,10 @@ TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset
   for (const Scenario& sc : t.training) {
     for (const KeyEntry& e : entries) {
       const std::string key(e.gain->key);
-      if (sc.gain_overrides.contains(key)) {
+      const json& overrides =
+          e.gain->section.empty() ? sc.gain_overrides
+                                  : sc.gain_overrides.value(std::string(e.gain->section), json());
+      if (overrides.is_object() && overrides.contains(key)) {
         FailAt(doc, AppendPointer("/keys", key),
                "training scenario '" + sc.name + "' (" + sc.file + ") sets gain_overrides/" + key +
                    ": the tuned value would not reach its runs");

@@ -62,6 +62,7 @@ enum class TuneScale { kLinear, kLog };
 // One dimension of the search.
 struct TuneParameter {
   std::string key;      // gain-set key, "k_smc_N"
+  std::string section;  // a loaded law's gain: the law's gain-set section ("pd-swing"); else ""
   int axis = -1;        // the element of a pair (0 x, 1 y); -1 a scalar key or a tied pair
   bool tied = false;    // a pair searched as one value on both axes
   std::string name;     // "k_smc_N/0", "k_smc_N" (scalar or tied)

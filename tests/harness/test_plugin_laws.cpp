@@ -26,6 +26,8 @@
 #include "harness/batch/batch.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "scenarios/reader/shipped_data.hpp"
+#include "scenarios/reader/tune_file.hpp"
+#include "core/format.hpp"
 #include "sim/run_recorder.hpp"
 #include "support/batch_runs.hpp"
 #include "support/errors.hpp"
@@ -414,6 +416,51 @@ TEST(PluginLaws, SignalsAreTracedAndIsolationChangesNoBit) {
     EXPECT_EQ(spec.name, law.signals[i].name);
     EXPECT_EQ(spec.units, law.signals[i].unit);
   }
+}
+
+}  // namespace
+}  // namespace cranebench
+
+namespace cranebench {
+namespace {
+
+// A tune of a loaded law searches its tunable fields, writes them in the law's section, and
+// refuses a field the law declares not tunable.
+TEST(PluginLaws, ATuneSearchesTheLawsTunableFieldsInItsSection) {
+  ScratchDir dir;
+  const std::string library = Library("pd-swing");
+  const std::string tune = dir.Write("t.json", R"({"law": ")" + library + R"(",
+    "training": ["c3-initial-swing"], "set": ["/simulation/duration_s=1"],
+    "keys": {"kd_Ns_per_m": {"min": 1, "max": 40, "axes": "tied"},
+             "ks_Ns_per_rad": {"min": 0.5, "max": 20, "axes": "x"}},
+    "budget": {"evaluations": 5}, "search": {"global": {"evaluations": 2}}})");
+  const TuneDefinition t = LoadTune(tune);
+  EXPECT_EQ(ControlLawName(t.law), "pd-swing");
+  ASSERT_EQ(t.parameters.size(), 2u);
+  EXPECT_EQ(t.parameters[0].section, "pd-swing");
+  const nlohmann::json patch = TuneGainPatch(t, {7.0, 3.0});
+  const PluginLaw& law = *LawOf(t.law).plugin;
+  std::size_t ks_slot = 0;
+  for (const PluginField& f : law.fields) {
+    if (f.spec.key == "ks_Ns_per_rad") ks_slot = f.slot;
+  }
+  EXPECT_EQ(patch, nlohmann::json::parse(R"({"pd-swing": {"kd_Ns_per_m": [7, 7],
+            "ks_Ns_per_rad": [3, )" + FormatNumber(law.default_gains[ks_slot + 1]) + "]}}"));
+  EXPECT_EQ(t.resolved.at("law_library"), fs::canonical(library).string());
+
+  const std::string fixed = dir.Write("f.json", R"({"law": ")" + library + R"(",
+    "training": ["c3-initial-swing"], "keys": {"feedforward": {"min": 0, "max": 1}}})");
+  EXPECT_EQ(ErrorOf([&] { LoadTune(fixed); }),
+            fixed + ":/keys/feedforward: 'feedforward' is declared not tunable by the law: not a "
+                    "gain to tune (set it in the starting gain set)");
+  const std::string broken = dir.Write("b.json", R"({"law": ")" + Library("broken") + R"(",
+    "training": ["c3-initial-swing"], "keys": {"mode": {"min": 0, "max": 5}}})");
+  EXPECT_EQ(ErrorOf([&] { LoadTune(broken); }),
+            broken + ":/law: the law declares no tunable gain field");
+  const std::string unknown = dir.Write("u.json", R"({"law": ")" + library + R"(",
+    "training": ["c3-initial-swing"], "keys": {"k_smc_N": {"min": 1, "max": 5}}})");
+  EXPECT_EQ(ErrorOf([&] { LoadTune(unknown); }).rfind(unknown + ":/keys/k_smc_N: unknown gain-set key 'k_smc_N'", 0), 0u)
+      << ErrorOf([&] { LoadTune(unknown); });
 }
 
 }  // namespace
