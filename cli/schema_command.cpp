@@ -286,8 +286,12 @@ Schema GainSetSchema(const std::vector<ControlLaw>& laws = {}) {
       "inherited value, or nothing), so every key but extends also allows null. The nominal model "
       "and T_s come from the scenario. Per-axis pairs are (x, y). Cross-field rules the schema "
       "cannot express (condition (14) lambda3_i/lambda2_i > 0, k_star_initial_N >= k_star_min_N) "
-      "are checked by the loader; `cranebench validate FILE` is the authority.";
+      "are checked by the loader; `cranebench validate FILE` is the authority. The section of a "
+      "control law loaded from a library (include/cranebench/law.h), a key named after the law, "
+      "is in the schema printed by `cranebench schema gain-set --controllers LAW` only.";
   s["type"] = "object";
+  // Strict: a loaded law's section is a property only in the schema that names the law
+  // (`schema gain-set --controllers LAW`); the committed schema knows the built-in laws alone.
   s["additionalProperties"] = false;
   Schema properties = {{"extends", ExtendsProperty("gain set", "paper")},
                        {"description", DescriptionProperty()}};
@@ -296,14 +300,6 @@ Schema GainSetSchema(const std::vector<ControlLaw>& laws = {}) {
     if (LawOf(law).plugin != nullptr) properties[std::string(LawOf(law).name)] = LawSectionSchema(LawOf(law));
   }
   s["properties"] = properties;
-  // Any other key is a loaded law's section, which the loader checks against the law's fields.
-  s["patternProperties"] = {
-      {"^[a-z0-9-]+$",
-       {{"description",
-         "The gains of a control law loaded from a library (include/cranebench/law.h), under the "
-         "law's name: its declared fields. `cranebench schema gain-set --controllers LAW` spells "
-         "them out."},
-        {"type", Schema::array({"object", "null"})}}}};
   return s;
 }
 

@@ -23,7 +23,7 @@ _cranebench_options() {
     tune) echo "-h --help -j --jobs -o --out --check --integrator --isolate --no-isolate --run-timeout -q --quiet" ;;
     check) echo "-h --help --baseline --update --description --command --allow-extra --allow-missing" ;;
     analyze) echo "-h --help --gains --rope-length --place --write-gains --json" ;;
-    schema) echo "-h --help --markdown" ;;
+    schema) echo "-h --help --markdown --controllers" ;;
   esac
 }
 
