@@ -28,12 +28,9 @@
 #include <benchmark/benchmark.h>
 
 #include <array>
-#include <atomic>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
-#include <cstdlib>
-#include <new>
 #include <optional>
 #include <string>
 #include <utility>
@@ -42,6 +39,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/harsh_setup.hpp"
+#include "bench/operator_new_count.hpp"
 #include "controllers/controller.hpp"
 #include "controllers/reference.hpp"
 #include "controllers/sliding_mode.hpp"
@@ -49,24 +47,6 @@
 #include "plant/plant.hpp"
 #include "plant/ship_motion.hpp"
 #include "sim/closed_loop.hpp"
-
-// Counting replacement of the global operator new (the array and nothrow forms of libstdc++
-// forward to it), so a benchmark can show that its timed loop does not allocate.
-namespace {
-std::atomic<long> g_operator_new_calls{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  g_operator_new_calls.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
 
 namespace cranebench {
 namespace {
@@ -79,9 +59,8 @@ constexpr std::array<ControlLaw, 4> kLaws = {ControlLaw::kPassive, ControlLaw::k
                                              ControlLaw::kZhuKhayatiAsmc,
                                              ControlLaw::kProposedAsmc};
 
-long OperatorNewCalls() {
-  return g_operator_new_calls.load(std::memory_order_relaxed);
-}
+// The count of the global operator new's calls (bench/operator_new_count.hpp).
+using bench::OperatorNewCalls;
 
 // One recorded sample instant: what the controller measured, the reference it tracked, the memory
 // it held before its step, and the force the plant then saw.
@@ -146,7 +125,9 @@ class Fixture {
     }
   }
 
-  const ControllerRing& ring(ControlLaw law) const { return rings_[static_cast<std::size_t>(law.index())]; }
+  const ControllerRing& ring(ControlLaw law) const {
+    return rings_[static_cast<std::size_t>(law.index())];
+  }
   const Plant& plant() const { return *setup_.plant; }
   const ControllerGains& gains() const { return gains_; }
   const ReferenceSettings& reference() const { return reference_; }
