@@ -8,13 +8,15 @@
 namespace cranebench {
 
 void AddIsolationOptions(CLI::App* command, IsolationOptions* options) {
-  CLI::Option* isolate = command->add_flag("--isolate", options->isolate,
-                    "Each run in a worker process of its own: a run that crashes (a signal), "
-                    "exits or hangs fails alone (status failed, reason and time) and the others go "
-                    "on (the default for the runs of a law loaded from a library)");
-  CLI::Option* in_process = command->add_flag("--no-isolate", options->in_process,
-                    "Run the laws loaded from libraries in this process too (faster; a crash in "
-                    "one ends the invocation)");
+  CLI::Option* isolate = command->add_flag(
+      "--isolate", options->isolate,
+      "Each run in a worker process of its own: a run that crashes (a signal), "
+      "exits or hangs fails alone (status failed, reason and time) and the others go "
+      "on (the default for the runs of a law loaded from a library)");
+  CLI::Option* in_process = command->add_flag(
+      "--no-isolate", options->in_process,
+      "Run the laws loaded from libraries in this process too (faster; a crash in "
+      "one ends the invocation)");
   in_process->excludes(isolate);
   command
       ->add_option("--run-timeout", options->run_timeout_s,

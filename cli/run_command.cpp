@@ -194,8 +194,8 @@ void PrintLawLibrary(const PluginLaw& law) {
     }
     if (f.per_axis) value = "[" + value + "]";
     std::cout << "      gain " << f.spec.key << " = " << value << " (" << f.spec.unit << ", "
-              << FieldRuleText(f.spec.rule)
-              << (f.spec.tunable ? ", tunable" : ", not tunable") << "): " << f.spec.doc << "\n";
+              << FieldRuleText(f.spec.rule) << (f.spec.tunable ? ", tunable" : ", not tunable")
+              << "): " << f.spec.doc << "\n";
   }
   for (const PluginSignal& signal : law.signals) {
     std::cout << "      signal law_signals/" << signal.name << " (" << signal.columns.size()

@@ -297,7 +297,8 @@ Schema GainSetSchema(const std::vector<ControlLaw>& laws = {}) {
                        {"description", DescriptionProperty()}};
   properties.update(PropertiesOf(ControllerGains{}, /*nullable=*/true));
   for (ControlLaw law : laws) {
-    if (LawOf(law).plugin != nullptr) properties[std::string(LawOf(law).name)] = LawSectionSchema(LawOf(law));
+    if (LawOf(law).plugin != nullptr)
+      properties[std::string(LawOf(law).name)] = LawSectionSchema(LawOf(law));
   }
   s["properties"] = properties;
   return s;
@@ -750,7 +751,8 @@ constexpr SchemaKind kSchemaKinds[] = {{"gain-set", BuiltInGainSetSchema, GainSe
 int RunSchema(const SchemaOptions& o) {
   if (!o.controllers.empty()) {
     if (o.kind != "gain-set" || o.markdown) {
-      throw InputError("--controllers", "", "applies to `schema gain-set` (without --markdown) only");
+      throw InputError("--controllers", "",
+                       "applies to `schema gain-set` (without --markdown) only");
     }
     std::cout << GainSetSchema(ParseControllers(o.controllers)).dump(2, ' ', false) << "\n";
     return kExitOk;

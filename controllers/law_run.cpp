@@ -73,8 +73,8 @@ bool LawRun::PluginStep(const Measurement& measurement, const ReferenceSample& r
     m.qd[i] = measurement.qd[i];
   }
   const ShipState& s = measurement.ship;
-  m.ship = {s.roll,  s.roll_rate,  s.roll_acc,  s.pitch,    s.pitch_rate,
-            s.pitch_acc, s.heave, s.heave_rate, s.heave_acc};
+  m.ship = {s.roll,      s.roll_rate, s.roll_acc,   s.pitch,    s.pitch_rate,
+            s.pitch_acc, s.heave,     s.heave_rate, s.heave_acc};
   cranebench_reference r;
   for (int i = 0; i < 2; ++i) {
     r.position_m[i] = reference.position[i];

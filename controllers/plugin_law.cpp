@@ -32,12 +32,14 @@ constexpr std::string_view kKeyCharacters = "_ABCDEFGHIJKLMNOPQRSTUVWXYZ";
 std::string NameProblem(const char* text, std::string_view extra) {
   if (text == nullptr) return "is null";
   const std::string_view s(text);
-  if (s.empty() || s.size() > kMaxNameLength) return "'" + std::string(s) + "' is not 1-64 characters";
+  if (s.empty() || s.size() > kMaxNameLength)
+    return "'" + std::string(s) + "' is not 1-64 characters";
   for (const char c : s) {
-    const bool ok = (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') ||
-                    extra.find(c) != std::string_view::npos;
+    const bool ok =
+        (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9') || extra.find(c) != std::string_view::npos;
     if (!ok) {
-      const std::string allowed = extra == kKeyCharacters ? "A-Za-z0-9_" : "a-z0-9" + std::string(extra);
+      const std::string allowed =
+          extra == kKeyCharacters ? "A-Za-z0-9_" : "a-z0-9" + std::string(extra);
       return "'" + std::string(s) + "' has a character outside [" + allowed + "]";
     }
   }
@@ -57,7 +59,8 @@ void Require(bool condition, const std::string& reason) {
 void CheckSizes(const cranebench_law& law) {
   Require(law.abi_version == CRANEBENCH_LAW_ABI_VERSION,
           "built for ABI version " + std::to_string(law.abi_version) + ", this cranebench has " +
-              std::to_string(CRANEBENCH_LAW_ABI_VERSION) + " (rebuild it against this version's "
+              std::to_string(CRANEBENCH_LAW_ABI_VERSION) +
+              " (rebuild it against this version's "
               "cranebench/law.h)");
   const struct {
     const char* what;
@@ -73,23 +76,23 @@ void CheckSizes(const cranebench_law& law) {
       {"cranebench_output", law.output_size, sizeof(cranebench_output)},
   };
   for (const auto& s : sizes) {
-    Require(s.theirs == s.ours, std::string("built with sizeof(") + s.what + ") = " +
-                                    std::to_string(s.theirs) + ", this cranebench has " +
+    Require(s.theirs == s.ours, std::string("built with sizeof(") + s.what +
+                                    ") = " + std::to_string(s.theirs) + ", this cranebench has " +
                                     std::to_string(s.ours) +
                                     " (rebuild it against this version's cranebench/law.h)");
   }
 }
 
 void ReadFields(const cranebench_law& law, PluginLaw* out) {
-  Require(law.field_count <= kMaxFields, "declares " + std::to_string(law.field_count) +
-                                             " gain fields (at most 64)");
+  Require(law.field_count <= kMaxFields,
+          "declares " + std::to_string(law.field_count) + " gain fields (at most 64)");
   Require(law.field_count == 0 || law.fields != nullptr, "fields is null");
   std::set<std::string_view> keys;
   std::size_t slot = 0;
   for (std::uint32_t i = 0; i < law.field_count; ++i) {
     const cranebench_field& f = law.fields[i];
-    const std::string where = "field " + std::to_string(i) + " (" +
-                              std::string(TextOr(f.key, "null")) + "): ";
+    const std::string where =
+        "field " + std::to_string(i) + " (" + std::string(TextOr(f.key, "null")) + "): ";
     const std::string bad_key = NameProblem(f.key, kKeyCharacters);
     Require(bad_key.empty(), where + "key " + bad_key);
     Require(keys.insert(f.key).second, where + "key listed twice");
@@ -130,8 +133,8 @@ void ReadSignals(const cranebench_law& law, PluginLaw* out) {
   out->column_names.reserve(std::size_t{law.signal_count} * kMaxSignalColumns);
   for (std::uint32_t i = 0; i < law.signal_count; ++i) {
     const cranebench_signal& s = law.signals[i];
-    const std::string where = "signal " + std::to_string(i) + " (" +
-                              std::string(TextOr(s.name, "null")) + "): ";
+    const std::string where =
+        "signal " + std::to_string(i) + " (" + std::string(TextOr(s.name, "null")) + "): ";
     const std::string bad_name = NameProblem(s.name, kKeyCharacters);
     Require(bad_name.empty(), where + "name " + bad_name);
     Require(names.insert(s.name).second, where + "name listed twice");
@@ -191,8 +194,8 @@ const LawSpec& LoadLocked(const std::filesystem::path& canonical) {
   if (existing != nullptr) {
     Require(existing->plugin != nullptr,
             "is named '" + std::string(api->name) + "', the name of a built-in law");
-    throw std::runtime_error("is named '" + std::string(api->name) + "', a law already loaded from " +
-                             existing->plugin->path.string());
+    throw std::runtime_error("is named '" + std::string(api->name) +
+                             "', a law already loaded from " + existing->plugin->path.string());
   }
   Require(api->init != nullptr && api->step != nullptr, "init or step is null");
   Require(api->memory_size <= kMaxMemoryBytes,

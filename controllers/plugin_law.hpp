@@ -18,10 +18,10 @@
 #include <cstddef>
 #include <filesystem>
 #include <memory>
-#include <type_traits>
 #include <span>
 #include <string>
 #include <string_view>
+#include <type_traits>
 #include <vector>
 
 #include "controllers/law_table.hpp"
@@ -94,8 +94,8 @@ struct PluginGainTable {
   void operator()(Values& values, Visitor&& visit) const {
     for (const PluginField& f : law->fields) {
       if (f.per_axis) {
-        using View = std::conditional_t<std::is_const_v<Values>, Eigen::Map<const Vec2>,
-                                        Eigen::Map<Vec2>>;
+        using View =
+            std::conditional_t<std::is_const_v<Values>, Eigen::Map<const Vec2>, Eigen::Map<Vec2>>;
         View axes(values.data() + f.slot);
         visit(f.spec, axes);
       } else {

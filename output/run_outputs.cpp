@@ -92,8 +92,8 @@ void WriteRunGroup(H5File& file, const Scenario& scenario, const GainSet& gains,
   }
   for (std::size_t k = 0; k < encoded.datasets.size(); ++k) {
     const std::vector<std::string> columns(specs[k].columns.begin(), specs[k].columns.end());
-    file.WriteEncoded(specs[k].law_signal ? law_signals : group, specs[k].name,
-                      encoded.datasets[k], specs[k].units, columns);
+    file.WriteEncoded(specs[k].law_signal ? law_signals : group, specs[k].name, encoded.datasets[k],
+                      specs[k].units, columns);
   }
   const RunOutcome& o = summary.outcome;
   file.SetStringAttribute(group, "status", StatusName(o.status));

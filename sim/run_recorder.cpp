@@ -120,8 +120,9 @@ const std::vector<TraceDatasetSpec>& TraceDatasetsOf(ControlLaw law) {
   auto [it, added] = lists.try_emplace(plugin, TraceDatasets());
   if (added) {
     for (const PluginSignal& signal : plugin->signals) {
-      TraceDatasetSpec spec{signal.name, signal.unit, signal.columns, false,
-                            TraceSource::kLawSignals, signal.doc, nullptr};
+      TraceDatasetSpec spec{
+          signal.name, signal.unit, signal.columns, false, TraceSource::kLawSignals,
+          signal.doc,  nullptr};
       spec.law_signal = true;
       spec.law_signal_offset = signal.offset;
       it->second.push_back(std::move(spec));

@@ -104,9 +104,8 @@ FinishedRun SimulateRun(const RunSpec& run, const RunnerSettings& settings) {
   std::unique_ptr<RunRecorder> recorder;
   SampleCount count;
   try {
-    recorder =
-        std::make_unique<RunRecorder>(settings.trace_every, RunSamples(*run.scenario), adaptive,
-                                      run.law);
+    recorder = std::make_unique<RunRecorder>(settings.trace_every, RunSamples(*run.scenario),
+                                             adaptive, run.law);
     IsolatingSink sink(recorder.get(), &count, settings, run);
     ClosedLoopProblem problem = MakeProblem(*run.scenario, *run.plant, run.law, *run.gains);
     problem.cancel = settings.cancel;

@@ -109,7 +109,8 @@ const std::vector<TunableGain>& TunableGainsOf(ControlLaw law) {
   auto [it, added] = tables.try_emplace(plugin);
   if (added) {
     for (const PluginField& f : plugin->fields) {
-      if (f.spec.tunable) it->second.push_back({f.spec.key, f.per_axis, 0, LawOf(law).name, f.slot});
+      if (f.spec.tunable)
+        it->second.push_back({f.spec.key, f.per_axis, 0, LawOf(law).name, f.slot});
     }
   }
   return it->second;
@@ -223,7 +224,8 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
     const int axis = axes == "x" ? 0 : 1;
     make(axis, false, name + "/" + std::to_string(axis));
   }
-  if (ps.size() == 1 && ps[0].axis >= 0) ps[0].other_axis = it->Value(start_gains, law)[1 - ps[0].axis];
+  if (ps.size() == 1 && ps[0].axis >= 0)
+    ps[0].other_axis = it->Value(start_gains, law)[1 - ps[0].axis];
   const auto mins = ReadPerAxis(k, "min", ps.size());
   const auto maxs = ReadPerAxis(k, "max", ps.size());
   for (std::size_t j = 0; j < ps.size(); ++j) {
@@ -682,8 +684,8 @@ TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset
   for (const Scenario& sc : t.training) {
     for (const KeyEntry& e : entries) {
       const std::string key(e.gain->key);
-      const json& overrides =
-          e.gain->section.empty() ? sc.gain_overrides
+      const json& overrides = e.gain->section.empty()
+                                  ? sc.gain_overrides
                                   : sc.gain_overrides.value(std::string(e.gain->section), json());
       if (overrides.is_object() && overrides.contains(key)) {
         FailAt(doc, AppendPointer("/keys", key),

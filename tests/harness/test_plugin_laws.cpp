@@ -23,11 +23,11 @@
 
 #include "controllers/plugin_law.hpp"
 #include "core/error.hpp"
+#include "core/format.hpp"
 #include "harness/batch/batch.hpp"
 #include "scenarios/reader/scenario.hpp"
 #include "scenarios/reader/shipped_data.hpp"
 #include "scenarios/reader/tune_file.hpp"
-#include "core/format.hpp"
 #include "sim/run_recorder.hpp"
 #include "support/batch_runs.hpp"
 #include "support/errors.hpp"
@@ -139,8 +139,9 @@ TEST(PluginLaws, OnlyALibraryItsOwnerAloneCanReplaceIsLoaded) {
     // A file of another user (not root) is refused even when only that user can write it.
     ASSERT_EQ(::chown(file.c_str(), 4321, 4321), 0);
     EXPECT_EQ(UnsafeLibraryReason(file),
-              "'" + file + "' belongs to uid 4321, neither you nor root: cranebench loads only "
-                           "laws that you or root alone can replace");
+              "'" + file +
+                  "' belongs to uid 4321, neither you nor root: cranebench loads only "
+                  "laws that you or root alone can replace");
     ASSERT_EQ(::chown(file.c_str(), 0, 0), 0);
   }
   ControlLaw law;
@@ -203,8 +204,9 @@ TEST_F(PluginGains, TheSectionIsReadThroughTheLawsFieldsWithTheReadersMessages) 
   const std::string child = dir_.Write("child.json", R"({"extends": "clean.json",
     "pd-swing": {"kd_Ns_per_m": [-1, 2]}})");
   EXPECT_EQ(ErrorOf([&] { LoadGainSet(parent); }),
-            parent + ":/pd-swing/kd_Ns_pr_m: unknown key 'kd_Ns_pr_m' (did you mean "
-                     "'kd_Ns_per_m'?)");
+            parent +
+                ":/pd-swing/kd_Ns_pr_m: unknown key 'kd_Ns_pr_m' (did you mean "
+                "'kd_Ns_per_m'?)");
   EXPECT_EQ(ErrorOf([&] { LoadGainSet(child); }),
             child + ":/pd-swing/kd_Ns_per_m/0: must be >= 0, got -1");
   const std::string good = dir_.Write("good.json", R"({"extends": "clean.json",
@@ -222,8 +224,8 @@ TEST_F(PluginGains, TheSectionIsReadThroughTheLawsFieldsWithTheReadersMessages) 
   EXPECT_EQ(LoadGainSet("paper").LawGainsOf(law_), plugin.default_gains);
   // A section under a name that is no law is an unknown key, as any other.
   const std::string typo = dir_.Write("typo.json", R"({"pd-swong": {"kp_N_per_m": [1, 1]}})");
-  EXPECT_EQ(ErrorOf([&] { LoadGainSet(typo); }).rfind(typo + ":/pd-swong: unknown key 'pd-swong'", 0),
-            0u)
+  EXPECT_EQ(
+      ErrorOf([&] { LoadGainSet(typo); }).rfind(typo + ":/pd-swong: unknown key 'pd-swong'", 0), 0u)
       << ErrorOf([&] { LoadGainSet(typo); });
 }
 
@@ -231,8 +233,8 @@ TEST_F(PluginGains, ARefusedInitIsAFailedRunWithTheLawsMessage) {
   // pd-swing refuses a proportional gain without damping (examples/laws/pd_swing.cpp).
   const std::string gains = dir_.Write("g.json", R"({"extends": "paper-saturated",
     "pd-swing": {"kd_Ns_per_m": [0, 10]}})");
-  const Scenario sc = test_support::ShippedAs("c3-initial-swing", "short",
-                                              {"/simulation/duration_s=0.5"});
+  const Scenario sc =
+      test_support::ShippedAs("c3-initial-swing", "short", {"/simulation/duration_s=0.5"});
   const GainSet gs = LoadGainSet(gains);
   const Plant plant(sc.plant, sc.ship, sc.disturbances);
   const RunOutcome outcome = RunClosedLoop(MakeProblem(sc, plant, law_, gs), nullptr);
@@ -261,24 +263,22 @@ TEST(PluginLaws, TheCTwinOfTheNgoHongSmcEqualsTheBuiltInLawBitForBit) {
   ScratchDir dir;
   ControlLaw twin;
   std::string reason;
-  ASSERT_TRUE(ResolveControlLaw(Library("ngo-hong-smc-c"), {}, &twin, &reason))
-      << reason;
+  ASSERT_TRUE(ResolveControlLaw(Library("ngo-hong-smc-c"), {}, &twin, &reason)) << reason;
   for (const std::string& name : ShippedScenarioNames()) {
     SCOPED_TRACE(name);
     const Scenario sc = LoadScenario(ShippedDataDir() / (name + ".json"));
     GainSet gs = LoadGainSet(sc);
     const ControllerGains& g = gs.gains;
-    gs.law_gains["ngo-hong-smc-c"] = {g.surface.lambda1[0], g.surface.lambda1[1],
-                                      g.surface.lambda2[0], g.surface.lambda2[1],
-                                      g.surface.lambda3[0], g.surface.lambda3[1],
-                                      g.k_smc_N[0],         g.k_smc_N[1],
-                                      g.boundary_layer[0],  g.boundary_layer[1]};
+    gs.law_gains["ngo-hong-smc-c"] = {
+        g.surface.lambda1[0], g.surface.lambda1[1], g.surface.lambda2[0], g.surface.lambda2[1],
+        g.surface.lambda3[0], g.surface.lambda3[1], g.k_smc_N[0],         g.k_smc_N[1],
+        g.boundary_layer[0],  g.boundary_layer[1]};
     ASSERT_TRUE(g.include_reference_acceleration);  // what the twin always does
     const Plant plant(sc.plant, sc.ship, sc.disturbances);
     Samples built_in, c;
     RunRecorder built_in_metrics(0, RunSamples(sc), false), c_metrics(0, RunSamples(sc), false);
-    const RunOutcome a = RunClosedLoop(MakeProblem(sc, plant, ControlLaw::kNgoHongSmc, gs),
-                                       &built_in);
+    const RunOutcome a =
+        RunClosedLoop(MakeProblem(sc, plant, ControlLaw::kNgoHongSmc, gs), &built_in);
     const RunOutcome b = RunClosedLoop(MakeProblem(sc, plant, twin, gs), &c);
     ASSERT_EQ(a.status, b.status) << a.reason << " / " << b.reason;
     ASSERT_EQ(built_in.records.size(), c.records.size());
@@ -290,7 +290,8 @@ TEST(PluginLaws, TheCTwinOfTheNgoHongSmcEqualsTheBuiltInLawBitForBit) {
       const std::vector<double>& s = c.signals[k];
       ASSERT_EQ(s.size(), 8u);  // sigma, u_eq, u_sw, psi
       bool same = true;
-      for (int i = 0; i < 4; ++i) same = same && SameBits(x.q[i], y.q[i]) && SameBits(x.qd[i], y.qd[i]);
+      for (int i = 0; i < 4; ++i)
+        same = same && SameBits(x.q[i], y.q[i]) && SameBits(x.qd[i], y.qd[i]);
       for (int i = 0; i < 2; ++i) {
         same = same && SameBits(x.control.u_cmd[i], y.control.u_cmd[i]) &&
                SameBits(x.u_applied[i], y.u_applied[i]) && SameBits(x.control.sigma[i], s[i]) &&
@@ -338,13 +339,11 @@ TEST(PluginLaws, ABrokenLawFailsItsRunAndTheBatchGoesOn) {
   };
   std::vector<Scenario> scenarios;
   for (const Case& c : cases) {
-    const std::string gains =
-        dir.Write("g" + std::to_string(c.mode) + ".json",
-                  R"({"extends": "paper-saturated", "broken": {"mode": )" +
-                      std::to_string(c.mode) + R"(, "at_s": 0.2}})");
-    scenarios.push_back(test_support::ShippedAs(
-        "c1-waves", "mode" + std::to_string(c.mode),
-        {"/simulation/duration_s=0.5", "/gains=" + gains}));
+    const std::string gains = dir.Write("g" + std::to_string(c.mode) + ".json",
+                                        R"({"extends": "paper-saturated", "broken": {"mode": )" +
+                                            std::to_string(c.mode) + R"(, "at_s": 0.2}})");
+    scenarios.push_back(test_support::ShippedAs("c1-waves", "mode" + std::to_string(c.mode),
+                                                {"/simulation/duration_s=0.5", "/gains=" + gains}));
   }
   BatchSettings settings;
   settings.controllers = {broken, ControlLaw::kPassive};
@@ -445,21 +444,26 @@ TEST(PluginLaws, ATuneSearchesTheLawsTunableFieldsInItsSection) {
     if (f.spec.key == "ks_Ns_per_rad") ks_slot = f.slot;
   }
   EXPECT_EQ(patch, nlohmann::json::parse(R"({"pd-swing": {"kd_Ns_per_m": [7, 7],
-            "ks_Ns_per_rad": [3, )" + FormatNumber(law.default_gains[ks_slot + 1]) + "]}}"));
+            "ks_Ns_per_rad": [3, )" + FormatNumber(law.default_gains[ks_slot + 1]) +
+                                         "]}}"));
   EXPECT_EQ(t.resolved.at("law_library"), fs::canonical(library).string());
 
   const std::string fixed = dir.Write("f.json", R"({"law": ")" + library + R"(",
     "training": ["c3-initial-swing"], "keys": {"feedforward": {"min": 0, "max": 1}}})");
   EXPECT_EQ(ErrorOf([&] { LoadTune(fixed); }),
-            fixed + ":/keys/feedforward: 'feedforward' is declared not tunable by the law: not a "
-                    "gain to tune (set it in the starting gain set)");
+            fixed +
+                ":/keys/feedforward: 'feedforward' is declared not tunable by the law: not a "
+                "gain to tune (set it in the starting gain set)");
   const std::string broken = dir.Write("b.json", R"({"law": ")" + Library("broken") + R"(",
     "training": ["c3-initial-swing"], "keys": {"mode": {"min": 0, "max": 5}}})");
   EXPECT_EQ(ErrorOf([&] { LoadTune(broken); }),
             broken + ":/law: the law declares no tunable gain field");
   const std::string unknown = dir.Write("u.json", R"({"law": ")" + library + R"(",
     "training": ["c3-initial-swing"], "keys": {"k_smc_N": {"min": 1, "max": 5}}})");
-  EXPECT_EQ(ErrorOf([&] { LoadTune(unknown); }).rfind(unknown + ":/keys/k_smc_N: unknown gain-set key 'k_smc_N'", 0), 0u)
+  EXPECT_EQ(ErrorOf([&] {
+              LoadTune(unknown);
+            }).rfind(unknown + ":/keys/k_smc_N: unknown gain-set key 'k_smc_N'", 0),
+            0u)
       << ErrorOf([&] { LoadTune(unknown); });
 }
 

@@ -47,9 +47,9 @@ inline std::string ReadStringAttribute(const std::filesystem::path& file, const 
                                        const std::string& name) {
   DisableHdf5ErrorPrinting();
   H5FileId f(H5Fopen(file.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT));
-  const hid_t a = f.valid() ? H5Aopen_by_name(f.get(), object.c_str(), name.c_str(), H5P_DEFAULT,
-                                              H5P_DEFAULT)
-                            : -1;
+  const hid_t a =
+      f.valid() ? H5Aopen_by_name(f.get(), object.c_str(), name.c_str(), H5P_DEFAULT, H5P_DEFAULT)
+                : -1;
   EXPECT_GE(a, 0) << object << " @" << name;
   if (a < 0) return "";
   const hid_t type = H5Aget_type(a);
