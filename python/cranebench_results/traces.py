@@ -281,6 +281,12 @@ class Run(HasStatus):
         order = {n: i for i, n in enumerate(DATASET_ORDER)}
         for n in sorted(names, key=lambda n: (order.get(n, len(order)), n)):
             self._datasets[n] = _DatasetInfo(path, where, group[n])
+        # A law loaded from a library traces its declared signals as law_signals/<name>.
+        signals = group.get("law_signals")
+        if isinstance(signals, h5py.Group):
+            for n in sorted(k for k, v in signals.items() if isinstance(v, h5py.Dataset)):
+                self._datasets[f"law_signals/{n}"] = _DatasetInfo(path, f"{where}/law_signals",
+                                                                  signals[n])
         self.columns = {n: list(d.columns) for n, d in self._datasets.items()}
         self.units = _Units(self)
 

@@ -141,3 +141,24 @@ def without_pandas(code: str) -> subprocess.CompletedProcess:
                f"sys.path.insert(0, {str(ROOT / 'python')!r})\n")
     return subprocess.run([sys.executable, "-c", prelude + code], capture_output=True, text=True,
                           timeout=120)
+
+
+def law_library() -> Path:
+    """The example law pd-swing.so (CRANEBENCH_TEST_LAW), copied into the temporary folder (the
+    binary loads only a library that its owner alone can write, in such a folder)."""
+    law = os.environ.get("CRANEBENCH_TEST_LAW")
+    if not law:
+        raise unittest.SkipTest("CRANEBENCH_TEST_LAW is not set")
+    d = temp_root() / "laws"
+    d.mkdir(mode=0o755, exist_ok=True)
+    copy = d / Path(law).name
+    shutil.copyfile(law, copy)
+    copy.chmod(0o755)
+    return copy
+
+
+def plugin_run() -> Path:
+    """c3-initial-swing for 2 s with pd-swing.so beside the Ngo-Hong SMC, traced every 10th."""
+    return _once("plugin", lambda out: cranebench(
+        "run", "c3-initial-swing", "--controllers", f"ngo-hong-smc,{law_library()}", "--set",
+        f"/simulation/duration_s={DURATION_S:g}", "--out", out, "--jobs", "2", "--quiet"))

@@ -351,3 +351,24 @@ class TracesErrors(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class LawLibraryRuns(unittest.TestCase):
+    """A run of a law loaded from a library: its group has every dataset of a built-in law's run
+    and, under law_signals/, the signals the law declares, read like any dataset."""
+
+    def test_its_signals_are_datasets_with_their_units(self):
+        with open_traces(S.plugin_run() / "traces.h5") as tr:
+            self.assertEqual(tr.run_names(), ["c3-initial-swing/ngo-hong-smc",
+                                              "c3-initial-swing/pd-swing"])
+            run = tr.run("c3-initial-swing", "pd-swing")
+            builtin = tr.run("c3-initial-swing", "ngo-hong-smc")
+            signals = [d for d in run.columns if d.startswith("law_signals/")]
+            self.assertTrue(signals)
+            self.assertEqual([d for d in run.columns if d not in signals], list(builtin.columns))
+            for d in signals:
+                data = run[d]
+                self.assertEqual(data.shape[0], run.trace_samples, d)
+                self.assertTrue(np.all(np.isfinite(data)), d)
+                self.assertTrue(run.unit(d), d)
+            self.assertEqual(len([d for d in builtin.columns if d.startswith("law_signals/")]), 0)

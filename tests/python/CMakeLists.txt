@@ -5,6 +5,6 @@ add_test(NAME python_reader
          COMMAND /usr/bin/python3 -m unittest discover -v -s ${PROJECT_SOURCE_DIR}/python/tests
                  -p "test_*.py")
 set_tests_properties(python_reader PROPERTIES
-  ENVIRONMENT "CRANEBENCH_BINARY=$<TARGET_FILE:cranebench>;PYTHONPATH=${PROJECT_SOURCE_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
+  ENVIRONMENT "CRANEBENCH_BINARY=$<TARGET_FILE:cranebench>;CRANEBENCH_TEST_LAW=$<TARGET_FILE:pd-swing>;PYTHONPATH=${PROJECT_SOURCE_DIR}/python;PYTHONDONTWRITEBYTECODE=1"
   TIMEOUT 600
   LABELS python)
