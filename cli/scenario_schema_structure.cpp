@@ -214,7 +214,7 @@ const char* ScenarioSchemaStructure() {
       }
     },
     "controllers": {
-      "description": "The controllers run on this scenario (`cranebench run --controllers` overrides the list), each once.",
+      "description": "The controllers run on this scenario (`cranebench run --controllers` overrides the list), each once: a built-in law, or a law library by path or installed name.",
       "type": ["array", "null"],
       "items": {"enum": []},
       "minItems": 1,

@@ -261,6 +261,22 @@ Schema DescriptionProperty() {
           {"default", ""}};
 }
 
+// A controller name: one of `names` (the built-in laws the place takes), or a law library
+// (controllers/plugin_law.hpp) by path or by installed name, which only the loader can check.
+Schema LawNameSchema(const Schema& names) {
+  return {{"anyOf",
+           Schema::array(
+               {{{"enum", names}},
+                {{"description", "a law library's path (a '/' or a .so suffix), relative to "
+                                 "this file's folder"},
+                 {"type", "string"},
+                 {"pattern", "(/|\\.so$)"}},
+                {{"description", "an installed law library's name: <name>.so in "
+                                 "CRANEBENCH_LAW_PATH or <prefix>/lib/cranebench/laws"},
+                 {"type", "string"},
+                 {"pattern", "^[a-z0-9-]{1,64}$"}}})}};
+}
+
 // The section of a loaded law in a gain set: its declared fields (controllers/plugin_law.hpp).
 Schema LawSectionSchema(const LawSpec& law) {
   const PluginGainTable table{law.plugin};
@@ -323,7 +339,7 @@ Schema ScenarioSchema() {
   for (const LawSpec& law : ControlLaws()) names.push_back(law.name);
   Schema defaults = Schema::array();
   for (ControlLaw law : DefaultControllers()) defaults.push_back(ControlLawName(law));
-  properties["controllers"]["items"]["enum"] = names;
+  properties["controllers"]["items"] = LawNameSchema(names);
   properties["controllers"]["default"] = defaults;
   Schema& defs = s["$defs"];
   defs["crane"]["properties"] = PropertiesOf(CraneParameters{}, true);
@@ -421,7 +437,9 @@ Schema TuneSchema() {
   Schema& properties = s["properties"];
   Schema laws = Schema::array();
   for (std::string_view name : TunableLawNames()) laws.push_back(name);
-  properties["law"]["enum"] = laws;
+  const Schema law_description = properties["law"].value("description", Schema());
+  properties["law"] = LawNameSchema(laws);
+  if (!law_description.is_null()) properties["law"]["description"] = law_description;
   FillBatchProperties(&properties, "every training scenario",
                       "The integrator of every training run: absent, the fast path (erk, as "
                       "sweeps); \"scenario\", each scenario's own; an object, that integrator "
@@ -463,7 +481,7 @@ Schema SweepSchema() {
   FillProperties(&properties["axes"]["items"]["properties"], SweepAxis{}, /*nullable=*/false);
   Schema names = Schema::array();
   for (const LawSpec& law : ControlLaws()) names.push_back(law.name);
-  properties["controllers"]["items"]["enum"] = names;
+  properties["controllers"]["items"] = LawNameSchema(names);
   s["$defs"]["integrator"] = IntegratorSection();
   return s;
 }

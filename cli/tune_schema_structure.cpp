@@ -45,7 +45,7 @@ const char* TuneSchemaStructure() {
       "default": ""
     },
     "law": {
-      "description": "The law whose gains are searched (passive has none).",
+      "description": "The law whose gains are searched (passive has none): a built-in law, or a law library by path or installed name.",
       "enum": [],
       "examples": ["ngo-hong-smc"]
     },
