@@ -58,8 +58,10 @@ void CreateOutputDirectory(const std::filesystem::path& directory) {
 
 TemporaryOutputFile::TemporaryOutputFile(std::filesystem::path final_path)
     : final_path_(std::move(final_path)), temp_path_(TemporarySibling(final_path_, "tmp")) {
+  // Read and write: HDF5 reads back through H5File's duplicate of this descriptor what it wrote
+  // once the file's metadata outgrows its caches (about 40 runs); pread on O_WRONLY gives EBADF.
   do {
-    fd_ = ::open(temp_path_.c_str(), O_WRONLY | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
+    fd_ = ::open(temp_path_.c_str(), O_RDWR | O_CREAT | O_EXCL | O_CLOEXEC, 0666);
   } while (fd_ < 0 && errno == EINTR);
   if (fd_ < 0) {
     const int error_number = errno;

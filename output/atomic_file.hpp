@@ -50,7 +50,7 @@ void WriteFileAtomically(const std::filesystem::path& path, std::string_view con
 // Move-only; a moved-from object owns nothing.
 class TemporaryOutputFile {
  public:
-  // Creates the temporary file and keeps it open for writing. Throws OutputError
+  // Creates the temporary file and keeps it open for reading and writing. Throws OutputError
   // "cannot create output file '<final_path>': <reason>" before anything is written.
   explicit TemporaryOutputFile(std::filesystem::path final_path);
   ~TemporaryOutputFile();
@@ -63,8 +63,9 @@ class TemporaryOutputFile {
   const std::filesystem::path& final_path() const { return final_path_; }
   const std::filesystem::path& temp_path() const { return temp_path_; }
   bool committed() const { return committed_; }
-  // The descriptor open for writing on the temporary until Commit(), else -1. H5File hands a
-  // duplicate to HDF5; Commit()'s fsync covers what was written through it.
+  // The descriptor open for reading and writing on the temporary until Finish(), else -1. H5File
+  // hands a duplicate to HDF5, which reads back what it wrote; Finish()'s fsync covers what was
+  // written through it.
   int descriptor() const { return fd_; }
 
   // Appends bytes through the owned descriptor (short writes and EINTR are retried).

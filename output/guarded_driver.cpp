@@ -66,6 +66,14 @@ H5FD_t* DriverOpen(const char* /*name*/, unsigned flags, hid_t fapl, haddr_t max
     config->guard->Fail("open", errno);
     return nullptr;
   }
+  // HDF5 reads back what it wrote once the file's metadata outgrows its caches: a descriptor
+  // without read access would fail only then, many runs later. Refused here, before any run.
+  const int status_flags = ::fcntl(fd, F_GETFL);
+  if (status_flags < 0 || (status_flags & O_ACCMODE) != O_RDWR) {
+    config->guard->Fail("open", status_flags < 0 ? errno : EBADF);
+    ::close(fd);
+    return nullptr;
+  }
   struct stat info {};
   if (((flags & H5F_ACC_TRUNC) != 0 && ::ftruncate(fd, 0) != 0) || ::fstat(fd, &info) != 0) {
     config->guard->Fail("open", errno);

@@ -37,7 +37,7 @@ struct IoGuard {
 
 // The file access list's driver info (H5Pset_driver), copied by HDF5 with memcpy.
 struct DriverConfig {
-  int fd;  // duplicated by the driver's open
+  int fd;  // open for reading and writing (the driver's open refuses another); duplicated
   IoGuard* guard;
 };
 

@@ -449,6 +449,41 @@ TEST_F(Cli, TraceEveryControlsTheRowsAndZeroWritesNoTraceFile) {
   EXPECT_EQ(Metrics("none")["runs"][0]["metrics"], full["runs"][0]["metrics"]);
 }
 
+// 30 scenarios x 2 laws in one traces.h5: HDF5 reads back what it wrote once the file's metadata
+// outgrows its caches, and through a write-only descriptor every such run exited 2 at the commit
+// ("writing attribute 'version' of '/': read failed: Bad file descriptor"). The earlier outputs
+// are replaced all together.
+TEST_F(Cli, ManyTracedRunsGoInOneTraceFile) {
+  const std::string scenario = R"({ "extends": "c1-waves", "simulation": { "duration_s": 0.05 } })";
+  Write("d/s00.json", scenario);
+  const std::string args = " --controllers ngo-hong-smc,passive --quiet --out out";
+  ASSERT_EQ(Run("run d" + args).exit_code, 0);
+  std::vector<std::string> groups;
+  for (int i = 0; i < 30; ++i) {
+    const std::string name = (i < 10 ? "s0" : "s") + std::to_string(i);
+    Write("d/" + name + ".json", scenario);
+    for (const char* law : {"ngo-hong-smc", "passive"}) {
+      groups.push_back("/runs/" + name + "/" + law);
+    }
+  }
+  const CliResult r = Run("run d" + args);
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(r.err, "");
+  EXPECT_EQ(TreeNames(work_ / "out"),
+            (std::vector<std::string>{"metrics.csv", "metrics.json", "traces.h5"}));
+  EXPECT_EQ(Metrics("out")["runs"].size(), groups.size());
+  EXPECT_EQ(Lines(ReadText(work_ / "out" / "metrics.csv")).size(), groups.size() + 1);
+  H5Reader traces(work_ / "out" / "traces.h5");
+  ASSERT_TRUE(traces.ok());
+  EXPECT_EQ(traces.String("/", "version"), "0.1.0");
+  for (const std::string& group : groups) {
+    SCOPED_TRACE(group);
+    EXPECT_EQ(traces.String(group, "status"), "ok");
+    EXPECT_EQ(traces.Int64(group, "samples"), 51);
+    EXPECT_FALSE(traces.Read(group + "/t").data.empty());
+  }
+}
+
 // ---------------------------------------------------------------------------------------------
 // Determinism: same inputs, bit-identical outputs, whatever the number of jobs
 // (docs/design.md#simulation).

@@ -2,6 +2,7 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <filesystem>
 #include <set>
 #include <stdexcept>
@@ -148,6 +149,18 @@ TEST(AtomicFile, TemporaryIsASiblingAndIsRemovedWithoutCommit) {
   }
   EXPECT_FALSE(fs::exists(temp));
   EXPECT_TRUE(Entries(dir.path()).empty());
+}
+
+// H5File hands a duplicate of the descriptor to HDF5, which reads back what it wrote: a
+// write-only descriptor made every trace file of about 40 runs fail at its commit with
+// "read failed: Bad file descriptor".
+TEST(AtomicFile, TheDescriptorReadsBackWhatWasWritten) {
+  ScratchDir dir;
+  TemporaryOutputFile file(dir.path() / "out.h5");
+  file.Write("written");
+  char buffer[8] = {};
+  ASSERT_EQ(::pread(file.descriptor(), buffer, 7, 0), 7) << ErrnoMessage(errno);
+  EXPECT_EQ(std::string(buffer), "written");
 }
 
 TEST(AtomicFile, TwoPendingFilesForOnePathDoNotCollide) {

@@ -689,6 +689,52 @@ TEST(H5Writer, ReplacingAnAttributeKeepsTheLastValue) {
   EXPECT_TRUE(ReadStringArrayAttribute(file.get(), "empty").empty());
 }
 
+// The file of a `run` of many traced runs: once its metadata no longer fits HDF5's caches, HDF5
+// reads back what it wrote. Through a write-only descriptor that read failed (EBADF), and the
+// commit with it: "writing attribute 'version' of '/': read failed: Bad file descriptor".
+TEST(H5Writer, AFileOfManyRunsReadsBackWhatItWrote) {
+  ScratchDir dir;
+  const fs::path path = dir.path() / "traces.h5";
+  constexpr int kRuns = 60;
+  const std::vector<double> t = MakeTime(50);
+  const std::vector<double> q = MakeTrace(50, kCols, 7);
+  const std::string scenario_json(2000, 'j');
+  const auto group = [](int run) {
+    return "/runs/s" + std::to_string(run / 2) + (run % 2 == 0 ? "/passive" : "/ngo-hong-smc");
+  };
+  {
+    H5File file(path);
+    for (int run = 0; run < kRuns; ++run) {
+      file.WriteVector(group(run), "t", t.data(), t.size(), "s", "t");
+      for (int k = 0; k < 17; ++k) {  // a run's 18 datasets
+        file.WriteMatrix(group(run), "q" + std::to_string(k), q.data(), 50, kCols, "m, m, rad, rad",
+                         kQColumns);
+      }
+      for (const char* name : {"status", "reason", "scenario", "controller", "gains_name"}) {
+        file.SetStringAttribute(group(run), name, name);
+      }
+      file.SetStringAttribute(group(run), "scenario_json", scenario_json);
+      file.SetStringAttribute(group(run), "gains_json", scenario_json);
+      file.SetDoubleAttribute(group(run), "wall_time_s", 0.25);
+      file.SetInt64Attribute(group(run), "samples", run);
+    }
+    file.SetStringAttribute("/", "version", "0.1.0");
+    file.Commit();
+  }
+  EXPECT_EQ(Entries(dir.path()), std::set<std::string>{"traces.h5"});
+  const H5FileId file = OpenForReading(path);
+  EXPECT_EQ(ReadStringAttribute(file.get(), "version"), "0.1.0");
+  for (int run = 0; run < kRuns; ++run) {
+    SCOPED_TRACE(group(run));
+    H5GroupId run_group(H5Gopen2(file.get(), group(run).c_str(), H5P_DEFAULT));
+    ASSERT_TRUE(run_group.valid());
+    EXPECT_EQ(ReadStringAttribute(run_group.get(), "scenario_json"), scenario_json);
+    EXPECT_EQ(ReadScalarAttribute<std::int64_t>(run_group.get(), "samples", H5T_NATIVE_INT64,
+                                                H5T_INTEGER),
+              run);
+  }
+}
+
 TEST(H5Writer, HdfErrorsNameTheFileTheObjectAndTheFunction) {
   ScratchDir dir;
   const fs::path path = dir.path() / "dup.h5";
