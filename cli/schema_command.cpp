@@ -439,6 +439,12 @@ Schema TuneSchema() {
   for (std::string_view name : TunableLawNames()) laws.push_back(name);
   const Schema law_description = properties["law"].value("description", Schema());
   properties["law"] = LawNameSchema(laws);
+  // A built-in law that `tune` refuses is not a library's name either.
+  Schema untunable = Schema::array();
+  for (const LawSpec& law : ControlLaws()) {
+    if (!law.untunable_reason.empty()) untunable.push_back(law.name);
+  }
+  properties["law"]["not"] = {{"enum", untunable}};
   if (!law_description.is_null()) properties["law"]["description"] = law_description;
   FillBatchProperties(&properties, "every training scenario",
                       "The integrator of every training run: absent, the fast path (erk, as "
