@@ -175,8 +175,11 @@ struct KeyEntry {
   bool start_given = false;
 };
 
-KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& name, ControlLaw law,
-                 const GainSet& start_gains, const std::string& gains_ref) {
+// The row of `name` among the keys a tune of `law` may search. Refuses a gain-set key that is not
+// tunable (with the table's reason), a name that is no tunable key (with the nearest one) and a
+// gain of another law.
+const TunableGain& FindTunableGain(const JsonReader& keys, const std::string& name,
+                                   ControlLaw law) {
   const auto& table = TunableGainsOf(law);
   const auto it =
       std::find_if(table.begin(), table.end(), [&](const TunableGain& g) { return name == g.key; });
@@ -194,18 +197,23 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
     keys.Fail(name, "'" + name + "' is not a gain of " + std::string(ControlLawName(law)) +
                         " (its keys: " + KeysOf(law) + ")");
   }
-  KeyEntry entry;
-  entry.gain = &*it;
-  JsonReader k = keys.Object(name);
-  const std::string pointer = keys.PointerTo(name);
-  const std::string axes = it->pair ? k.Enum("axes", {"both", "tied", "x", "y"}, "both") : "";
-  if (!it->pair && k.Has("axes")) k.Fail("axes", "'" + name + "' is one number, not a pair");
+  return *it;
+}
+
+// The parameters one key searches, by its "axes" and "scale": a number is one parameter; a pair
+// is one per axis ("both"), one value on both ("tied") or one axis, the other kept at its value in
+// the starting gain set. Bounds and start are read after.
+std::vector<TuneParameter> ParametersOf(JsonReader& k, const TunableGain& gain,
+                                        const std::string& name, const std::string& pointer,
+                                        const GainSet& start_gains, ControlLaw law) {
+  const std::string axes = gain.pair ? k.Enum("axes", {"both", "tied", "x", "y"}, "both") : "";
+  if (!gain.pair && k.Has("axes")) k.Fail("axes", "'" + name + "' is one number, not a pair");
   const std::string scale = k.Enum("scale", {"linear", "log"}, "linear");
   std::vector<TuneParameter> ps;
   const auto make = [&](int axis, bool tied, std::string pname) {
     TuneParameter p;
     p.key = name;
-    p.section = std::string(it->section);
+    p.section = std::string(gain.section);
     p.axis = axis;
     p.tied = tied;
     p.name = std::move(pname);
@@ -213,7 +221,7 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
     p.scale = scale == "log" ? TuneScale::kLog : TuneScale::kLinear;
     ps.push_back(std::move(p));
   };
-  if (!it->pair) {
+  if (!gain.pair) {
     make(-1, false, name);
   } else if (axes == "both") {
     make(0, false, name + "/0");
@@ -225,7 +233,14 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
     make(axis, false, name + "/" + std::to_string(axis));
   }
   if (ps.size() == 1 && ps[0].axis >= 0)
-    ps[0].other_axis = it->Value(start_gains, law)[1 - ps[0].axis];
+    ps[0].other_axis = gain.Value(start_gains, law)[1 - ps[0].axis];
+  return ps;
+}
+
+// Each parameter's "min" and "max", with where each is written; refuses empty bounds and a log
+// scale whose bounds reach 0.
+void ReadBounds(JsonReader& k, const JsonDocument& doc, KeyEntry& entry) {
+  std::vector<TuneParameter>& ps = entry.parameters;
   const auto mins = ReadPerAxis(k, "min", ps.size());
   const auto maxs = ReadPerAxis(k, "max", ps.size());
   for (std::size_t j = 0; j < ps.size(); ++j) {
@@ -244,6 +259,37 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
                  " (use \"scale\": \"linear\" for bounds that reach 0 or below)");
     }
   }
+}
+
+// The start of `p` when the tune file gives none: the key's value in the starting gain set, which
+// must be finite and, for tied axes, one value.
+double StartFromGainSet(const JsonReader& keys, const std::string& name, const TunableGain& gain,
+                        const TuneParameter& p, ControlLaw law, const GainSet& start_gains,
+                        const std::string& gains_ref) {
+  double v = 0.0;
+  if (!gain.pair) {
+    v = gain.Value(start_gains, law)[0];
+  } else {
+    const Vec2 pair = gain.Value(start_gains, law);
+    if (p.tied && pair[0] != pair[1]) {
+      keys.Fail(name, "tied axes search one value, and the starting gain set '" + gains_ref +
+                          "' has two (" + FormatNumber(pair[0]) + ", " + FormatNumber(pair[1]) +
+                          "): give 'start'");
+    }
+    v = pair[p.tied ? 0 : p.axis];
+  }
+  if (!std::isfinite(v)) {
+    keys.Fail(name, "the starting gain set '" + gains_ref + "' has no finite '" + name + "' (" +
+                        FormatNumber(v) + ": absent there): give 'start'");
+  }
+  return v;
+}
+
+// Each parameter's start: the key's "start", else the starting gain set's value (then a message
+// about the start points at the key).
+void ReadStarts(JsonReader& k, const JsonReader& keys, const std::string& name, ControlLaw law,
+                const GainSet& start_gains, const std::string& gains_ref, KeyEntry& entry) {
+  std::vector<TuneParameter>& ps = entry.parameters;
   if (k.Has("start")) {
     entry.start_given = true;
     const auto starts = ReadPerAxis(k, "start", ps.size());
@@ -251,31 +297,19 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
       ps[j].start = starts[j].first;
       entry.start_pointers.push_back(starts[j].second);
     }
-  } else {
-    // From the starting gain set.
-    for (TuneParameter& p : ps) {
-      entry.start_pointers.push_back(pointer);
-      double v = 0.0;
-      if (!it->pair) {
-        v = it->Value(start_gains, law)[0];
-      } else {
-        const Vec2 pair = it->Value(start_gains, law);
-        if (p.tied && pair[0] != pair[1]) {
-          keys.Fail(name, "tied axes search one value, and the starting gain set '" + gains_ref +
-                              "' has two (" + FormatNumber(pair[0]) + ", " + FormatNumber(pair[1]) +
-                              "): give 'start'");
-        }
-        v = pair[p.tied ? 0 : p.axis];
-      }
-      if (!std::isfinite(v)) {
-        keys.Fail(name, "the starting gain set '" + gains_ref + "' has no finite '" + name + "' (" +
-                            FormatNumber(v) + ": absent there): give 'start'");
-      }
-      p.start = v;
-    }
+    return;
   }
-  for (std::size_t j = 0; j < ps.size(); ++j) {
-    const TuneParameter& p = ps[j];
+  for (TuneParameter& p : ps) {
+    entry.start_pointers.push_back(p.pointer);
+    p.start = StartFromGainSet(keys, name, *entry.gain, p, law, start_gains, gains_ref);
+  }
+}
+
+// Refuses a start outside its bounds; a start taken from the starting gain set says so.
+void CheckStartsInBounds(const JsonDocument& doc, const KeyEntry& entry,
+                         const std::string& gains_ref) {
+  for (std::size_t j = 0; j < entry.parameters.size(); ++j) {
+    const TuneParameter& p = entry.parameters[j];
     if (!(p.start >= p.min && p.start <= p.max)) {
       FailAt(doc, entry.start_pointers[j],
              "the start of '" + p.name + "' (" + FormatNumber(p.start) +
@@ -284,7 +318,18 @@ KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& na
                  "]" + (entry.start_given ? "" : ": give 'start' or widen the bounds"));
     }
   }
-  entry.parameters = std::move(ps);
+}
+
+// One key of "keys": its parameters, their bounds and starts, checked against each other.
+KeyEntry ReadKey(JsonReader keys, const JsonDocument& doc, const std::string& name, ControlLaw law,
+                 const GainSet& start_gains, const std::string& gains_ref) {
+  KeyEntry entry;
+  entry.gain = &FindTunableGain(keys, name, law);
+  JsonReader k = keys.Object(name);
+  entry.parameters = ParametersOf(k, *entry.gain, name, keys.PointerTo(name), start_gains, law);
+  ReadBounds(k, doc, entry);
+  ReadStarts(k, keys, name, law, start_gains, gains_ref, entry);
+  CheckStartsInBounds(doc, entry, gains_ref);
   return entry;
 }
 
