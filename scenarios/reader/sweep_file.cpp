@@ -277,6 +277,117 @@ void RefuseOverlappingPointers(const SweepDefinition& s, const JsonDocument& doc
   }
 }
 
+// Axis names label the outputs: each once, and none a column metrics.csv already has.
+void CheckAxisName(const SweepDefinition& s, const JsonDocument& doc, std::size_t i,
+                   std::set<std::string>& names) {
+  const SweepAxis& a = s.axes[i];
+  const std::string axis_pointer = AppendPointer("/axes", i);
+  if (!names.insert(a.name).second) {
+    FailAt(doc, AppendPointer(axis_pointer, "name"),
+           "axis name '" + a.name + "' given twice (names label the outputs)");
+  }
+  if (const std::string clash = CsvColumnClash(a.name); !clash.empty()) {
+    FailAt(doc, AppendPointer(axis_pointer, "name"),
+           "axis name '" + a.name + "' is " + clash +
+               ": the axis columns follow it in metrics.csv, so name the axis otherwise" +
+               (doc.root.at("axes").at(i).contains("name") ? "" : " (give the axis a 'name')"));
+  }
+}
+
+// Every pointer of axis `i` on every base: a 'scale' axis needs a number there to multiply, any
+// other axis a place its first value can be set (a random axis's, 0).
+void CheckAxisPointers(const SweepDefinition& s, const JsonDocument& doc, std::size_t i) {
+  const SweepAxis& a = s.axes[i];
+  const std::string axis_pointer = AppendPointer("/axes", i);
+  const std::string pointers_key = a.pointers.size() == 1 ? "pointer" : "pointers";
+  for (const SweepBase& base : s.bases) {
+    for (std::size_t k = 0; k < a.pointers.size(); ++k) {
+      const std::string where = a.pointers.size() == 1
+                                    ? AppendPointer(axis_pointer, pointers_key)
+                                    : AppendPointer(AppendPointer(axis_pointer, "pointers"), k);
+      const std::string& p = a.pointers[k];
+      const json::json_pointer jp(p);
+      if (a.operation == AxisOperation::kScale) {
+        const json* original = ValueAt(base.resolved, jp);
+        if (original == nullptr) {
+          FailAt(doc, where,
+                 "'" + p + "' does not exist in base '" + base.name +
+                     "' (a 'scale' axis "
+                     "multiplies the base's value)");
+        }
+        if (!original->is_number()) {
+          FailAt(doc, where,
+                 "'" + p + "' is a " + std::string(original->type_name()) + " in base '" +
+                     base.name + "', a 'scale' axis multiplies a number");
+        }
+        continue;
+      }
+      json probe = base.resolved;
+      try {
+        ApplySetOverride(probe, FormatSetOverride(p, a.is_random() ? json(0.0) : a.values[0]));
+      } catch (const InputError& e) {
+        FailAt(doc, where, e.reason() + " (in base '" + base.name + "')");
+      }
+    }
+  }
+}
+
+// Each grid value of axis `i` alone on each base: a non-physical value is named where it is
+// written.
+void CheckAxisValues(const SweepDefinition& s, const JsonDocument& doc, std::size_t i) {
+  const SweepAxis& a = s.axes[i];
+  if (a.is_random()) return;
+  const std::string axis_pointer = AppendPointer("/axes", i);
+  for (const SweepBase& base : s.bases) {
+    for (std::size_t j = 0; j < a.values.size(); ++j) {
+      std::vector<std::string> overrides = s.set;
+      for (const std::string& p : a.pointers) {
+        overrides.push_back(FormatSetOverride(p, AxisValueAt(a, base, p, a.values[j])));
+      }
+      const bool listed = doc.root.at("axes").at(i).contains("values");
+      const std::string where = listed ? AppendPointer(AppendPointer(axis_pointer, "values"), j)
+                                       : AppendPointer(axis_pointer, "linspace");
+      try {
+        (void)LoadPointScenario(s, base, overrides);
+      } catch (const InputError& e) {
+        RethrowOverrideError(e, overrides, doc, where,
+                             "value " + a.values[j].dump() + " on base '" + base.name + "'");
+      }
+    }
+  }
+}
+
+// A grid draws every random axis once per point, so they all give the same samples.
+void CheckRandomSamplesAgree(const SweepDefinition& s, const JsonDocument& doc) {
+  const SweepAxis* first_random = nullptr;
+  for (std::size_t i = 0; i < s.axes.size(); ++i) {
+    const SweepAxis& a = s.axes[i];
+    if (!a.is_random()) continue;
+    if (first_random == nullptr) {
+      first_random = &a;
+    } else if (a.random->samples != first_random->random->samples) {
+      FailAt(doc, AppendPointer(AppendPointer(AppendPointer("/axes", i), "random"), "samples"),
+             "every random axis of a grid sweep draws once per point, so all give the same "
+             "samples: axis '" +
+                 first_random->name + "' gives " + std::to_string(first_random->random->samples) +
+                 ", this one " + std::to_string(a.random->samples));
+    }
+  }
+}
+
+// A zip takes the i-th value of every axis, so they all have the same length.
+void CheckZipLengthsAgree(const SweepDefinition& s, const JsonDocument& doc) {
+  for (std::size_t i = 1; i < s.axes.size(); ++i) {
+    if (AxisLength(s.axes[i]) != AxisLength(s.axes[0])) {
+      FailAt(doc, AppendPointer("/axes", i),
+             "a zip sweep takes the i-th value of every axis, so all have the same length: "
+             "axis '" +
+                 s.axes[0].name + "' has " + std::to_string(AxisLength(s.axes[0])) + ", this one " +
+                 std::to_string(AxisLength(s.axes[i])));
+    }
+  }
+}
+
 void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
   // The size first, in closed form (the product of the axis lengths): a 10^10-point grid is refused
   // before its values are tried one by one.
@@ -287,94 +398,14 @@ void ValidateAxes(const SweepDefinition& s, const JsonDocument& doc) {
   RefuseOverlappingPointers(s, doc);
   std::set<std::string> names;
   for (std::size_t i = 0; i < s.axes.size(); ++i) {
-    const SweepAxis& a = s.axes[i];
-    const std::string axis_pointer = AppendPointer("/axes", i);
-    if (!names.insert(a.name).second) {
-      FailAt(doc, AppendPointer(axis_pointer, "name"),
-             "axis name '" + a.name + "' given twice (names label the outputs)");
-    }
-    if (const std::string clash = CsvColumnClash(a.name); !clash.empty()) {
-      FailAt(doc, AppendPointer(axis_pointer, "name"),
-             "axis name '" + a.name + "' is " + clash +
-                 ": the axis columns follow it in metrics.csv, so name the axis otherwise" +
-                 (doc.root.at("axes").at(i).contains("name") ? "" : " (give the axis a 'name')"));
-    }
-    const std::string pointers_key = a.pointers.size() == 1 ? "pointer" : "pointers";
-    for (const SweepBase& base : s.bases) {
-      for (std::size_t k = 0; k < a.pointers.size(); ++k) {
-        const std::string where = a.pointers.size() == 1
-                                      ? AppendPointer(axis_pointer, pointers_key)
-                                      : AppendPointer(AppendPointer(axis_pointer, "pointers"), k);
-        const std::string& p = a.pointers[k];
-        const json::json_pointer jp(p);
-        if (a.operation == AxisOperation::kScale) {
-          const json* original = ValueAt(base.resolved, jp);
-          if (original == nullptr) {
-            FailAt(doc, where,
-                   "'" + p + "' does not exist in base '" + base.name +
-                       "' (a 'scale' axis "
-                       "multiplies the base's value)");
-          }
-          if (!original->is_number()) {
-            FailAt(doc, where,
-                   "'" + p + "' is a " + std::string(original->type_name()) + " in base '" +
-                       base.name + "', a 'scale' axis multiplies a number");
-          }
-          continue;
-        }
-        json probe = base.resolved;
-        try {
-          ApplySetOverride(probe, FormatSetOverride(p, a.is_random() ? json(0.0) : a.values[0]));
-        } catch (const InputError& e) {
-          FailAt(doc, where, e.reason() + " (in base '" + base.name + "')");
-        }
-      }
-    }
-    // Each grid value alone on each base: a non-physical value is named where it is written.
-    if (a.is_random()) continue;
-    for (const SweepBase& base : s.bases) {
-      for (std::size_t j = 0; j < a.values.size(); ++j) {
-        std::vector<std::string> overrides = s.set;
-        for (const std::string& p : a.pointers) {
-          overrides.push_back(FormatSetOverride(p, AxisValueAt(a, base, p, a.values[j])));
-        }
-        const bool listed = doc.root.at("axes").at(i).contains("values");
-        const std::string where = listed ? AppendPointer(AppendPointer(axis_pointer, "values"), j)
-                                         : AppendPointer(axis_pointer, "linspace");
-        try {
-          (void)LoadPointScenario(s, base, overrides);
-        } catch (const InputError& e) {
-          RethrowOverrideError(e, overrides, doc, where,
-                               "value " + a.values[j].dump() + " on base '" + base.name + "'");
-        }
-      }
-    }
+    CheckAxisName(s, doc, i, names);
+    CheckAxisPointers(s, doc, i);
+    CheckAxisValues(s, doc, i);
   }
   if (s.mode == SweepMode::kGrid) {
-    const SweepAxis* first_random = nullptr;
-    for (std::size_t i = 0; i < s.axes.size(); ++i) {
-      const SweepAxis& a = s.axes[i];
-      if (!a.is_random()) continue;
-      if (first_random == nullptr) {
-        first_random = &a;
-      } else if (a.random->samples != first_random->random->samples) {
-        FailAt(doc, AppendPointer(AppendPointer(AppendPointer("/axes", i), "random"), "samples"),
-               "every random axis of a grid sweep draws once per point, so all give the same "
-               "samples: axis '" +
-                   first_random->name + "' gives " + std::to_string(first_random->random->samples) +
-                   ", this one " + std::to_string(a.random->samples));
-      }
-    }
+    CheckRandomSamplesAgree(s, doc);
   } else {
-    for (std::size_t i = 1; i < s.axes.size(); ++i) {
-      if (AxisLength(s.axes[i]) != AxisLength(s.axes[0])) {
-        FailAt(doc, AppendPointer("/axes", i),
-               "a zip sweep takes the i-th value of every axis, so all have the same length: "
-               "axis '" +
-                   s.axes[0].name + "' has " + std::to_string(AxisLength(s.axes[0])) +
-                   ", this one " + std::to_string(AxisLength(s.axes[i])));
-      }
-    }
+    CheckZipLengthsAgree(s, doc);
   }
 }
 
