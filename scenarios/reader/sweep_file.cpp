@@ -502,13 +502,11 @@ Scenario LoadPointScenario(const SweepDefinition& s, const SweepBase& base,
   return sc;
 }
 
-SweepDefinition LoadSweep(const fs::path& path, std::string_view integrator_preset) {
-  const JsonDocument doc = LoadJsonDocument(path);
-  JsonReader root(doc);
-  SweepDefinition s;
-  s.file = path.string();
-  s.description = root.String("description", "");
+namespace {
 
+// "base": one scenario or a non-empty list of them, each with the pointer it is written at.
+std::vector<std::pair<std::string, std::string>> ReadBaseRefs(JsonReader& root,
+                                                              const JsonDocument& doc) {
   std::vector<std::pair<std::string, std::string>> base_refs;  // ref, pointer
   const json& base = root.Raw("base");
   if (base.is_string()) {
@@ -525,6 +523,83 @@ SweepDefinition LoadSweep(const fs::path& path, std::string_view integrator_pres
            "expected a scenario (shipped name or file) or a non-empty list of them, got " +
                (base.is_array() ? std::string("an empty array") : std::string(base.type_name())));
   }
+  return base_refs;
+}
+
+// "controllers": the laws every base runs, each once; empty when absent (each base's own list).
+std::vector<ControlLaw> ReadSweepControllers(JsonReader& root, const JsonDocument& doc) {
+  std::vector<ControlLaw> controllers;
+  if (!root.Has("controllers")) return controllers;
+  const std::vector<std::string> names = root.Strings("controllers");
+  root.Require(!names.empty(), "controllers", "must not be empty (omit it for each base's list)");
+  for (std::size_t i = 0; i < names.size(); ++i) {
+    ControlLaw law;
+    const std::string pointer = AppendPointer("/controllers", i);
+    std::string reason;
+    if (!ResolveControlLaw(names[i], doc.DirectoryOf(pointer), &law, &reason)) {
+      FailAt(doc, pointer, reason);
+    }
+    if (std::find(controllers.begin(), controllers.end(), law) != controllers.end()) {
+      FailAt(doc, AppendPointer("/controllers", i), RepeatedControllerReason(names[i]));
+    }
+    controllers.push_back(law);
+  }
+  return controllers;
+}
+
+// Loads base `b` with the sweep's --set: its resolved document, the laws it runs and the hashes
+// of its scenario and of its gain set.
+void LoadBaseScenario(const SweepDefinition& s, const JsonDocument& doc,
+                      const std::vector<ControlLaw>& controllers, SweepBase& b) {
+  const Scenario sc =
+      LoadScenarioWithSet(b.path, s.set, !s.integrator.is_null(), doc, "base '" + b.name + "'");
+  b.resolved = sc.resolved;
+  b.controllers = controllers.empty() ? sc.controllers : controllers;
+  // A table ship's record is named, not contained, in the resolved document: its bytes go into
+  // the hash too, so a resume or a merge cannot mix points of two different records.
+  std::string hashed = sc.resolved.dump();
+  if (!sc.ship_table_file.empty()) {
+    hashed += '\0';
+    hashed += ReadUserFile(sc.ship_table_file, std::size_t{64} << 20);  // read by the loader too
+  }
+  b.scenario_hash = Fnv1a64Hex(hashed);
+  GainSet gains;
+  try {
+    gains = LoadGainSet(sc, s.gains);
+  } catch (const InputError& e) {
+    if (s.gains.empty()) throw;
+    FailAt(doc, "/gains", e.what());
+  }
+  b.gains_hash = Fnv1a64Hex(gains.resolved.dump());
+}
+
+// The bases in the order given, each named by its file stem (once) and loaded.
+void LoadBases(SweepDefinition& s, const JsonDocument& doc,
+               const std::vector<std::pair<std::string, std::string>>& base_refs,
+               const std::vector<ControlLaw>& controllers) {
+  std::set<std::string> base_names;
+  for (const auto& [ref, pointer] : base_refs) {
+    SweepBase b;
+    b.ref = ref;
+    b.path = ResolveScenarioFile(ref, doc, pointer);
+    b.name = b.path.stem().string();
+    if (!base_names.insert(b.name).second) {
+      FailAt(doc, pointer, "base '" + b.name + "' given twice (bases are named by file stem)");
+    }
+    LoadBaseScenario(s, doc, controllers, b);
+    s.bases.push_back(std::move(b));
+  }
+}
+
+}  // namespace
+
+SweepDefinition LoadSweep(const fs::path& path, std::string_view integrator_preset) {
+  const JsonDocument doc = LoadJsonDocument(path);
+  JsonReader root(doc);
+  SweepDefinition s;
+  s.file = path.string();
+  s.description = root.String("description", "");
+  const std::vector<std::pair<std::string, std::string>> base_refs = ReadBaseRefs(root, doc);
   s.set = ReadSetOverrides(root, doc);
   // The integrator of every point: a sweep is batch work, so by default it runs on the fast path.
   IntegratorRule rule = ReadIntegratorRule(root, doc, "sweep", "base", integrator_preset);
@@ -534,23 +609,7 @@ SweepDefinition LoadSweep(const fs::path& path, std::string_view integrator_pres
     s.set.insert(s.set.begin(), std::string(kIntegratorPointer) + "=" + integrator.dump());
   }
   s.integrator = integrator;
-  std::vector<ControlLaw> controllers;
-  if (root.Has("controllers")) {
-    const std::vector<std::string> names = root.Strings("controllers");
-    root.Require(!names.empty(), "controllers", "must not be empty (omit it for each base's list)");
-    for (std::size_t i = 0; i < names.size(); ++i) {
-      ControlLaw law;
-      const std::string pointer = AppendPointer("/controllers", i);
-      std::string reason;
-      if (!ResolveControlLaw(names[i], doc.DirectoryOf(pointer), &law, &reason)) {
-        FailAt(doc, pointer, reason);
-      }
-      if (std::find(controllers.begin(), controllers.end(), law) != controllers.end()) {
-        FailAt(doc, AppendPointer("/controllers", i), RepeatedControllerReason(names[i]));
-      }
-      controllers.push_back(law);
-    }
-  }
+  const std::vector<ControlLaw> controllers = ReadSweepControllers(root, doc);
   s.gains_ref = root.String("gains", "");
   if (!s.gains_ref.empty()) {
     // RunBatch resolves a bare name itself (and names it in messages as written).
@@ -567,37 +626,7 @@ SweepDefinition LoadSweep(const fs::path& path, std::string_view integrator_pres
   }
   root.Finish();
 
-  std::set<std::string> base_names;
-  for (const auto& [ref, pointer] : base_refs) {
-    SweepBase b;
-    b.ref = ref;
-    b.path = ResolveScenarioFile(ref, doc, pointer);
-    b.name = b.path.stem().string();
-    if (!base_names.insert(b.name).second) {
-      FailAt(doc, pointer, "base '" + b.name + "' given twice (bases are named by file stem)");
-    }
-    const Scenario sc =
-        LoadScenarioWithSet(b.path, s.set, !integrator.is_null(), doc, "base '" + b.name + "'");
-    b.resolved = sc.resolved;
-    b.controllers = controllers.empty() ? sc.controllers : controllers;
-    // A table ship's record is named, not contained, in the resolved document: its bytes go into
-    // the hash too, so a resume or a merge cannot mix points of two different records.
-    std::string hashed = sc.resolved.dump();
-    if (!sc.ship_table_file.empty()) {
-      hashed += '\0';
-      hashed += ReadUserFile(sc.ship_table_file, std::size_t{64} << 20);  // read by the loader too
-    }
-    b.scenario_hash = Fnv1a64Hex(hashed);
-    GainSet gains;
-    try {
-      gains = LoadGainSet(sc, s.gains);
-    } catch (const InputError& e) {
-      if (s.gains.empty()) throw;
-      FailAt(doc, "/gains", e.what());
-    }
-    b.gains_hash = Fnv1a64Hex(gains.resolved.dump());
-    s.bases.push_back(std::move(b));
-  }
+  LoadBases(s, doc, base_refs, controllers);
   ValidateAxes(s, doc);
   return s;
 }
