@@ -321,12 +321,9 @@ void RequireRunnableName(const std::filesystem::path& path, const std::string& n
   }
 }
 
-}  // namespace
-
-Scenario LoadScenario(const std::filesystem::path& path,
-                      const std::vector<std::string>& set_overrides) {
-  const std::string scenario_name = path.stem().string();
-  RequireRunnableName(path, scenario_name);
+// The scenario's document: the file with its `extends` resolved, then the --set overrides.
+JsonDocument LoadScenarioDocument(const std::filesystem::path& path,
+                                  const std::vector<std::string>& set_overrides) {
   JsonDocument doc = LoadJsonDocument(path, NamedScenarios());
   // A document that is not an object is the file's fault, whatever --set would do to it.
   if (!doc.root.is_object()) {
@@ -339,6 +336,71 @@ Scenario LoadScenario(const std::filesystem::path& path,
     // '/simulation' does not exist in a gain set, a sweep file or an old metrics.json: say so.
     throw WithKindHint(e, doc, DocumentKind::kScenario);
   }
+  return doc;
+}
+
+// "metrics": the start of each window, replacing the default windows: 0 first, strictly
+// increasing, inside the run.
+void ReadMetricsSection(JsonReader& m, Scenario& sc) {
+  if (!m.Has("window_starts_s")) return;
+  std::vector<double> w = m.Numbers("window_starts_s");
+  m.Require(!w.empty() && w.front() == 0.0, "window_starts_s", "must start with 0");
+  m.Require(std::is_sorted(w.begin(), w.end()) && std::adjacent_find(w.begin(), w.end()) == w.end(),
+            "window_starts_s", "must be strictly increasing");
+  m.Require(
+      w.back() < sc.simulation.duration_s, "window_starts_s",
+      "must lie inside the run (duration_s = " + FormatNumber(sc.simulation.duration_s) + ")");
+  sc.window_starts_s = w;
+}
+
+// "controllers": the laws the scenario runs, each once; absent, the paper's comparison.
+std::vector<ControlLaw> ReadScenarioControllers(JsonReader& root, const JsonDocument& doc) {
+  std::vector<ControlLaw> controllers = DefaultControllers();
+  if (!root.Has("controllers")) return controllers;
+  controllers.clear();
+  // A law library's path is relative to the file that lists it.
+  const std::filesystem::path base = doc.DirectoryOf("/controllers");
+  for (const std::string& name : root.Strings("controllers")) {
+    ControlLaw law;
+    std::string reason;
+    const bool found = ResolveControlLaw(name, base, &law, &reason);
+    root.Require(found, "controllers", reason);
+    // The message of RunBatch, so `validate` refuses what `run` refuses: two runs would need
+    // the same /runs/<scenario>/<controller> group.
+    root.Require(std::find(controllers.begin(), controllers.end(), law) == controllers.end(),
+                 "controllers", RepeatedControllerReason(name));
+    controllers.push_back(law);
+  }
+  root.Require(!controllers.empty(), "controllers", "must name at least one controller");
+  return controllers;
+}
+
+// "gain_overrides": the object that patches the gain set, and the file that set each of its
+// values (for the gain set's messages).
+void ReadGainOverrides(JsonReader& root, const JsonDocument& doc, Scenario& sc) {
+  sc.gain_overrides = nlohmann::json::object();
+  if (!root.Has("gain_overrides")) return;
+  sc.gain_overrides = root.Raw("gain_overrides");
+  root.Require(sc.gain_overrides.is_object(), "gain_overrides", "must be an object");
+  constexpr std::string_view kOverrides = "/gain_overrides";
+  for (auto it = doc.sources.lower_bound(kOverrides); it != doc.sources.end(); ++it) {
+    const std::string_view pointer = it->first;
+    if (pointer.substr(0, kOverrides.size()) != kOverrides) break;
+    if (pointer.size() == kOverrides.size() || pointer[kOverrides.size()] == '/') {
+      sc.gain_override_sources.insert(*it);
+    }
+  }
+  // Not listed: inherited from an ancestor, i.e. the file that set the whole document.
+  sc.gain_override_sources.emplace(kOverrides, doc.SourceOf(kOverrides));
+}
+
+}  // namespace
+
+Scenario LoadScenario(const std::filesystem::path& path,
+                      const std::vector<std::string>& set_overrides) {
+  const std::string scenario_name = path.stem().string();
+  RequireRunnableName(path, scenario_name);
+  JsonDocument doc = LoadScenarioDocument(path, set_overrides);
 
   Scenario sc;
   sc.name = scenario_name;
@@ -378,55 +440,13 @@ Scenario LoadScenario(const std::filesystem::path& path,
   sc.window_starts_s = DefaultWindows(sc.disturbances, sc.simulation.duration_s);
   if (auto r = root.OptionalObject("metrics")) {
     JsonReader m = *r;
-    if (m.Has("window_starts_s")) {
-      std::vector<double> w = m.Numbers("window_starts_s");
-      m.Require(!w.empty() && w.front() == 0.0, "window_starts_s", "must start with 0");
-      m.Require(
-          std::is_sorted(w.begin(), w.end()) && std::adjacent_find(w.begin(), w.end()) == w.end(),
-          "window_starts_s", "must be strictly increasing");
-      m.Require(
-          w.back() < sc.simulation.duration_s, "window_starts_s",
-          "must lie inside the run (duration_s = " + FormatNumber(sc.simulation.duration_s) + ")");
-      sc.window_starts_s = w;
-    }
+    ReadMetricsSection(m, sc);
   }
 
-  sc.controllers = DefaultControllers();
-  if (root.Has("controllers")) {
-    sc.controllers.clear();
-    // A law library's path is relative to the file that lists it.
-    const std::filesystem::path base = doc.DirectoryOf("/controllers");
-    for (const std::string& name : root.Strings("controllers")) {
-      ControlLaw law;
-      std::string reason;
-      const bool found = ResolveControlLaw(name, base, &law, &reason);
-      root.Require(found, "controllers", reason);
-      // The message of RunBatch, so `validate` refuses what `run` refuses: two runs would need
-      // the same /runs/<scenario>/<controller> group.
-      root.Require(
-          std::find(sc.controllers.begin(), sc.controllers.end(), law) == sc.controllers.end(),
-          "controllers", RepeatedControllerReason(name));
-      sc.controllers.push_back(law);
-    }
-    root.Require(!sc.controllers.empty(), "controllers", "must name at least one controller");
-  }
+  sc.controllers = ReadScenarioControllers(root, doc);
   sc.gains_ref = root.String("gains", "paper-saturated");
   sc.gains_file = root.Has("gains") ? doc.SourceOf("/gains") : sc.file;
-  sc.gain_overrides = nlohmann::json::object();
-  if (root.Has("gain_overrides")) {
-    sc.gain_overrides = root.Raw("gain_overrides");
-    root.Require(sc.gain_overrides.is_object(), "gain_overrides", "must be an object");
-    constexpr std::string_view kOverrides = "/gain_overrides";
-    for (auto it = doc.sources.lower_bound(kOverrides); it != doc.sources.end(); ++it) {
-      const std::string_view pointer = it->first;
-      if (pointer.substr(0, kOverrides.size()) != kOverrides) break;
-      if (pointer.size() == kOverrides.size() || pointer[kOverrides.size()] == '/') {
-        sc.gain_override_sources.insert(*it);
-      }
-    }
-    // Not listed: inherited from an ancestor, i.e. the file that set the whole document.
-    sc.gain_override_sources.emplace(kOverrides, doc.SourceOf(kOverrides));
-  }
+  ReadGainOverrides(root, doc, sc);
   FinishWithKindHint(root, doc, DocumentKind::kScenario);
   return sc;
 }
