@@ -435,26 +435,94 @@ ParsedAssignment ParseAssignment(std::string_view assignment) {
   return parsed;
 }
 
-// Applies the override to `document`, following `doc`'s rules and recording "--set" in its
-// provenance when `doc` is given (then `document` is doc->root).
-void SetOverride(json& document, std::string_view assignment, JsonDocument* doc) {
-  ParsedAssignment parsed = ParseAssignment(assignment);
-  const std::string& pointer = parsed.pointer;
-  const std::vector<std::string>& tokens = parsed.tokens;
-  json& value = parsed.value;
-
-  const MergeRules no_rules;
-  const MergeRules& rules = doc ? doc->rules : no_rules;
+// What the steps of one assignment share: the pointer its messages name, and the rules and the
+// provenance of the document it changes (none for a bare json).
+struct OverrideContext {
+  const std::string& pointer;
+  const MergeRules& rules;
   // " in 's.json'": the document whose shape refuses the pointer (a --set error names "--set").
-  const std::string in_file = doc ? " in " + Quote(doc->file) : std::string();
+  std::string in_file;
+  JsonDocument* doc;
+
   // Records "--set" as the source of everything at and below `set`, after `erased` (the subtree
   // that changed) lost its previous sources.
-  auto record = [&](const std::string& erased, const std::string* set) {
+  void Record(const std::string& erased, const std::string* set) const {
     if (doc == nullptr) return;
     Provenance provenance{doc->sources, doc->source_pointers};
     provenance.EraseSubtree(erased);
     if (set) provenance.Set(*set, SourceLocation{"--set", *set});
-  };
+  }
+};
+
+// The assignment's last token names a member of the object `parent`: a null deletes it (outside a
+// patch member), any other value sets it.
+void SetMember(const OverrideContext& c, json& parent, const std::string& parent_pointer,
+               const std::string& token, json& value) {
+  const std::string here = AppendPointer(parent_pointer, token);
+  if (value.is_null() && !InPatchMember(c.rules, here)) {
+    parent.erase(token);
+    c.Record(here, nullptr);
+    if (c.doc) c.doc->deleted[here] = DeletedMember{token, SourceLocation{"--set", here}};
+    return;
+  }
+  const auto current = parent.find(token);
+  if (current != parent.end() && *current != value && IsDiscriminator(c.rules, here)) {
+    // Another variant: the members of the previous one go (json_document.hpp, MergeRules).
+    parent = json::object();
+    if (c.doc) {
+      const SourceLocation kept = c.doc->LocationOf(parent_pointer);
+      c.Record(parent_pointer, nullptr);
+      Provenance{c.doc->sources, c.doc->source_pointers}.Set(parent_pointer, kept);
+    }
+  }
+  parent[token] = std::move(value);
+  c.Record(here, &here);
+}
+
+// The member `token` of the object `parent` on the way down; refused, with the nearest sibling,
+// when it does not exist.
+json& MemberOnTheWay(const OverrideContext& c, json& parent, const std::string& parent_pointer,
+                     const std::string& token) {
+  const auto it = parent.find(token);
+  if (it == parent.end()) {
+    std::vector<std::string> siblings;
+    for (const auto& item : parent.items()) siblings.push_back(item.key());
+    std::optional<std::string> nearest = Nearest(token, siblings);
+    if (nearest) nearest = AppendPointer(parent_pointer, *nearest);
+    throw InputError("--set", c.pointer,
+                     Quote(AppendPointer(parent_pointer, token)) + " does not exist" + c.in_file +
+                         DidYouMean(nearest));
+  }
+  return *it;
+}
+
+// The element of the array `parent` that `token` names; refused when it is no index or past the
+// end.
+std::size_t ElementIndex(const OverrideContext& c, const json& parent,
+                         const std::string& parent_pointer, const std::string& token) {
+  const std::optional<std::size_t> index = ArrayIndex(token);
+  if (!index) {
+    throw InputError("--set", c.pointer,
+                     Quote(parent_pointer) + c.in_file + " is an array and " + Quote(token) +
+                         " is not an index");
+  }
+  if (*index >= parent.size()) {
+    throw InputError("--set", c.pointer,
+                     "index " + token + " is out of range for " + Quote(parent_pointer) +
+                         c.in_file + " (size " + std::to_string(parent.size()) + ")");
+  }
+  return *index;
+}
+
+// Applies the override to `document`, following `doc`'s rules and recording "--set" in its
+// provenance when `doc` is given (then `document` is doc->root).
+void SetOverride(json& document, std::string_view assignment, JsonDocument* doc) {
+  ParsedAssignment parsed = ParseAssignment(assignment);
+  const std::vector<std::string>& tokens = parsed.tokens;
+  json& value = parsed.value;
+  const MergeRules no_rules;
+  const OverrideContext c{parsed.pointer, doc ? doc->rules : no_rules,
+                          doc ? " in " + Quote(doc->file) : std::string(), doc};
 
   json* parent = &document;
   std::string parent_pointer;
@@ -463,66 +531,28 @@ void SetOverride(json& document, std::string_view assignment, JsonDocument* doc)
     const bool last = i + 1 == tokens.size();
     const std::string here = AppendPointer(parent_pointer, token);
     if (parent->is_object()) {
-      if (last) {
-        if (value.is_null() && !InPatchMember(rules, here)) {
-          parent->erase(token);
-          record(here, nullptr);
-          if (doc) doc->deleted[here] = DeletedMember{token, SourceLocation{"--set", here}};
-          return;
-        }
-        const auto current = parent->find(token);
-        if (current != parent->end() && *current != value && IsDiscriminator(rules, here)) {
-          // Another variant: the members of the previous one go (json_document.hpp, MergeRules).
-          *parent = json::object();
-          if (doc) {
-            const SourceLocation kept = doc->LocationOf(parent_pointer);
-            record(parent_pointer, nullptr);
-            Provenance{doc->sources, doc->source_pointers}.Set(parent_pointer, kept);
-          }
-        }
-        (*parent)[token] = std::move(value);
-        record(here, &here);
-        return;
-      }
-      const auto it = parent->find(token);
-      if (it == parent->end()) {
-        std::vector<std::string> siblings;
-        for (const auto& item : parent->items()) siblings.push_back(item.key());
-        std::optional<std::string> nearest = Nearest(token, siblings);
-        if (nearest) nearest = AppendPointer(parent_pointer, *nearest);
-        throw InputError("--set", pointer,
-                         Quote(here) + " does not exist" + in_file + DidYouMean(nearest));
-      }
-      parent = &*it;
+      if (last) return SetMember(c, *parent, parent_pointer, token, value);
+      parent = &MemberOnTheWay(c, *parent, parent_pointer, token);
     } else if (parent->is_array()) {
       if (last && token == "-") {
         const std::string appended = AppendPointer(parent_pointer, parent->size());
         parent->push_back(std::move(value));
-        record(appended, &appended);
+        c.Record(appended, &appended);
         return;
       }
-      const std::optional<std::size_t> index = ArrayIndex(token);
-      if (!index) {
-        throw InputError("--set", pointer,
-                         Quote(parent_pointer) + in_file + " is an array and " + Quote(token) +
-                             " is not an index");
-      }
-      if (*index >= parent->size()) {
-        throw InputError("--set", pointer,
-                         "index " + token + " is out of range for " + Quote(parent_pointer) +
-                             in_file + " (size " + std::to_string(parent->size()) + ")");
-      }
+      const std::size_t index = ElementIndex(c, *parent, parent_pointer, token);
       if (last) {
-        (*parent)[*index] = std::move(value);
-        record(here, &here);
+        (*parent)[index] = std::move(value);
+        c.Record(here, &here);
         return;
       }
-      parent = &(*parent)[*index];
+      parent = &(*parent)[index];
     } else {
       throw InputError(
-          "--set", pointer,
-          (parent_pointer.empty() ? std::string("the document") : Quote(parent_pointer)) + in_file +
-              " is a " + std::string(parent->type_name()) + ", not an object or an array");
+          "--set", c.pointer,
+          (parent_pointer.empty() ? std::string("the document") : Quote(parent_pointer)) +
+              c.in_file + " is a " + std::string(parent->type_name()) +
+              ", not an object or an array");
     }
     parent_pointer = here;
   }
