@@ -197,7 +197,11 @@ std::optional<double> TotalVariationPerSecond(Span time_s, Span signal) {
   return TotalVariationPerSecondImpl(time_s, signal);
 }
 
-RunMetrics ComputeRunMetrics(const MetricsInput& in, const MetricsOptions& options) {
+namespace {
+
+// The options valid, every signal as long as time_s, the times strictly increasing and the end
+// finite: the metrics below index the signals by the samples of time_s.
+void CheckMetricsInput(const MetricsInput& in, const MetricsOptions& options) {
   options.Validate();
   const Span t_all = in.time_s;
   CheckSameLength(t_all, "time_s", in.delta_rad, "delta_rad");
@@ -213,57 +217,62 @@ RunMetrics ComputeRunMetrics(const MetricsInput& in, const MetricsOptions& optio
   if (!std::isfinite(in.end_time_s)) {
     throw ParameterError("end_time_s", "is not finite");
   }
+}
 
-  // The run: samples up to end_time_s.
-  const auto run_size = static_cast<std::size_t>(
-      std::upper_bound(t_all.begin(), t_all.end(), in.end_time_s) - t_all.begin());
-  const Span t = t_all.first(run_size);
+// The index of the first sample of `t` at or after `time`.
+std::size_t FirstAtOrAfter(Span t, double time) {
+  return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), time) - t.begin());
+}
 
+// The swing metrics of each window over the run's samples `t`: a window ends where the next one
+// starts, the last at the end of the run.
+std::vector<WindowMetrics> ComputeWindows(const MetricsInput& in, Span t,
+                                          const MetricsOptions& options) {
+  const std::size_t run_size = t.size();
   std::vector<double> swing(run_size), abs_delta(run_size), abs_theta(run_size);
   for (std::size_t k = 0; k < run_size; ++k) {
     swing[k] = std::hypot(in.delta_rad[k], in.theta_rad[k]);
     abs_delta[k] = std::abs(in.delta_rad[k]);
     abs_theta[k] = std::abs(in.theta_rad[k]);
   }
-
-  RunMetrics out;
-  const auto first_at_or_after = [&](double time) {
-    return static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), time) - t.begin());
-  };
+  std::vector<WindowMetrics> windows;
   for (std::size_t i = 0; i < in.window_starts_s.size(); ++i) {
     const double start = in.window_starts_s[i];
     const bool last = i + 1 == in.window_starts_s.size();
     const double end = last ? in.end_time_s : std::min(in.window_starts_s[i + 1], in.end_time_s);
-    const std::size_t begin = first_at_or_after(start);
-    const std::size_t stop = last ? run_size : first_at_or_after(in.window_starts_s[i + 1]);
+    const std::size_t begin = FirstAtOrAfter(t, start);
+    const std::size_t stop = last ? run_size : FirstAtOrAfter(t, in.window_starts_s[i + 1]);
     const std::size_t n = stop > begin ? stop - begin : 0;
     const Span ws(swing);
     const Span wd(abs_delta);
     const Span wt(abs_theta);
-    out.windows.push_back(ComputeWindow(t.subspan(begin, n), ws.subspan(begin, n),
-                                        wd.subspan(begin, n), wt.subspan(begin, n), start, end,
-                                        options));
+    windows.push_back(ComputeWindow(t.subspan(begin, n), ws.subspan(begin, n), wd.subspan(begin, n),
+                                    wt.subspan(begin, n), start, end, options));
   }
+  return windows;
+}
 
-  if (run_size == 0) return out;
-
-  std::vector<double> tracking_error(run_size);
-  for (std::size_t k = 0; k < run_size; ++k) {
+// The tracking error's RMS and maximum over the run's samples `t` (at least one), and after the
+// first kTrackingErrorSkipS.
+void ComputeTrackingMetrics(const MetricsInput& in, Span t, RunMetrics& out) {
+  std::vector<double> tracking_error(t.size());
+  for (std::size_t k = 0; k < t.size(); ++k) {
     tracking_error[k] = std::hypot(in.tracking_error_x_m[k], in.tracking_error_y_m[k]);
   }
   const Span e(tracking_error);
   out.rms_tracking_error_m = Rms(e);
   out.max_tracking_error_m = MaxAbs(e);
-  const std::size_t skip = first_at_or_after(t.front() + kTrackingErrorSkipS);
+  const std::size_t skip = FirstAtOrAfter(t, t.front() + kTrackingErrorSkipS);
   out.rms_tracking_error_after_5s_m = Rms(e.subspan(skip));
   out.max_tracking_error_after_5s_m = MaxAbs(e.subspan(skip));
+}
 
-  // The held force: the commands of the samples before the end of the run, over [t_0, end) (see
-  // the header). The end and the last sample instant of a complete run agree to rounding only.
+// The held force: the commands of the samples before the end of the run, over [t_0, end) (see
+// the header). The end and the last sample instant of a complete run agree to rounding only.
+void ComputeForceMetrics(const MetricsInput& in, Span t, RunMetrics& out) {
   const double end = in.end_time_s;
   const double rounding = 1e-12 * std::max(1.0, std::abs(end));
-  const std::size_t held =
-      static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), end - rounding) - t.begin());
+  const std::size_t held = FirstAtOrAfter(t, end - rounding);
   const Span ux = in.force_x_N.first(held);
   const Span uy = in.force_y_N.first(held);
   out.rms_ux_N = Rms(ux);
@@ -272,7 +281,23 @@ RunMetrics ComputeRunMetrics(const MetricsInput& in, const MetricsOptions& optio
   out.max_abs_uy_N = MaxAbs(uy);
   out.chattering_ux_N_per_s = HeldTotalVariationPerSecond(ux, end - t.front());
   out.chattering_uy_N_per_s = HeldTotalVariationPerSecond(uy, end - t.front());
+}
 
+}  // namespace
+
+RunMetrics ComputeRunMetrics(const MetricsInput& in, const MetricsOptions& options) {
+  CheckMetricsInput(in, options);
+  // The run: samples up to end_time_s.
+  const Span t_all = in.time_s;
+  const auto run_size = static_cast<std::size_t>(
+      std::upper_bound(t_all.begin(), t_all.end(), in.end_time_s) - t_all.begin());
+  const Span t = t_all.first(run_size);
+
+  RunMetrics out;
+  out.windows = ComputeWindows(in, t, options);
+  if (run_size == 0) return out;
+  ComputeTrackingMetrics(in, t, out);
+  ComputeForceMetrics(in, t, out);
   if (!in.k_star_N.empty()) out.final_k_star_N = in.k_star_N[run_size - 1];
   if (!in.k_N.empty()) {
     const Span k = in.k_N.first(run_size);
