@@ -41,6 +41,7 @@
 #include "bench/harsh_setup.hpp"
 #include "bench/operator_new_count.hpp"
 #include "controllers/controller.hpp"
+#include "controllers/law_table.hpp"
 #include "controllers/reference.hpp"
 #include "controllers/sliding_mode.hpp"
 #include "plant/crane_model.hpp"
@@ -55,9 +56,15 @@ constexpr std::size_t kRingSize = 4096;  // a power of two: the index wraps with
 static_assert((kRingSize & (kRingSize - 1)) == 0);
 constexpr double kRecordDuration_s = 10.0;
 
-constexpr std::array<ControlLaw, 4> kLaws = {ControlLaw::kPassive, ControlLaw::kNgoHongSmc,
-                                             ControlLaw::kZhuKhayatiAsmc,
-                                             ControlLaw::kProposedAsmc};
+// The built-in laws of the law table (controllers/law_table.hpp), in index order: the order of the
+// benchmark names, and rings_[i] is the ring of the law of index i (Fixture::ring).
+constexpr std::array<ControlLaw, ControlLaw::kBuiltInLaws> kLaws = [] {
+  std::array<ControlLaw, ControlLaw::kBuiltInLaws> laws;
+  for (int i = 0; i < ControlLaw::kBuiltInLaws; ++i) {
+    laws[static_cast<std::size_t>(i)] = ControlLaw::FromIndex(i);
+  }
+  return laws;
+}();
 
 // The count of the global operator new's calls (bench/operator_new_count.hpp).
 using bench::OperatorNewCalls;
