@@ -49,6 +49,7 @@
 #include <nlohmann/json.hpp>
 
 #include "bench/harsh_setup.hpp"
+#include "controllers/law_table.hpp"
 #include "core/format.hpp"
 #include "core/metrics.hpp"
 #include "output/atomic_file.hpp"
@@ -383,9 +384,20 @@ void TimeRuns(const HarshSetup& setup, ControlLaw law, int repeat, Row* row) {
   row->repeats = repeat;
 }
 
+// The built-in laws of the law table in index order (the sliding-mode laws), then passive as a
+// control: the order of the rows.
+std::vector<ControlLaw> StudiedLaws() {
+  std::vector<ControlLaw> laws;
+  for (int i = 0; i < ControlLaw::kBuiltInLaws; ++i) {
+    const ControlLaw law = ControlLaw::FromIndex(i);
+    if (law != ControlLaw::kPassive) laws.push_back(law);
+  }
+  laws.push_back(ControlLaw::kPassive);
+  return laws;
+}
+
 int Run(const Options& options) {
-  const std::vector<ControlLaw> laws = {ControlLaw::kNgoHongSmc, ControlLaw::kZhuKhayatiAsmc,
-                                        ControlLaw::kProposedAsmc, ControlLaw::kPassive};
+  const std::vector<ControlLaw> laws = StudiedLaws();
   std::vector<Candidate> candidates;
   for (const Candidate& c : Candidates()) {
     if (options.filter.empty() || c.name.find(options.filter) != std::string::npos) {
