@@ -396,15 +396,19 @@ std::vector<ControlLaw> StudiedLaws() {
   return laws;
 }
 
-int Run(const Options& options) {
-  const std::vector<ControlLaw> laws = StudiedLaws();
+// The candidates whose name contains `filter` (every one for an empty filter), in table order.
+std::vector<Candidate> SelectedCandidates(const std::string& filter) {
   std::vector<Candidate> candidates;
   for (const Candidate& c : Candidates()) {
-    if (options.filter.empty() || c.name.find(options.filter) != std::string::npos) {
-      candidates.push_back(c);
-    }
+    if (filter.empty() || c.name.find(filter) != std::string::npos) candidates.push_back(c);
   }
-  std::vector<std::string> header = {
+  return candidates;
+}
+
+// The header of the printout and of the CSV: the invocation, where and when it ran, and what the
+// columns measure.
+std::vector<std::string> HeaderLines(const Options& options) {
+  return {
       "cranebench_integrator_study --scenario " + options.scenario +
           (options.duration_s ? " --duration " + Num(*options.duration_s) : "") + " --reference " +
           options.reference + " --repeat " + std::to_string(options.repeat) +
@@ -420,78 +424,117 @@ int Run(const Options& options) {
       "accuracy: max |d x|, |d y|, |d delta|, |d theta| over every sample; relative change "
       "|a-r|/|r| of each swing metric (w<i>.*); null vs finite = mismatch "
       "(max_rel_swing_change = inf)"};
+}
+
+// One law on one gain set: the reference run every candidate is compared with, and the signature
+// of each candidate run so far (for identical_to).
+struct LawStudy {
+  ControlLaw law;
+  std::string gains;
+  RecordedRun ref;
+  bool ref_ok = false;
+  double duration_s = 0.0;
+  std::vector<std::pair<std::uint64_t, std::string>> signatures;
+};
+
+// The first earlier candidate of `study` whose run has the same trajectory and solver counts as
+// `run` ("" when none); then records the signature of `run` under `candidate`.
+std::string IdenticalTo(const RecordedRun& run, const std::string& candidate, LawStudy& study) {
+  const std::uint64_t signature = run.trajectory->hash() ^
+                                  static_cast<std::uint64_t>(run.outcome.solver.steps) * 31 ^
+                                  static_cast<std::uint64_t>(run.outcome.solver.rhs_evaluations);
+  std::string identical_to;
+  for (const auto& [s, name] : study.signatures) {
+    if (s == signature) {
+      identical_to = name;
+      break;
+    }
+  }
+  study.signatures.emplace_back(signature, candidate);
+  return identical_to;
+}
+
+// The row of candidate `c` (loaded as `loaded`) in `study`: unavailable, reference-failed, or its
+// recorded run against the reference and then, for a complete run, its cost.
+Row CandidateRow(const Candidate& c, const HarshAttempt& loaded, int repeat, LawStudy& study) {
+  Row row;
+  row.law = std::string(ControlLawName(study.law));
+  row.gains = study.gains;
+  row.candidate = c.name;
+  row.family = c.family;
+  row.integrator_json = c.integrator.dump();
+  row.duration_s = study.duration_s;
+  row.load_1min = LoadAverage1();
+  if (!loaded.setup) {
+    row.status = "unavailable";
+    row.reason = loaded.unavailable;
+    return row;
+  }
+  if (!study.ref_ok) {
+    row.status = "reference-failed";
+    row.reason = study.ref.outcome.reason;
+    return row;
+  }
+  const RecordedRun run = RecordRun(*loaded.setup, study.law);
+  row.samples = run.outcome.samples;
+  row.solver = run.outcome.solver;
+  row.rejected_steps = RejectedSteps(run.outcome.solver);
+  row.status = run.outcome.status == RunStatus::kOk ? "ok" : "failed";
+  row.reason = run.outcome.reason;
+  if (row.status == "ok") {
+    CompareWithReference(run, study.ref, &row);
+    row.identical_to = IdenticalTo(run, c.name, study);
+  }
+  // A failed run has no cost per 100 s (it stopped early); only complete runs are timed.
+  if (row.status == "ok") TimeRuns(*loaded.setup, study.law, repeat, &row);
+  return row;
+}
+
+// Every law with every candidate on gain set `gains`, each row printed as it is done.
+void StudyGainSet(const Options& options, const std::string& gains,
+                  const std::vector<Candidate>& candidates, std::vector<Row>& rows) {
+  HarshRequest base;
+  base.scenario = options.scenario;
+  base.gains = gains;
+  base.duration_s = options.duration_s;
+  // Load every candidate once per gain set (outside any timing): the law does not change it.
+  std::vector<HarshAttempt> loaded;
+  for (const Candidate& c : candidates) {
+    HarshRequest request = base;
+    request.integrator = c.integrator;
+    loaded.push_back(TryLoadHarsh(request));
+  }
+  HarshRequest reference_request = base;
+  reference_request.integrator = ReferenceIntegrator(options.reference);
+  const HarshSetup reference_setup = LoadHarsh(reference_request);
+  for (ControlLaw law : StudiedLaws()) {
+    LawStudy study;
+    study.law = law;
+    study.gains = gains;
+    study.ref = RecordRun(reference_setup, law);
+    study.ref_ok = study.ref.outcome.status == RunStatus::kOk;
+    study.duration_s = reference_setup.scenario.simulation.duration_s;
+    if (!study.ref_ok) {
+      std::fprintf(stderr, "integrator_study: reference run of %s/%s failed: %s\n",
+                   std::string(ControlLawName(law)).c_str(), gains.c_str(),
+                   study.ref.outcome.reason.c_str());
+    }
+    for (std::size_t i = 0; i < candidates.size(); ++i) {
+      Row row = CandidateRow(candidates[i], loaded[i], options.repeat, study);
+      PrintRow(row);
+      rows.push_back(std::move(row));
+    }
+  }
+}
+
+int Run(const Options& options) {
+  const std::vector<Candidate> candidates = SelectedCandidates(options.filter);
+  std::vector<std::string> header = HeaderLines(options);
   for (const std::string& line : header) std::printf("# %s\n", line.c_str());
   PrintHeader();
 
   std::vector<Row> rows;
-  for (const std::string& gains : options.gains) {
-    HarshRequest base;
-    base.scenario = options.scenario;
-    base.gains = gains;
-    base.duration_s = options.duration_s;
-    // Load every candidate once per gain set (outside any timing): the law does not change it.
-    std::vector<HarshAttempt> loaded;
-    for (const Candidate& c : candidates) {
-      HarshRequest request = base;
-      request.integrator = c.integrator;
-      loaded.push_back(TryLoadHarsh(request));
-    }
-    HarshRequest reference_request = base;
-    reference_request.integrator = ReferenceIntegrator(options.reference);
-    const HarshSetup reference_setup = LoadHarsh(reference_request);
-    for (ControlLaw law : laws) {
-      const std::string law_name(ControlLawName(law));
-      const RecordedRun ref = RecordRun(reference_setup, law);
-      const bool ref_ok = ref.outcome.status == RunStatus::kOk;
-      if (!ref_ok) {
-        std::fprintf(stderr, "integrator_study: reference run of %s/%s failed: %s\n",
-                     law_name.c_str(), gains.c_str(), ref.outcome.reason.c_str());
-      }
-      std::vector<std::pair<std::uint64_t, std::string>> signatures;  // for identical_to
-      for (std::size_t i = 0; i < candidates.size(); ++i) {
-        const Candidate& c = candidates[i];
-        Row row;
-        row.law = law_name;
-        row.gains = gains;
-        row.candidate = c.name;
-        row.family = c.family;
-        row.integrator_json = c.integrator.dump();
-        row.duration_s = reference_setup.scenario.simulation.duration_s;
-        row.load_1min = LoadAverage1();
-        if (!loaded[i].setup) {
-          row.status = "unavailable";
-          row.reason = loaded[i].unavailable;
-        } else if (!ref_ok) {
-          row.status = "reference-failed";
-          row.reason = ref.outcome.reason;
-        } else {
-          const RecordedRun run = RecordRun(*loaded[i].setup, law);
-          row.samples = run.outcome.samples;
-          row.solver = run.outcome.solver;
-          row.rejected_steps = RejectedSteps(run.outcome.solver);
-          row.status = run.outcome.status == RunStatus::kOk ? "ok" : "failed";
-          row.reason = run.outcome.reason;
-          if (row.status == "ok") {
-            CompareWithReference(run, ref, &row);
-            const std::uint64_t signature = run.trajectory->hash() ^
-                                            static_cast<std::uint64_t>(row.solver.steps) * 31 ^
-                                            static_cast<std::uint64_t>(row.solver.rhs_evaluations);
-            for (const auto& [s, name] : signatures) {
-              if (s == signature) {
-                row.identical_to = name;
-                break;
-              }
-            }
-            signatures.emplace_back(signature, c.name);
-          }
-          // A failed run has no cost per 100 s (it stopped early); only complete runs are timed.
-          if (row.status == "ok") TimeRuns(*loaded[i].setup, law, options.repeat, &row);
-        }
-        PrintRow(row);
-        rows.push_back(std::move(row));
-      }
-    }
-  }
+  for (const std::string& gains : options.gains) StudyGainSet(options, gains, candidates, rows);
   header.push_back("load average at end: " + LoadAverageLine() + ", finished " + UtcNow());
   std::printf("# %s\n", header.back().c_str());
   if (!options.out.empty()) {
