@@ -16,6 +16,24 @@ bool SameBits(double a, double b) {
   return std::bit_cast<std::uint64_t>(a) == std::bit_cast<std::uint64_t>(b);
 }
 
+// Why the run fails at this sample ("" when it goes on). The limit applies to the force reaching
+// the plant: with an actuator limit a huge (finite) command saturates; without one it is a
+// blow-up. A non-finite command always is.
+std::string SampleFailure(const SimulationSettings& simulation, const SampleRecord& rec,
+                          const ActuatorOutput& drive) {
+  if (!rec.control.u_cmd.allFinite() ||
+      drive.saturated.cwiseAbs().maxCoeff() > simulation.max_force_N) {
+    return "control force non-finite or above " + FormatNumber(simulation.max_force_N) +
+           " N (u_cmd = [" + FormatNumber(rec.control.u_cmd[0]) + ", " +
+           FormatNumber(rec.control.u_cmd[1]) + "] N)";
+  }
+  if (std::abs(rec.q[kDelta]) > simulation.max_swing_rad ||
+      std::abs(rec.q[kTheta]) > simulation.max_swing_rad) {
+    return "swing angle beyond " + FormatNumber(simulation.max_swing_rad) + " rad (divergence)";
+  }
+  return "";
+}
+
 }  // namespace
 
 void SimulationSettings::Validate(double sample_period_s) const {
@@ -108,19 +126,8 @@ RunOutcome RunClosedLoop(const ClosedLoopProblem& p, SampleSink* sink) {
     if (sink != nullptr) sink->OnSample(rec);
     ++outcome.samples;
 
-    // The limit applies to the force reaching the plant: with an actuator limit a huge (finite)
-    // command saturates; without one it is a blow-up. A non-finite command always is.
-    if (!rec.control.u_cmd.allFinite() ||
-        drive.saturated.cwiseAbs().maxCoeff() > p.simulation.max_force_N) {
-      fail(t, "control force non-finite or above " + FormatNumber(p.simulation.max_force_N) +
-                  " N (u_cmd = [" + FormatNumber(rec.control.u_cmd[0]) + ", " +
-                  FormatNumber(rec.control.u_cmd[1]) + "] N)");
-      break;
-    }
-    if (std::abs(rec.q[kDelta]) > p.simulation.max_swing_rad ||
-        std::abs(rec.q[kTheta]) > p.simulation.max_swing_rad) {
-      fail(t,
-           "swing angle beyond " + FormatNumber(p.simulation.max_swing_rad) + " rad (divergence)");
+    if (std::string why = SampleFailure(p.simulation, rec, drive); !why.empty()) {
+      fail(t, std::move(why));
       break;
     }
     if (k == n_intervals) break;

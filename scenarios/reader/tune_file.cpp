@@ -70,7 +70,7 @@ const std::vector<TunableGain>& TunableGains() {
       using T = std::remove_cvref_t<decltype(member)>;
       // A tunable gain is a number or a per-axis pair (the table test checks none is left out).
       if constexpr (std::is_same_v<T, double> || std::is_same_v<T, Vec2>) {
-        if (spec.tunable) out.push_back({spec.key, std::is_same_v<T, Vec2>, spec.laws});
+        if (spec.tunable) out.push_back({spec.key, std::is_same_v<T, Vec2>, spec.laws, {}, 0});
       }
     });
     return out;
@@ -657,23 +657,21 @@ GainSet LoadTuneGainSet(const TuneDefinition& t, const Scenario& scenario, const
   return LoadPatchedGainSet(scenario, t.gains, patch, t.file, "/keys");
 }
 
-TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset) {
-  const JsonDocument doc = LoadJsonDocument(path);
-  JsonReader root(doc);
-  TuneDefinition t;
-  t.file = path.string();
-  t.description = root.String("description", "");
-  // A built-in law's name, or a law library (path relative to the file that names it, or an
-  // installed name): controllers/plugin_law.hpp.
+namespace {
+
+// The tune's `law`: a built-in law's name, or a law library (path relative to the file that names
+// it, or an installed name: controllers/plugin_law.hpp); refused when `tune` cannot search it.
+ControlLaw ReadTuneLaw(JsonReader& root, const JsonDocument& doc) {
+  ControlLaw law;
   bool resolved = false;
   if (root.Has("law") && root.value().at("law").is_string()) {
     const std::string name = root.value().at("law").get<std::string>();
     std::string reason;
-    const LawLookup found = LookUpControlLaw(name, doc.DirectoryOf("/law"), &t.law, &reason);
+    const LawLookup found = LookUpControlLaw(name, doc.DirectoryOf("/law"), &law, &reason);
     if (found == LawLookup::kRefused) root.Fail("law", reason);
     if (found == LawLookup::kFound) {
-      if (!LawOf(t.law).untunable_reason.empty()) {
-        root.Fail("law", std::string(LawOf(t.law).untunable_reason));
+      if (!LawOf(law).untunable_reason.empty()) {
+        root.Fail("law", std::string(LawOf(law).untunable_reason));
       }
       root.Skip("law");
       resolved = true;
@@ -682,8 +680,20 @@ TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset
   if (!resolved) {
     // Missing, not a string, or no law of that name: the reader's message, listing the built-in
     // laws a tune may search.
-    (void)ParseControlLaw(root.Enum("law", TunableLawNames()), &t.law);
+    (void)ParseControlLaw(root.Enum("law", TunableLawNames()), &law);
   }
+  return law;
+}
+
+}  // namespace
+
+TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset) {
+  const JsonDocument doc = LoadJsonDocument(path);
+  JsonReader root(doc);
+  TuneDefinition t;
+  t.file = path.string();
+  t.description = root.String("description", "");
+  t.law = ReadTuneLaw(root, doc);
   t.gains_ref = root.String("gains", "paper-saturated");
   root.Require(!t.gains_ref.empty(), "gains", "must not be empty");
   const bool bare = IsShippedName(t.gains_ref);
