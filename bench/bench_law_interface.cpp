@@ -382,18 +382,6 @@ void BM_LawRunStepLibrary(benchmark::State& state, const LibraryArg& arg) {
   StepOverRing(state, *ring, &run);
 }
 
-cranebench_crane CraneOf(const CraneParameters& p) {
-  return {p.trolley_mass_kg,
-          p.payload_mass_kg,
-          p.rope_length_m,
-          p.crane_height_m,
-          p.gravity_mps2,
-          p.trolley_viscous_friction_Nspm,
-          p.trolley_coulomb_friction_N,
-          p.coulomb_smoothing_mps,
-          p.swing_damping_Nmsprad};
-}
-
 void BM_LawRawStep(benchmark::State& state, const LibraryArg& arg) {
   const Ring* ring = RingOrSkip(state);
   if (ring == nullptr) return;
@@ -406,23 +394,8 @@ void BM_LawRawStep(benchmark::State& state, const LibraryArg& arg) {
   std::vector<cranebench_measurement> measurements(kRingSize);
   std::vector<cranebench_reference> references(kRingSize);
   for (std::size_t k = 0; k < kRingSize; ++k) {
-    const Measurement& m = ring->entries()[k].measurement;
-    const ReferenceSample& r = ring->entries()[k].reference;
-    cranebench_measurement& cm = measurements[k];
-    cm.t_s = m.t;
-    for (int i = 0; i < 4; ++i) {
-      cm.q[i] = m.q[i];
-      cm.qd[i] = m.qd[i];
-    }
-    const ShipState& s = m.ship;
-    cm.ship = {s.roll,      s.roll_rate, s.roll_acc,   s.pitch,    s.pitch_rate,
-               s.pitch_acc, s.heave,     s.heave_rate, s.heave_acc};
-    for (int i = 0; i < 2; ++i) {
-      references[k].position_m[i] = r.position[i];
-      references[k].velocity_mps[i] = r.velocity[i];
-      references[k].acceleration_mps2[i] = r.acceleration[i];
-      references[k].inertial_m[i] = r.inertial[i];
-    }
+    measurements[k] = ToLawMeasurement(ring->entries()[k].measurement);
+    references[k] = ToLawReference(ring->entries()[k].reference);
   }
   // The memory as LawRun prepares it: zeroed, aligned for any type, through init.
   const std::size_t words =
@@ -431,7 +404,7 @@ void BM_LawRawStep(benchmark::State& state, const LibraryArg& arg) {
   cranebench_init_args args;
   args.gains = gains.data();
   args.gain_count = static_cast<std::uint32_t>(gains.size());
-  args.nominal = CraneOf(ring->gains().nominal);
+  args.nominal = ToLawCrane(ring->gains().nominal);
   args.sample_period_s = ring->gains().sample_period_s;
   args.force_limit_N = ring->gains().force_limit_N;
   char message[512] = "";

@@ -10,7 +10,17 @@
 namespace cranebench {
 namespace {
 
-cranebench_crane CraneOf(const CraneParameters& p) {
+// The law's message, NUL-terminated whatever it wrote, or a stand-in when it wrote none.
+std::string MessageOf(char* buffer, std::size_t size) {
+  buffer[size - 1] = '\0';
+  return buffer[0] == '\0' ? std::string("(no message)") : std::string(buffer);
+}
+
+constexpr std::size_t kMessageBytes = 512;
+
+}  // namespace
+
+cranebench_crane ToLawCrane(const CraneParameters& p) {
   cranebench_crane c;
   c.trolley_mass_kg = p.trolley_mass_kg;
   c.payload_mass_kg = p.payload_mass_kg;
@@ -24,15 +34,29 @@ cranebench_crane CraneOf(const CraneParameters& p) {
   return c;
 }
 
-// The law's message, NUL-terminated whatever it wrote, or a stand-in when it wrote none.
-std::string MessageOf(char* buffer, std::size_t size) {
-  buffer[size - 1] = '\0';
-  return buffer[0] == '\0' ? std::string("(no message)") : std::string(buffer);
+cranebench_measurement ToLawMeasurement(const Measurement& measurement) {
+  cranebench_measurement m;
+  m.t_s = measurement.t;
+  for (int i = 0; i < 4; ++i) {
+    m.q[i] = measurement.q[i];
+    m.qd[i] = measurement.qd[i];
+  }
+  const ShipState& s = measurement.ship;
+  m.ship = {s.roll,      s.roll_rate, s.roll_acc,   s.pitch,    s.pitch_rate,
+            s.pitch_acc, s.heave,     s.heave_rate, s.heave_acc};
+  return m;
 }
 
-constexpr std::size_t kMessageBytes = 512;
-
-}  // namespace
+cranebench_reference ToLawReference(const ReferenceSample& reference) {
+  cranebench_reference r;
+  for (int i = 0; i < 2; ++i) {
+    r.position_m[i] = reference.position[i];
+    r.velocity_mps[i] = reference.velocity[i];
+    r.acceleration_mps2[i] = reference.acceleration[i];
+    r.inertial_m[i] = reference.inertial[i];
+  }
+  return r;
+}
 
 LawRun::LawRun(ControlLaw law, const ControllerGains& gains, std::span<const double> law_gains)
     : gains_(gains) {
@@ -55,7 +79,7 @@ LawRun::LawRun(ControlLaw law, const ControllerGains& gains, std::span<const dou
   cranebench_init_args args;
   args.gains = law_gains_.data();
   args.gain_count = static_cast<std::uint32_t>(law_gains_.size());
-  args.nominal = CraneOf(gains_.nominal);
+  args.nominal = ToLawCrane(gains_.nominal);
   args.sample_period_s = gains_.sample_period_s;
   args.force_limit_N = gains_.force_limit_N;
   char message[kMessageBytes] = {};
@@ -66,22 +90,8 @@ LawRun::LawRun(ControlLaw law, const ControllerGains& gains, std::span<const dou
 
 bool LawRun::PluginStep(const Measurement& measurement, const ReferenceSample& reference,
                         ControlOutput* out) {
-  cranebench_measurement m;
-  m.t_s = measurement.t;
-  for (int i = 0; i < 4; ++i) {
-    m.q[i] = measurement.q[i];
-    m.qd[i] = measurement.qd[i];
-  }
-  const ShipState& s = measurement.ship;
-  m.ship = {s.roll,      s.roll_rate, s.roll_acc,   s.pitch,    s.pitch_rate,
-            s.pitch_acc, s.heave,     s.heave_rate, s.heave_acc};
-  cranebench_reference r;
-  for (int i = 0; i < 2; ++i) {
-    r.position_m[i] = reference.position[i];
-    r.velocity_mps[i] = reference.velocity[i];
-    r.acceleration_mps2[i] = reference.acceleration[i];
-    r.inertial_m[i] = reference.inertial[i];
-  }
+  const cranebench_measurement m = ToLawMeasurement(measurement);
+  const cranebench_reference r = ToLawReference(reference);
   char message[kMessageBytes];
   message[0] = '\0';
   cranebench_output o;

@@ -16,8 +16,15 @@
 
 #include "controllers/controller.hpp"
 #include "controllers/plugin_law.hpp"
+#include "cranebench/law.h"
 
 namespace cranebench {
+
+// The project's types in the interface's structs (include/cranebench/law.h), as LawRun hands them
+// to a loaded law.
+cranebench_crane ToLawCrane(const CraneParameters& p);
+cranebench_measurement ToLawMeasurement(const Measurement& m);
+cranebench_reference ToLawReference(const ReferenceSample& r);
 
 class LawRun {
  public:

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "controllers/controller.hpp"
+#include "controllers/law_run.hpp"
 #include "controllers/reference.hpp"
 #include "cranebench/law.h"
 #include "plant/crane_model.hpp"
@@ -19,42 +20,15 @@
 
 namespace cranebench::law_test {
 
+// The host's conversions (controllers/law_run.hpp), under the names these tests use.
 inline cranebench_crane ToCrane(const CraneParameters& p) {
-  cranebench_crane c{};
-  c.trolley_mass_kg = p.trolley_mass_kg;
-  c.payload_mass_kg = p.payload_mass_kg;
-  c.rope_length_m = p.rope_length_m;
-  c.crane_height_m = p.crane_height_m;
-  c.gravity_mps2 = p.gravity_mps2;
-  c.trolley_viscous_friction_Nspm = p.trolley_viscous_friction_Nspm;
-  c.trolley_coulomb_friction_N = p.trolley_coulomb_friction_N;
-  c.coulomb_smoothing_mps = p.coulomb_smoothing_mps;
-  c.swing_damping_Nmsprad = p.swing_damping_Nmsprad;
-  return c;
+  return ToLawCrane(p);
 }
-
 inline cranebench_measurement ToMeasurement(const Measurement& m) {
-  cranebench_measurement out{};
-  out.t_s = m.t;
-  for (int i = 0; i < 4; ++i) {
-    out.q[i] = m.q[i];
-    out.qd[i] = m.qd[i];
-  }
-  const ShipState& s = m.ship;
-  out.ship = {s.roll,      s.roll_rate, s.roll_acc,   s.pitch,    s.pitch_rate,
-              s.pitch_acc, s.heave,     s.heave_rate, s.heave_acc};
-  return out;
+  return ToLawMeasurement(m);
 }
-
 inline cranebench_reference ToReference(const ReferenceSample& r) {
-  cranebench_reference out{};
-  for (int i = 0; i < 2; ++i) {
-    out.position_m[i] = r.position[i];
-    out.velocity_mps[i] = r.velocity[i];
-    out.acceleration_mps2[i] = r.acceleration[i];
-    out.inertial_m[i] = r.inertial[i];
-  }
-  return out;
+  return ToLawReference(r);
 }
 
 // The commanded force at a sample, before the limit.
