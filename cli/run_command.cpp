@@ -253,7 +253,9 @@ Command AddRunCommand(CLI::App& app) {
   run->add_option("scenarios", o->scenarios,
                   "Scenario files, directories of them, or shipped names (default: the paper set)");
   run->add_option("--controllers", o->controllers,
-                  "Comma-separated: " + ControlLawNames(",") + " (default: each scenario's list)");
+                  "Comma-separated: " + ControlLawNames(",") +
+                      " (default: each scenario's list), or a law library: its path, or the "
+                      "name of one on CRANEBENCH_LAW_PATH or in <prefix>/lib/cranebench/laws");
   run->add_option("--gains", o->gains, GainsHelp());
   run->add_option("--jobs,-j", o->jobs, "Parallel runs (default: hardware threads)");
   run->add_option("--out,-o", o->out_dir, "Output directory (default: out)");
@@ -274,6 +276,7 @@ Command AddRunCommand(CLI::App& app) {
       "  cranebench run scenarios/ --jobs 2 --out out/ --trace-every 1\n"
       "  cranebench run c2-uncertainty --set /plant/payload_mass_kg=2.0\n"
       "  cranebench run harsh --integrator erk          # the fast path of sweeps\n"
+      "  cranebench run c3-initial-swing --controllers ngo-hong-smc,./pd-swing.so  # a law library\n"
       "  cranebench run harsh --isolate --run-timeout 60  # a crash or a hang fails one run\n"
       "  cranebench run harsh --integrator adams --set "
       "/simulation/integrator/relative_tolerance=1e-10");
