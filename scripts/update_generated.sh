@@ -54,12 +54,19 @@ for path, kinds in READMES.items():
     with open(path, encoding="utf-8") as f:
         readme = f.read()
     # The tables, each found by its "<!-- schema: ... -->" line (the first line of a table).
-    tables = {}
+    tables, in_order = {}, {}
     for kind in kinds:
         with open("%s/%s-keys.md" % (tmp, kind), encoding="utf-8") as f:
             for table in f.read().split("\n\n"):
                 table = table.strip("\n") + "\n"
                 tables[table.split("\n", 1)[0]] = (begin_line(kind), table)
+                in_order.setdefault(begin_line(kind), []).append(table.split("\n", 1)[0])
+    seen = {}  # blocks of each kind so far
+
+    def parent_of_first_place(marker):
+        # "<!-- schema: tune /keys/alpha /keys/beta_N -->" -> "tune /keys"
+        words = marker.split()
+        return words[2] + " " + words[3].rsplit("/", 1)[0] if len(words) > 3 else marker
     # Every block between a BEGIN GENERATED line and the next END line is replaced by the table
     # of the same schema line; every table must have exactly one block.
     out, placed, at = [], set(), 0
@@ -75,6 +82,15 @@ for path, kinds in READMES.items():
         if readme[start + len(begin)] != "\n" or stop < 0:
             sys.exit("%s: '%s' without an '%s' line after it" % (path, begin, end))
         marker = readme[body_at:stop].split("\n", 1)[0]
+        k = seen.get(begin, 0)
+        seen[begin] = k + 1
+        if marker not in tables and k < len(in_order.get(begin, [])):
+            # A table whose places changed (a key added to a list of places, as the tune's keys
+            # when a gain becomes tunable): the k-th table of the kind, if it is about the same
+            # part of the document.
+            candidate = in_order[begin][k]
+            if parent_of_first_place(candidate) == parent_of_first_place(marker):
+                marker = candidate
         if marker not in tables or tables[marker][0] != begin:
             sys.exit("%s: the block '%s' after '%s' is not a table `cranebench schema` "
                      "generates" % (path, marker, begin))
