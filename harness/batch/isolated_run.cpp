@@ -13,6 +13,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <csignal>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -217,6 +218,10 @@ bool WriteAll(int fd, const std::vector<unsigned char>& bytes) {
       ::close(static_cast<int>(fd));
     }
   }
+  // A crash kills the worker with its own signal, which the parent reports: not a handler the
+  // process installed (a sanitizer's SEGV handler would turn every crash into its report and an
+  // abort).
+  for (const int signal : {SIGSEGV, SIGBUS, SIGFPE, SIGILL}) ::signal(signal, SIG_DFL);
   RunnerSettings in_child = settings;
   in_child.isolate = false;
   in_child.in_process = true;
