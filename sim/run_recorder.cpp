@@ -2,8 +2,8 @@
 
 #include <algorithm>
 #include <array>
+#include <atomic>
 #include <cstddef>
-#include <map>
 #include <mutex>
 #include <utility>
 
@@ -113,22 +113,26 @@ const std::vector<TraceDatasetSpec>& TraceDatasets() {
 const std::vector<TraceDatasetSpec>& TraceDatasetsOf(ControlLaw law) {
   const PluginLaw* plugin = LawOf(law).plugin;
   if (plugin == nullptr || plugin->signals.empty()) return TraceDatasets();
-  // One list per loaded law, made once: a map's nodes stay put, and laws are never unloaded.
+  // One list per loaded law, made once and never freed (laws are never unloaded). Read without a
+  // lock once made: a worker process forked while another thread held the lock would wait for it
+  // forever (harness/batch/isolated_run.cpp makes the list before it forks).
+  static std::array<std::atomic<const std::vector<TraceDatasetSpec>*>, 256> lists{};
   static std::mutex mutex;
-  static std::map<const PluginLaw*, std::vector<TraceDatasetSpec>> lists;
+  std::atomic<const std::vector<TraceDatasetSpec>*>& slot =
+      lists.at(static_cast<std::size_t>(law.index()));
+  if (const auto* made = slot.load(std::memory_order_acquire)) return *made;
   std::lock_guard<std::mutex> lock(mutex);
-  auto [it, added] = lists.try_emplace(plugin, TraceDatasets());
-  if (added) {
-    for (const PluginSignal& signal : plugin->signals) {
-      TraceDatasetSpec spec{
-          signal.name, signal.unit, signal.columns, false, TraceSource::kLawSignals,
-          signal.doc,  nullptr};
-      spec.law_signal = true;
-      spec.law_signal_offset = signal.offset;
-      it->second.push_back(std::move(spec));
-    }
+  if (const auto* made = slot.load(std::memory_order_relaxed)) return *made;
+  auto* list = new std::vector<TraceDatasetSpec>(TraceDatasets());
+  for (const PluginSignal& signal : plugin->signals) {
+    TraceDatasetSpec spec{signal.name, signal.unit, signal.columns, false, TraceSource::kLawSignals,
+                          signal.doc,  nullptr};
+    spec.law_signal = true;
+    spec.law_signal_offset = signal.offset;
+    list->push_back(std::move(spec));
   }
-  return it->second;
+  slot.store(list, std::memory_order_release);
+  return *list;
 }
 
 RunRecorder::RunRecorder(int trace_every, long expected_samples, bool adaptive_gains,

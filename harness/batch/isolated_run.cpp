@@ -12,8 +12,8 @@
 #include <cerrno>
 #include <chrono>
 #include <cmath>
-#include <cstdint>
 #include <csignal>
+#include <cstdint>
 #include <cstring>
 #include <exception>
 #include <limits>
@@ -476,6 +476,9 @@ FinishedRun SimulateRunIsolated(const RunSpec& run, const RunnerSettings& settin
   if (::pipe2(fds, O_CLOEXEC) != 0) return cannot_start("pipe");
   Fd read_end(fds[0]), write_end(fds[1]);
   const pid_t parent = ::getpid();
+  // What the worker would otherwise make under a lock another thread may hold at the fork: the
+  // trace layout of a loaded law (sim/run_recorder.cpp).
+  (void)TraceDatasetsOf(run.law);
   const pid_t pid = ::fork();
   if (pid < 0) return cannot_start("fork");
   if (pid == 0) RunWorker(run, settings, page.get(), write_end.get(), parent);

@@ -160,5 +160,5 @@ def law_library() -> Path:
 def plugin_run() -> Path:
     """c3-initial-swing for 2 s with pd-swing.so beside the Ngo-Hong SMC, traced every 10th."""
     return _once("plugin", lambda out: cranebench(
-        "run", "c3-initial-swing", "--controllers", f"ngo-hong-smc,{law_library()}", "--set",
+        "run", "c3-initial-swing", "--controllers", f"ngo-hong-smc,{law_library()}", "--no-isolate", "--set",
         f"/simulation/duration_s={DURATION_S:g}", "--out", out, "--jobs", "2", "--quiet"))

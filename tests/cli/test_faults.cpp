@@ -33,6 +33,7 @@
 
 #include "support/binary.hpp"
 #include "support/output_files.hpp"
+#include "support/sanitizers.hpp"
 #include "support/scratch_dir.hpp"
 
 namespace {
@@ -323,6 +324,7 @@ TEST_P(Interrupt, MidBatchKeepsTheFinishedRunsAndExits130) {
 
 // Isolated, the same: the parent kills the worker of the run in flight, which is not kept.
 TEST_P(Interrupt, MidIsolatedBatchKeepsTheFinishedRunsAndExits130) {
+  SKIP_FORKING_TEST_UNDER_ASAN();
   ExpectTheFinishedRunsKept(GetParam(), true);
 }
 
@@ -331,23 +333,22 @@ void Interrupt::ExpectTheFinishedRunsKept(int signal, bool isolate) {
   // integrator is pinned to a deliberately costly fixed-step one (RK4, 20 steps per sample:
   // 80 RHS evaluations, ~0.3 s per run), so the margin does not shrink when the defaults get
   // faster.
-  std::vector<std::string> args = {
-      kCranebench,
-      "run",
-      "c1-waves",
-      "c2-uncertainty",
-      "c3-initial-swing",
-      "c4-impact",
-      "--controllers",
-      "ngo-hong-smc,zhu-khayati-asmc",
-      "--set",
-      "/simulation/duration_s=20",
-      "--set",
-      R"(/simulation/integrator={"method":"rk4","rk4_substeps":20})",
-      "--jobs",
-      "1",
-      "--out",
-      (dir_ / "out").string()};
+  std::vector<std::string> args = {kCranebench,
+                                   "run",
+                                   "c1-waves",
+                                   "c2-uncertainty",
+                                   "c3-initial-swing",
+                                   "c4-impact",
+                                   "--controllers",
+                                   "ngo-hong-smc,zhu-khayati-asmc",
+                                   "--set",
+                                   "/simulation/duration_s=20",
+                                   "--set",
+                                   R"(/simulation/integrator={"method":"rk4","rk4_substeps":20})",
+                                   "--jobs",
+                                   "1",
+                                   "--out",
+                                   (dir_ / "out").string()};
   if (isolate) args.push_back("--isolate");
   constexpr std::size_t kTotal = 8;
   // stderr on a pseudo terminal: the progress line "runs k/8" shows when run k is written.

@@ -13,6 +13,7 @@
 
 #include "support/binary.hpp"
 #include "support/output_files.hpp"
+#include "support/sanitizers.hpp"
 #include "support/scratch_dir.hpp"
 
 namespace {
@@ -26,6 +27,9 @@ using test_support::TreeNames;
 using test_support::WithoutTiming;
 
 class IsolateCli : public test_support::ScratchTest {
+ protected:
+  void SetUp() override { SKIP_FORKING_TEST_UNDER_ASAN(); }
+
  protected:
   CliResult Run(const std::string& args) {
     return test_support::RunCranebench(args, dir_ / "capture", dir_ / "work");

@@ -31,6 +31,7 @@
 #include "harness/batch/sweep.hpp"
 #include "support/batch_runs.hpp"
 #include "support/output_files.hpp"
+#include "support/sanitizers.hpp"
 #include "support/scratch_dir.hpp"
 
 namespace cranebench {
@@ -83,7 +84,10 @@ void ExpectSameTraces(const fs::path& a, const fs::path& b, const std::string& g
   }
 }
 
-class IsolatedRuns : public test_support::ScratchTest {};
+class IsolatedRuns : public test_support::ScratchTest {
+ protected:
+  void SetUp() override { SKIP_FORKING_TEST_UNDER_ASAN(); }
+};
 
 TEST_F(IsolatedRuns, OutputsEqualTheBatchInProcessBitForBit) {
   const std::vector<Scenario> scenarios = ThreeScenarios();
@@ -149,8 +153,10 @@ void PrintTo(const Fault& fault, std::ostream* os) {
   *os << fault.name;
 }
 
-class WorkerFaults : public test_support::ScratchTest,
-                     public ::testing::WithParamInterface<Fault> {};
+class WorkerFaults : public test_support::ScratchTest, public ::testing::WithParamInterface<Fault> {
+ protected:
+  void SetUp() override { SKIP_FORKING_TEST_UNDER_ASAN(); }
+};
 
 TEST_P(WorkerFaults, FailOneRunAndLeaveTheOthersAsTheyAreWithoutIt) {
   const Fault& fault = GetParam();

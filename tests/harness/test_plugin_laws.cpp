@@ -31,6 +31,7 @@
 #include "sim/run_recorder.hpp"
 #include "support/batch_runs.hpp"
 #include "support/errors.hpp"
+#include "support/sanitizers.hpp"
 #include "support/scratch_dir.hpp"
 
 namespace cranebench {
@@ -321,6 +322,7 @@ TEST(PluginLaws, TheCTwinOfTheNgoHongSmcEqualsTheBuiltInLawBitForBit) {
 // process; a segfault, an abort and an endless loop (with --run-timeout) fail theirs in the worker
 // process a loaded law runs in by default. The other runs are committed as without the failure.
 TEST(PluginLaws, ABrokenLawFailsItsRunAndTheBatchGoesOn) {
+  SKIP_FORKING_TEST_UNDER_ASAN();
   ScratchDir dir;
   const std::string library = Library("broken");
   ControlLaw broken;
@@ -371,6 +373,7 @@ TEST(PluginLaws, ABrokenLawFailsItsRunAndTheBatchGoesOn) {
 // pd-swing's traced signal lands in law_signals/<name> with its unit, and an isolated batch (the
 // default for a loaded law) writes the same bits as one in process, whatever --jobs is.
 TEST(PluginLaws, SignalsAreTracedAndIsolationChangesNoBit) {
+  SKIP_FORKING_TEST_UNDER_ASAN();
   ScratchDir dir;
   ControlLaw pd;
   std::string reason;

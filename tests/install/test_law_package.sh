@@ -155,11 +155,11 @@ assert run["status"] == "ok", (run["status"], run["reason"])
 assert run["metrics"]["w0.t_red_0.02rad_s"] is not None, "the swing never fell below 0.02 rad"
 EOF
 }
-"$bin" run c3-initial-swing --controllers "$law" --set /simulation/duration_s=5 --out by-path --quiet \
+"$bin" run c3-initial-swing --controllers "$law" --no-isolate --set /simulation/duration_s=5 --out by-path --quiet \
   > by-path.txt 2>&1 || { cat by-path.txt >&2; fail "cranebench run c3-initial-swing --controllers $law"; }
 check_metrics by-path
 echo "ok: the installed cranebench runs $law by path"
-CRANEBENCH_LAW_PATH=$work/examples-build "$bin" run c3-initial-swing --controllers pd-swing \
+CRANEBENCH_LAW_PATH=$work/examples-build "$bin" run c3-initial-swing --controllers pd-swing --no-isolate \
   --set /simulation/duration_s=5 --out by-name --quiet > by-name.txt 2>&1 ||
   { cat by-name.txt >&2; fail "CRANEBENCH_LAW_PATH=$work/examples-build cranebench run --controllers pd-swing"; }
 check_metrics by-name
