@@ -28,13 +28,13 @@ using test_support::WithoutTiming;
 
 class IsolateCli : public test_support::ScratchTest {
  protected:
-  void SetUp() override { SKIP_FORKING_TEST_UNDER_ASAN(); }
-
- protected:
   CliResult Run(const std::string& args) {
     return test_support::RunCranebench(args, dir_ / "capture", dir_ / "work");
   }
-  void SetUp() override { fs::create_directories(dir_ / "work"); }
+  void SetUp() override {
+    SKIP_FORKING_TEST_UNDER_ASAN();
+    fs::create_directories(dir_ / "work");
+  }
 };
 
 TEST_F(IsolateCli, AnIsolatedRunWritesWhatTheRunInProcessWrites) {
