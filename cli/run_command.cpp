@@ -276,7 +276,8 @@ Command AddRunCommand(CLI::App& app) {
       "  cranebench run scenarios/ --jobs 2 --out out/ --trace-every 1\n"
       "  cranebench run c2-uncertainty --set /plant/payload_mass_kg=2.0\n"
       "  cranebench run harsh --integrator erk          # the fast path of sweeps\n"
-      "  cranebench run c3-initial-swing --controllers ngo-hong-smc,./pd-swing.so  # a law library\n"
+      "  cranebench run c3-initial-swing --controllers ngo-hong-smc,./pd-swing.so  # a law "
+      "library\n"
       "  cranebench run harsh --isolate --run-timeout 60  # a crash or a hang fails one run\n"
       "  cranebench run harsh --integrator adams --set "
       "/simulation/integrator/relative_tolerance=1e-10");

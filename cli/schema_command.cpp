@@ -264,17 +264,17 @@ Schema DescriptionProperty() {
 // A controller name: one of `names` (the built-in laws the place takes), or a law library
 // (controllers/plugin_law.hpp) by path or by installed name, which only the loader can check.
 Schema LawNameSchema(const Schema& names) {
-  return {{"anyOf",
-           Schema::array(
-               {{{"enum", names}},
-                {{"description", "a law library's path (a '/' or a .so suffix), relative to "
-                                 "this file's folder"},
-                 {"type", "string"},
-                 {"pattern", "(/|\\.so$)"}},
-                {{"description", "an installed law library's name: <name>.so in "
-                                 "CRANEBENCH_LAW_PATH or <prefix>/lib/cranebench/laws"},
-                 {"type", "string"},
-                 {"pattern", "^[a-z0-9-]{1,64}$"}}})}};
+  return {{"anyOf", Schema::array({{{"enum", names}},
+                                   {{"description",
+                                     "a law library's path (a '/' or a .so suffix), relative to "
+                                     "this file's folder"},
+                                    {"type", "string"},
+                                    {"pattern", "(/|\\.so$)"}},
+                                   {{"description",
+                                     "an installed law library's name: <name>.so in "
+                                     "CRANEBENCH_LAW_PATH or <prefix>/lib/cranebench/laws"},
+                                    {"type", "string"},
+                                    {"pattern", "^[a-z0-9-]{1,64}$"}}})}};
 }
 
 // The section of a loaded law in a gain set: its declared fields (controllers/plugin_law.hpp).
