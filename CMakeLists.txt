@@ -97,6 +97,9 @@ target_include_directories(cranebench-law INTERFACE $<BUILD_INTERFACE:${PROJECT_
 include(packaging/cmake/cranebench-law.cmake)
 # Example laws written against the header alone, as a user writes one (examples/laws/README.md).
 add_subdirectory(examples/laws)
+# The laws shipped with cranebench as law libraries, written against the same header
+# (laws/CMakeLists.txt): lqr and shaped-pd, the industrial baselines.
+add_subdirectory(laws)
 
 # cmake --install, the man page (help2man), the bash completion and the Debian package (CPack);
 # before tests/, whose install test needs to know whether there is a man page.

@@ -46,3 +46,9 @@ target_compile_definitions(test_harness PRIVATE
   CRANEBENCH_LAW_PD_SWING="$<TARGET_FILE:pd-swing>"
   CRANEBENCH_LAW_BROKEN="$<TARGET_FILE:broken>")
 add_dependencies(test_harness ngo-hong-smc-c pd-swing broken)
+
+# ---- lqr (laws/lqr): its design checked against its equations and SciPy ----
+# (end of lqr)
+
+# ---- shaped-pd (laws/shaped_pd): its shapers checked against the textbook formulas ----
+# (end of shaped-pd)

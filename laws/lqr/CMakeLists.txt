@@ -1,0 +1,1 @@
+# lqr.so (work in progress: the design library lqr-design and the law lqr).
