@@ -185,7 +185,9 @@ int CommandValidate(const ValidateOptions& o) {
 
 // A loaded law's library, gain fields and traced signals, under its row in `cranebench list`.
 void PrintLawLibrary(const PluginLaw& law) {
-  std::cout << "      library " << law.path.string() << "\n";
+  std::cout << "      library " << law.path.string()
+            << (law.shipped ? " (shipped with cranebench: runs in process unless --isolate)" : "")
+            << "\n";
   for (const PluginField& f : law.fields) {
     const std::size_t width = f.per_axis ? 2 : 1;
     std::string value;

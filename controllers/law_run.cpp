@@ -84,7 +84,8 @@ LawRun::LawRun(ControlLaw law, const ControllerGains& gains, std::span<const dou
   args.force_limit_N = gains_.force_limit_N;
   char message[kMessageBytes] = {};
   if (plugin_->api->init(&args, block_.get(), message, sizeof message) != CRANEBENCH_OK) {
-    error_ = "law '" + name_ + "' refused to start (init): " + MessageOf(message, sizeof message);
+    init_message_ = MessageOf(message, sizeof message);
+    error_ = "law '" + name_ + "' refused to start (init): " + init_message_;
   }
 }
 

@@ -37,6 +37,8 @@ class LawRun {
 
   bool ok() const { return error_.empty(); }
   const std::string& error() const { return error_; }
+  // A refusing init's own message, without the "law 'X' refused to start (init): " of error().
+  const std::string& init_message() const { return init_message_; }
 
   // One sample: `out` and the signals, the memory advanced. False (error() set) when a loaded law
   // returned CRANEBENCH_FAILED; `out` then holds the force it wrote.
@@ -65,6 +67,7 @@ class LawRun {
   std::vector<double> signals_;
   std::unique_ptr<std::max_align_t[]> block_;  // the loaded law's memory
   std::string error_;
+  std::string init_message_;
 };
 
 }  // namespace cranebench

@@ -72,6 +72,9 @@ struct LawSpec {
   LawStep step;  // built-in laws; null for a loaded law
   // A law loaded through the C interface (controllers/plugin_law.hpp); null for a built-in law.
   const PluginLaw* plugin = nullptr;
+  // Run in a worker process of its own unless --no-isolate: a loaded law that is not one of the
+  // laws shipped with cranebench (PluginLaw::shipped). Its code is not the project's.
+  bool isolated_by_default = false;
 };
 
 // Every law, in the order the messages, `cranebench list` and --help give them: the built-in laws,

@@ -154,6 +154,39 @@ void ReadSignals(const cranebench_law& law, PluginLaw* out) {
   }
 }
 
+// cranebench's own laws folders, in the order they are searched (see LawSearchPath).
+std::vector<std::filesystem::path> OwnLawFolders() {
+  std::vector<std::filesystem::path> dirs;
+  const auto add = [&dirs](const std::filesystem::path& dir) {
+    if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) dirs.push_back(dir);
+  };
+  std::error_code ec;
+  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
+  if (!ec && exe.has_parent_path()) add(exe.parent_path().parent_path() / "lib/cranebench/laws");
+#ifdef CRANEBENCH_INSTALLED_LAW_DIR
+  add(CRANEBENCH_INSTALLED_LAW_DIR);
+#endif
+#ifdef CRANEBENCH_BUILD_LAW_DIR
+  add(CRANEBENCH_BUILD_LAW_DIR);
+#endif
+  return dirs;
+}
+
+constexpr std::string_view kShippedLaws[] = {"lqr", "shaped-pd"};
+
+// Whether `canonical` is a shipped law's library in one of cranebench's own laws folders.
+bool IsShippedLibrary(const std::filesystem::path& canonical, std::string_view name) {
+  if (std::find(std::begin(kShippedLaws), std::end(kShippedLaws), name) == std::end(kShippedLaws)) {
+    return false;
+  }
+  if (canonical.filename() != std::string(name) + ".so") return false;
+  for (const std::filesystem::path& dir : OwnLawFolders()) {
+    std::error_code ec;
+    if (std::filesystem::equivalent(dir, canonical.parent_path(), ec) && !ec) return true;
+  }
+  return false;
+}
+
 // Loaded laws: their descriptions (stable addresses) and the path each was loaded from.
 struct Loaded {
   std::mutex mutex;
@@ -205,6 +238,7 @@ const LawSpec& LoadLocked(const std::filesystem::path& canonical) {
   law.api = api;
   law.path = canonical;
   law.memory_size = api->memory_size;
+  law.shipped = IsShippedLibrary(canonical, api->name);
   ReadFields(*api, &law);
   ReadSignals(*api, &law);
   loaded.laws.push_back(std::move(law));
@@ -220,6 +254,7 @@ const LawSpec& LoadLocked(const std::filesystem::path& canonical) {
   spec.untunable_reason = any_tunable ? "" : "the law declares no tunable gain field";
   spec.step = nullptr;
   spec.plugin = &stored;
+  spec.isolated_by_default = !stored.shipped;
   return RegisterPluginLaw(spec);
 }
 
@@ -276,6 +311,8 @@ std::string UnsafeLibraryReason(const std::filesystem::path& path) {
   return "";
 }
 
+std::span<const std::string_view> ShippedLawNames() { return kShippedLaws; }
+
 std::vector<std::filesystem::path> LawSearchPath() {
   std::vector<std::filesystem::path> dirs;
   if (const char* env = std::getenv("CRANEBENCH_LAW_PATH"); env != nullptr) {
@@ -288,15 +325,9 @@ std::vector<std::filesystem::path> LawSearchPath() {
       rest.remove_prefix(colon + 1);
     }
   }
-  std::error_code ec;
-  const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
-  if (!ec && exe.parent_path().filename() == "bin") {
-    dirs.push_back(exe.parent_path().parent_path() / "lib" / "cranebench" / "laws");
+  for (std::filesystem::path& dir : OwnLawFolders()) {
+    if (std::find(dirs.begin(), dirs.end(), dir) == dirs.end()) dirs.push_back(std::move(dir));
   }
-#ifdef CRANEBENCH_INSTALLED_LAW_DIR
-  const std::filesystem::path installed = CRANEBENCH_INSTALLED_LAW_DIR;
-  if (std::find(dirs.begin(), dirs.end(), installed) == dirs.end()) dirs.push_back(installed);
-#endif
   return dirs;
 }
 

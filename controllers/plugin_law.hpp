@@ -57,11 +57,19 @@ struct PluginLaw {
   std::size_t signal_values = 0;  // the sum of the signals' columns
   std::size_t memory_size = 0;
   std::vector<std::string> column_names;  // owns PluginSignal::columns' text
+  // One of the laws shipped with cranebench (ShippedLawNames), loaded from cranebench's own laws
+  // folder: part of the tool, it runs in process like a built-in law unless --isolate.
+  bool shipped = false;
 };
 
-// The folders searched for a law by name, in order: CRANEBENCH_LAW_PATH's, then the installed
-// laws folder of this executable's prefix (<exe>/../lib/cranebench/laws) and of the configured
-// install prefix.
+// The laws shipped with cranebench as law libraries (laws/): "lqr", "shaped-pd".
+std::span<const std::string_view> ShippedLawNames();
+
+// The folders searched for a law by name, in order: CRANEBENCH_LAW_PATH's, then cranebench's own
+// laws folders: the one beside this executable's folder (<exe>/../lib/cranebench/laws: the
+// installed prefix's, or build/lib/cranebench/laws for build/cli/cranebench), that of the
+// configured install prefix, and the build tree's (so that the tests of a build, which are not in
+// cli/, find the shipped laws before anything is installed).
 std::vector<std::filesystem::path> LawSearchPath();
 
 // A built-in or loaded law's name, a path, or an installed name (see the top of this file) to the

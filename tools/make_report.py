@@ -27,6 +27,9 @@ import reportlib  # noqa: E402
 from reportlib import PAPER_SUPPRESSION_S, ReportError  # noqa: E402
 
 CONTROLLERS = ["proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc"]
+# The industrial baselines shipped with cranebench as law libraries (laws/): extra rows of the run
+# tables, marked, and in no claim of the paper's.
+BASELINES = ["lqr", "shaped-pd"]
 SCENARIOS = ["c1-waves", "c2-uncertainty", "c3-initial-swing", "c4-impact", "harsh"]
 ADAPTIVE = {"proposed-asmc", "zhu-khayati-asmc"}
 SHORT = {"proposed-asmc": "the proposed ASMC", "zhu-khayati-asmc": "the Zhu–Khayati ASMC",
@@ -156,11 +159,13 @@ def integrator_text(doc_get, short):
 def run_table(runs):
     lines = [TEMPLATES.fill("results_header")]
     for sc in SCENARIOS:
-        for c in CONTROLLERS:
+        for c in CONTROLLERS + BASELINES:
             r = runs.get((sc, c))
             if r is None:
                 continue
             m = r["metrics"]
+            if c in BASELINES:
+                c = f"{c} (baseline, not in the paper)"
             if r["status"] != "ok":
                 lines.append(f"| {sc} | {c} | **failed** at t = {fmt(r['failure_time_s'], '.3f')} s:"
                              f" {r['reason']} |" + " — |" * 13)

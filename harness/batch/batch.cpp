@@ -43,6 +43,7 @@ BatchPlan PlanBatch(const std::vector<Scenario>& scenarios, const BatchSettings&
         throw InputError(own ? scenarios[i].file : "--controllers", own ? "/controllers" : "",
                          RepeatedControllerReason(ControlLawName(law)));
       }
+      CheckLawStarts(scenarios[i], plan.gain_sets[i], law);
       plan.runs.push_back({&scenarios[i], &plan.gain_sets[i], plan.plants[i].get(), law});
     }
   }

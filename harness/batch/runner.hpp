@@ -43,7 +43,8 @@ struct RunnerSettings {
   // (a signal), exits or hangs fails alone, as data.
   bool isolate = false;
   // A run of a loaded law (controllers/plugin_law.hpp) is isolated unless this is set
-  // (--no-isolate): its code is not the project's, and a crash in it must not end the batch.
+  // (--no-isolate): its code is not the project's, and a crash in it must not end the batch. The
+  // laws shipped with cranebench (PluginLaw::shipped) are the project's: in process by default.
   bool in_process = false;
   // > 0: a run still going after this many seconds (wall time) is killed and failed. Implies
   // isolation: a thread stuck inside a law cannot be stopped, a process can.
@@ -54,9 +55,9 @@ struct RunnerSettings {
   std::function<void(const std::string& scenario, ControlLaw law, double t)> sample_hook;
 
   // Whether a run of `law` runs in a worker process: --isolate, a --run-timeout, or a loaded law
-  // without --no-isolate.
+  // not shipped with cranebench, without --no-isolate.
   bool Isolates(ControlLaw law) const {
-    return isolate || run_timeout_s > 0.0 || (!in_process && LawOf(law).plugin != nullptr);
+    return isolate || run_timeout_s > 0.0 || (!in_process && LawOf(law).isolated_by_default);
   }
 };
 

@@ -10,6 +10,7 @@
 #include <numbers>
 #include <sstream>
 
+#include "controllers/law_run.hpp"
 #include "controllers/plugin_law.hpp"
 #include "core/error.hpp"
 #include "core/format.hpp"
@@ -591,6 +592,41 @@ std::vector<double> GainSet::LawGainsOf(ControlLaw law) const {
   if (spec.plugin == nullptr) return {};
   const auto it = law_gains.find(spec.name);
   return it == law_gains.end() ? spec.plugin->default_gains : it->second;
+}
+
+void CheckLawStarts(const Scenario& sc, const GainSet& gains, ControlLaw law) {
+  const LawSpec& spec = LawOf(law);
+  if (spec.plugin == nullptr || !spec.plugin->shipped) return;
+  ControllerGains common = gains.gains;
+  common.nominal = sc.nominal;
+  common.sample_period_s = sc.sample_period_s;
+  const LawRun run(law, common, gains.LawGainsOf(law));
+  if (run.ok()) return;
+  // The key the message names first, when it is one of the law's fields.
+  const std::string& message = run.init_message();
+  std::string key;
+  for (const PluginField& f : spec.plugin->fields) {
+    const std::string_view k = f.spec.key;
+    if (message.size() > k.size() && message.compare(0, k.size(), k) == 0 &&
+        message[k.size()] == ':') {
+      key = k;
+    }
+  }
+  const std::string section = "/" + std::string(spec.name);
+  const std::string pointer = key.empty() ? section : section + "/" + key;
+  std::string file = gains.file;
+  std::string at = pointer;
+  if (sc.gain_override_sources.count("/gain_overrides" + pointer) != 0) {
+    file = sc.gain_override_sources.at("/gain_overrides" + pointer);
+    at = "/gain_overrides" + pointer;
+  } else if (sc.gain_override_sources.count("/gain_overrides" + section) != 0) {
+    file = sc.gain_override_sources.at("/gain_overrides" + section);
+    at = "/gain_overrides" + section;
+  }
+  throw InputError(file, at,
+                   "law '" + std::string(spec.name) + "' refuses these gains for scenario '" +
+                       sc.name + "' (its nominal crane, T_s = " + FormatNumber(sc.sample_period_s) +
+                       " s): " + message);
 }
 
 ClosedLoopProblem MakeProblem(const Scenario& sc, const Plant& plant, ControlLaw law,

@@ -115,6 +115,15 @@ GainSet LoadPatchedGainSet(const Scenario& scenario, const std::string& gains,
                            const nlohmann::json& patch, const std::string& patch_file,
                            const std::string& patch_pointer);
 
+// A law shipped with cranebench (controllers/plugin_law.hpp: PluginLaw::shipped) started once on
+// the scenario's nominal crane and T_s with the gain set's gains, before any run: an init refusal
+// (the LQR's weights without a stabilising solution, say) is bad input, an InputError at the gain
+// set's section of the law, or at the key the law's message names first ("<key>: ..."), or at the
+// gain_overrides value that set that key. Other laws are not started here: a loaded law runs in a
+// worker process by default, and a crash in its init must fail that run alone, so its refusal is a
+// run failed at t = 0, recorded as data. Built-in laws have no init.
+void CheckLawStarts(const Scenario& scenario, const GainSet& gains, ControlLaw law);
+
 // The closed-loop problem for one (scenario, law, gains) triple. The plant must outlive it.
 ClosedLoopProblem MakeProblem(const Scenario& scenario, const Plant& plant, ControlLaw law,
                               const GainSet& gains);

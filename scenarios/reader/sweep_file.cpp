@@ -571,6 +571,9 @@ void LoadBaseScenario(const SweepDefinition& s, const JsonDocument& doc,
     FailAt(doc, "/gains", e.what());
   }
   b.gains_hash = Fnv1a64Hex(gains.resolved.dump());
+  // On the base's own values: a point that changes the nominal crane or the gains so that a
+  // shipped law refuses them fails that point's run, as data.
+  for (ControlLaw law : b.controllers) CheckLawStarts(sc, gains, law);
 }
 
 // The bases in the order given, each named by its file stem (once) and loaded.
