@@ -23,7 +23,7 @@
 // closely; linearised (m_t l s⁴ + kd l s³ + (kp l + (m_t + m_p) g) s² + kd g s + kp g), for the
 // paper's crane the defaults kp = 400 N/m, kd = 80 N s/m put it at 0.988 ω_n (ZV's residual 3 %,
 // ZVD's 0.1 % of the unshaped move), kp = 25 at 1.06 ω_n (ZV's residual 17 %). The trolley poles,
-// −18 and −7.7 /s, are slow enough for T_s = 10 ms, and on a 0.2 m move the force stays far below
+// −19.5 and −7.0 /s, are slow enough for T_s = 10 ms, and on a 0.2 m move the force stays far below
 // the 50 N of the `retuned` gain set.
 //
 // The sampled realisation (shaper.cpp, ShapeSampled): a FIR of at most 8 taps with integer delays,

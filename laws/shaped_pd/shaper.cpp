@@ -13,9 +13,9 @@ bool Fail(const char** why, const char* text) {
   return false;
 }
 
-// Solves the n×n system a x = b in place (Gaussian elimination with partial pivoting), n ≤ 5.
+// Solves the n×n system a x = b in place (Gaussian elimination with partial pivoting), n ≤ 6.
 // False when a pivot vanishes relative to the matrix's scale.
-bool Solve(int n, double a[5][5], double b[5]) {
+bool Solve(int n, double a[6][6], double b[6]) {
   double scale = 0.0;
   for (int i = 0; i < n; ++i) {
     for (int j = 0; j < n; ++j) scale = std::fmax(scale, std::fabs(a[i][j]));
@@ -116,15 +116,17 @@ bool DesignShaper(ShaperKind kind, const Mode& mode, double vibration_tolerance,
         return true;
       }
       // Damped: no closed form; the curve fit in ζ and V of the published design (Singhose,
-      // Seering & Singer 1994, the fit of the damped EI as it is reproduced in the literature on
-      // the EI shaper and in motion-control firmware), valid for 0 ≤ ζ ≤ 0.3, 0 ≤ V ≤ 0.15. It is a
-      // fit: tests/laws/test_shaper.cpp checks what it claims (V at ω_n within a few per cent of
-      // V, the vibration nearly zero either side) rather than taking it on trust.
+      // Seering & Singer 1994; the fit's coefficients as the literature on the EI shaper and
+      // motion-control firmware reproduce them), t_3 = 2π/ω_d. It is a fit, not a solution:
+      // checked over ζ in [0.02, 0.2] and V in [0.02, 0.15] (tests/laws/test_shaper.cpp) it puts
+      // V(ω_n) within 4 % of V, its two minima either side at most 5.5 % of V (not exact zeros),
+      // and nowhere between them above 1.04 V. At ζ = 0.3, the edge of the published range, it is
+      // off by 13 % (V = 0.02), so it is accepted for ζ ≤ 0.2 and V ≤ 0.15 only.
       if (zeta > kEiFitMaxDampingRatio) {
-        return Fail(why, "EI for a damped mode is a curve fit valid for ζ ≤ 0.3");
+        return Fail(why, "EI for a damped mode is a curve fit, accepted for ζ ≤ 0.2");
       }
       if (v > kEiFitMaxTolerance) {
-        return Fail(why, "EI for a damped mode is a curve fit valid for V ≤ 0.15");
+        return Fail(why, "EI for a damped mode is a curve fit, accepted for V ≤ 0.15");
       }
       const double a1 = 0.24968 + 0.24961 * v + (0.80008 + 1.23328 * v) * zeta +
                         (0.49599 + 3.17316 * v) * zeta * zeta;
@@ -185,19 +187,25 @@ Complex SampledTransfer(const SampledShaper& shaper, Complex z) {
 
 // Why this realisation. The law sees the reference only at t_k = k T_s, and an impulse at
 // τ = (n + f) T_s falls between two samples. Rounding τ to a sample moves the shaper's zero off the
-// mode by up to ½ T_s in time: a residual of order ω T_s/2 (ZV, 0.3 % at 1 kHz and 3 % at 100 Hz
-// on this crane), far above what the shaper promises. Splitting the impulse linearly over n and
-// n + 1 is better (second order in ω T_s) but still not exact. The discrete filter's residual on
-// the sampled mode (the exact ZOH discretisation of the pendulum has its pole at z_p = e^{p T_s})
-// is D(z_p) times the unshaped one, so exactness is a few linear equations on the weights:
-// D(z_p) = S(p), D(1) = 1, and for the robust shapers the derivative along z = e^{s T_s}. Of the
-// weights that satisfy them, the one closest (least squares) to the linear split keeps the
-// shaper's timing and its insensitivity elsewhere, and it works for every shaper of the design
-// alike. (The other road, digital shaping filters designed in z directly with integer delays,
-// Murphy & Watanabe, IEEE Trans. Control Syst. Technol. 1992, moves the impulses to the sample
-// grid and changes the amplitudes of the textbook sequence; here the sequence stays the
-// textbook's, which is what a user reads in the `shaper` signal.) Minimum-norm correction:
-// w = w0 + Cᵀ y with (C Cᵀ) y = b − C w0, C the rows of the constraints (at most 5).
+// mode by up to ½ T_s in time: a residual of order ω T_s/2 (ZV: 0.3 % at 1 kHz, 3 % at 100 Hz on
+// this crane), far above what the shaper promises. Splitting the impulse linearly over n and n + 1,
+// A(1 − f) and A f, is second order in ω T_s but still not exact. The residual of a sampled
+// command on the sampled mode (the exact ZOH discretisation of the pendulum has its pole at
+// z_p = e^{p T_s}) is D(z_p) times the unshaped one, so exactness is linear equations on the
+// weights of the taps n, n + 1 of each impulse:
+//   D(1) = 1                          the end point is kept (DC gain 1)
+//   Σ w_j n_j T_s = Σ A_i t_i         the mean delay is kept: a ramp lags by the textbook's lag
+//   D(z_p) = S(p)                     2 real equations (0 for ZV, ZVD: the zero stays on the mode)
+//   d/ds D(e^{s T_s}) at p = S'(p)    2 more for ZVD and EI (the flatness at the design mode)
+// As many equations as taps (4 for ZV, 6 for ZVD and EI), so the weights are their unique solution:
+// the linear split plus a correction of order (ω T_s)², written as the least change of the split,
+// w = w0 + Cᵀ y with (C Cᵀ) y = b − C w0 (C the equations' rows), which is the same solution when
+// the system is square. The textbook sequence stays what the law reports (`shaper` signal), its
+// timing kept to within a sample and its zero exact. (The other road, digital shaping filters
+// designed in z directly with integer delays, Murphy & Watanabe, "Digital shaping filters for
+// reducing machine vibration", IEEE Trans. Robotics and Automation 8 (1992), puts the zeros at z_p
+// too but moves the impulses to the sample grid and designs new amplitudes per T_s, EI included;
+// the split keeps one design for every T_s and every shaper.)
 bool ShapeSampled(const ImpulseSequence& shaper, ShaperKind kind, const Mode& mode,
                   double sample_period_s, SampledShaper* out, const char** why) {
   *out = SampledShaper{};
@@ -231,32 +239,35 @@ bool ShapeSampled(const ImpulseSequence& shaper, ShaperKind kind, const Mode& mo
   const double wn = mode.natural_frequency_radps, zeta = mode.damping_ratio;
   const Complex pole(-zeta * wn, wn * std::sqrt(1.0 - zeta * zeta));
   const bool with_derivative = kind == ShaperKind::kZvd || kind == ShaperKind::kEi;
-  const int rows = with_derivative ? 5 : 3;
-  // C (rows × taps) and b: DC; Re, Im of D(z_p); Re, Im of Σ w_j (−n_j T_s) z_p^{−n_j}.
-  double c[5][kMaxTaps] = {};
-  double b[5] = {};
+  const int rows = with_derivative ? 6 : 4;
+  // C (rows × taps) and b: DC; the mean delay; Re, Im of D(z_p); Re, Im of
+  // Σ w_j (−n_j T_s) z_p^{−n_j}.
+  double c[6][kMaxTaps] = {};
+  double b[6] = {};
   const Complex value = ShaperTransfer(shaper, pole);
   const Complex slope = ShaperTransferDerivative(shaper, pole);
   b[0] = 1.0;
-  b[1] = value.real();
-  b[2] = value.imag();
+  b[1] = -ShaperTransferDerivative(shaper, 0.0).real();  // Σ A_i t_i
+  b[2] = value.real();
+  b[3] = value.imag();
   if (with_derivative) {
-    b[3] = slope.real();
-    b[4] = slope.imag();
+    b[4] = slope.real();
+    b[5] = slope.imag();
   }
   for (int j = 0; j < out->count; ++j) {
     const double delay_s = out->delay[j] * ts;
     const Complex term = std::exp(-pole * delay_s);  // z_p^{−n_j}
     c[0][j] = 1.0;
-    c[1][j] = term.real();
-    c[2][j] = term.imag();
+    c[1][j] = delay_s;
+    c[2][j] = term.real();
+    c[3][j] = term.imag();
     if (with_derivative) {
-      c[3][j] = -delay_s * term.real();
-      c[4][j] = -delay_s * term.imag();
+      c[4][j] = -delay_s * term.real();
+      c[5][j] = -delay_s * term.imag();
     }
   }
-  double gram[5][5] = {};
-  double residual[5] = {};
+  double gram[6][6] = {};
+  double residual[6] = {};
   for (int r = 0; r < rows; ++r) {
     residual[r] = b[r];
     for (int j = 0; j < out->count; ++j) residual[r] -= c[r][j] * out->weight[j];

@@ -43,8 +43,9 @@ struct ImpulseSequence {
   double time_s[kMaxImpulses] = {};
 };
 
-// The range of ζ and V over which the EI curve fit for a damped mode was made (DesignShaper).
-inline constexpr double kEiFitMaxDampingRatio = 0.3;
+// The range of ζ and V over which the EI curve fit for a damped mode is accepted (DesignShaper:
+// published for ζ ≤ 0.3, held here to ζ ≤ 0.2, where it was checked).
+inline constexpr double kEiFitMaxDampingRatio = 0.2;
 inline constexpr double kEiFitMaxTolerance = 0.15;
 
 // The pendulum of the nominal crane, trolley acceleration as input (derivation in shaper.cpp):

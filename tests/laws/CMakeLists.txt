@@ -51,4 +51,11 @@ add_dependencies(test_harness ngo-hong-smc-c pd-swing broken)
 # (end of lqr)
 
 # ---- shaped-pd (laws/shaped_pd): its shapers checked against the textbook formulas ----
+# test_shaper.cpp links the design library (shaper.hpp); test_shaped_pd.cpp opens shaped-pd.so.
+target_link_libraries(test_laws PRIVATE shaped-pd-design)
+target_compile_definitions(test_laws PRIVATE
+  CRANEBENCH_LAW_SHAPED_PD="$<TARGET_FILE:shaped-pd>")
+add_dependencies(test_laws shaped-pd)
+add_test(NAME law_exports_shaped_pd
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:shaped-pd>)
 # (end of shaped-pd)
