@@ -215,6 +215,16 @@ int Init(const cranebench_init_args* args, void* raw_memory, char* message,
   sp::Mode mode = sp::PendulumMode(crane.gravity_mps2, crane.rope_length_m, crane.payload_mass_kg,
                                    crane.swing_damping_Nmsprad);
   mode.natural_frequency_radps *= gains[kFrequencyScale];
+  if (kind == sp::ShaperKind::kEi && mode.damping_ratio > 0.0 &&
+      gains[kTolerance] > sp::kEiFitMaxTolerance) {
+    if (message_size > 0) {
+      std::snprintf(message, message_size,
+                    "vibration_tolerance: EI for a damped swing (ζ = %.6g from the nominal "
+                    "swing_damping_Nmsprad) is a curve fit, accepted for V ≤ %.6g, got %.6g",
+                    mode.damping_ratio, sp::kEiFitMaxTolerance, gains[kTolerance]);
+    }
+    return CRANEBENCH_FAILED;
+  }
   Memory* memory = static_cast<Memory*>(raw_memory);
   const char* why = nullptr;
   if (!sp::DesignShaper(kind, mode, gains[kTolerance], &memory->design, &why)) {

@@ -112,6 +112,23 @@ TEST(ShapedPd, InitNamesTheFieldAtFault) {
   }
 }
 
+// V beyond the damped EI fit's range names vibration_tolerance (undamped, any V in (0, 1) is
+// exact).
+TEST(ShapedPd, DampedEiRefusesAToleranceBeyondItsFit) {
+  const cranebench_law* law = ShapedPd();
+  ASSERT_NE(law, nullptr);
+  std::vector<double> gains = Gains(*law, 3.0);
+  gains[GainSlot(*law, "vibration_tolerance")] = 0.3;
+  CraneParameters damped;
+  damped.swing_damping_Nmsprad = 0.004;
+  LawRun run(*law, gains);
+  EXPECT_EQ(run.Init(ToCrane(damped)), CRANEBENCH_FAILED);
+  EXPECT_EQ(run.message().rfind("vibration_tolerance: EI for a damped swing", 0), 0u)
+      << run.message();
+  LawRun undamped(*law, gains);
+  EXPECT_EQ(undamped.Init(ToCrane(CraneParameters{})), CRANEBENCH_OK) << undamped.message();
+}
+
 // The `shaper` and `shaper_taps` signals are the design library's sequence and sampled filter for
 // the nominal pendulum (ω scaled by design_frequency_scale), constant over the run.
 TEST(ShapedPd, ShaperSignalIsTheDesign) {
