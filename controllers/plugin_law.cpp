@@ -163,11 +163,14 @@ std::vector<std::filesystem::path> OwnLawFolders() {
   std::error_code ec;
   const std::filesystem::path exe = std::filesystem::read_symlink("/proc/self/exe", ec);
   if (!ec && exe.has_parent_path()) add(exe.parent_path().parent_path() / "lib/cranebench/laws");
-#ifdef CRANEBENCH_INSTALLED_LAW_DIR
-  add(CRANEBENCH_INSTALLED_LAW_DIR);
-#endif
+    // The build tree's before the configured prefix's: a test binary of a build must find the laws
+    // of that build, not an older installed copy. An installed binary finds its own first, beside
+    // it.
 #ifdef CRANEBENCH_BUILD_LAW_DIR
   add(CRANEBENCH_BUILD_LAW_DIR);
+#endif
+#ifdef CRANEBENCH_INSTALLED_LAW_DIR
+  add(CRANEBENCH_INSTALLED_LAW_DIR);
 #endif
   return dirs;
 }
@@ -311,7 +314,9 @@ std::string UnsafeLibraryReason(const std::filesystem::path& path) {
   return "";
 }
 
-std::span<const std::string_view> ShippedLawNames() { return kShippedLaws; }
+std::span<const std::string_view> ShippedLawNames() {
+  return kShippedLaws;
+}
 
 std::vector<std::filesystem::path> LawSearchPath() {
   std::vector<std::filesystem::path> dirs;

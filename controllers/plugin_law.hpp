@@ -67,9 +67,9 @@ std::span<const std::string_view> ShippedLawNames();
 
 // The folders searched for a law by name, in order: CRANEBENCH_LAW_PATH's, then cranebench's own
 // laws folders: the one beside this executable's folder (<exe>/../lib/cranebench/laws: the
-// installed prefix's, or build/lib/cranebench/laws for build/cli/cranebench), that of the
-// configured install prefix, and the build tree's (so that the tests of a build, which are not in
-// cli/, find the shipped laws before anything is installed).
+// installed prefix's, or build/lib/cranebench/laws for build/cli/cranebench), the build tree's
+// (so that the tests of a build, which are not in cli/, find the shipped laws of that build), and
+// that of the configured install prefix.
 std::vector<std::filesystem::path> LawSearchPath();
 
 // A built-in or loaded law's name, a path, or an installed name (see the top of this file) to the

@@ -9,6 +9,12 @@
 # Riccati solver, the shaper) is a plain C++ file of its folder that tests/laws links directly.
 set(CRANEBENCH_BUILD_LAW_DIR "${PROJECT_BINARY_DIR}/lib/cranebench/laws")
 file(MAKE_DIRECTORY "${CRANEBENCH_BUILD_LAW_DIR}")
+# cranebench loads a law only from folders that their owner alone can write (controllers/
+# plugin_law.hpp): these three are made so whatever the umask; the checkout above is the user's.
+foreach(dir lib lib/cranebench lib/cranebench/laws)
+  file(CHMOD "${PROJECT_BINARY_DIR}/${dir}" DIRECTORY_PERMISSIONS OWNER_READ OWNER_WRITE
+       OWNER_EXECUTE GROUP_READ GROUP_EXECUTE WORLD_READ WORLD_EXECUTE)
+endforeach()
 
 # cranebench_shipped_law(<name> <source>...): a law library of laws/, strict and installed.
 function(cranebench_shipped_law name)

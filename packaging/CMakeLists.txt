@@ -17,9 +17,10 @@
 #   include/cranebench/law.h     the C interface of a control law (a law library's only header)
 #   lib/cmake/cranebench/        its CMake package: find_package(cranebench), the target
 #                                cranebench::law, cranebench_add_law (cmake/)
-#   lib/cranebench/laws/         the installed laws folder (empty: cranebench finds a law named
-#                                <name> there as <name>.so; the example laws are not installed
-#                                there, they are examples)
+#   lib/cranebench/laws/         the installed laws folder: cranebench finds a law named <name>
+#                                there as <name>.so; it holds the shipped laws (laws/: lqr.so,
+#                                shaped-pd.so, installed by laws/CMakeLists.txt); the example laws
+#                                are not installed there, they are examples
 #   share/doc/cranebench/examples/laws/   the example laws' sources with a CMakeLists.txt of their
 #                                own, built against the installed package
 # The Debian package adds a postinst and a prerm (deb/): byte-compile the Python reader, remove its

@@ -602,26 +602,33 @@ void CheckLawStarts(const Scenario& sc, const GainSet& gains, ControlLaw law) {
   common.sample_period_s = sc.sample_period_s;
   const LawRun run(law, common, gains.LawGainsOf(law));
   if (run.ok()) return;
-  // The key the message names first, when it is one of the law's fields.
+  // The key the message names first ("<key>: ..." or, for one axis, "<key>/0: ..."), when it is
+  // one of the law's fields.
   const std::string& message = run.init_message();
   std::string key;
   for (const PluginField& f : spec.plugin->fields) {
     const std::string_view k = f.spec.key;
-    if (message.size() > k.size() && message.compare(0, k.size(), k) == 0 &&
-        message[k.size()] == ':') {
-      key = k;
+    if (message.size() <= k.size() || message.compare(0, k.size(), k) != 0) continue;
+    if (message[k.size()] == ':') key = k;
+    if (f.per_axis && message.size() > k.size() + 2 && message[k.size()] == '/' &&
+        (message[k.size() + 1] == '0' || message[k.size() + 1] == '1') &&
+        message[k.size() + 2] == ':') {
+      key = message.substr(0, k.size() + 2);
     }
   }
   const std::string section = "/" + std::string(spec.name);
   const std::string pointer = key.empty() ? section : section + "/" + key;
   std::string file = gains.file;
   std::string at = pointer;
-  if (sc.gain_override_sources.count("/gain_overrides" + pointer) != 0) {
-    file = sc.gain_override_sources.at("/gain_overrides" + pointer);
-    at = "/gain_overrides" + pointer;
-  } else if (sc.gain_override_sources.count("/gain_overrides" + section) != 0) {
-    file = sc.gain_override_sources.at("/gain_overrides" + section);
-    at = "/gain_overrides" + section;
+  // Set by the scenario's gain_overrides (or --set): the value, or the object above it, that did.
+  for (std::string p = "/gain_overrides" + pointer;
+       p.size() > std::string("/gain_overrides").size(); p.erase(p.rfind('/'))) {
+    const auto source = sc.gain_override_sources.find(p);
+    if (source != sc.gain_override_sources.end()) {
+      file = source->second;
+      at = "/gain_overrides" + pointer;
+      break;
+    }
   }
   throw InputError(file, at,
                    "law '" + std::string(spec.name) + "' refuses these gains for scenario '" +

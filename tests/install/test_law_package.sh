@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The law interface as installed (packaging/CMakeLists.txt): `cmake --install` into a temporary
-# prefix; there the header (the source tree's, byte for byte), the CMake package, the empty laws
-# folder (0755) and the example laws' sources; then, with umask 022 as a user builds, out of tree
+# prefix; there the header (the source tree's, byte for byte), the CMake package, the laws folder
+# (0755) holding exactly the shipped laws (laws/: lqr.so, shaped-pd.so, 0644, which the installed
+# binary finds by name and runs in process) and the example laws' sources; then, with umask 022 as a user builds, out of tree
 # and from an unrelated folder:
 #   1. the installed examples (share/doc/cranebench/examples/laws) configured with
 #      -DCMAKE_PREFIX_PATH=<prefix> and built: pd-swing.so, ngo-hong-smc-c.so, broken.so, each
@@ -50,12 +51,16 @@ for f in cranebench-config.cmake cranebench-config-version.cmake cranebench-targ
 done
 [ -d "$laws_dir" ] || fail "no laws folder $laws_dir"
 [ "$(stat -c %a "$laws_dir")" = 755 ] || fail "$laws_dir is mode $(stat -c %a "$laws_dir"), not 755"
-[ -z "$(ls -A "$laws_dir")" ] || fail "$laws_dir is not empty (the examples are not installed laws): $(ls "$laws_dir")"
+[ "$(ls -A "$laws_dir" | tr '\n' ' ')" = "lqr.so shaped-pd.so " ] ||
+  fail "$laws_dir holds '$(ls -A "$laws_dir" | tr '\n' ' ')', not the shipped laws alone (lqr.so shaped-pd.so; the examples are not installed laws)"
+for f in lqr.so shaped-pd.so; do
+  [ "$(stat -c %a "$laws_dir/$f")" = 644 ] || fail "$laws_dir/$f is mode $(stat -c %a "$laws_dir/$f"), not 644"
+done
 for f in ngo_hong_smc.c pd_swing.cpp broken.c bench_law.cpp CMakeLists.txt README.md; do
   cmp -s "$source_dir/examples/laws/$f" "$examples/$f" || fail "$examples/$f is not examples/laws/$f"
 done
 if grep -rIlF "$source_dir" "$package_dir" "$examples"; then fail "installed files name the source folder"; fi
-echo "ok: installed the header, the CMake package, the empty laws folder (755) and the examples"
+echo "ok: installed the header, the CMake package, the laws folder (755) with the shipped laws, and the examples"
 
 # A law library as cranebench wants it: its entry alone exported, nobody but its owner may write it.
 check_law() {
@@ -164,4 +169,20 @@ CRANEBENCH_LAW_PATH=$work/examples-build "$bin" run c3-initial-swing --controlle
   { cat by-name.txt >&2; fail "CRANEBENCH_LAW_PATH=$work/examples-build cranebench run --controllers pd-swing"; }
 check_metrics by-name
 echo "ok: the installed cranebench finds pd-swing on CRANEBENCH_LAW_PATH"
+# The shipped laws: found by name in the installed laws folder, listed as shipped, run in process.
+"$bin" list > list.txt 2>&1 || { cat list.txt >&2; fail "cranebench list"; }
+for name in lqr shaped-pd; do
+  grep -Fq "library $laws_dir/$name.so (shipped with cranebench" list.txt ||
+    { cat list.txt >&2; fail "cranebench list does not show $laws_dir/$name.so as shipped"; }
+done
+"$bin" run c3-initial-swing --controllers lqr,shaped-pd --gains retuned --set /simulation/duration_s=2 \
+  --trace-every 0 --out shipped --quiet > shipped.txt 2>&1 ||
+  { cat shipped.txt >&2; fail "the installed cranebench run --controllers lqr,shaped-pd"; }
+/usr/bin/python3 - shipped/metrics.json << 'EOF' || fail "shipped/metrics.json (above)"
+import json, sys
+runs = json.load(open(sys.argv[1]))["runs"]
+assert sorted(r["controller"] for r in runs) == ["lqr", "shaped-pd"], [r["controller"] for r in runs]
+assert all(r["status"] == "ok" for r in runs), [(r["controller"], r["reason"]) for r in runs]
+EOF
+echo "ok: the installed cranebench finds the shipped lqr and shaped-pd by name and runs them"
 echo "law package test: all checks passed"

@@ -59,3 +59,7 @@ add_dependencies(test_laws shaped-pd)
 add_test(NAME law_exports_shaped_pd
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:shaped-pd>)
 # (end of shaped-pd)
+
+# The harness's tests find the shipped laws by name in the build tree's laws folder
+# (tests/harness/test_shipped_laws.cpp), as build/cli/cranebench does.
+add_dependencies(test_harness shaped-pd)
