@@ -84,7 +84,8 @@ const cranebench_field kFields[] = {
      .maximum_exclusive = 0},
     {.key = lqr::kAngleKey,
      .unit = "1/rad^2",
-     .doc = "Q weight on the swing angle's error u − s_c ä_d/g (x: δ, y: θ)",
+     .doc = "Q weight on the swing angle's error u − u_d (x: δ, y: θ; u_d the angle the "
+            "reference's inertial acceleration hangs the payload at)",
      .shape = CRANEBENCH_PER_AXIS,
      .tunable = 1,
      .default_value = {100.0, 100.0},

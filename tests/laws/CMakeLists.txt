@@ -49,16 +49,21 @@ add_dependencies(test_harness ngo-hong-smc-c pd-swing broken)
 
 # ---- lqr (laws/lqr): its design checked against its equations and SciPy ----
 # test_laws (test_lqr_design.cpp, test_lqr.cpp) links the design and the crane model (the finite
-# differences of the linearisation) and opens lqr.so; lqr_design_dump prints the designs of
-# lqr_cases.hpp for lqr_vs_scipy.py (Debian's /usr/bin/python3 with numpy and scipy).
+# differences of the linearisation) and opens lqr.so; lqr/lqr_design_dump prints the designs of
+# lqr_cases.hpp for lqr_vs_scipy.py (Debian's /usr/bin/python3 with numpy, scipy and mpmath).
 target_link_libraries(test_laws PRIVATE lqr-design cranebench_plant)
 target_compile_definitions(test_laws PRIVATE CRANEBENCH_LAW_LQR="$<TARGET_FILE:lqr>")
 add_dependencies(test_laws lqr)
-add_executable(lqr_design_dump lqr_dump/lqr_design_dump.cpp)
+add_executable(lqr_design_dump lqr/lqr_design_dump.cpp)
 target_link_libraries(lqr_design_dump PRIVATE lqr-design cranebench_options)
 add_test(NAME lqr_vs_scipy
          COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/lqr_vs_scipy.py
                  $<TARGET_FILE:lqr_design_dump>)
+# init and step allocate nothing (malloc interposed and counted around them).
+add_executable(lqr_no_heap lqr/lqr_no_heap.cpp)
+target_link_libraries(lqr_no_heap PRIVATE cranebench::law ${CMAKE_DL_LIBS})
+add_dependencies(lqr_no_heap lqr)
+add_test(NAME lqr_no_heap COMMAND lqr_no_heap $<TARGET_FILE:lqr>)
 add_test(NAME lqr_exports
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/check_exports.sh $<TARGET_FILE:lqr>)
 # (end of lqr)

@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """The lqr design's Riccati solutions against SciPy's (scipy.linalg.solve_discrete_are).
 
-Runs lqr_design_dump (tests/laws/lqr_dump), which prints for every case of tests/laws/lqr_cases.hpp
+Runs lqr_design_dump (tests/laws/lqr), which prints for every case of tests/laws/lqr_cases.hpp
 and both channels the discrete system (A_d, B_d), Q, R and the design's P and K. For each it
 solves the same DARE with SciPy (K = (R + BᵀPB)⁻¹BᵀPA) and, as the referee, refines SciPy's P by
 Newton's method (Hewer's iteration: K from P, then the Stein equation

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <numbers>
 #include <string>
 
 #include "controllers/law_table.hpp"
@@ -133,6 +134,35 @@ TEST(Lqr, RefusesWeightsWithoutAStabilisingGainNamingTheField) {
   LawRun with_integral(*law, gains);
   EXPECT_EQ(with_integral.Init(ToCrane(CraneParameters{})), CRANEBENCH_OK)
       << with_integral.message();
+}
+
+// A failure of the solver's checks names every weight of the channel, each with its axis.
+TEST(Lqr, NamesEveryWeightOfTheAxisWhenTheSolverRefuses) {
+  const cranebench_law* law = Lqr();
+  ASSERT_NE(law, nullptr);
+  std::vector<double> gains = DefaultGains(*law);
+  gains[GainSlot(*law, "q_integral_per_m2s2") + 1] = 10.0;
+  LawRun run(*law, gains);
+  // T_s = π/ω: the sampled model loses the swing (test_lqr_design.cpp).
+  const double half_period = std::numbers::pi / std::sqrt(9.81 * 3.73 / (3.0 * 0.32));
+  EXPECT_EQ(run.Init(ToCrane(CraneParameters{}), half_period), CRANEBENCH_FAILED);
+  EXPECT_EQ(run.message().rfind("q_position_per_m2/0, q_angle_per_rad2/0, q_velocity_s2_per_m2/0, "
+                                "q_angle_rate_s2_per_rad2/0, r_per_N2/0: x-delta channel: ",
+                                0),
+            0u)
+      << run.message();
+  // With integral action on x (and no position weight: the integral sees it) its weight is named
+  // too.
+  gains[GainSlot(*law, "q_position_per_m2")] = 0.0;
+  gains[GainSlot(*law, "q_integral_per_m2s2")] = 10.0;
+  LawRun y_only(*law, gains);
+  EXPECT_EQ(y_only.Init(ToCrane(CraneParameters{}), half_period), CRANEBENCH_FAILED);
+  EXPECT_EQ(y_only.message().rfind("q_position_per_m2/0, q_angle_per_rad2/0, "
+                                   "q_velocity_s2_per_m2/0, q_angle_rate_s2_per_rad2/0, "
+                                   "q_integral_per_m2s2/0, r_per_N2/0: x-delta channel: ",
+                                   0),
+            0u)
+      << y_only.message();
 }
 
 cranebench_measurement Still(double t) {

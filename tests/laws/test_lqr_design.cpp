@@ -280,6 +280,29 @@ TEST(LqrDesign, RefusesBadArgumentsNamingThem) {
             "rope_length_m: the nominal crane's value must be finite and > 0, got 0");
 }
 
+// Sampled at a multiple of half the swing's period π/ω the swing pair of A_d collapses onto
+// z = ±1 and B_d loses it: no gain can damp it and the design is refused, naming every weight of
+// the channel (none of them is at fault alone); 0.1 % off π/ω it is designed, barely.
+TEST(LqrDesign, RefusesASamplingPeriodThatHidesTheSwing) {
+  const lqr::NominalCrane paper = LqrCrane(3.0, 0.73, 0.32);
+  const double omega = std::sqrt(9.81 * 3.73 / (3.0 * 0.32));
+  const lqr::Weights w = LqrWeights(100, 100, 1, 1, 0, 1e-3);
+  for (double multiple : {1.0, 2.0}) {
+    const std::string refusal = Refusal(paper, multiple * std::numbers::pi / omega, w);
+    EXPECT_EQ(refusal.rfind("q_position_per_m2, q_angle_per_rad2, q_velocity_s2_per_m2, "
+                            "q_angle_rate_s2_per_rad2, r_per_N2: x-delta channel: ",
+                            0),
+              0u)
+        << refusal;
+  }
+  lqr::ChannelDesign d;
+  char message[512] = "";
+  ASSERT_TRUE(lqr::DesignChannel(paper, Channel::kXDelta, 1.001 * std::numbers::pi / omega, w, &d,
+                                 message, sizeof message))
+      << message;
+  EXPECT_GT(d.riccati.spectral_radius, 0.99);
+}
+
 // The doubling's own guards, without the structural refusals in front: the 4-state channel with
 // no weight on the position (its mode on the circle unseen) has no stabilising solution, and the
 // solver says so rather than returning a gain.
