@@ -18,6 +18,9 @@ packages=(
   # tests/schema/check_schemas.py (ctest schema_agrees_with_loader): the Draft 2020-12 validator
   # that checks scenarios/*.schema.json against the loader
   python3-jsonschema
+  # tests/laws/lqr_vs_scipy.py (ctest lqr_vs_scipy): the LQR's Riccati solutions refined by
+  # Newton's method in 60-digit arithmetic where SciPy's own solver is short of 1e-9
+  python3-mpmath
   # the man page cranebench.1, generated at build time from the binary's --help (packaging/)
   help2man
   # the bash completion's library (completions/cranebench.bash uses its _init_completion and

@@ -115,6 +115,29 @@ TEST_F(ShippedLawStarts, GainsTheInitRefusesAreBadInputAtTheKeyTheLawNames) {
             test_support::kNoError);
 }
 
+TEST(ShippedLaws, LqrWeightsWithoutAStabilisingSolutionAreRefusedAtTheirKey) {
+  // No weight on y's trolley position and no integral action: the position mode (an integrator at
+  // z = 1) is not detectable, so the Riccati equation has no stabilising solution (laws/lqr).
+  const ScratchDir dir;
+  const std::string gains = dir.Write("lqr.json", R"({"extends": "retuned",
+    "lqr": {"q_position_per_m2": [100, 0]}})");
+  const Scenario sc = test_support::ShippedAs("c1-waves", "short", {"/simulation/duration_s=0.5"});
+  const std::string error =
+      ErrorOf([&] { CheckLawStarts(sc, LoadGainSet(gains), Shipped("lqr")); });
+  EXPECT_EQ(error.rfind(gains + ":/lqr/q_position_per_m2/1: law 'lqr' refuses these gains for "
+                                "scenario 'short' (its nominal crane, T_s = 0.001 s): "
+                                "q_position_per_m2/1: ",
+                        0),
+            0u)
+      << error;
+  EXPECT_NE(error.find("no stabilising LQR gain exists"), std::string::npos) << error;
+  // With integral action the integral sees the position: a stabilising solution exists.
+  const std::string integral = dir.Write("integral.json", R"({"extends": "retuned",
+    "lqr": {"q_position_per_m2": [100, 0], "q_integral_per_m2s2": [10, 10]}})");
+  EXPECT_EQ(ErrorOf([&] { CheckLawStarts(sc, LoadGainSet(integral), Shipped("lqr")); }),
+            test_support::kNoError);
+}
+
 TEST_F(ShippedLawStarts, ABatchOrSweepWithSuchGainsRunsNothingAndWritesNothing) {
   const std::string bad = dir_.Write("bad.json", R"({"extends": "retuned",
     "shaped-pd": {"shaper": 1.5}})");

@@ -80,4 +80,4 @@ add_test(NAME law_exports_shaped_pd
 
 # The harness's tests find the shipped laws by name in the build tree's laws folder
 # (tests/harness/test_shipped_laws.cpp), as build/cli/cranebench does.
-add_dependencies(test_harness shaped-pd)
+add_dependencies(test_harness lqr shaped-pd)
