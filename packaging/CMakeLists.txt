@@ -83,6 +83,10 @@ License: MIT
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/copyright DESTINATION ${CRANEBENCH_INSTALL_DOCDIR})
 file(GLOB docs CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/docs/*.md)
 install(FILES ${docs} DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/docs)
+# The shipped laws' documents (laws/lqr.so and laws/shaped-pd.so themselves: laws/CMakeLists.txt).
+install(FILES ${PROJECT_SOURCE_DIR}/laws/lqr/README.md DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/laws/lqr)
+install(FILES ${PROJECT_SOURCE_DIR}/laws/shaped_pd/README.md
+        DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/laws/shaped_pd)
 install(FILES ${PROJECT_SOURCE_DIR}/scenarios/README.md
         DESTINATION ${CRANEBENCH_INSTALL_DOCDIR}/scenarios)
 # scenarios/README.md links the JSON Schemas beside it; installed, they are data (share/cranebench)
