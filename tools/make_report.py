@@ -290,7 +290,7 @@ def meaning_saturated(inputs, gains, runs):
     zetas = [ch["damping_ratio"] for ch in inputs.analyses.get("paper", {}).get("channels", [])
              if ch.get("damping_ratio") is not None]
     taus = [r["metrics"].get("w0.decay_time_constant_s") for (sc, c), r in runs.items()
-            if sc == "harsh" and r["status"] == "ok"]
+            if sc == "harsh" and c in CONTROLLERS and r["status"] == "ok"]
     taus = [t for t in taus if t is not None]
     t = reached(runs)
     reproduced = (t.get("proposed-asmc") is not None and
@@ -330,12 +330,39 @@ def meaning_retuned(inputs, gains, runs):
                           ordering="holds" if holds else "does not hold here either")
 
 
+def meaning_baselines(inputs, gains, runs):
+    """The baselines' rows on `harsh` beside the three laws', or "" when none was run."""
+    def times(laws):
+        out = []
+        for c in laws:
+            r = runs.get(("harsh", c))
+            if r is None:
+                continue
+            if r["status"] != "ok":
+                out.append(f"{c} failed")
+                continue
+            m = r["metrics"]
+            after = (f" (after the impact {seconds(m.get('w1.t_red_0.02rad_s'))})"
+                     if "w1.start_s" in m else "")
+            out.append(f"{c} {seconds(m.get('w0.t_red_0.02rad_s'))}{after}")
+        return "; ".join(out)
+    baselines = times(BASELINES)
+    if not baselines:
+        return ""
+    return TEMPLATES.fill("meaning_baselines", gains=gains, baselines=baselines,
+                          laws=times(CONTROLLERS))
+
+
 def meaning(inputs, have_rig):
     lines = []
     for gains, build in (("paper", meaning_literal), ("paper-saturated", meaning_saturated),
                          ("retuned", meaning_retuned)):
         if gains in inputs.runs:
             lines.append(build(inputs, gains, inputs.runs[gains]))
+    if "retuned" in inputs.runs:
+        line = meaning_baselines(inputs, "retuned", inputs.runs["retuned"])
+        if line:
+            lines.append(line)
     lines.append(TEMPLATES.fill("meaning_rig" if have_rig else "meaning_no_rig"))
     return "\n".join(lines)
 
