@@ -4,16 +4,21 @@
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
+#include <cstdarg>
 #include <cstdio>
 #include <unsupported/Eigen/MatrixFunctions>
 
 namespace cranebench::lqr {
 namespace {
 
-// snprintf into the caller's buffer, which may be empty.
-template <class... Args>
-void Say(char* message, std::size_t size, const char* format, Args... args) {
-  if (size > 0) std::snprintf(message, size, format, args...);
+// snprintf into the caller's buffer, which may be empty. A printf-like function, so that the
+// compilers check every call's format against its arguments.
+[[gnu::format(printf, 3, 4)]] void Say(char* message, std::size_t size, const char* format, ...) {
+  if (size == 0) return;
+  std::va_list args;
+  va_start(args, format);
+  std::vsnprintf(message, size, format, args);
+  va_end(args);
 }
 
 bool PositiveFinite(double v) {

@@ -106,9 +106,14 @@ echo "ok: cranebench sweep (payload-rope, 16 points x 3 laws, 0.5 s, --jobs 2)"
 echo "ok: cranebench validate (an example with its CSV record, a shipped name, a gain set)"
 
 # CRANEBENCH_DATA_DIR still overrides; the build-tree binary still reads the source tree.
-CRANEBENCH_DATA_DIR=$source_dir/scenarios "$bin" list | grep -Fxq "scenarios ($source_dir/scenarios):" ||
+# (The listings go to files first: `list | grep -q` under pipefail fails when grep has stopped
+# reading before the binary has written its last line, SIGPIPE.)
+CRANEBENCH_DATA_DIR=$source_dir/scenarios "$bin" list > list-data-dir.txt ||
+  fail "cranebench list with CRANEBENCH_DATA_DIR exited $?"
+grep -Fxq "scenarios ($source_dir/scenarios):" list-data-dir.txt ||
   fail "CRANEBENCH_DATA_DIR does not override the installed folder"
-"$build_binary" list | grep -Fxq "scenarios ($source_dir/scenarios):" ||
+"$build_binary" list > list-build.txt || fail "the build-tree binary's list exited $?"
+grep -Fxq "scenarios ($source_dir/scenarios):" list-build.txt ||
   fail "the build-tree binary does not read $source_dir/scenarios"
 echo "ok: CRANEBENCH_DATA_DIR overrides; the build-tree binary reads $source_dir/scenarios"
 
