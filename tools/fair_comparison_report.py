@@ -2,28 +2,45 @@
 """results/FAIR_COMPARISON.md and its figures from the outputs of scripts/fair_comparison.sh.
 
     /usr/bin/python3 tools/fair_comparison_report.py OUT --cranebench BIN --out FILE.md
+        [--laws L1,L2,...] [--seeds 1,2,3] [--gains-dir results/fair] [--smoke]
         [--figures-dir DIR] [--wall-time-s S] [--held-out-wall-time-s S] [--resamples N]
         [--seed N]
 
-OUT (default layout of scripts/fair_comparison.sh) holds, for study s in {a, b} and each law:
-tune-<s>-<law>/tune.json (`cranebench tune`), scenarios-untuned/ and scenarios-<s>-<law>/
-(`cranebench run harsh rig-harsh`), mc-untuned/ and mc-<s>-<law>/ (the held-out Monte-Carlo
-sweep), map-untuned/, map-a/, map-b/ (the payload mass x rope length grid). Every number of the
-report is computed here from those files (metrics read through python/cranebench_results); the
+OUT (default layout of scripts/fair_comparison.sh) holds, for study s in {a, b}, each law and
+each seed S: tune-<s>-<law>-seed<S>/ (`cranebench tune`: tune.json, tune-log.jsonl,
+timing.json), scenarios-untuned/ and scenarios-<s>-<law>/ (`cranebench run harsh rig-harsh`),
+mc-untuned/ and mc-<s>-<law>/ (the held-out Monte-Carlo sweep), map-untuned/, map-a/, map-b/ (the
+payload mass x rope length grid). The study's result of a law is its best seed (the lowest J, a tie
+to the first seed), whose gain set the script copied to GAINS_DIR/<s>-<law>.json. Every number of
+the report is computed here from those files (metrics read through python/cranebench_results); the
 gain sets are resolved by the binary (`cranebench validate --print-resolved`); the fixed text is
 tools/templates/fair_comparison.md.in. The figures are drawn by tools/robustness_figures.py.
 
-Statistics. A run's t_red(0.02 rad) of a window counts as the window's length when the swing never
-stays below 0.02 rad or the run failed (as in the tune objective), so every draw has a value and
-the medians of the laws stay paired. Medians come with percentile-bootstrap 95 % confidence
-intervals: `--resamples` resamples (default 2000) of the draws with replacement from
-numpy.random.default_rng(--seed) (default 13), the same generator state for every statistic, so
-the report is the same on every run and a paired difference resamples whole draws.
+Statistics. A run's t_red(0.02 rad) of a window counts as the window's nominal length (window
+start to the next start, the last to the end of the run) when the swing never stays below 0.02 rad
+or the run failed (as in the tune objective), so every draw has a value and the medians of the laws
+stay paired. The held-out objective J of a run is the tune objective's formula
+(harness/tune/objective.hpp) with the tunes' own threshold, limits and weights, on that run alone
+(R = 1); J of a set of runs with the same windows is the mean of its runs' J, so the Monte-Carlo's
+mean J is the objective the tunes minimise, evaluated on the held-out draws. Medians and means come
+with percentile-bootstrap 95 % confidence intervals: `--resamples` resamples (default 2000) of the
+draws with replacement from numpy.random.default_rng(--seed) (default 13), the same generator state
+for every statistic, so the report is the same on every run and a paired difference resamples
+whole draws.
+
+Convergence of a study's search (per law): J best per seed and their spread, the evaluation at
+which the best seed found its best, and the best so far at 25/50/75/100 % of the budget (from the
+best seed's tune log). Verdict "converged" when the best seed's best improved by less than 0.5 %
+over the last half of its budget and the seeds' bests lie within 2 % of the lowest. A best point
+"on a bound" has a parameter within 1 % of either end of its search interval on the search's own
+u-scale (linear or log); the report says which such bounds are physical limits.
 
 Exit status: 0 written, 2 bad input (a missing or malformed output, draws that are not paired).
 """
 import argparse
+import itertools
 import json
+import math
 import os
 import subprocess
 import sys
@@ -41,37 +58,100 @@ except ImportError as e:  # an environment problem, not an input problem
 from reportlib import TOOLS_DIR, ReportError, Templates, controller_order, resolve  # noqa: E402
 
 PROG = "fair_comparison_report.py"
-LAWS = ("proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc")
+LAWS = ("proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc", "lqr", "shaped-pd")
+SMC = "ngo-hong-smc"
+NO_SWING_FEEDBACK = "shaped-pd"  # the baseline that never reads the swing
 STUDIES = ("a", "b")
 GAIN_SETS = ("untuned", "a", "b")  # untuned: the shared retuned gain set
 GAIN_SET_TEXT = {"untuned": "untuned (`retuned`)", "a": "tuned (a)", "b": "tuned (b)"}
 T_RED = "t_red_0.02rad_s"
+THRESHOLD_METRIC = {"0.02rad": "t_red_0.02rad_s", "0.05rad": "t_red_0.05rad_s",
+                    "10pct": "t_red_10pct_s"}
 WINDOWS = ("w0", "w1")  # from t = 0 and from the impact
-PAIRS = (("proposed-asmc", "zhu-khayati-asmc"), ("proposed-asmc", "ngo-hong-smc"),
-         ("zhu-khayati-asmc", "ngo-hong-smc"))
+WINDOW_TEXT = {"w0": "from t = 0 (w0)", "w1": "after the impact (w1)"}
+TERMS = ("time_s", "chattering_s", "tracking_s", "failure_s")
+TERM_TEXT = {"time_s": "swing", "chattering_s": "chattering", "tracking_s": "tracking",
+             "failure_s": "failures"}
+# The convergence verdict's rule and the bound flag's.
+CONVERGED_LAST_HALF = 0.005  # relative improvement of the best seed over its last half budget
+CONVERGED_SEED_SPREAD = 0.02  # (max - min) / min of the seeds' bests
+BOUND_U = 0.01  # a parameter within this of 0 or 1 on the unit cube is on a bound
+FRACTIONS = (0.25, 0.5, 0.75, 1.0)
+# Bounds that are physical limits, not choices of the search: (key, side, value) -> why. A best
+# point on any other bound asks for a wider one.
+PHYSICAL_BOUNDS = {
+    ("k_star_initial_N", "min", 0.0): "K*(0) >= the K* floor (0): the gain set refuses less",
+    ("kappa", "min", 0.0): "kappa >= 0 (0: no adaptive equivalent control): the gain set "
+                           "refuses less",
+    ("k_smc_N", "max", None): "beyond K_smc Gamma^-1 > 50 N the force outside the boundary layer "
+                              "saturates whatever K_smc is and only K_smc/Phi matters inside it",
+}
 
 
 # ---------------------------------------------------------------------------------------------
 # Statistics
 
 
-def window_t_red(record, window):
-    """(value [s], never, failed) of a run's t_red(0.02 rad) in a window: the window's length when
+def window_names(record):
+    """The windows of a run's metrics, in order: w0, w1, ..."""
+    names, i = [], 0
+    while f"w{i}.start_s" in record["metrics"]:
+        names.append(f"w{i}")
+        i += 1
+    return names
+
+
+def nominal_lengths(records, what):
+    """{window: nominal length [s]} of runs that share their windows (one scenario, or every draw
+    of a sweep): window start to the next start, the last to the end of the run, as the tune
+    objective's L_ri. The run's end is the last window's end of the ok runs (a failed run's windows
+    end at its failure), which must agree."""
+    records = list(records)
+    if not records:
+        raise ReportError(f"{what}: no runs")
+    names = window_names(records[0])
+    starts = [records[0]["metrics"][f"{w}.start_s"] for w in names]
+    for r in records:
+        if window_names(r) != names or [r["metrics"][f"{w}.start_s"] for w in names] != starts:
+            raise ReportError(f"{what}: run {r.get('name', r.get('point_name'))} has other "
+                              "windows than the others")
+    ends = {r["metrics"][f"{names[-1]}.end_s"] for r in records if r["status"] == "ok"}
+    if len(ends) != 1:
+        raise ReportError(f"{what}: the ok runs end at {sorted(ends) or 'nothing (none is ok)'}: "
+                          "cannot tell the nominal length of the last window")
+    bounds = starts + [ends.pop()]
+    return {w: bounds[i + 1] - bounds[i] for i, w in enumerate(names)}
+
+
+def window_t_red(record, window, length, metric=T_RED):
+    """(value [s], never, failed) of a run's t_red in a window: the window's nominal `length` when
     the swing never stays below the threshold or the run failed."""
-    m = record["metrics"]
-    length = m[f"{window}.end_s"] - m[f"{window}.start_s"]
     if record["status"] != "ok":
         return length, False, True
-    value = m[f"{window}.{T_RED}"]
-    return (length, True, False) if value is None else (value, False, False)
+    value = record["metrics"].get(f"{window}.{metric}")
+    if value is None or not math.isfinite(value):
+        return length, True, False
+    return value, False, False
+
+
+def finite(v):
+    return v if v is not None and math.isfinite(v) else None
 
 
 def chattering(record):
-    """chattering_ux + chattering_uy [N/s] of an ok run, else None."""
+    """chattering_ux + chattering_uy [N/s] of an ok run (None when neither is known), else None."""
     if record["status"] != "ok":
         return None
     m = record["metrics"]
-    return m["chattering_ux_N_per_s"] + m["chattering_uy_N_per_s"]
+    x, y = finite(m.get("chattering_ux_N_per_s")), finite(m.get("chattering_uy_N_per_s"))
+    return None if x is None and y is None else (x or 0.0) + (y or 0.0)
+
+
+def tracking(record):
+    """rms_tracking_error_after_5s_m [m] of an ok run, else None."""
+    if record["status"] != "ok":
+        return None
+    return finite(record["metrics"].get("rms_tracking_error_after_5s_m"))
 
 
 def max_force(record):
@@ -82,19 +162,70 @@ def max_force(record):
     return max(m["max_abs_ux_N"], m["max_abs_uy_N"])
 
 
-def bootstrap_median(values, resamples, seed):
-    """(median, low, high): the sample median and its percentile-bootstrap 95 % interval, from
-    `resamples` resamples with replacement drawn by numpy.random.default_rng(seed). The same
-    seed and number of values give the same resamples, so two statistics over the same draws
-    (e.g. two laws, or their paired differences) are resampled alike."""
+class Objective:
+    """The tune objective (harness/tune/objective.hpp) of the tunes' objective settings."""
+
+    def __init__(self, settings):
+        self.settings = settings
+        if settings["threshold"] not in THRESHOLD_METRIC:
+            raise ReportError(f"objective threshold {settings['threshold']!r} unknown")
+        self.metric = THRESHOLD_METRIC[settings["threshold"]]
+        self.c_lim = settings["chattering_limit_N_per_s"]
+        self.e_lim = settings["tracking_limit_m"]
+        self.w_c = settings["chattering_weight_s"]
+        self.w_e = settings["tracking_weight_s"]
+        self.w_f = settings["failure_weight_s"]
+
+    @staticmethod
+    def _penalty(weight, value):
+        return 0.0 if weight == 0 else weight * value
+
+    def score(self, runs):
+        """{"objective_s", "time_s", "chattering_s", "tracking_s", "failure_s"} of the runs
+        [(record, {window: nominal length})], the same sums as ScoreRunScores."""
+        time_sum = chattering_sum = tracking_sum = 0.0
+        windows = failed = 0
+        for record, lengths in runs:
+            for w, length in lengths.items():
+                time_sum += window_t_red(record, w, length, self.metric)[0]
+            windows += len(lengths)
+            if record["status"] == "ok":
+                c, e = chattering(record), tracking(record)
+                chattering_sum += max(0.0, c / self.c_lim - 1.0) if c is not None else 0.0
+                tracking_sum += max(0.0, e / self.e_lim - 1.0) if e is not None else 0.0
+            else:
+                failed += 1
+        count = float(len(runs))
+        s = {"time_s": time_sum / windows if windows else 0.0,
+             "chattering_s": self._penalty(self.w_c, chattering_sum) / count,
+             "tracking_s": self._penalty(self.w_e, tracking_sum) / count,
+             "failure_s": self._penalty(self.w_f, failed) / count}
+        s["objective_s"] = s["time_s"] + s["chattering_s"] + s["tracking_s"] + s["failure_s"]
+        return s
+
+
+def bootstrap(values, resamples, seed, statistic=np.median):
+    """(statistic, low, high): the sample statistic (median by default, or np.mean) and its
+    percentile-bootstrap 95 % interval, from `resamples` resamples with replacement drawn by
+    numpy.random.default_rng(seed). The same seed and number of values give the same resamples,
+    so two statistics over the same draws (e.g. two laws, or their paired differences) are
+    resampled alike."""
     v = np.asarray(values, dtype=float)
     if v.ndim != 1 or v.size == 0:
-        raise ReportError("bootstrap_median: no values")
+        raise ReportError("bootstrap: no values")
     rng = np.random.default_rng(seed)
     index = rng.integers(0, v.size, size=(resamples, v.size))
-    medians = np.median(v[index], axis=1)
-    low, high = np.percentile(medians, [2.5, 97.5])
-    return float(np.median(v)), float(low), float(high)
+    stats = statistic(v[index], axis=1)
+    low, high = np.percentile(stats, [2.5, 97.5])
+    return float(statistic(v)), float(low), float(high)
+
+
+def bootstrap_median(values, resamples, seed):
+    return bootstrap(values, resamples, seed, np.median)
+
+
+def bootstrap_mean(values, resamples, seed):
+    return bootstrap(values, resamples, seed, np.mean)
 
 
 def paired(first, second, what):
@@ -108,8 +239,8 @@ def paired(first, second, what):
 
 
 def ci_text(stat, digits=2):
-    median, low, high = stat
-    return f"{median:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
+    value, low, high = stat
+    return f"{value:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
 def markdown_table(header, rows, align=None):
@@ -122,21 +253,121 @@ def markdown_table(header, rows, align=None):
 
 
 # ---------------------------------------------------------------------------------------------
+# Convergence of the searches
+
+
+def u_value(text):
+    """A point's coordinate as the log writes it (a hex float) or a number."""
+    return float.fromhex(text) if isinstance(text, str) else float(text)
+
+
+def best_so_far(log_lines, budget):
+    """{fraction: best J so far at evaluation ceil(fraction * budget)} from the evaluation lines
+    of a tune log (a search that stopped earlier keeps its last best)."""
+    by_index = {line["evaluation"]: line["best_s"] for line in log_lines}
+    if not by_index:
+        raise ReportError("a tune log without evaluations")
+    last = max(by_index)
+    out = {}
+    for f in FRACTIONS:
+        k = min(max(1, math.ceil(f * budget)), last)
+        while k not in by_index:  # the log has every evaluation; be safe with gaps
+            k -= 1
+        out[f] = by_index[k]
+    return out
+
+
+def bounds_hit(parameters, u):
+    """[(parameter name, "min" | "max", bound value, u)] of the coordinates within BOUND_U of a
+    bound of the unit cube."""
+    hits = []
+    for p, x in zip(parameters, u):
+        if x <= BOUND_U:
+            hits.append((p["name"], "min", p["min"], x))
+        elif x >= 1.0 - BOUND_U:
+            hits.append((p["name"], "max", p["max"], x))
+    return hits
+
+
+def physical_reason(name, side, value):
+    """Why a bound is a physical limit, or None when it is the search's choice."""
+    key = name.split("/")[0]
+    for (k, s, v), why in PHYSICAL_BOUNDS.items():
+        if k == key and s == side and (v is None or v == value):
+            return why
+    return None
+
+
+def convergence(seed_runs):
+    """The convergence of one study's search of one law from its seeds' runs
+    {seed: {"tune": tune.json, "log": [evaluation lines]}}: the per-seed bests, the best seed, its
+    best so far at FRACTIONS of the budget, the verdict and its reasons, the bound flags."""
+    seeds = list(seed_runs)
+    bests = {s: seed_runs[s]["tune"]["best"]["objective_s"] for s in seeds}
+    best_seed = min(seeds, key=lambda s: (bests[s], seeds.index(s)))
+    t = seed_runs[best_seed]["tune"]
+    budget = t["budget_evaluations"]
+    so_far = best_so_far(seed_runs[best_seed]["log"], budget)
+    low = bests[best_seed]
+    spread = (max(bests.values()) - low) / abs(low) if low else 0.0
+    last_half = (so_far[0.5] - so_far[1.0]) / abs(so_far[1.0]) if so_far[1.0] else 0.0
+    reasons = []
+    if last_half >= CONVERGED_LAST_HALF:
+        reasons.append(f"the best improved by {100 * last_half:.2f} % over the last half of the "
+                       "budget")
+    if len(seeds) < 2:
+        reasons.append("one seed: no spread")
+    elif spread >= CONVERGED_SEED_SPREAD:
+        reasons.append(f"the seeds' bests spread by {100 * spread:.2f} %")
+    u = [u_value(x) for x in t["best"]["u"]]
+    hits = bounds_hit(t["parameters"], u)
+    return {"seeds": seeds, "bests": bests, "best_seed": best_seed, "budget": budget,
+            "evaluations": t["evaluations"], "found_at": t["best"]["evaluation"],
+            "stopped_by": t["stopped_by"], "so_far": so_far, "last_half": last_half,
+            "spread": spread, "converged": not reasons, "reasons": reasons, "hits": hits,
+            "tune": t}
+
+
+def read_tune_log(path):
+    """The evaluation lines of a tune-log.jsonl (its first line is the header)."""
+    lines = []
+    try:
+        with open(path, encoding="utf-8") as f:
+            for number, text in enumerate(f, 1):
+                if not text.strip():
+                    continue
+                try:
+                    line = json.loads(text)
+                except ValueError:
+                    raise ReportError(f"{path}:{number}: not JSON") from None
+                if "evaluation" in line:
+                    lines.append(line)
+    except OSError as e:
+        raise ReportError(f"{path}: cannot be read ({e.strerror})") from None
+    return lines
+
+
+# ---------------------------------------------------------------------------------------------
 # The Monte-Carlo
 
 
 class MonteCarlo:
     """The paired held-out Monte-Carlo of one gain set: per law, per draw (point index) the
-    t_red of each window, never and failed flags, chattering and max force."""
+    t_red of each window, the held-out objective and its terms, never and failed flags, chattering,
+    tracking error and max force."""
 
-    def __init__(self, records, what):
+    def __init__(self, records, what, objective):
         """records: (run record, the file it comes from) pairs, every law of one gain set."""
         self.what = what
+        self.objective = objective
+        self.lengths = nominal_lengths([r for r, _ in records], what)
         self.draws = {}       # law -> {point: {window: t_red}}
+        self.scores = {}      # law -> {point: objective terms}
         self.axis_values = {}  # point -> axis values (the draw), the same for every law
-        self.counts = {}      # law -> {"never.w0": n, ..., "failed": n}
+        self.counts = {}      # law -> {"never.w0": n, ..., "failed": n, "tracking": n}
         self.chattering = {}  # law -> [N/s] of ok runs
         self.force = {}       # law -> [N] of ok runs
+        self.tracking = {}    # law -> [m] of ok runs
         for r, path in records:
             self.add(r, path)
         for law in self.draws:
@@ -145,7 +376,7 @@ class MonteCarlo:
                                   f"{len(self.axis_values)} draws: not paired")
 
     @classmethod
-    def read(cls, folders, what):
+    def read(cls, folders, what, objective):
         """The Monte-Carlo of the sweep output folders `folders` (one per law, or one for all)."""
         records = []
         for folder in folders:
@@ -156,7 +387,7 @@ class MonteCarlo:
             if table.kind != "sweep":
                 raise ReportError(f"{table.path}: not the metrics of a sweep")
             records += [(r, table.path) for r in table]
-        return cls(records, what)
+        return cls(records, what, objective)
 
     def add(self, r, path):
         law, point = r["controller"], r["point"]
@@ -166,65 +397,124 @@ class MonteCarlo:
                               f"same point of the other laws of {self.what}: not paired")
         if point in self.draws.setdefault(law, {}):
             raise ReportError(f"{path}: {law} runs point {r['point_name']} twice")
-        counts = self.counts.setdefault(law, {"failed": 0, **{f"never.{w}": 0 for w in WINDOWS}})
+        counts = self.counts.setdefault(
+            law, {"failed": 0, "tracking": 0, **{f"never.{w}": 0 for w in WINDOWS}})
         self.draws[law][point] = {}
         for w in WINDOWS:
-            value, never, failed = window_t_red(r, w)
+            value, never, failed = window_t_red(r, w, self.lengths[w], self.objective.metric)
             self.draws[law][point][w] = value
             counts[f"never.{w}"] += never
+        self.scores.setdefault(law, {})[point] = self.objective.score([(r, self.lengths)])
         counts["failed"] += r["status"] != "ok"
         if r["status"] == "ok":
             self.chattering.setdefault(law, []).append(chattering(r))
             self.force.setdefault(law, []).append(max_force(r))
+            e = tracking(r)
+            if e is not None:
+                self.tracking.setdefault(law, []).append(e)
+                counts["tracking"] += e > self.objective.e_lim
 
     def values(self, law, window):
-        return {p: d[window] for p, d in self.draws[law].items()}
+        """{draw: value} of a window's t_red, or of an objective term ("objective_s", ...)."""
+        if window in WINDOWS:
+            return {p: d[window] for p, d in self.draws[law].items()}
+        return {p: s[window] for p, s in self.scores[law].items()}
 
 
-def mc_rows(mcs, resamples, seed):
-    """Rows of the Monte-Carlo table, one per (gain set, law), and the statistics behind them:
-    {(gain set, law): {"w0": (median, low, high), "w1": ..., "chattering": ..., "force_max": F}}."""
-    rows, stats = [], {}
+def mc_stats(mcs, resamples, seed):
+    """{(gain set, law): statistics} of the Monte-Carlos: per window the t_red median with its
+    interval; the objective J and each term as median and mean with intervals; chattering median,
+    largest force, tracking error median."""
+    stats = {}
     for g, mc in mcs.items():
-        for law in sorted(mc.draws, key=controller_order):
+        for law in mc.draws:
             s = {w: bootstrap_median(list(mc.values(law, w).values()), resamples, seed)
                  for w in WINDOWS}
-            c = mc.counts[law]
-            ok = mc.chattering.get(law, [])
+            for term in ("objective_s",) + TERMS:
+                v = list(mc.values(law, term).values())
+                s[f"{term}.median"] = bootstrap_median(v, resamples, seed)
+                s[f"{term}.mean"] = bootstrap_mean(v, resamples, seed)
+            ok = [c for c in mc.chattering.get(law, []) if c is not None]
             s["chattering"] = bootstrap_median(ok, resamples, seed) if ok else None
             s["force_max"] = max(mc.force.get(law, [float("nan")]))
+            e = mc.tracking.get(law, [])
+            s["tracking_median"] = float(np.median(e)) if e else None
+            s["counts"] = mc.counts[law]
+            s["draws"] = len(mc.draws[law])
             stats[(g, law)] = s
-            rows.append([GAIN_SET_TEXT[g], f"`{law}`", len(mc.draws[law]), ci_text(s["w0"]),
+    return stats
+
+
+def mc_rows(mcs, stats):
+    """The Monte-Carlo's t_red table, one row per (gain set, law)."""
+    rows = []
+    for g, mc in mcs.items():
+        for law in sorted(mc.draws, key=controller_order):
+            s, c = stats[(g, law)], mc.counts[law]
+            rows.append([GAIN_SET_TEXT[g], f"`{law}`", s["draws"], ci_text(s["w0"]),
                          c["never.w0"], ci_text(s["w1"]), c["never.w1"], c["failed"],
                          ci_text(s["chattering"], 0) if s["chattering"] else "–",
                          f"{s['force_max']:.1f}"])
-    return rows, stats
+    return rows
 
 
-def difference_rows(mcs, resamples, seed):
-    """Rows of the paired differences: within each gain set the three pairs of laws, then each
-    law tuned against itself untuned. A difference is first − second per draw (negative: the
-    first is faster); `faster` the share of draws where the first is strictly faster."""
+def j_rows(mcs, stats, e_lim):
+    """The Monte-Carlo's held-out objective table, one row per (gain set, law): J median and mean
+    with intervals, each term's median / mean, the tracking error median and how many draws
+    exceed the tracking limit."""
+    rows = []
+    for g, mc in mcs.items():
+        for law in sorted(mc.draws, key=controller_order):
+            s = stats[(g, law)]
+            terms = [f"{s[f'{t}.median'][0]:.3g} / {s[f'{t}.mean'][0]:.3g}" for t in TERMS]
+            rows.append([GAIN_SET_TEXT[g], f"`{law}`", ci_text(s["objective_s.median"]),
+                         ci_text(s["objective_s.mean"]), *terms,
+                         "–" if s["tracking_median"] is None
+                         else f"{1000 * s['tracking_median']:.1f}",
+                         f"{s['counts']['tracking']} / {s['draws']}"])
+    return rows
+
+
+def law_pairs(laws):
+    """Every pair of laws, in the laws' order."""
+    ordered = sorted(laws, key=controller_order)
+    return list(itertools.combinations(ordered, 2))
+
+
+def difference_stats(first, second, key, what, resamples, seed, stats):
+    """Paired differences first − second per draw of t_red per window and of J: median with its
+    interval, and the draws where the first is lower (faster) and higher."""
+    for w in WINDOWS + ("objective_s",):
+        a, b = paired(first.values(key[1], w), second.values(key[2], w), what)
+        d = a - b
+        stats[(*key, w)] = bootstrap_median(d, resamples, seed)
+        stats[(*key, w, "faster")] = int(np.sum(d < 0))
+        stats[(*key, w, "slower")] = int(np.sum(d > 0))
+        stats[(*key, w, "draws")] = int(d.size)
+
+
+def difference_rows(mcs, laws, resamples, seed):
+    """Rows of the paired differences: within each gain set every pair of laws, then each law
+    tuned against itself untuned. A difference is first − second per draw (negative: the first is
+    faster / scores lower); "lower / higher" the draws where the first is strictly lower and
+    strictly higher (the rest tie)."""
     rows, stats = [], {}
 
     def row(label, first, second, key):
-        for w in WINDOWS:
-            a, b = paired(first.values(key[1], w), second.values(key[2], w), label)
-            d = a - b
-            stats[(*key, w)] = bootstrap_median(d, resamples, seed)
-            stats[(*key, w, "faster")] = float(np.mean(d < 0))
-        rows.append([label, ci_text(stats[(*key, "w0")]),
-                     f"{100 * stats[(*key, 'w0', 'faster')]:.0f} %",
-                     ci_text(stats[(*key, "w1")]),
-                     f"{100 * stats[(*key, 'w1', 'faster')]:.0f} %"])
+        difference_stats(first, second, key, label, resamples, seed, stats)
+        cells = [label]
+        for w in WINDOWS + ("objective_s",):
+            cells += [ci_text(stats[(*key, w)]),
+                      f"{stats[(*key, w, 'faster')]} / {stats[(*key, w, 'slower')]}"]
+        rows.append(cells)
 
     for g, mc in mcs.items():
-        for first, second in PAIRS:
+        for first, second in law_pairs(laws):
             if first in mc.draws and second in mc.draws:
                 row(f"{GAIN_SET_TEXT[g]}: `{first}` − `{second}`", mc, mc, (g, first, second))
     for g in ("a", "b"):
         if g in mcs and "untuned" in mcs:
-            for law in LAWS:
+            for law in sorted(laws, key=controller_order):
                 if law in mcs[g].draws and law in mcs["untuned"].draws:
                     row(f"`{law}`: {GAIN_SET_TEXT[g]} − untuned", mcs[g], mcs["untuned"],
                         (f"{g}-untuned", law, law))
@@ -265,9 +555,21 @@ def minutes(seconds):
     return "not measured" if seconds is None else f"{seconds / 60:.1f} min"
 
 
+def flat_gains(gains):
+    """A tune's gains {key: value}, a loaded law's section ({"lqr": {...}}) flattened."""
+    flat = {}
+    for key, v in gains.items():
+        if isinstance(v, dict):
+            flat.update(v)
+        else:
+            flat[key] = v
+    return flat
+
+
 def gains_text(gains):
     """The searched gains of a tune's best point, e.g. `alpha` 2.1, `kappa` (3.2, 0.41)."""
     parts = []
+    gains = flat_gains(gains)
     for key in sorted(gains):
         v = gains[key]
         parts.append(f"`{key}` " + (f"({number(v[0])}, {number(v[1])})" if isinstance(v, list)
@@ -275,9 +577,19 @@ def gains_text(gains):
     return ", ".join(parts)
 
 
-def ranking(times):
-    """Laws fastest first, as text: `a` < `b` < `c`."""
-    return " < ".join(f"`{law}`" for law in sorted(times, key=lambda k: (times[k], k)))
+def ranking(values):
+    """Laws lowest first, as text: `a` < `b` < `c`."""
+    return " < ".join(f"`{law}`" for law in sorted(values, key=lambda k: (values[k], k)))
+
+
+def order(values):
+    return sorted(values, key=lambda k: (values[k], k))
+
+
+def terms_text(score, digits=3):
+    """J = swing + chattering + tracking + failures, e.g. 1.52 (1.52 + 0 + 0 + 0)."""
+    return (f"{score['objective_s']:.{digits}g} (" +
+            " + ".join(f"{score[t]:.{digits}g}" for t in TERMS) + ")")
 
 
 def run_figure(args):
@@ -287,13 +599,13 @@ def run_figure(args):
         raise ReportError(f"{' '.join(command)}: exit {done.returncode}: {done.stderr.strip()}")
 
 
-def figures(out, figures_dir):
+def figures(out, figures_dir, laws):
     """The Pareto figure of the held-out Monte-Carlo and the robustness maps (one colour scale
     over the three maps). Returns the file names written, by role."""
     names = {"pareto": "fair_pareto_monte_carlo.png"}
     inputs = ["--input", f"untuned={out}/mc-untuned"]
     for s in STUDIES:
-        for law in LAWS:
+        for law in laws:
             inputs += ["--input", f"tuned ({s})={out}/mc-{s}-{law}"]
     run_figure(["pareto", *inputs, "--per", "input",
                 "--out", os.path.join(figures_dir, names["pareto"])])
@@ -313,132 +625,398 @@ def figures(out, figures_dir):
 
 
 # ---------------------------------------------------------------------------------------------
+# The tables of the searches
+
+
+def convergence_rows(conv, laws):
+    rows = []
+    for s in STUDIES:
+        for law in laws:
+            c = conv[(s, law)]
+            t = c["tune"]
+            population = t["search"]["global"].get("population") or "NLopt default"
+            per_seed = ", ".join(f"{seed}: {c['bests'][seed]:.4f}" for seed in c["seeds"])
+            so_far = " / ".join(f"{c['so_far'][f]:.4f}" for f in FRACTIONS)
+            verdict = "converged" if c["converged"] else "**not converged**: " + "; ".join(
+                c["reasons"])
+            rows.append([s, f"`{law}`", len(t["parameters"]),
+                         f"{t['search']['global']['evaluations']} / {population}",
+                         f"{c['evaluations']} / {c['budget']} ({c['stopped_by']})", per_seed,
+                         f"{100 * c['spread']:.2f} %", c["best_seed"],
+                         c["found_at"], so_far, f"{100 * c['last_half']:.2f} %", verdict])
+    return rows
+
+
+def bound_text(c):
+    """The bound flags of a study's best point, each with whether the limit is physical."""
+    if not c["hits"]:
+        return "none"
+    parts = []
+    for name, side, value, u in c["hits"]:
+        why = physical_reason(name, side, value)
+        parts.append(f"`{name}` at its {side} {number(value)} (u = {u:.3f}): " +
+                     (f"physical ({why})" if why else "**not physical: widen it**"))
+    return "; ".join(parts)
+
+
+def tuned_rows(conv, laws):
+    rows = []
+    for s in STUDIES:
+        for law in laws:
+            c = conv[(s, law)]
+            t = c["tune"]
+            rows.append([s, f"`{law}`", f"{t['start']['objective_s']:.4f}",
+                         terms_text(t["best"], 4), gains_text(t["best"]["gains"]), bound_text(c)])
+    return rows
+
+
+# ---------------------------------------------------------------------------------------------
+# The conclusion
+
+
+def significance(templates, d):
+    return templates.fill("significant" if d[2] < 0 or d[1] > 0 else "not_significant")
+
+
+def window_claim(templates, s, w, mcs, stats, dstats, laws):
+    """The fastest law of a window by median t_red, with its paired differences against every
+    other law: median [interval], and the draws where it is faster and slower."""
+    med = {law: stats[(s, law)][w][0] for law in laws}
+    first = order(med)[0]
+    against = []
+    for other in order(med)[1:]:
+        key = (s,) + ((first, other) if controller_order(first) < controller_order(other)
+                      else (other, first))
+        d = dstats[(*key, w)]
+        faster = dstats[(*key, w, "faster")]
+        slower = dstats[(*key, w, "slower")]
+        n = dstats[(*key, w, "draws")]
+        if key[1] != first:  # the stored difference is other − first: turn it round
+            d = (-d[0], -d[2], -d[1])
+            faster, slower = slower, faster
+        against.append(templates.fill(
+            "against", other=f"`{other}`", other_s=f"{med[other]:.2f}", diff=ci_text(d),
+            significance=significance(templates, d), faster=str(faster), slower=str(slower),
+            draws=str(n)))
+    return templates.fill("window_claim", window=WINDOW_TEXT[w], best=f"`{first}`",
+                          best_s=f"{med[first]:.2f}", against="; ".join(against),
+                          ranking=ranking(med))
+
+
+def objective_claim(templates, s, stats, training_j, laws):
+    mean = {law: stats[(s, law)]["objective_s.mean"][0] for law in laws}
+    median = {law: stats[(s, law)]["objective_s.median"][0] for law in laws}
+    w0 = {law: stats[(s, law)]["w0"][0] for law in laws}
+    best = order(mean)[0]
+    like = ranking(training_j) == ranking(mean)
+    return templates.fill(
+        "objective_claim", best=f"`{best}`",
+        best_mean=ci_text(stats[(s, best)]["objective_s.mean"]),
+        means=", ".join(f"`{law}` {mean[law]:.2f}" for law in order(mean)),
+        ranking_mean=ranking(mean), ranking_median=ranking(median),
+        same_as_w0=templates.fill("same_order" if ranking(mean) == ranking(w0)
+                                  else "other_order", ranking_w0=ranking(w0)),
+        ranking_train=ranking(training_j),
+        holds=templates.fill("holds" if like else "does_not_hold"))
+
+
+def caveats(templates, s, stats, scenario, objective, laws):
+    """Tracking, chattering (on rig-harsh above all), failures and never of every law."""
+    e_lim, c_lim = objective.e_lim, objective.c_lim
+    tracking_parts = []
+    for law in sorted(laws, key=controller_order):
+        st = stats[(s, law)]
+        tracking_parts.append(
+            f"`{law}` {st['counts']['tracking']} of {st['draws']} draws above "
+            f"{1000 * e_lim:g} mm (mean tracking term {st['tracking_s.mean'][0]:.2f} s)")
+    rig = []
+    for law in sorted(laws, key=controller_order):
+        r = scenario[("rig-harsh", s, law)]
+        c = r["chattering"]
+        rig.append(f"`{law}` {number(c, 4)} N/s" + (
+            f" ({c / c_lim:.1f} × the limit)" if c is not None and c > c_lim else ""))
+    mc_chat = ", ".join(f"`{law}` {stats[(s, law)]['chattering'][0]:.0f}"
+                        if stats[(s, law)]["chattering"] else f"`{law}` –"
+                        for law in sorted(laws, key=controller_order))
+    trouble = []
+    for law in sorted(laws, key=controller_order):
+        c = stats[(s, law)]["counts"]
+        parts = []
+        if c["failed"]:
+            parts.append(f"failed on {c['failed']} draws")
+        for w in WINDOWS:
+            if c[f"never.{w}"]:
+                parts.append(f"never below the threshold in {w} on {c[f'never.{w}']} draws")
+        for name in ("harsh", "rig-harsh"):
+            r = scenario[(name, s, law)]
+            for w in WINDOWS:
+                if r[f"{w}.failed"]:
+                    parts.append(f"failed on `{name}`")
+                    break
+                if r[f"{w}.never"]:
+                    parts.append(f"never below the threshold on `{name}` in {w}")
+        if parts:
+            trouble.append(f"`{law}` " + ", ".join(parts))
+    return templates.fill(
+        "caveats", tracking="; ".join(tracking_parts), rig=", ".join(rig),
+        c_lim=f"{c_lim:g}", mc_chattering=mc_chat,
+        trouble="; ".join(trouble) if trouble else templates.fill("no_trouble"))
+
+
+def baseline_claim(templates, s, stats, dstats, scenario, laws):
+    """Where the baseline without swing feedback falls behind the feedback laws and where it does
+    not: per window on the Monte-Carlo (w0 holds the ship motion from t = 0, w1 the impact), and
+    on harsh and rig-harsh. It "falls behind" in a window when every feedback law is faster by a
+    paired interval above 0."""
+    if NO_SWING_FEEDBACK not in laws or len(laws) < 2:
+        return ""
+    b = NO_SWING_FEEDBACK
+    feedback = [law for law in laws if law != b]
+    parts = []
+    for w in WINDOWS:
+        med = {law: stats[(s, law)][w][0] for law in laws}
+        behind = True
+        for other in feedback:
+            key = (s,) + ((b, other) if controller_order(b) < controller_order(other)
+                          else (other, b))
+            d = dstats[(*key, w)]
+            lower = d[1] if key[1] == b else -d[2]  # the low end of b − other
+            behind = behind and lower > 0
+        fastest = order({k: med[k] for k in feedback})[0]
+        parts.append(templates.fill(
+            "baseline_window", window=WINDOW_TEXT[w], baseline_s=f"{med[b]:.2f}",
+            rank=str(order(med).index(b) + 1), laws=str(len(laws)), best=f"`{fastest}`",
+            best_s=f"{med[fastest]:.2f}",
+            verdict=templates.fill("baseline_behind" if behind else "baseline_not_behind")))
+    for name in ("harsh", "rig-harsh"):
+        t = {law: scenario[(name, s, law)]["w1"] for law in laws}
+        t0 = {law: scenario[(name, s, law)]["w0"] for law in laws}
+        fastest = order({k: t[k] for k in feedback})[0]
+        parts.append(f"`{name}`: {t0[b]:.2f} s from t = 0 and {t[b]:.2f} s after the impact "
+                     f"(fastest feedback law after the impact `{fastest}` {t[fastest]:.2f} s)")
+    return templates.fill("baseline", law=f"`{b}`", windows="; ".join(parts))
+
+
+# ---------------------------------------------------------------------------------------------
 # The report
 
 
 def make_report(args):
     out = args.out_dir
+    laws = [law for law in args.laws.split(",") if law]
+    seeds = [s for s in args.seeds.split(",") if s]
+    if not laws or not seeds:
+        raise ReportError("--laws and --seeds must name at least one each")
     templates = Templates("fair_comparison.md.in")
-    tunes = {(s, law): read_json(os.path.join(out, f"tune-{s}-{law}", "tune.json"))
-             for s in STUDIES for law in LAWS}
-    # Each gain set as the binary resolves it (on harsh: `validate harsh --set /gains=FILE`).
-    resolved = {g: resolve(args.cranebench, ["harsh"], [f"/gains={g}"])[0]["gains"]
-                for g in [os.path.abspath(os.path.join("results", "fair", f"{s}-{law}.json"))
-                          for s in STUDIES for law in LAWS] + ["retuned"]}
-    limits = sorted({g["force_limit_N"] for g in resolved.values()})
-    chattering_limits = sorted({t["objective"]["chattering_limit_N_per_s"]
-                                for t in tunes.values()})
+
+    seed_runs = {}
+    for s in STUDIES:
+        for law in laws:
+            for seed in seeds:
+                folder = os.path.join(out, f"tune-{s}-{law}-seed{seed}")
+                t = read_json(os.path.join(folder, "tune.json"))
+                if not t["complete"]:
+                    raise ReportError(f"{folder}/tune.json: the tune did not finish "
+                                      f"(stopped by {t['stopped_by']})")
+                if str(t["search"]["seed"]) != seed:
+                    raise ReportError(f"{folder}/tune.json: seed {t['search']['seed']}, "
+                                      f"not {seed}")
+                seed_runs.setdefault((s, law), {})[seed] = {
+                    "tune": t, "log": read_tune_log(os.path.join(folder, "tune-log.jsonl")),
+                    "folder": folder}
+    conv = {key: convergence(v) for key, v in seed_runs.items()}
+    tunes = {key: c["tune"] for key, c in conv.items()}
+    objectives = {json.dumps(t["tune"]["objective"], sort_keys=True)
+                  for v in seed_runs.values() for t in v.values()}
+    budgets = {s: sorted({t["tune"]["budget_evaluations"] for (st, _), v in seed_runs.items()
+                          if st == s for t in v.values()}) for s in STUDIES}
     training = sorted({", ".join(f"`{n}`" for n in t["training"]) for t in tunes.values()})
-    if len(limits) != 1 or len(chattering_limits) != 1 or len(training) != 1:
-        raise ReportError("the tunes and gain sets do not share one force limit, chattering limit "
-                          f"and training set: {limits}, {chattering_limits}, {training}")
+    if len(objectives) != 1 or len(training) != 1 or any(len(b) != 1 for b in budgets.values()):
+        raise ReportError("the tunes do not share one objective, training set and budget per "
+                          f"study: {sorted(objectives)}, {training}, {budgets}")
+    objective = Objective(json.loads(objectives.pop()))
+    # Each gain set as the binary resolves it (on harsh: `validate harsh --set /gains=FILE`).
+    gain_files = {(s, law): os.path.abspath(os.path.join(args.gains_dir, f"{s}-{law}.json"))
+                  for s in STUDIES for law in laws}
+    for (s, law), path in gain_files.items():
+        c = conv[(s, law)]
+        best = read_json(os.path.join(seed_runs[(s, law)][c["best_seed"]]["folder"],
+                                      "best-gains.json"))
+        copied = read_json(path)
+        if {k: v for k, v in copied.items() if k != "description"} != \
+                {k: v for k, v in best.items() if k != "description"}:
+            raise ReportError(f"{path}: not the gain set of the best seed ({c['best_seed']}) of "
+                              f"study ({s}) of {law}")
+    resolved = {g: resolve(args.cranebench, ["harsh"], [f"/gains={g}"])[0]["gains"]
+                for g in list(gain_files.values()) + ["retuned"]}
+    limits = sorted({g["force_limit_N"] for g in resolved.values()})
+    if len(limits) != 1:
+        raise ReportError(f"the gain sets do not share one force limit: {limits}")
 
-    tune_rows, training_j, tune_wall = [], {}, []
-    for (s, law), t in tunes.items():
-        if not t["complete"]:
-            raise ReportError(f"{out}/tune-{s}-{law}/tune.json: the tune did not finish "
-                              f"(stopped by {t['stopped_by']})")
-        # timing.json (scripts/fair_comparison.sh): the invocations that simulated, not a replay
-        timing_path = os.path.join(out, f"tune-{s}-{law}", "timing.json")
-        timing = read_json(timing_path) if os.path.exists(timing_path) else None
-        wall = f"{timing['wall_time_s']:.0f}" if timing else "–"
-        tune_wall.append(timing["wall_time_s"] if timing else None)
-        training_j[(s, law)] = t["best"]["objective_s"]
-        tune_rows.append([s, f"`{law}`", len(t["parameters"]),
-                          f"{t['evaluations']} / {t['budget_evaluations']}", t["stopped_by"],
-                          wall, f"{t['start']['objective_s']:.4f}",
-                          f"{t['best']['objective_s']:.4f}", gains_text(t["best"]["gains"])])
+    tune_wall = []
+    for v in seed_runs.values():
+        for r in v.values():
+            timing_path = os.path.join(r["folder"], "timing.json")
+            tune_wall.append(read_json(timing_path)["wall_time_s"]
+                             if os.path.exists(timing_path) else None)
+    training_j = {key: c["tune"]["best"]["objective_s"] for key, c in conv.items()}
 
+    # harsh and rig-harsh: t_red per window, chattering, force, tracking, the objective
     runs = {"untuned": read_runs(os.path.join(out, "scenarios-untuned"))}
     for s in STUDIES:
         runs[s] = {}
-        for law in LAWS:
+        for law in laws:
             runs[s].update(read_runs(os.path.join(out, f"scenarios-{s}-{law}")))
-    scenario_rows, scenario_t = [], {}
-    for scenario in ("harsh", "rig-harsh"):
+    scenario_rows, scenario = [], {}
+    for name in ("harsh", "rig-harsh"):
+        records = [r for g in GAIN_SETS for (n, _), r in runs[g].items() if n == name]
+        lengths = nominal_lengths(records, f"{out}: {name}")
         for g in GAIN_SETS:
-            for law in LAWS:
-                r = runs[g].get((scenario, law))
+            for law in laws:
+                r = runs[g].get((name, law))
                 if r is None:
-                    raise ReportError(f"{out}: no run of {law} on {scenario} with the "
+                    raise ReportError(f"{out}: no run of {law} on {name} with the "
                                       f"{GAIN_SET_TEXT[g]} gains")
-                (t0, n0, f0), (t1, n1, _) = (window_t_red(r, w) for w in WINDOWS)
-                scenario_t[(scenario, g, law)] = t0
-                scenario_rows.append([f"`{scenario}`", GAIN_SET_TEXT[g], f"`{law}`",
-                                      "failed" if f0 else ("never" if n0 else f"{t0:.2f}"),
-                                      "failed" if f0 else ("never" if n1 else f"{t1:.2f}"),
-                                      number(chattering(r), 4), number(max_force(r), 3)])
+                entry = {"chattering": chattering(r), "force": max_force(r),
+                         "tracking": tracking(r), "score": objective.score([(r, lengths)])}
+                cells = []
+                for w in WINDOWS:
+                    t, never, failed = window_t_red(r, w, lengths[w], objective.metric)
+                    entry.update({w: t, f"{w}.never": never, f"{w}.failed": failed})
+                    cells.append("failed" if failed else ("never" if never else f"{t:.2f}"))
+                scenario[(name, g, law)] = entry
+                e = entry["tracking"]
+                scenario_rows.append([f"`{name}`", GAIN_SET_TEXT[g], f"`{law}`", *cells,
+                                      number(entry["chattering"], 4), number(entry["force"], 3),
+                                      "–" if e is None else f"{1000 * e:.1f}",
+                                      terms_text(entry["score"])])
 
-    mcs = {"untuned": MonteCarlo.read([os.path.join(out, "mc-untuned")], "the untuned Monte-Carlo")}
+    mc_file = os.path.join(out, "mc-untuned")
+    mcs = {"untuned": MonteCarlo.read([mc_file], "the untuned Monte-Carlo", objective)}
     for s in STUDIES:
-        mcs[s] = MonteCarlo.read([os.path.join(out, f"mc-{s}-{law}") for law in LAWS],
-                            f"the study ({s}) Monte-Carlo")
+        mcs[s] = MonteCarlo.read([os.path.join(out, f"mc-{s}-{law}") for law in laws],
+                                 f"the study ({s}) Monte-Carlo", objective)
+    for g, mc in mcs.items():
+        missing = sorted(set(laws) - set(mc.draws))
+        if missing:
+            raise ReportError(f"{out}: the {GAIN_SET_TEXT[g]} Monte-Carlo has no runs of "
+                              f"{', '.join(missing)}")
     if len({json.dumps(mc.axis_values, sort_keys=True) for mc in mcs.values()}) != 1:
         raise ReportError(f"{out}: the Monte-Carlo sweeps of the gain sets have different draws")
-    mc_table, mc_stats = mc_rows(mcs, args.resamples, args.seed)
-    diff_table, diff_stats = difference_rows(mcs, args.resamples, args.seed)
+    stats = mc_stats(mcs, args.resamples, args.seed)
+    diff_table, dstats = difference_rows(mcs, laws, args.resamples, args.seed)
 
-    names, dumps, scale = figures(out, args.figures_dir)
+    names, dumps, scale = figures(out, args.figures_dir, laws)
     map_cells = {g: {p["controller"]: [c["value"] for c in p["cells"] if c["state"] == "ok"]
                      for p in dumps[g]["panels"]} for g in GAIN_SETS}
 
-    rank_rows, conclusions = [], []
+    # Like with like: training J beside the held-out J; the rankings.
+    like_rows, rank_rows, conclusions = [], [], []
     for s in STUDIES:
-        train = {law: training_j[(s, law)] for law in LAWS}
-        mc_med = {law: mc_stats[(s, law)]["w0"][0] for law in LAWS}
-        harsh = {law: scenario_t[("harsh", s, law)] for law in LAWS}
-        rig = {law: scenario_t[("rig-harsh", s, law)] for law in LAWS}
-        rank_rows.append([f"({s})", ranking(train), ranking(harsh), ranking(rig), ranking(mc_med)])
-        order = sorted(LAWS, key=lambda k: (mc_med[k], k))
-        best, second = order[0], order[1]
-        a, b = paired(mcs[s].values(best, "w0"), mcs[s].values(second, "w0"), f"({s})")
-        d = bootstrap_median(a - b, args.resamples, args.seed)  # < 0: best is faster
-        holds = ranking(train) == ranking(mc_med)
+        train = {law: training_j[(s, law)] for law in laws}
+        for law in sorted(laws, key=controller_order):
+            st = stats[(s, law)]
+            mean_terms = {t: st[f"{t}.mean"][0] for t in TERMS}
+            mean_terms["objective_s"] = st["objective_s.mean"][0]
+            like_rows.append([f"({s})", f"`{law}`", terms_text(conv[(s, law)]["tune"]["best"]),
+                              terms_text(mean_terms), f"{st['objective_s.median'][0]:.3g}",
+                              f"{scenario[('harsh', s, law)]['score']['objective_s']:.3g}",
+                              f"{scenario[('rig-harsh', s, law)]['score']['objective_s']:.3g}"])
+        by = {
+            "training J": train,
+            "Monte-Carlo J (mean)": {law: stats[(s, law)]["objective_s.mean"][0] for law in laws},
+            "Monte-Carlo J (median)": {law: stats[(s, law)]["objective_s.median"][0]
+                                       for law in laws},
+            "Monte-Carlo t_red w0 (median)": {law: stats[(s, law)]["w0"][0] for law in laws},
+            "Monte-Carlo t_red w1 (median)": {law: stats[(s, law)]["w1"][0] for law in laws},
+            "`harsh` J": {law: scenario[("harsh", s, law)]["score"]["objective_s"]
+                          for law in laws},
+            "`rig-harsh` J": {law: scenario[("rig-harsh", s, law)]["score"]["objective_s"]
+                              for law in laws},
+            "`harsh` t_red w0 / w1": None, "`rig-harsh` t_red w0 / w1": None}
+        for what, values in by.items():
+            if values is None:
+                name = what.split("`")[1]
+                text = " ; ".join(
+                    f"{w}: " + ranking({law: scenario[(name, s, law)][w] for law in laws})
+                    for w in WINDOWS)
+            else:
+                text = ranking(values)
+            rank_rows.append([f"({s})", what, text])
+        not_converged = [f"`{law}`" for law in laws if not conv[(s, law)]["converged"]]
+        on_bound = [f"`{law}` ({bound_text(conv[(s, law)])})" for law in laws
+                    if any(physical_reason(*h[:3]) is None for h in conv[(s, law)]["hits"])]
         conclusions.append(templates.fill(
-            "conclusion", study=s, best=f"`{best}`", second=f"`{second}`",
-            best_s=f"{mc_med[best]:.2f}", second_s=f"{mc_med[second]:.2f}",
-            diff=ci_text(d),
-            significance=templates.fill("significant" if d[2] < 0 else "not_significant"),
-            faster_pct=f"{100 * np.mean(a < b):.0f}",
-            chattering=", ".join(f"`{law}` {mc_stats[(s, law)]['chattering'][0]:.0f}"
-                                 for law in order),
-            force=", ".join(f"`{law}` {mc_stats[(s, law)]['force_max']:.1f}" for law in order),
-            ranking_mc=ranking(mc_med), ranking_train=ranking(train),
-            holds=templates.fill("holds" if holds else "does_not_hold"),
-            harsh=ranking(harsh), rig=ranking(rig)))
+            "conclusion", study=s,
+            search=(templates.fill("search_not_converged", laws=", ".join(not_converged))
+                    if not_converged else templates.fill("search_converged")),
+            bounds=templates.fill("bounds_none") if not on_bound else
+            templates.fill("bounds_flagged", laws="; ".join(on_bound)),
+            windows="\n".join("- " + window_claim(templates, s, w, mcs, stats, dstats, laws)
+                              for w in WINDOWS),
+            objective=objective_claim(templates, s, stats, train, laws),
+            caveats=caveats(templates, s, stats, scenario, objective, laws),
+            baseline=baseline_claim(templates, s, stats, dstats, scenario, laws)))
 
     first = next(iter(mcs["untuned"].axis_values.values()))
     map_text = "; ".join(
         f"{GAIN_SET_TEXT[g]}: " + ", ".join(
             f"`{law}` {min(map_cells[g][law]):.2f}–{max(map_cells[g][law]):.2f} s"
-            for law in LAWS if map_cells[g].get(law)) for g in GAIN_SETS)
+            for law in sorted(laws, key=controller_order) if map_cells[g].get(law))
+        for g in GAIN_SETS)
     text = templates.fill(
         "document",
+        smoke=templates.fill("smoke") if args.smoke else "",
+        tunes=str(len(STUDIES) * len(laws)), seeds=", ".join(seeds), n_seeds=str(len(seeds)),
+        laws=", ".join(f"`{law}`" for law in sorted(laws, key=controller_order)),
+        n_laws=str(len(laws)),
+        budget_a=str(budgets["a"][0]), budget_b=str(budgets["b"][0]),
         tune_time=minutes(None if None in tune_wall else sum(tune_wall)),
         held_out_time=minutes(args.held_out_wall_time_s), wall_time=minutes(args.wall_time_s),
         training=training[0], force_limit=f"{limits[0]:g}",
-        chattering_limit=f"{chattering_limits[0]:g}",
+        chattering_limit=f"{objective.c_lim:g}", tracking_limit=f"{1000 * objective.e_lim:g}",
+        w_c=f"{objective.w_c:g}", w_e=f"{objective.w_e:g}", w_f=f"{objective.w_f:g}",
+        last_half=f"{100 * CONVERGED_LAST_HALF:g}", seed_spread=f"{100 * CONVERGED_SEED_SPREAD:g}",
+        bound_u=f"{100 * BOUND_U:g}",
         draws=str(len(mcs["untuned"].axis_values)), axes=", ".join(
             f"`{k}`" for k in json.loads(first)),
+        mc_windows=", ".join(f"{w} {mcs['untuned'].lengths[w]:g} s"
+                             for w in mcs["untuned"].lengths),
         resamples=str(args.resamples), seed=str(args.seed),
-        tune_table=markdown_table(
-            ["study", "law", "parameters", "evaluations / budget", "stopped by", "wall [s]",
-             "J start [s]", "J best [s]", "tuned gains"], tune_rows,
-            ["l", "l", "r", "r", "l", "r", "r", "r", "l"]),
+        convergence_table=markdown_table(
+            ["study", "law", "n", "global evals / population", "evaluations / budget (stop)",
+             "J best per seed [s]", "seed spread", "best seed", "found at",
+             "best so far at 25/50/75/100 % [s]", "last-half gain", "verdict"],
+            convergence_rows(conv, laws),
+            ["l", "l", "r", "r", "r", "l", "r", "r", "r", "l", "r", "l"]),
+        tuned_table=markdown_table(
+            ["study", "law", "J start [s]", "J best (swing + chattering + tracking + failures) [s]",
+             "tuned gains", "on a bound"], tuned_rows(conv, laws),
+            ["l", "l", "r", "r", "l", "l"]),
         scenario_table=markdown_table(
             ["scenario", "gains", "law", "t_red w0 [s]", "t_red w1 (impact) [s]",
-             "chattering x+y [N/s]", "max \\|u\\| [N]"], scenario_rows,
-            ["l", "l", "l", "r", "r", "r", "r"]),
+             "chattering x+y [N/s]", "max \\|u\\| [N]", "tracking [mm]",
+             "J (swing + chattering + tracking + failures) [s]"], scenario_rows,
+            ["l", "l", "l", "r", "r", "r", "r", "r", "r"]),
         mc_table=markdown_table(
             ["gains", "law", "draws", "t_red w0 [s]", "never w0", "t_red w1 (impact) [s]",
-             "never w1", "failed", "chattering x+y [N/s]", "max \\|u\\| [N]"], mc_table,
-            ["l", "l", "r", "r", "r", "r", "r", "r", "r", "r"]),
+             "never w1", "failed", "chattering x+y [N/s]", "max \\|u\\| [N]"],
+            mc_rows(mcs, stats), ["l", "l", "r", "r", "r", "r", "r", "r", "r", "r"]),
+        j_table=markdown_table(
+            ["gains", "law", "J median [s]", "J mean [s]", "swing median / mean",
+             "chattering median / mean", "tracking median / mean", "failures median / mean",
+             "tracking error median [mm]",
+             f"draws above {1000 * objective.e_lim:g} mm"],
+            j_rows(mcs, stats, objective.e_lim), ["l", "l"] + ["r"] * 8),
         diff_table=markdown_table(
-            ["difference", "w0 [s]", "first faster (w0)", "w1 [s]", "first faster (w1)"],
-            diff_table),
-        rank_table=markdown_table(
-            ["study", "training (J)", "`harsh` (w0)", "`rig-harsh` (w0)",
-             "Monte-Carlo (median w0)"], rank_rows, ["l"] * 5),
+            ["difference", "w0 [s]", "lower / higher (w0)", "w1 [s]", "lower / higher (w1)",
+             "J [s]", "lower / higher (J)"], diff_table),
+        like_table=markdown_table(
+            ["study", "law", "training J (terms) [s]", "held-out Monte-Carlo mean J (terms) [s]",
+             "Monte-Carlo median J [s]", "`harsh` J [s]", "`rig-harsh` J [s]"], like_rows,
+            ["l", "l", "r", "r", "r", "r", "r"]),
+        rank_table=markdown_table(["study", "by", "laws, lowest first"], rank_rows,
+                                  ["l", "l", "l"]),
         conclusions="\n\n".join(conclusions),
         pareto=names["pareto"], map_untuned=names["map-untuned"], map_a=names["map-a"],
         map_b=names["map-b"], map_scale=f"{scale[0]:.2f}–{scale[1]:.2f} s", map_text=map_text)
@@ -452,6 +1030,11 @@ def main():
     p.add_argument("out_dir", metavar="OUT", help="the output folder of scripts/fair_comparison.sh")
     p.add_argument("--cranebench", required=True, help="the binary (resolves the gain sets)")
     p.add_argument("--out", required=True, help="the Markdown file to write")
+    p.add_argument("--laws", default=",".join(LAWS), help="the laws compared, comma-separated")
+    p.add_argument("--seeds", default="1,2,3", help="the seeds of every tune, comma-separated")
+    p.add_argument("--gains-dir", default=os.path.join("results", "fair"),
+                   help="where the script copied each study's best gain set")
+    p.add_argument("--smoke", action="store_true", help="label the report a smoke run")
     p.add_argument("--figures-dir", default="results/figures")
     p.add_argument("--wall-time-s", type=float, help="the invocation's wall time, for the text")
     p.add_argument("--held-out-wall-time-s", type=float,

@@ -1,7 +1,11 @@
 #!/usr/bin/env bash
 # Test of the statistics and tables of tools/fair_comparison_report.py on synthetic Monte-Carlo
-# runs whose medians, bootstrap intervals and paired differences are known by hand; also that
-# unpaired draws are refused. Python only (no simulation): well under a second.
+# runs, tune logs and search points whose answers are known by hand: medians, bootstrap intervals,
+# the nominal window lengths, the held-out objective J and its terms (the formula of
+# harness/tune/objective.hpp), the draws above the tracking limit, the paired differences and
+# the per-window shares of draws where the first law is faster, the bound flag, the convergence
+# verdict, the generated claims; also that unpaired draws are refused. Python only (no
+# simulation): well under a second.
 #   test_fair_comparison_report.sh CRANEBENCH_BINARY SOURCE_DIR
 # Exit 0 pass, 1 fail, 77 skip (Debian's /usr/bin/python3 lacks numpy or h5py).
 set -u
@@ -19,7 +23,7 @@ import sys
 import numpy as np
 
 import fair_comparison_report as fc
-from reportlib import ReportError
+from reportlib import ReportError, Templates
 
 failures = []
 
@@ -30,15 +34,29 @@ def check(condition, what):
         print(f"FAIL: {what}")
 
 
-def run(point, law, w0, w1=1.0, status="ok", chat=(10.0, 5.0), force=(20.0, 30.0), values=None):
+def close(a, b, tol=1e-12):
+    return abs(a - b) <= tol * max(1.0, abs(b))
+
+
+OBJECTIVE = fc.Objective({"threshold": "0.02rad", "chattering_limit_N_per_s": 500.0,
+                          "chattering_weight_s": 100.0, "tracking_limit_m": 0.02,
+                          "tracking_weight_s": 100.0, "failure_weight_s": 100.0})
+
+
+def run(point, law, w0, w1=1.0, status="ok", chat=(10.0, 5.0), force=(20.0, 30.0), values=None,
+        track=0.01):
     """A sweep run record as cranebench_results.read_metrics gives it: windows [0, 30) and
-    [30, 60); w0/w1 None is "never"."""
+    [30, 60); w0/w1 None is "never". A failed run's windows end at its failure (2 s), as the
+    binary writes them."""
+    end = 60.0 if status == "ok" else 2.0
     return {"controller": law, "point": point, "point_name": f"p{point:04d}", "status": status,
             "axis_values": values if values is not None else {"m": 0.5 + point},
-            "metrics": {"w0.start_s": 0.0, "w0.end_s": 30.0, "w1.start_s": 30.0, "w1.end_s": 60.0,
+            "metrics": {"w0.start_s": 0.0, "w0.end_s": min(30.0, end), "w1.start_s": 30.0,
+                        "w1.end_s": end,
                         "w0.t_red_0.02rad_s": w0, "w1.t_red_0.02rad_s": w1,
                         "chattering_ux_N_per_s": chat[0], "chattering_uy_N_per_s": chat[1],
-                        "max_abs_ux_N": force[0], "max_abs_uy_N": force[1]}}
+                        "max_abs_ux_N": force[0], "max_abs_uy_N": force[1],
+                        "rms_tracking_error_after_5s_m": track}}
 
 
 # bootstrap_median: cases whose bootstrap distribution is known exactly.
@@ -56,54 +74,134 @@ check(a == b, f"the same seed gives the same interval: {a} vs {b}")
 check(a[0] == 4.0 and a[1] <= 4.0 <= a[2] and 1.0 <= a[1] and a[2] <= 9.0,
       f"median 4 inside its interval inside the data: {a}")
 check(fc.bootstrap_median(values, 2000, 14) != a, "another seed gives another interval")
+# The mean: of {0, 1} resamples of two give 0, 0.5, 1 as for the median; of constants a point.
+check(fc.bootstrap_mean([0.0, 1.0], 2000, 13) == (0.5, 0.0, 1.0), "mean CI of {0, 1}")
+m = fc.bootstrap_mean(values, 2000, 13)
+check(close(m[0], sum(values) / len(values)) and m[1] < m[0] < m[2], f"mean in its CI {m}")
 try:
     fc.bootstrap_median([], 10, 1)
     check(False, "no values is refused")
 except ReportError:
     pass
 
-# window_t_red: never and failed count as the window's length.
-check(fc.window_t_red(run(0, "x", 1.25), "w0") == (1.25, False, False), "t_red as measured")
-check(fc.window_t_red(run(0, "x", None), "w0") == (30.0, True, False), "never = 30 s")
-check(fc.window_t_red(run(0, "x", 1.0, status="failed"), "w1") == (30.0, False, True),
+# nominal_lengths: start to the next start, the last window to the ok runs' end (a failed run's
+# windows end at its failure, 2 s here, which must not shorten them).
+ok, failed = run(0, "x", 1.0), run(1, "x", 1.0, status="failed")
+check(fc.nominal_lengths([failed, ok], "t") == {"w0": 30.0, "w1": 30.0},
+      "nominal windows 30 s and 30 s despite the failed run's 2 s")
+for bad, what in (([failed], "no ok run"),
+                  ([ok, {**ok, "metrics": {**ok["metrics"], "w1.end_s": 50.0}}], "other ends")):
+    try:
+        fc.nominal_lengths(bad, "t")
+        check(False, f"{what} is refused")
+    except ReportError:
+        pass
+
+# window_t_red: never and failed count as the window's nominal length.
+check(fc.window_t_red(run(0, "x", 1.25), "w0", 30.0) == (1.25, False, False), "t_red as measured")
+check(fc.window_t_red(run(0, "x", None), "w0", 30.0) == (30.0, True, False), "never = 30 s")
+check(fc.window_t_red(run(0, "x", 1.0, status="failed"), "w1", 30.0) == (30.0, False, True),
       "failed = the window's length")
 
+# The objective of one run (R = 1), by hand: the mean of the two windows' T, then the penalties.
+L = {"w0": 30.0, "w1": 30.0}
+s = OBJECTIVE.score([(run(0, "x", 1.0, 2.0), L)])
+check(s == {"time_s": 1.5, "chattering_s": 0.0, "tracking_s": 0.0, "failure_s": 0.0,
+            "objective_s": 1.5}, f"J of a clean run {s}")
+# 750 N/s: 50 % over 500 -> 50 s; 0.03 m: 50 % over 0.02 -> 50 s; never in w1 -> 30 s.
+s = OBJECTIVE.score([(run(0, "x", 1.0, None, chat=(600.0, 150.0), track=0.03), L)])
+check(close(s["time_s"], 15.5) and close(s["chattering_s"], 50.0) and
+      close(s["tracking_s"], 50.0) and close(s["objective_s"], 115.5), f"penalties {s}")
+# A failed run: both windows at their length, w_F, its chattering and tracking not scored.
+s = OBJECTIVE.score([(run(0, "x", 1.0, status="failed", chat=(1e4, 0.0), track=1.0), L)])
+check(s == {"time_s": 30.0, "chattering_s": 0.0, "tracking_s": 0.0, "failure_s": 100.0,
+            "objective_s": 130.0}, f"J of a failed run {s}")
+# Two runs: the time term is the mean over all windows, a penalty averaged over the runs.
+s = OBJECTIVE.score([(run(0, "x", 1.0, 3.0), L), (run(1, "x", 2.0, 2.0, track=0.04), L)])
+check(close(s["time_s"], 2.0) and close(s["tracking_s"], 50.0), f"J of two runs {s}")
+# A weight of 0 is no penalty; a null metric scores 0.
+o0 = fc.Objective({**OBJECTIVE.settings, "chattering_weight_s": 0.0})
+check(o0.score([(run(0, "x", 1.0, chat=(1e9, 0.0)), L)])["chattering_s"] == 0.0, "w_C = 0")
+r = run(0, "x", 1.0)
+r["metrics"]["rms_tracking_error_after_5s_m"] = None
+check(OBJECTIVE.score([(r, L)])["tracking_s"] == 0.0, "a null tracking error scores 0")
+
 # A paired Monte-Carlo of 5 draws: law B is 0.5 s slower than A on every draw but the last, where
-# it never settles (30 s); law A fails on draw 2.
+# it never settles (30 s), and chatters at 750 N/s; law A fails on draw 2 and tracks 30 mm on
+# draw 0.
 A, B = "proposed-asmc", "ngo-hong-smc"
 t_a = [1.0, 2.0, 3.0, 4.0, 5.0]
-records = [(run(p, A, t, status="failed" if p == 2 else "ok"), "a.json") for p, t in enumerate(t_a)]
-records += [(run(p, B, t + 0.5 if p < 4 else None, chat=(100.0, 20.0), force=(50.0, 12.0)),
+records = [(run(p, A, t, status="failed" if p == 2 else "ok", track=0.03 if p == 0 else 0.01),
+            "a.json") for p, t in enumerate(t_a)]
+records += [(run(p, B, t + 0.5 if p < 4 else None, chat=(600.0, 150.0), force=(50.0, 12.0)),
              "b.json") for p, t in enumerate(t_a)]
-mc = fc.MonteCarlo(records, "synthetic")
-check(mc.counts[A] == {"failed": 1, "never.w0": 0, "never.w1": 0}, f"A's counts {mc.counts[A]}")
-check(mc.counts[B] == {"failed": 0, "never.w0": 1, "never.w1": 0}, f"B's counts {mc.counts[B]}")
+mc = fc.MonteCarlo(records, "synthetic", OBJECTIVE)
+check(mc.lengths == {"w0": 30.0, "w1": 30.0}, f"the Monte-Carlo's windows {mc.lengths}")
+check(mc.counts[A] == {"failed": 1, "tracking": 1, "never.w0": 0, "never.w1": 0},
+      f"A's counts {mc.counts[A]}")
+check(mc.counts[B] == {"failed": 0, "tracking": 0, "never.w0": 1, "never.w1": 0},
+      f"B's counts {mc.counts[B]}")
+# J per draw, by hand. A: (1+1)/2 + 50 tracking, 1.5, 30 + 100 failed, 2.5, 3.
+# B: 1.25, 1.75, 2.25, 2.75, (30+1)/2, each + 50 chattering.
+j_a = [51.0, 1.5, 130.0, 2.5, 3.0]
+j_b = [51.25, 51.75, 52.25, 52.75, 65.5]
+check(all(close(mc.values(A, "objective_s")[p], j_a[p]) for p in range(5)), "A's J per draw")
+check(all(close(mc.values(B, "objective_s")[p], j_b[p]) for p in range(5)), "B's J per draw")
+mcs = {"untuned": mc}
+stats = fc.mc_stats(mcs, 2000, 13)
+sa, sb = stats[("untuned", A)], stats[("untuned", B)]
 # A's w0 values: 1, 2, 30 (failed), 4, 5 -> median 4; B's: 1.5, 2.5, 3.5, 4.5, 30 -> median 3.5.
-rows, stats = fc.mc_rows({"untuned": mc}, 2000, 13)
-check(stats[("untuned", A)]["w0"][0] == 4.0, f"A's median {stats[('untuned', A)]['w0']}")
-check(stats[("untuned", B)]["w0"][0] == 3.5, f"B's median {stats[('untuned', B)]['w0']}")
-check(stats[("untuned", B)]["chattering"] == (120.0, 120.0, 120.0), "B's chattering")
-check(stats[("untuned", A)]["force_max"] == 30.0, "A's largest force, of its ok runs")
+check(sa["w0"][0] == 4.0, f"A's median {sa['w0']}")
+check(sb["w0"][0] == 3.5, f"B's median {sb['w0']}")
+check(close(sa["objective_s.median"][0], 3.0) and close(sa["objective_s.mean"][0], 37.6),
+      f"A's J median 3, mean 37.6: {sa['objective_s.median']}, {sa['objective_s.mean']}")
+check(close(sb["objective_s.median"][0], 52.25) and close(sb["objective_s.mean"][0], 54.7),
+      f"B's J median 52.25, mean 54.7")
+check(close(sa["tracking_s.mean"][0], 10.0) and sa["tracking_s.median"][0] == 0.0,
+      "A's tracking term: mean 10 s (one draw of five at 50 s), median 0")
+check(close(sa["failure_s.mean"][0], 20.0) and close(sb["chattering_s.mean"][0], 50.0),
+      "A's failure term mean 20 s, B's chattering term 50 s")
+check(sb["chattering"] == (750.0, 750.0, 750.0), "B's chattering")
+check(sa["force_max"] == 30.0, "A's largest force, of its ok runs")
+check(close(sa["tracking_median"], 0.01), "A's median tracking error (ok runs) 10 mm")
+rows = fc.mc_rows(mcs, stats)
 row_a = rows[0]
 check(row_a[:3] == ["untuned (`retuned`)", f"`{A}`", 5] and row_a[4] == 0 and row_a[7] == 1
-      and row_a[8] == "15 [15, 15]" and row_a[9] == "30.0",
-      f"A's row {row_a}")
+      and row_a[8] == "15 [15, 15]" and row_a[9] == "30.0", f"A's row {row_a}")
 check(rows[1][1] == f"`{B}`" and rows[1][4] == 1, f"B's row, after A's {rows[1]}")
-check(rows[0][3] == fc.ci_text(stats[("untuned", A)]["w0"]), "the table shows the statistic")
-# Paired differences A - B per draw: -0.5, -0.5, 26.5, -0.5, -25 -> median -0.5; A faster on 4 of 5.
-drows, dstats = fc.difference_rows({"untuned": mc}, 2000, 13)
+check(rows[0][3] == fc.ci_text(sa["w0"]), "the table shows the statistic")
+jrows = fc.j_rows(mcs, stats, 0.02)
+check(jrows[0][2] == fc.ci_text(sa["objective_s.median"]) and jrows[0][-1] == "1 / 5"
+      and jrows[0][-2] == "10.0", f"A's J row {jrows[0]}")
+# A's swing term per draw: 1, 1.5, 30 (failed), 2.5, 3 -> median 2.5, mean 7.6.
+check(jrows[0][4:8] == ["2.5 / 7.6", "0 / 0", "0 / 10", "0 / 20"], f"A's terms {jrows[0][4:8]}")
+
+# Paired differences A - B per draw: -0.5, -0.5, 26.5, -0.5, -25 -> median -0.5; A faster on 4
+# of 5, slower on 1.
+drows, dstats = fc.difference_rows(mcs, [A, B], 2000, 13)
 d = dstats[("untuned", A, B, "w0")]
 check(d[0] == -0.5 and d[1] <= -0.5 <= d[2], f"median paired difference -0.5 in its interval {d}")
-check(dstats[("untuned", A, B, "w0", "faster")] == 0.8, "A faster on 80 % of the draws")
+check(dstats[("untuned", A, B, "w0", "faster")] == 4 and
+      dstats[("untuned", A, B, "w0", "slower")] == 1, "w0: A faster on 4, slower on 1 of 5")
 # After the impact only A's failed draw differs (30 - 1 = 29 s): median 0, and a resample's median
 # is 29 when 3 or more of its 5 draws are that one (probability 5.8 % > 2.5 %): interval [0, 29].
 check(dstats[("untuned", A, B, "w1")] == (0.0, 0.0, 29.0), "after the impact: 0 [0, 29]")
-check(drows == [[f"untuned (`retuned`): `{A}` − `{B}`", fc.ci_text(d), "80 %",
-                 "0.00 [0.00, 29.00]", "0 %"]], f"the difference table {drows}")
+check(dstats[("untuned", A, B, "w1", "faster")] == 0 and
+      dstats[("untuned", A, B, "w1", "slower")] == 1, "w1: A faster on 0, slower on 1 (4 tie)")
+# J: A - B = -0.25, -50.25, 77.75, -50.25, -62.5: lower on 4, higher on 1, median -50.25.
+dj = dstats[("untuned", A, B, "objective_s")]
+check(close(dj[0], -50.25) and dstats[("untuned", A, B, "objective_s", "faster")] == 4,
+      f"J difference {dj}")
+check(drows == [[f"untuned (`retuned`): `{A}` − `{B}`", fc.ci_text(d), "4 / 1",
+                 "0.00 [0.00, 29.00]", "0 / 1", fc.ci_text(dj), "4 / 1"]],
+      f"the difference table {drows}")
 # The same resamples for every statistic: the interval of the differences is the bootstrap of
 # the per-draw differences with the same seed.
 check(d == fc.bootstrap_median(np.array([-0.5, -0.5, 26.5, -0.5, -25.0]), 2000, 13),
       "the paired interval resamples whole draws")
+# Five laws: every pair once, in the laws' order.
+pairs = fc.law_pairs(list(fc.LAWS))
+check(len(pairs) == 10 and pairs[0] == ("proposed-asmc", "zhu-khayati-asmc"), f"pairs {pairs}")
 
 # Unpaired draws are refused: another draw at the same point, or a missing draw.
 for bad, what in (
@@ -111,14 +209,74 @@ for bad, what in (
         (records[:-1], "a missing draw"),
         (records + [records[0]], "a draw run twice")):
     try:
-        fc.MonteCarlo(bad, "synthetic")
+        fc.MonteCarlo(bad, "synthetic", OBJECTIVE)
         check(False, f"{what} is refused")
     except ReportError as e:
         check("paired" in str(e) or "twice" in str(e), f"{what}: message {e}")
 
+# The bound flag: within 1 % of either end of the unit cube, on the search's own scale.
+params = [{"name": "beta_N", "min": 0.1, "max": 50.0, "scale": "log"},
+          {"name": "kappa/1", "min": 0.0, "max": 20.0, "scale": "linear"},
+          {"name": "alpha", "min": 0.1, "max": 100.0, "scale": "log"},
+          {"name": "k_star_initial_N", "min": 0.0, "max": 20.0, "scale": "linear"}]
+hits = fc.bounds_hit(params, [0.995, 0.0, 0.5, 0.0101])
+check(hits == [("beta_N", "max", 50.0, 0.995), ("kappa/1", "min", 0.0, 0.0)], f"hits {hits}")
+check(fc.bounds_hit(params, [0.99, 0.01, 0.5, 0.5])[0][1] == "max" and
+      len(fc.bounds_hit(params, [0.99, 0.01, 0.5, 0.5])) == 2, "exactly 1 % counts")
+check(fc.physical_reason("kappa/1", "min", 0.0) is not None, "kappa >= 0 is physical")
+check(fc.physical_reason("beta_N", "max", 50.0) is None, "beta's 50 N is not physical")
+check(fc.physical_reason("k_star_initial_N", "min", 0.1) is None, "K*(0) >= 0.1 is a choice")
+check(fc.u_value("0x1.0000000000000p-1") == 0.5, "a hex-float coordinate")
+
+
+# The convergence verdict from synthetic tunes: best so far per evaluation in the logs.
+def seed_run(bests, budget, best_at, u=("0x1.0p-1",), stopped="budget"):
+    log = [{"evaluation": i + 1, "best_s": b} for i, b in enumerate(bests)]
+    tune = {"best": {"objective_s": bests[-1], "evaluation": best_at, "u": list(u)},
+            "budget_evaluations": budget, "evaluations": len(bests), "stopped_by": stopped,
+            "parameters": [{"name": "alpha", "min": 0.1, "max": 100.0, "scale": "log"}]}
+    return {"tune": tune, "log": log}
+
+
+flat = [5.0, 2.0, 1.004, 1.003, 1.002, 1.001, 1.0, 1.0]
+c = fc.convergence({"1": seed_run(flat, 8, 7), "2": seed_run(flat[:-1] + [1.015], 8, 8)})
+check(c["best_seed"] == "1" and c["so_far"] == {0.25: 2.0, 0.5: 1.003, 0.75: 1.001, 1.0: 1.0},
+      f"best so far at 25/50/75/100 % {c['so_far']}")
+check(close(c["last_half"], 0.003) and close(c["spread"], 0.015) and c["converged"],
+      f"converged: 0.3 % over the last half, seeds 1.5 % apart {c['reasons']}")
+c = fc.convergence({"1": seed_run([5.0, 4.0, 3.0, 2.0, 1.5, 1.2, 1.01, 1.0], 8, 8),
+                    "2": seed_run(flat, 8, 7)})
+check(not c["converged"] and len(c["reasons"]) == 1 and "100.00 %" in c["reasons"][0],
+      f"not converged: the best halved over the last half {c['reasons']}")
+c = fc.convergence({"1": seed_run(flat, 8, 7), "2": seed_run(flat[:-1] + [1.03], 8, 8)})
+check(not c["converged"] and "3.00 %" in c["reasons"][0], f"seeds 3 % apart {c['reasons']}")
+c = fc.convergence({"1": seed_run(flat[:-1] + [1.0], 8, 7), "2": seed_run(flat, 8, 7)})
+check(c["best_seed"] == "1", "a tie goes to the first seed")
+c = fc.convergence({"7": seed_run(flat[:5], 8, 5, stopped="converged")})
+check(c["so_far"][0.75] == 1.002 and c["so_far"][1.0] == 1.002 and not c["converged"]
+      and "one seed" in c["reasons"][0], f"an early stop keeps its last best; one seed {c}")
+c = fc.convergence({"1": seed_run(flat, 8, 7, u=("0x1.fep-1",))})
+check(c["hits"] and c["hits"][0][:2] == ("alpha", "max"), f"the best point's bound {c['hits']}")
+
+# The generated claims: the fastest law of a window and its paired shares against the others.
+templates = Templates("fair_comparison.md.in")
+C = "zhu-khayati-asmc"
+three = [(run(p, law, 1.0 + k + 0.1 * p), "x.json") for k, law in enumerate((C, A, B))
+         for p in range(4)]
+mc3 = {"a": fc.MonteCarlo(three, "three", OBJECTIVE)}
+st3 = fc.mc_stats(mc3, 200, 13)
+_, ds3 = fc.difference_rows(mc3, [A, B, C], 200, 13)
+text = fc.window_claim(templates, "a", "w0", mc3, st3, ds3, [A, B, C])
+check(f"`{C}` has the shortest median" in text and "faster on\n4 and slower on 0 of 4" in text
+      and f"`{A}` (2.15 s) the paired difference is -1.00 [-1.00, -1.00]" in text,
+      f"the w0 claim: {text}")
+check(f"Order: `{C}` < `{A}` < `{B}`" in text, "the w0 order")
+
 table = fc.markdown_table(["a", "b"], [["x", 1]])
 check(table == "| a | b |\n|:---|---:|\n| x | 1 |", f"markdown table {table!r}")
 check(fc.ranking({"x": 2.0, "y": 1.0, "z": 3.0}) == "`y` < `x` < `z`", "ranking")
+check(fc.gains_text({"lqr": {"q_angle_per_rad2": [10.0, 2.5]}, "alpha": 3.0}) ==
+      "`alpha` 3, `q_angle_per_rad2` (10, 2.5)", "a loaded law's gains flattened")
 
 if failures:
     print(f"{len(failures)} check(s) failed")
