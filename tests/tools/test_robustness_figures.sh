@@ -314,6 +314,87 @@ for f in grid.png facet.png zip.png incomplete.png pareto.png pareto-input.png; 
 done
 grep -qxF grid.png map-grid.out || fail "map: the PNG's path not printed: $(cat map-grid.out)"
 
+# Five laws, as the fair comparison draws them: a 2 x 2 grid with one base per law (each base
+# runs its one law), t_red = m + l + k for the k-th law, and three labelled inputs of five laws
+# for the Pareto figure (law k at (10 (k + 1) + label offset, k + 1 + label offset)).
+"$py" - <<'EOF' || fail "the five-law figures"
+import json, os, subprocess, sys
+
+LAWS = ["proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc", "lqr", "shaped-pd"]
+os.makedirs("five/points", exist_ok=True)
+bases = [f"{law}-base" for law in LAWS]
+points, runs = [], []
+for b, law in zip(bases, LAWS):
+    for m in (1, 2):
+        for l in (0.2, 0.4):
+            i = len(points)
+            points.append({"point": i, "name": f"p{i:04d}", "base": b, "values": [m, l]})
+            runs.append({"scenario": f"{b}.p{i:04d}", "controller": law, "gains": "g",
+                         "status": "ok", "reason": None, "failure_time_s": None, "samples": 1,
+                         "solver": {"steps": 1, "rhs_evaluations": 1},
+                         "metrics": {"w0.t_red_0.02rad_s": m + l + LAWS.index(law),
+                                     "w0.peak_swing_rad": 0.1, "chattering_ux_N_per_s": 1.0,
+                                     "chattering_uy_N_per_s": 1.0},
+                         "timing": {"wall_time_s": 0.01}, "point": i, "point_name": f"p{i:04d}",
+                         "base": b, "axis_values": {"m": m, "l": l}})
+            open(f"five/points/p{i:04d}.json", "w").write("{}")
+plan = {"cranebench_sweep_format": 1, "cranebench_version": "0.1.0", "description": "five",
+        "mode": "grid", "seed": 1, "trace_every": 0, "set": [], "gains": "g",
+        "bases": [{"ref": b, "name": b, "controllers": [law], "scenario_hash": "0",
+                   "gains_hash": "0"} for b, law in zip(bases, LAWS)],
+        "axes": [{"name": "m", "pointers": ["/x/m"], "operation": "set", "values": [1, 2]},
+                 {"name": "l", "pointers": ["/x/l"], "operation": "set", "values": [0.2, 0.4]}],
+        "points": points}
+json.dump(plan, open("five/sweep.json", "w"))
+json.dump({"cranebench_version": "0.1.0", "runs": runs,
+           "sweep": {"description": "five", "shard": "0/1", "points_expected": len(points),
+                     "points_finished": len(points), "complete": True}},
+          open("five/metrics.json", "w"))
+for offset, label in enumerate(("untuned", "tuned-a", "tuned-b")):
+    os.makedirs(f"five-{label}", exist_ok=True)
+    rows = [{"scenario": "s1", "controller": law, "gains": "g", "status": "ok", "reason": None,
+             "failure_time_s": None, "samples": 1, "solver": {"steps": 1, "rhs_evaluations": 1},
+             "metrics": {"w0.t_red_0.02rad_s": k + 1 + offset, "w0.peak_swing_rad": 0.1,
+                         "chattering_ux_N_per_s": 10.0 * (k + 1) + offset,
+                         "chattering_uy_N_per_s": 0.0},
+             "timing": {"wall_time_s": 0.01}} for k, law in enumerate(LAWS)]
+    json.dump({"cranebench_version": "0.1.0", "runs": rows},
+              open(f"five-{label}/metrics.json", "w"))
+
+EOF
+expect_ok map-five map five --x m --y l --out five.png --dump five.json
+expect_ok pareto-five pareto --input untuned=five-untuned --input "tuned (a)=five-tuned-a" \
+  --input "tuned (b)=five-tuned-b" --per input --out pareto-five.png --dump pareto-five.json
+"$py" - <<'EOF' || fail "the five-law figures' data"
+import json
+LAWS = ["proposed-asmc", "zhu-khayati-asmc", "ngo-hong-smc", "lqr", "shaped-pd"]
+errors = []
+g = json.load(open("five.json"))
+if [p["controller"] for p in g["panels"]] != LAWS:
+    errors.append(f"five panels, in the laws' order: {[p['controller'] for p in g['panels']]}")
+for k, p in enumerate(g["panels"]):
+    for c in p["cells"]:
+        if c["state"] != "ok" or abs(c["value"] - (c["x"] + c["y"] + k)) > 1e-12:
+            errors.append(f"{p['controller']} cell {c}")
+if (g["colour_scale"]["vmin"], g["colour_scale"]["vmax"]) != (1.2, 6.4):
+    errors.append(f"one colour scale over the five panels: {g['colour_scale']}")
+q = json.load(open("pareto-five.json"))
+if sorted(q["fronts"]) != sorted(LAWS):
+    errors.append(f"a front per law: {sorted(q['fronts'])}")
+med = {(r["label"], r["controller"]): (r["x"], r["y"]) for r in q["points"]}
+want = {(label, law): (10.0 * (k + 1) + o, k + 1.0 + o)
+        for o, label in enumerate(("untuned", "tuned (a)", "tuned (b)"))
+        for k, law in enumerate(LAWS)}
+if med != want:
+    errors.append(f"fifteen markers: {med}")
+if errors:
+    print("\n".join(errors))
+    raise SystemExit(1)
+EOF
+for f in five.png pareto-five.png; do
+  [[ "$(head -c 8 "$f" | od -An -tx1 | tr -d ' \n')" == "89504e470d0a1a0a" ]] || fail "$f is not a PNG"
+done
+
 # ---------------------------------------------------------------------------------------------
 # 2. A tiny real sweep and a real run folder
 cat >tiny.json <<'EOF'
