@@ -77,14 +77,31 @@ CONVERGED_LAST_HALF = 0.005  # relative improvement of the best seed over its la
 CONVERGED_SEED_SPREAD = 0.02  # (max - min) / min of the seeds' bests
 BOUND_U = 0.01  # a parameter within this of 0 or 1 on the unit cube is on a bound
 FRACTIONS = (0.25, 0.5, 0.75, 1.0)
-# Bounds that are physical limits, not choices of the search: (key, side, value) -> why. A best
-# point on any other bound asks for a wider one.
+# Bounds that are physical limits, not choices of the search: (key, side) -> (whether the bound's
+# value is that limit, why). A best point on any other bound asks for a wider one.
 PHYSICAL_BOUNDS = {
-    ("k_star_initial_N", "min", 0.0): "K*(0) >= the K* floor (0): the gain set refuses less",
-    ("kappa", "min", 0.0): "kappa >= 0 (0: no adaptive equivalent control): the gain set "
-                           "refuses less",
-    ("k_smc_N", "max", None): "beyond K_smc Gamma^-1 > 50 N the force outside the boundary layer "
-                              "saturates whatever K_smc is and only K_smc/Phi matters inside it",
+    ("k_star_initial_N", "min"): (lambda v: v == 0.0,
+                                  "K*(0) >= the K* floor (0): the gain set refuses less"),
+    ("kappa", "min"): (lambda v: v == 0.0,
+                       "kappa >= 0 (0: no adaptive equivalent control): the gain set refuses less"),
+    # K_smc [m/s^2] times Gamma^-1 (of the order of the crane's masses, > 1 kg) is the switching
+    # force: from 100 m/s^2 on it exceeds the 50 N limit.
+    ("k_smc_N", "max"): (lambda v: v >= 100.0,
+                         "K_smc Gamma^-1 is beyond the 50 N force limit there: outside the "
+                         "boundary layer the force saturates whatever K_smc is, and only "
+                         "K_smc/Phi matters inside it"),
+    # A log scale cannot reach 0: its lower end stands for "no weight" where the weight is
+    # negligible beside R = 1e-3 1/N^2 (the LQR's fixed R).
+    ("q_integral_per_m2s2", "min"): (lambda v: v <= 1e-5,
+                                     "the integral action is negligible there (the log scale "
+                                     "cannot reach 0, none): the law wants no integral action"),
+    ("q_velocity_s2_per_m2", "min"): (lambda v: v <= 1e-5,
+                                      "the weight is negligible beside R there (the log scale "
+                                      "cannot reach 0): the law wants no velocity weight"),
+    ("q_angle_rate_s2_per_rad2", "min"): (lambda v: v <= 1e-5,
+                                          "the weight is negligible beside R there (the log "
+                                          "scale cannot reach 0): the law wants no swing-rate "
+                                          "weight"),
 }
 
 
@@ -291,11 +308,8 @@ def bounds_hit(parameters, u):
 
 def physical_reason(name, side, value):
     """Why a bound is a physical limit, or None when it is the search's choice."""
-    key = name.split("/")[0]
-    for (k, s, v), why in PHYSICAL_BOUNDS.items():
-        if k == key and s == side and (v is None or v == value):
-            return why
-    return None
+    rule = PHYSICAL_BOUNDS.get((name.split("/")[0], side))
+    return rule[1] if rule and rule[0](value) else None
 
 
 def convergence(seed_runs):
@@ -578,8 +592,12 @@ def gains_text(gains):
 
 
 def ranking(values):
-    """Laws lowest first, as text: `a` < `b` < `c`."""
-    return " < ".join(f"`{law}`" for law in sorted(values, key=lambda k: (values[k], k)))
+    """Laws lowest first, as text: `a` < `b` = `c` (= for exactly equal values)."""
+    laws = sorted(values, key=lambda k: (values[k], k))
+    text = f"`{laws[0]}`" if laws else ""
+    for before, law in zip(laws, laws[1:]):
+        text += (" = " if values[law] == values[before] else " < ") + f"`{law}`"
+    return text
 
 
 def order(values):
@@ -602,13 +620,15 @@ def run_figure(args):
 def figures(out, figures_dir, laws):
     """The Pareto figure of the held-out Monte-Carlo and the robustness maps (one colour scale
     over the three maps). Returns the file names written, by role."""
-    names = {"pareto": "fair_pareto_monte_carlo.png"}
+    names = {"pareto": "fair_pareto_monte_carlo.png", "pareto-w1": "fair_pareto_monte_carlo_w1.png"}
     inputs = ["--input", f"untuned={out}/mc-untuned"]
     for s in STUDIES:
         for law in laws:
             inputs += ["--input", f"tuned ({s})={out}/mc-{s}-{law}"]
     run_figure(["pareto", *inputs, "--per", "input",
                 "--out", os.path.join(figures_dir, names["pareto"])])
+    run_figure(["pareto", *inputs, "--per", "input", "--metric", f"w1.{T_RED}",
+                "--out", os.path.join(figures_dir, names["pareto-w1"])])
     dumps, scale = {}, []
     for g in GAIN_SETS:
         dump = os.path.join(out, f"map-{g}.dump.json")
@@ -1018,7 +1038,7 @@ def make_report(args):
         rank_table=markdown_table(["study", "by", "laws, lowest first"], rank_rows,
                                   ["l", "l", "l"]),
         conclusions="\n\n".join(conclusions),
-        pareto=names["pareto"], map_untuned=names["map-untuned"], map_a=names["map-a"],
+        pareto=names["pareto"], pareto_w1=names["pareto-w1"], map_untuned=names["map-untuned"], map_a=names["map-a"],
         map_b=names["map-b"], map_scale=f"{scale[0]:.2f}–{scale[1]:.2f} s", map_text=map_text)
     with open(args.out + ".tmp", "w", encoding="utf-8") as f:
         f.write(text + "\n")

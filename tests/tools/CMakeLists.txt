@@ -28,7 +28,9 @@ add_test(NAME tools_plot_tune
 set_tests_properties(tools_plot_tune PROPERTIES SKIP_RETURN_CODE 77 TIMEOUT 300
                      ENVIRONMENT "PYTHONDONTWRITEBYTECODE=1")
 # The statistics and tables of the fair comparison's report (tools/fair_comparison_report.py):
-# bootstrap intervals, paired differences and the refusal of unpaired draws on synthetic runs.
+# bootstrap intervals, the held-out objective J and its terms, the per-window paired differences
+# and shares, the bound flag, the convergence verdict, the generated claims and the refusal of
+# unpaired draws on synthetic runs.
 add_test(NAME tools_fair_comparison_report
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/test_fair_comparison_report.sh
                  $<TARGET_FILE:cranebench> ${PROJECT_SOURCE_DIR})

@@ -226,6 +226,10 @@ check(fc.bounds_hit(params, [0.99, 0.01, 0.5, 0.5])[0][1] == "max" and
 check(fc.physical_reason("kappa/1", "min", 0.0) is not None, "kappa >= 0 is physical")
 check(fc.physical_reason("beta_N", "max", 50.0) is None, "beta's 50 N is not physical")
 check(fc.physical_reason("k_star_initial_N", "min", 0.1) is None, "K*(0) >= 0.1 is a choice")
+check(fc.physical_reason("k_smc_N/1", "max", 4000.0) is not None and
+      fc.physical_reason("k_smc_N/1", "max", 10.0) is None, "K_smc: physical only beyond the limit")
+check(fc.physical_reason("q_integral_per_m2s2/0", "min", 1e-6) is not None and
+      fc.physical_reason("q_position_per_m2/0", "min", 1.0) is None, "the LQR's weights")
 check(fc.u_value("0x1.0000000000000p-1") == 0.5, "a hex-float coordinate")
 
 
@@ -275,6 +279,7 @@ check(f"Order: `{C}` < `{A}` < `{B}`" in text, "the w0 order")
 table = fc.markdown_table(["a", "b"], [["x", 1]])
 check(table == "| a | b |\n|:---|---:|\n| x | 1 |", f"markdown table {table!r}")
 check(fc.ranking({"x": 2.0, "y": 1.0, "z": 3.0}) == "`y` < `x` < `z`", "ranking")
+check(fc.ranking({"x": 1.0, "y": 1.0, "z": 0.5}) == "`z` < `x` = `y`", "a tie is =")
 check(fc.gains_text({"lqr": {"q_angle_per_rad2": [10.0, 2.5]}, "alpha": 3.0}) ==
       "`alpha` 3, `q_angle_per_rad2` (10, 2.5)", "a loaded law's gains flattened")
 
