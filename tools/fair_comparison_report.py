@@ -698,6 +698,12 @@ def significance(templates, d):
     return templates.fill("significant" if d[2] < 0 or d[1] > 0 else "not_significant")
 
 
+def tied(first, values):
+    """`first`, and the laws whose value equals its own: `a` (tied with `b`)."""
+    ties = [f"`{law}`" for law in order(values) if law != first and values[law] == values[first]]
+    return f"`{first}`" + (f" (tied with {', '.join(ties)})" if ties else "")
+
+
 def window_claim(templates, s, w, mcs, stats, dstats, laws):
     """The fastest law of a window by median t_red, with its paired differences against every
     other law: median [interval], and the draws where it is faster and slower."""
@@ -718,7 +724,7 @@ def window_claim(templates, s, w, mcs, stats, dstats, laws):
             "against", other=f"`{other}`", other_s=f"{med[other]:.2f}", diff=ci_text(d),
             significance=significance(templates, d), faster=str(faster), slower=str(slower),
             draws=str(n)))
-    return templates.fill("window_claim", window=WINDOW_TEXT[w], best=f"`{first}`",
+    return templates.fill("window_claim", window=WINDOW_TEXT[w], best=tied(first, med),
                           best_s=f"{med[first]:.2f}", against="; ".join(against),
                           ranking=ranking(med))
 
@@ -730,7 +736,7 @@ def objective_claim(templates, s, stats, training_j, laws):
     best = order(mean)[0]
     like = ranking(training_j) == ranking(mean)
     return templates.fill(
-        "objective_claim", best=f"`{best}`",
+        "objective_claim", best=tied(best, mean),
         best_mean=ci_text(stats[(s, best)]["objective_s.mean"]),
         means=", ".join(f"`{law}` {mean[law]:.2f}" for law in order(mean)),
         ranking_mean=ranking(mean), ranking_median=ranking(median),

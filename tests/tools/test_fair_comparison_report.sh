@@ -275,6 +275,8 @@ check(f"`{C}` has the shortest median" in text and "faster on\n4 and slower on 0
       and f"`{A}` (2.15 s) the paired difference is -1.00 [-1.00, -1.00]" in text,
       f"the w0 claim: {text}")
 check(f"Order: `{C}` < `{A}` < `{B}`" in text, "the w0 order")
+check(fc.tied("x", {"x": 1.0, "y": 1.0, "z": 2.0}) == "`x` (tied with `y`)" and
+      fc.tied("z", {"x": 1.0, "z": 0.5}) == "`z`", "a tie at the top is said")
 
 table = fc.markdown_table(["a", "b"], [["x", 1]])
 check(table == "| a | b |\n|:---|---:|\n| x | 1 |", f"markdown table {table!r}")
