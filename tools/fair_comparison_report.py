@@ -335,7 +335,16 @@ def convergence(seed_runs):
         reasons.append(f"the seeds' bests spread by {100 * spread:.2f} %")
     u = [u_value(x) for x in t["best"]["u"]]
     hits = bounds_hit(t["parameters"], u)
-    return {"seeds": seeds, "bests": bests, "best_seed": best_seed, "budget": budget,
+    # Did the global stage explore: its best against the start point (the issue of a stage whose
+    # population never left its random initial points).
+    global_j = [line["objective_s"] for line in seed_runs[best_seed]["log"]
+                if line.get("stage") == "global" and line.get("objective_s") is not None]
+    global_best = min(global_j) if global_j else None
+    start_j = t.get("start", {}).get("objective_s")
+    return {"global_best": global_best,
+            "global_beat_start": (global_best is not None and start_j is not None
+                                  and global_best < start_j),
+            "seeds": seeds, "bests": bests, "best_seed": best_seed, "budget": budget,
             "evaluations": t["evaluations"], "found_at": t["best"]["evaluation"],
             "stopped_by": t["stopped_by"], "so_far": so_far, "last_half": last_half,
             "spread": spread, "converged": not reasons, "reasons": reasons, "hits": hits,
@@ -659,8 +668,13 @@ def convergence_rows(conv, laws):
             so_far = " / ".join(f"{c['so_far'][f]:.4f}" for f in FRACTIONS)
             verdict = "converged" if c["converged"] else "**not converged**: " + "; ".join(
                 c["reasons"])
+            if c["global_best"] is None:
+                global_text = "–"
+            else:
+                global_text = f"{c['global_best']:.4f}" + (
+                    "" if c["global_beat_start"] else " (not below the start)")
             rows.append([s, f"`{law}`", len(t["parameters"]),
-                         f"{t['search']['global']['evaluations']} / {population}",
+                         f"{t['search']['global']['evaluations']} / {population}", global_text,
                          f"{c['evaluations']} / {c['budget']} ({c['stopped_by']})", per_seed,
                          f"{100 * c['spread']:.2f} %", c["best_seed"],
                          c["found_at"], so_far, f"{100 * c['last_half']:.2f} %", verdict])
@@ -1010,11 +1024,12 @@ def make_report(args):
                              for w in mcs["untuned"].lengths),
         resamples=str(args.resamples), seed=str(args.seed),
         convergence_table=markdown_table(
-            ["study", "law", "n", "global evals / population", "evaluations / budget (stop)",
+            ["study", "law", "n", "global evals / population", "global stage's best J [s]",
+             "evaluations / budget (stop)",
              "J best per seed [s]", "seed spread", "best seed", "found at",
              "best so far at 25/50/75/100 % [s]", "last-half gain", "verdict"],
             convergence_rows(conv, laws),
-            ["l", "l", "r", "r", "r", "l", "r", "r", "r", "l", "r", "l"]),
+            ["l", "l", "r", "r", "r", "r", "l", "r", "r", "r", "l", "r", "l"]),
         tuned_table=markdown_table(
             ["study", "law", "J start [s]", "J best (swing + chattering + tracking + failures) [s]",
              "tuned gains", "on a bound"], tuned_rows(conv, laws),

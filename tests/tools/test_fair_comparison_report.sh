@@ -259,6 +259,19 @@ check(c["best_seed"] == "1", "a tie goes to the first seed")
 c = fc.convergence({"7": seed_run(flat[:5], 8, 5, stopped="converged")})
 check(c["so_far"][0.75] == 1.002 and c["so_far"][1.0] == 1.002 and not c["converged"]
       and "one seed" in c["reasons"][0], f"an early stop keeps its last best; one seed {c}")
+# The global stage's best against the start point.
+r1 = seed_run(flat, 8, 7)
+r1["tune"]["start"] = {"objective_s": 5.0}
+for i, line in enumerate(r1["log"]):
+    line["stage"] = "start" if i == 0 else ("global" if i < 5 else "local")
+    line["objective_s"] = [5.0, 6.0, 1.004, 7.0, 8.0, 1.0, 1.0, 1.0][i]
+c = fc.convergence({"1": r1})
+check(c["global_best"] == 1.004 and c["global_beat_start"], f"the global stage explored {c}")
+for line in r1["log"][1:5]:
+    line["objective_s"] = 9.0
+c = fc.convergence({"1": r1})
+check(c["global_best"] == 9.0 and not c["global_beat_start"], "a global stage that never beat "
+      "its start")
 c = fc.convergence({"1": seed_run(flat, 8, 7, u=("0x1.fep-1",))})
 check(c["hits"] and c["hits"][0][:2] == ("alpha", "max"), f"the best point's bound {c['hits']}")
 
