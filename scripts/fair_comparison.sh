@@ -19,6 +19,9 @@
 # Usage: scripts/fair_comparison.sh [BUILD_DIR=build] [OUT_DIR=out/fair]
 # Environment:
 #   FAIR_SEEDS="1 2 3"  the seeds of every tune (default 1 2 3; at least 2 for a spread)
+#   FAIR_LAWS, FAIR_STUDIES, FAIR_TUNES_ONLY=1   part of the tunes alone (default: every law, studies
+#                       "a b"), then stop before the held-out runs: e.g. the study (a) results a
+#                       study (b) tune file starts from. The report needs every law and study.
 #   FAIR_SMOKE=1        a quick check of the whole pipeline, never a result: tiny budgets (24
 #                       evaluations, a global stage of 16 with a population of 13), seeds 1 2, 8
 #                       Monte-Carlo draws and a 2 x 2 map; OUT defaults to out/fair-smoke and the
@@ -38,13 +41,14 @@ else
 fi
 bin="$build/cli/cranebench"
 py=/usr/bin/python3  # Debian's interpreter: it has numpy and matplotlib
-laws="proposed-asmc zhu-khayati-asmc ngo-hong-smc lqr shaped-pd"
+laws="${FAIR_LAWS:-proposed-asmc zhu-khayati-asmc ngo-hong-smc lqr shaped-pd}"
+studies="${FAIR_STUDIES:-a b}"
 law_list=$(echo $laws | tr ' ' ,)
 mkdir -p "$out/sweeps" "$out/tune-files" "$results/fair" "$results/figures"
 rel() { realpath -m --relative-to="$1" "$2"; }  # rel FROM_DIR PATH: PATH as seen from FROM_DIR
 start=$(date +%s)
 
-for s in a b; do
+for s in $studies; do
   for law in $laws; do
     for seed in $seeds; do
       echo "== tune, study $s, $law, seed $seed"
@@ -113,6 +117,10 @@ PY
   done
 done
 
+if [ "${FAIR_TUNES_ONLY:-0}" = 1 ]; then
+  echo "FAIR_TUNES_ONLY=1: the tunes of studies ($studies) for $laws are done; no held-out runs, no report"
+  exit 0
+fi
 held_out_start=$(date +%s)
 echo "== held-out: harsh and rig-harsh"
 "$bin" run harsh rig-harsh --controllers "$law_list" --gains retuned --trace-every 0 --jobs 2 \
