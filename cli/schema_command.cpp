@@ -451,9 +451,18 @@ Schema TuneSchema() {
                       "sweeps); \"scenario\", each scenario's own; an object, that integrator "
                       "section (scenario.schema.json /simulation/integrator).");
   Schema& keys = properties["keys"]["properties"];
+  Schema built_in_keys = Schema::array();
   ForEachTunableGain([&](const FieldSpec& spec, bool pair) {
     keys[std::string(spec.key)] = TuneKeyProperty(spec, pair);
+    built_in_keys.push_back(spec.key);
   });
+  // A law library's gain fields are its own (`cranebench list`, `schema gain-set --controllers`):
+  // any key is shaped as a bound of a per-axis field, and the allOf below restricts the names.
+  properties["keys"]["additionalProperties"] = TuneKeyProperty(
+      Field("",
+            "A gain field of a law library (its unit, range and shape are the library's, checked "
+            "by the loader)"),
+      true);
   properties["objective"]["properties"] = PropertiesOf(TuneObjective{}, true);
   properties["search"]["properties"] = PropertiesOf(TuneSearchSection{}, true);
   properties["budget"]["properties"] = PropertiesOf(TuneBudgetSection{}, true);
@@ -468,6 +477,20 @@ Schema TuneSchema() {
         {{"if", {{"properties", {{"law", {{"const", name}}}}}, {"required", {"law"}}}},
          {"then", {{"properties", {{"keys", {{"propertyNames", {{"enum", names}}}}}}}}}});
   }
+  // No law given (a file that inherits it): the built-in laws' keys, as before law libraries.
+  s["allOf"].push_back(
+      {{"if", {{"not", {{"required", {"law"}}}}}},
+       {"then", {{"properties", {{"keys", {{"propertyNames", {{"enum", built_in_keys}}}}}}}}}});
+  // A law library (no built-in law's name): keys shaped as its fields' keys.
+  Schema built_in_laws = Schema::array();
+  for (const LawSpec& law : ControlLaws()) {
+    if (law.plugin == nullptr) built_in_laws.push_back(law.name);
+  }
+  s["allOf"].push_back(
+      {{"if",
+        {{"required", {"law"}}, {"properties", {{"law", {{"not", {{"enum", built_in_laws}}}}}}}}},
+       {"then",
+        {{"properties", {{"keys", {{"propertyNames", {{"pattern", "^[A-Za-z0-9_]{1,64}$"}}}}}}}}}});
   s["$defs"]["integrator"] = IntegratorSection();
   return s;
 }

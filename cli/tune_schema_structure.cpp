@@ -82,9 +82,9 @@ const char* TuneSchemaStructure() {
     "set": {},
     "integrator": {},
     "keys": {
-      "description": "The gain-set keys to search, each with its bounds; at least one, each a gain of the law (see allOf).",
+      "description": "The gain-set keys to search, each with its bounds; at least one, each a gain of the law (see allOf: a built-in law's tunable gains, or a law library's own fields).",
       "type": "object",
-      "additionalProperties": false,
+      "additionalProperties": {},
       "minProperties": 1,
       "properties": {},
       "examples": [{"lambda1": {"min": 0.5, "max": 4}}]

@@ -361,6 +361,15 @@ def check_bundled(report, schemas):
                      "copy it again" % (SCHEMAS[kind], ref, SCHEMAS[source_kind], place or "/"))
 
 
+# Objects whose member names are not a fixed list, each with why: their extra members must match a
+# closed schema (itself additionalProperties false), and the names are restricted elsewhere.
+OPEN_OBJECTS = {
+    # A law library's gain fields are its own: the tune schema's allOf gives the built-in laws'
+    # keys per law (and when no law is named), and a field key's shape for a library's.
+    ("tune", "/keys"),
+}
+
+
 def check_schemas_themselves(report, schemas):
     check_bundled(report, schemas)
     for kind, doc in schemas.documents.items():
@@ -372,7 +381,10 @@ def check_schemas_themselves(report, schemas):
         report.check(doc.get("$schema") == "https://json-schema.org/draft/2020-12/schema",
                      "%s: $schema is not Draft 2020-12" % SCHEMAS[kind])
         for place in places(schemas, kind):
-            report.check(place.schema.get("additionalProperties") is False,
+            extra = place.schema.get("additionalProperties")
+            open_by_design = (kind, place.path) in OPEN_OBJECTS and isinstance(extra, dict) and \
+                extra.get("additionalProperties") is False
+            report.check(extra is False or open_by_design,
                          "%s: the object at %s does not set additionalProperties false"
                          % (SCHEMAS[kind], place.path or "/"))
             for key, prop in place.schema.get("properties", {}).items():
