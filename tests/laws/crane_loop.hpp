@@ -31,6 +31,25 @@ inline cranebench_reference ToReference(const ReferenceSample& r) {
   return ToLawReference(r);
 }
 
+// q̈ of the crane at (t, q, q̇) under the trolley forces u.
+using LoopDerivative =
+    std::function<void(double t, const Vec4& q, const Vec4& qd, const Vec2& u, Vec4* qdd)>;
+
+// One classical RK4 step of (q, q̇) over [t, t + h] with u held.
+inline void Rk4Step(const LoopDerivative& derivative, double t, double h, const Vec2& u, Vec4* q,
+                    Vec4* qd) {
+  Vec4 a1, a2, a3, a4;
+  derivative(t, *q, *qd, u, &a1);
+  const Vec4 q2 = *q + 0.5 * h * *qd, v2 = *qd + 0.5 * h * a1;
+  derivative(t + 0.5 * h, q2, v2, u, &a2);
+  const Vec4 q3 = *q + 0.5 * h * v2, v3 = *qd + 0.5 * h * a2;
+  derivative(t + 0.5 * h, q3, v3, u, &a3);
+  const Vec4 q4 = *q + h * v3, v4 = *qd + h * a3;
+  derivative(t + h, q4, v4, u, &a4);
+  *q += (h / 6.0) * (*qd + 2.0 * v2 + 2.0 * v3 + v4);
+  *qd += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+}
+
 // The commanded force at a sample, before the limit.
 using LoopController = std::function<Vec2(const Measurement&, const ReferenceSample&)>;
 
@@ -65,20 +84,20 @@ inline std::vector<LoopSample> RunCraneLoop(const CraneParameters& plant, const 
     samples.push_back(s);
     const Vec2 u = SaturateForce(control(s.measurement, s.reference), force_limit_N);
     if (!u.allFinite() || !q.allFinite()) break;
-    // RK4 over (q, q̇) with u held.
-    const double h = sample_period_s;
-    Vec4 a1, a2, a3, a4;
-    derivative(t, q, qd, u, &a1);
-    const Vec4 q2 = q + 0.5 * h * qd, v2 = qd + 0.5 * h * a1;
-    derivative(t + 0.5 * h, q2, v2, u, &a2);
-    const Vec4 q3 = q + 0.5 * h * v2, v3 = qd + 0.5 * h * a2;
-    derivative(t + 0.5 * h, q3, v3, u, &a3);
-    const Vec4 q4 = q + h * v3, v4 = qd + h * a3;
-    derivative(t + h, q4, v4, u, &a4);
-    q += (h / 6.0) * (qd + 2.0 * v2 + 2.0 * v3 + v4);
-    qd += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    Rk4Step(derivative, t, sample_period_s, u, &q, &qd);
   }
   return samples;
+}
+
+// The largest |δ| or |θ| of the samples with from_s ≤ t ≤ to_s.
+inline double PeakSwing(const std::vector<LoopSample>& samples, double from_s,
+                        double to_s = HUGE_VAL) {
+  double peak = 0.0;
+  for (const LoopSample& s : samples) {
+    if (s.measurement.t < from_s || s.measurement.t > to_s) continue;
+    peak = std::max({peak, std::abs(s.measurement.q[2]), std::abs(s.measurement.q[3])});
+  }
+  return peak;
 }
 
 }  // namespace cranebench::law_test

@@ -336,15 +336,6 @@ TEST(Lqr, IntegratesTheErrorUnlessThatWindsTheCommandFurtherPastTheLimit) {
   }
 }
 
-double PeakSwing(const std::vector<LoopSample>& samples, double from_s) {
-  double peak = 0.0;
-  for (const LoopSample& s : samples) {
-    if (s.measurement.t < from_s) continue;
-    peak = std::max({peak, std::abs(s.measurement.q[2]), std::abs(s.measurement.q[3])});
-  }
-  return peak;
-}
-
 // c3-initial-swing (Sea State 3, the paper's circle, 0.25 and −0.45 rad of swing at t = 0, the
 // 50 N limit) with the defaults: the swing below 0.02 rad from 2 s and below 0.005 rad from 3 s,
 // the trolley on the circle within 1 mm from 10 s; the passive crane still swings 0.4 rad.
@@ -389,7 +380,7 @@ TEST(Lqr, DampsTheSwingOfC3InitialSwingUnderTheLimit) {
 std::vector<Vec4> RunStillLoop(const CraneParameters& plant, const Vec4& q0, double duration_s,
                                double force_limit_N, const Vec2& target, const Vec2& disturbance,
                                LawRun* run) {
-  auto derivative = [&](const Vec4& q, const Vec4& qd, const Vec2& u, Vec4* qdd) {
+  auto derivative = [&](double, const Vec4& q, const Vec4& qd, const Vec2& u, Vec4* qdd) {
     CraneModel model;
     ComputeCraneModel(plant, q, qd, ShipState{}, &model);
     *qdd = SolveAcceleration(model, Vec4(u[0] + disturbance[0], u[1] + disturbance[1], 0, 0));
@@ -413,16 +404,7 @@ std::vector<Vec4> RunStillLoop(const CraneParameters& plant, const Vec4& q0, dou
     }
     const Vec2 u =
         SaturateForce(Vec2(run->output().force_N[0], run->output().force_N[1]), force_limit_N);
-    Vec4 a1, a2, a3, a4;
-    derivative(q, qd, u, &a1);
-    const Vec4 q2 = q + 0.5 * h * qd, v2 = qd + 0.5 * h * a1;
-    derivative(q2, v2, u, &a2);
-    const Vec4 q3 = q + 0.5 * h * v2, v3 = qd + 0.5 * h * a2;
-    derivative(q3, v3, u, &a3);
-    const Vec4 q4 = q + h * v3, v4 = qd + h * a3;
-    derivative(q4, v4, u, &a4);
-    q += (h / 6.0) * (qd + 2.0 * v2 + 2.0 * v3 + v4);
-    qd += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    Rk4Step(derivative, m.t, h, u, &q, &qd);
   }
   return out;
 }

@@ -107,15 +107,6 @@ TEST(PdSwing, SwingTermAndFeedforwardSigns) {
   EXPECT_DOUBLE_EQ(run.output().force_N[1], s[1] + s[3]);
 }
 
-double PeakSwing(const std::vector<LoopSample>& samples, double from_s) {
-  double peak = 0.0;
-  for (const LoopSample& s : samples) {
-    if (s.measurement.t < from_s) continue;
-    peak = std::max({peak, std::abs(s.measurement.q[2]), std::abs(s.measurement.q[3])});
-  }
-  return peak;
-}
-
 // c3-initial-swing (c1-waves' Sea State 3 and circle, 0.25 and −0.45 rad of swing at t = 0, the
 // paper-saturated gain set's 50 N limit) with pd-swing's defaults: the swing below 0.02 rad from
 // 2 s on and below 0.005 rad (what the ship's motion keeps up: 0.002 rad) from 3 s, the trolley on

@@ -223,7 +223,7 @@ ReferenceSample MinimumJerk(const Move& move, double t) {
 std::vector<LoopSample> StillShipLoop(const Vec4& q0, const Move& move, double duration_s,
                                       double ts, LawRun* run) {
   const CraneParameters plant;
-  auto derivative = [&](const Vec4& q, const Vec4& qd, const Vec2& u, Vec4* qdd) {
+  auto derivative = [&](double, const Vec4& q, const Vec4& qd, const Vec2& u, Vec4* qdd) {
     CraneModel model;
     ComputeCraneModel(plant, q, qd, ShipState{}, &model);
     *qdd = SolveAcceleration(model, Vec4(u[0], u[1], 0.0, 0.0));
@@ -243,28 +243,9 @@ std::vector<LoopSample> StillShipLoop(const Vec4& q0, const Move& move, double d
       break;
     }
     const Vec2 u = SaturateForce(Vec2(run->output().force_N[0], run->output().force_N[1]), 50.0);
-    const double h = ts;
-    Vec4 a1, a2, a3, a4;
-    derivative(q, qd, u, &a1);
-    const Vec4 q2 = q + 0.5 * h * qd, v2 = qd + 0.5 * h * a1;
-    derivative(q2, v2, u, &a2);
-    const Vec4 q3 = q + 0.5 * h * v2, v3 = qd + 0.5 * h * a2;
-    derivative(q3, v3, u, &a3);
-    const Vec4 q4 = q + h * v3, v4 = qd + h * a3;
-    derivative(q4, v4, u, &a4);
-    q += (h / 6.0) * (qd + 2.0 * v2 + 2.0 * v3 + v4);
-    qd += (h / 6.0) * (a1 + 2.0 * a2 + 2.0 * a3 + a4);
+    Rk4Step(derivative, s.measurement.t, ts, u, &q, &qd);
   }
   return samples;
-}
-
-double PeakSwingBetween(const std::vector<LoopSample>& samples, double from_s, double to_s) {
-  double peak = 0.0;
-  for (const LoopSample& s : samples) {
-    if (s.measurement.t < from_s || s.measurement.t > to_s) continue;
-    peak = std::max({peak, std::abs(s.measurement.q[2]), std::abs(s.measurement.q[3])});
-  }
-  return peak;
 }
 
 // A 0.2 m minimum-jerk move on both rails in 1 s (shorter than the 1.13 s swing period: the move
@@ -288,7 +269,7 @@ TEST(ShapedPd, ShapingRemovesTheSwingOfAPointToPointMove) {
     ASSERT_EQ(run.Init(ToCrane(CraneParameters{}), 1e-3, 50.0), CRANEBENCH_OK) << run.message();
     const std::vector<LoopSample> loop = StillShipLoop(q0, move, 10.0, 1e-3, &run);
     ASSERT_EQ(loop.size(), 10001u);
-    residual[kind] = PeakSwingBetween(loop, 3.0, 10.0);
+    residual[kind] = PeakSwing(loop, 3.0, 10.0);
     // Shaped, the trolley arrives: within 1 mm of the target at 10 s (unshaped, the payload's
     // swing of 0.29 rad still pushes it by 2 mm).
     const LoopSample& last = loop.back();
@@ -329,9 +310,9 @@ TEST(ShapedPd, DoesNotRemoveAnInitialSwing) {
   for (std::size_t k = 0; k < loops[0].size(); ++k) {
     ASSERT_NEAR(loops[0][k].measurement.q[2], loops[1][k].measurement.q[2], 1e-12) << k;
   }
-  const double at_start = PeakSwingBetween(loops[1], 0.0, 1.2);
-  const double after_5s = PeakSwingBetween(loops[1], 5.0, 6.2);
-  const double after_9s = PeakSwingBetween(loops[1], 8.8, 10.0);
+  const double at_start = PeakSwing(loops[1], 0.0, 1.2);
+  const double after_5s = PeakSwing(loops[1], 5.0, 6.2);
+  const double after_9s = PeakSwing(loops[1], 8.8, 10.0);
   std::printf(
       "initial swing 0.25 rad under shaped-pd (ZVD): peak %.3f over [0, 1.2] s, %.3f over "
       "[5, 6.2] s, %.3f over [8.8, 10] s\n",
