@@ -46,6 +46,20 @@ studies="${FAIR_STUDIES:-a b}"
 law_list=$(echo $laws | tr ' ' ,)
 mkdir -p "$out/sweeps" "$out/tune-files" "$results/fair" "$results/figures"
 rel() { realpath -m --relative-to="$1" "$2"; }  # rel FROM_DIR PATH: PATH as seen from FROM_DIR
+# restart_if_changed DIR FILE...: DIR (a tune's or a sweep's output, which resumes where it stopped
+# and refuses other inputs) is emptied when the files it was made from have changed since: a
+# retuned gain set, a tune file with other bounds. The files' digest is kept in DIR.inputs; a DIR
+# made before it had one is kept (the tool itself refuses it if its inputs differ).
+restart_if_changed() {
+  local dir=$1 sum
+  shift
+  sum=$(cat "$@" | sha256sum | cut -d' ' -f1)
+  if [ -d "$dir" ] && [ -f "$dir.inputs" ] && [ "$(cat "$dir.inputs")" != "$sum" ]; then
+    echo "   $dir: its inputs changed since it was made; starting it over"
+    rm -rf "$dir"
+  fi
+  echo "$sum" > "$dir.inputs"
+}
 start=$(date +%s)
 
 for s in $studies; do
@@ -72,6 +86,10 @@ if not os.path.exists(file) or open(file, encoding="utf-8").read() != text:
     with open(file, "w", encoding="utf-8") as f:
         f.write(text)
 PY
+      inputs=("$file" scenarios/tune/fair/a-$law.json scenarios/tune/fair/$s-$law.json)
+      [ -f "scenarios/tune/$law.json" ] && inputs+=("scenarios/tune/$law.json")
+      [ "$s" = b ] && inputs+=("$results/fair/a-$law.json")
+      restart_if_changed "$out/tune-$s-$law-seed$seed" "${inputs[@]}"
       "$bin" tune "$file" --jobs 2 --out "$out/tune-$s-$law-seed$seed" --quiet
       "$py" - "$out/tune-$s-$law-seed$seed" <<'PY'
 import json, os, sys
@@ -182,6 +200,8 @@ for s in a b; do
   "gains": "$(rel "$out/sweeps" "$results/fair/$s-$law.json")"
 }
 JSON
+    restart_if_changed "$out/mc-$s-$law" "$out/sweeps/mc-$s-$law.json" "$out/sweeps/mc-base.json" \
+      "$results/fair/$s-$law.json"
     "$bin" sweep "$out/sweeps/mc-$s-$law.json" --jobs 2 --out "$out/mc-$s-$law" --quiet \
       > "$out/mc-$s-$law.txt" || [ $? -eq 1 ]
   done
@@ -212,6 +232,10 @@ JSON
   "controllers": null
 }
 JSON
+  gain_files=()
+  for law in $laws; do gain_files+=("$out/sweeps/$s-$law.json" "$results/fair/$s-$law.json"); done
+  restart_if_changed "$out/map-$s" "$out/sweeps/map-$s.json" "$out/sweeps/map-base.json" \
+    "${gain_files[@]}"
   "$bin" sweep "$out/sweeps/map-$s.json" --jobs 2 --out "$out/map-$s" --quiet > /dev/null || [ $? -eq 1 ]
 done
 

@@ -75,6 +75,7 @@ TERM_TEXT = {"time_s": "swing", "chattering_s": "chattering", "tracking_s": "tra
 # The convergence verdict's rule and the bound flag's.
 CONVERGED_LAST_HALF = 0.005  # relative improvement of the best seed over its last half budget
 CONVERGED_SEED_SPREAD = 0.02  # (max - min) / min of the seeds' bests
+TIE_J = 0.001  # training J within this (relative) of each other: a tie, said in the conclusion
 BOUND_U = 0.01  # a parameter within this of 0 or 1 on the unit cube is on a bound
 FRACTIONS = (0.25, 0.5, 0.75, 1.0)
 # Bounds that are physical limits, not choices of the search: (key, side) -> (whether the bound's
@@ -90,6 +91,14 @@ PHYSICAL_BOUNDS = {
                          "K_smc Gamma^-1 is beyond the 50 N force limit there: outside the "
                          "boundary layer the force saturates whatever K_smc is, and only "
                          "K_smc/Phi matters inside it"),
+    # Condition (14), lambda3i / lambda2i > 0: lambda2 keeps lambda3's sign and cannot reach 0,
+    # so a best point at the edge nearest 0 (|lambda2| <= 1e-3) stands for lambda2 -> 0.
+    ("lambda2", "min"): (lambda v: 0.0 < v <= 1e-3,
+                         "condition (14) asks lambda2 of lambda3's sign, so 0 is excluded: the "
+                         "law wants the swing-rate term of the surface as small as it may be"),
+    ("lambda2", "max"): (lambda v: -1e-3 <= v < 0.0,
+                         "condition (14) asks lambda2 of lambda3's sign, so 0 is excluded: the "
+                         "law wants the swing-rate term of the surface as small as it may be"),
     # A log scale cannot reach 0: its lower end stands for "no weight" where the weight is
     # negligible beside R = 1e-3 1/N^2 (the LQR's fixed R).
     ("q_integral_per_m2s2", "min"): (lambda v: v <= 1e-5,
@@ -256,7 +265,11 @@ def paired(first, second, what):
 
 
 def ci_text(stat, digits=2):
+    """value [low, high]; with 3 decimals (t_red's 1 ms) where 2 would show an interval that
+    excludes 0 as [-0.00, -0.00]."""
     value, low, high = stat
+    if digits == 2 and max(abs(value), abs(low), abs(high)) < 0.005 and (low > 0 or high < 0):
+        digits = 3
     return f"{value:.{digits}f} [{low:.{digits}f}, {high:.{digits}f}]"
 
 
@@ -292,6 +305,31 @@ def best_so_far(log_lines, budget):
             k -= 1
         out[f] = by_index[k]
     return out
+
+
+def ties_text(templates, train, conv, study, laws):
+    """The laws whose training J agree within TIE_J of each other (one sentence per group of two
+    or more, in order of J), saying when their best runs also share every window's t_red."""
+    order = sorted(laws, key=lambda law: (train[law], controller_order(law)))
+    groups, group = [], [order[0]] if order else []
+    for law in order[1:]:
+        if abs(train[law] - train[group[0]]) <= TIE_J * abs(train[group[0]]):
+            group.append(law)
+        else:
+            groups.append(group)
+            group = [law]
+    if group:
+        groups.append(group)
+    text = ""
+    for g in (g for g in groups if len(g) > 1):
+        t_red = [[tuple(round(t, 3) if t is not None else None for t in r["t_red_s"])
+                  for r in conv[(study, law)]["tune"]["best"]["runs"]] for law in g]
+        low, high = train[g[0]], train[g[-1]]
+        text += templates.fill(
+            "tie", laws=", ".join(f"`{law}`" for law in g), low=f"{low:.4f}", high=f"{high:.4f}",
+            within=f"{100 * TIE_J:.1f}",
+            same_t_red=templates.fill("same_t_red") if all(t == t_red[0] for t in t_red) else "")
+    return text
 
 
 def bounds_hit(parameters, u):
@@ -791,7 +829,9 @@ def caveats(templates, s, stats, scenario, objective, laws):
             r = scenario[(name, s, law)]
             for w in WINDOWS:
                 if r[f"{w}.failed"]:
-                    parts.append(f"failed on `{name}`")
+                    why = (f" ({r['reason']} at t = {r['failure_time_s']:g} s)"
+                           if r.get("reason") and r.get("failure_time_s") is not None else "")
+                    parts.append(f"failed on `{name}`{why}")
                     break
                 if r[f"{w}.never"]:
                     parts.append(f"never below the threshold on `{name}` in {w}")
@@ -917,7 +957,8 @@ def make_report(args):
                 if r is None:
                     raise ReportError(f"{out}: no run of {law} on {name} with the "
                                       f"{GAIN_SET_TEXT[g]} gains")
-                entry = {"chattering": chattering(r), "force": max_force(r),
+                entry = {"reason": r.get("reason"), "failure_time_s": r.get("failure_time_s"),
+                         "chattering": chattering(r), "force": max_force(r),
                          "tracking": tracking(r), "score": objective.score([(r, lengths)])}
                 cells = []
                 for w in WINDOWS:
@@ -987,7 +1028,7 @@ def make_report(args):
         on_bound = [f"`{law}` ({bound_text(conv[(s, law)])})" for law in laws
                     if any(physical_reason(*h[:3]) is None for h in conv[(s, law)]["hits"])]
         conclusions.append(templates.fill(
-            "conclusion", study=s,
+            "conclusion", study=s, ties=ties_text(templates, train, conv, s, laws),
             search=(templates.fill("search_not_converged", laws=", ".join(not_converged))
                     if not_converged else templates.fill("search_converged")),
             bounds=templates.fill("bounds_none") if not on_bound else

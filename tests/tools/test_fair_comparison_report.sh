@@ -291,6 +291,28 @@ check(f"Order: `{C}` < `{A}` < `{B}`" in text, "the w0 order")
 check(fc.tied("x", {"x": 1.0, "y": 1.0, "z": 2.0}) == "`x` (tied with `y`)" and
       fc.tied("z", {"x": 1.0, "z": 0.5}) == "`z`", "a tie at the top is said")
 
+# Training J within 0.1 % of each other is a tie the conclusion names, with or without the same
+# t_red on every training window (to the millisecond).
+def best_of(*t_red):
+    return {"tune": {"best": {"runs": [{"t_red_s": list(t)} for t in t_red]}}}
+
+
+tie_conv = {("a", "x"): best_of((1.5590001,), (1.602,)), ("a", "y"): best_of((1.559,), (1.602,)),
+            ("a", "z"): best_of((0.6,), (0.7,))}
+tie = fc.ties_text(templates, {"x": 1.5112, "y": 1.5114, "z": 0.61}, tie_conv, "a", ["x", "y", "z"])
+check("`x`, `y` tie: J 1.5112–1.5114 s, within 0.1 %" in tie and "to the millisecond" in tie
+      and "`z`" not in tie, f"a tie with the same t_red: {tie!r}")
+tie_conv[("a", "y")] = best_of((1.560,), (1.602,))
+tie = fc.ties_text(templates, {"x": 1.5112, "y": 1.5114, "z": 0.61}, tie_conv, "a", ["x", "y", "z"])
+check("`x`, `y` tie" in tie and "millisecond" not in tie, f"a tie, other t_red: {tie!r}")
+check(fc.ties_text(templates, {"x": 1.5112, "y": 1.52, "z": 0.61}, tie_conv, "a",
+                   ["x", "y", "z"]) == "", "0.6 % apart is no tie")
+
+check(fc.ci_text((-0.002, -0.004, -0.001)) == "-0.002 [-0.004, -0.001]" and
+      fc.ci_text((0.0, -0.004, 0.001)) == "0.00 [-0.00, 0.00]" and
+      fc.ci_text((-1.07, -1.08, -1.06)) == "-1.07 [-1.08, -1.06]",
+      "an interval below 0.005 that excludes 0 gets a third decimal")
+
 table = fc.markdown_table(["a", "b"], [["x", 1]])
 check(table == "| a | b |\n|:---|---:|\n| x | 1 |", f"markdown table {table!r}")
 check(fc.ranking({"x": 2.0, "y": 1.0, "z": 3.0}) == "`y` < `x` < `z`", "ranking")
