@@ -28,12 +28,17 @@ draws with replacement from numpy.random.default_rng(--seed) (default 13), the s
 for every statistic, so the report is the same on every run and a paired difference resamples
 whole draws.
 
-Convergence of a study's search (per law): J best per seed and their spread, the evaluation at
-which the best seed found its best, and the best so far at 25/50/75/100 % of the budget (from the
-best seed's tune log). Verdict "converged" when the best seed's best improved by less than 0.5 %
-over the last half of its budget and the seeds' bests lie within 2 % of the lowest. A best point
-"on a bound" has a parameter within 1 % of either end of its search interval on the search's own
-u-scale (linear or log); the report says which such bounds are physical limits.
+Convergence of a study's search (per law): the search runs in rounds (scripts/fair_comparison.sh,
+tools/fair_rounds.py), round 1 from the study's start point, each later round the whole search
+again from the best point so far with new seeds, until a round improves the best by less than
+0.5 %. The result is the lowest J over every round and seed. Verdict "converged" when the last
+round (a second round at least) moved the best by less than 0.5 % and its seeds' bests lie within
+2 % of each other. Round 1 is shown as one search: J best per seed and their spread, the best
+seed's best so far at 25/50/75/100 % of the budget (its tune log) and its gain over the last half.
+A best point "on a bound" has a parameter within 1 % of either end of its search interval on the
+search's own u-scale (linear or log); the report says which such bounds are physical limits, and
+for the others reads the bound probes (OUT/probes-<s>-<law>.txt: J with that parameter moved past
+the bound): "immaterial" when no probe beats the result by 0.5 %, "binding" otherwise.
 
 Exit status: 0 written, 2 bad input (a missing or malformed output, draws that are not paired).
 """
@@ -75,6 +80,9 @@ TERM_TEXT = {"time_s": "swing", "chattering_s": "chattering", "tracking_s": "tra
 # The convergence verdict's rule and the bound flag's.
 CONVERGED_LAST_HALF = 0.005  # relative improvement of the best seed over its last half budget
 CONVERGED_SEED_SPREAD = 0.02  # (max - min) / min of the seeds' bests
+CONVERGED_ROUND = 0.005  # a round that improves the best before it by less: the rounds converged
+# (the same 0.5 % tools/fair_rounds.py stops the rounds at); also the margin by which a bound
+# probe must beat the result for its bound to matter
 TIE_J = 0.001  # training J within this (relative) of each other: a tie, said in the conclusion
 BOUND_U = 0.01  # a parameter within this of 0 or 1 on the unit cube is on a bound
 FRACTIONS = (0.25, 0.5, 0.75, 1.0)
@@ -350,10 +358,12 @@ def physical_reason(name, side, value):
     return rule[1] if rule and rule[0](value) else None
 
 
-def convergence(seed_runs):
-    """The convergence of one study's search of one law from its seeds' runs
+def search_stats(seed_runs):
+    """One round of a study's search of one law, from its seeds' runs
     {seed: {"tune": tune.json, "log": [evaluation lines]}}: the per-seed bests, the best seed, its
-    best so far at FRACTIONS of the budget, the verdict and its reasons, the bound flags."""
+    best so far at FRACTIONS of the budget, the single search's verdict and its reasons (the best
+    moved by less than CONVERGED_LAST_HALF over the last half of the budget, the seeds agree
+    within CONVERGED_SEED_SPREAD), the bound flags."""
     seeds = list(seed_runs)
     bests = {s: seed_runs[s]["tune"]["best"]["objective_s"] for s in seeds}
     best_seed = min(seeds, key=lambda s: (bests[s], seeds.index(s)))
@@ -386,7 +396,105 @@ def convergence(seed_runs):
             "evaluations": t["evaluations"], "found_at": t["best"]["evaluation"],
             "stopped_by": t["stopped_by"], "so_far": so_far, "last_half": last_half,
             "spread": spread, "converged": not reasons, "reasons": reasons, "hits": hits,
-            "tune": t}
+            "tune": t, "folder": seed_runs[best_seed].get("folder"),
+            "total_evaluations": sum(r["tune"]["evaluations"] for r in seed_runs.values())}
+
+
+def convergence(rounds, probes=None):
+    """The convergence of one study's search of one law over its rounds (a list, round 1 first,
+    of {seed: run} as search_stats takes): round 1 from the study's start point, each later round
+    the whole search again from the best so far with new seeds (scripts/fair_comparison.sh). The
+    result is the lowest J over every round (a tie to the earlier round); the verdict "converged"
+    when a round after the first improved the best before it by less than CONVERGED_ROUND and its
+    seeds lie within CONVERGED_SEED_SPREAD of each other: a whole further search, from the best
+    point and with new seeds, no longer moves it. probes: {(parameter, side): [(value, J)]}, J
+    past each bound the result lies on (the bound probes)."""
+    per_round = [search_stats(r) for r in rounds]
+    incumbents, best = [], None
+    for i, st in enumerate(per_round):
+        low = st["bests"][st["best_seed"]]
+        if best is None or low < best[0]:
+            best = (low, i)
+        incumbents.append(best[0])
+    result = per_round[best[1]]
+    reasons = []
+    gain = None
+    if len(rounds) < 2:
+        reasons.append("one round: no further search from its best point")
+    else:
+        last = per_round[-1]
+        gain = (incumbents[-2] - incumbents[-1]) / abs(incumbents[-1]) if incumbents[-1] else 0.0
+        if gain >= CONVERGED_ROUND:
+            reasons.append(f"round {len(rounds)}, the last, still improved the best by "
+                           f"{100 * gain:.2f} %")
+        if len(last["seeds"]) < 2:
+            reasons.append("one seed: no spread")
+        elif last["spread"] >= CONVERGED_SEED_SPREAD:
+            reasons.append(f"the last round's seeds spread by {100 * last['spread']:.2f} %")
+    probes = probes or {}
+    flags = []  # the bound flags that are neither physical nor shown immaterial by the probes
+    for name, side, value, _ in result["hits"]:
+        if physical_reason(name, side, value):
+            continue
+        points = probes.get((name, side))
+        if not points or min(j for _, j in points) < best[0] * (1.0 - CONVERGED_ROUND):
+            flags.append(name)
+    return {**result, "rounds": per_round, "incumbents": incumbents, "best_round": best[1] + 1,
+            "round_gain": gain, "converged": not reasons, "reasons": reasons, "probes": probes,
+            "open_bounds": flags, "first": per_round[0],
+            "total_evaluations": sum(st["total_evaluations"] for st in per_round)}
+
+
+def round_seed(rnd, seed):
+    """The seed of round rnd (1, 2, ...) for a round-1 seed (tools/fair_rounds.py)."""
+    return str((1000 * (rnd - 1) if rnd > 1 else 0) + int(seed))
+
+
+def read_rounds(out, study, law, seeds):
+    """[{seed: {"tune", "log", "folder"}}, ...], round 1 first: the rounds of a study's search of
+    one law, their number from OUT/rounds-<study>-<law>.txt (written by the script after them)."""
+    path = os.path.join(out, f"rounds-{study}-{law}.txt")
+    try:
+        with open(path, encoding="utf-8") as f:
+            n = int(f.read().strip())
+    except (OSError, ValueError) as e:
+        raise ReportError(f"{path}: cannot read the number of search rounds ({e})")
+    rounds = []
+    for rnd in range(1, n + 1):
+        runs = {}
+        for seed in seeds:
+            rs = round_seed(rnd, seed)
+            tag = "" if rnd == 1 else f"-r{rnd}"
+            folder = os.path.join(out, f"tune-{study}-{law}{tag}-seed{rs}")
+            t = read_json(os.path.join(folder, "tune.json"))
+            if not t["complete"]:
+                raise ReportError(f"{folder}/tune.json: the tune did not finish "
+                                  f"(stopped by {t['stopped_by']})")
+            if str(t["search"]["seed"]) != rs:
+                raise ReportError(f"{folder}/tune.json: seed {t['search']['seed']}, not {rs}")
+            runs[rs] = {"tune": t, "log": read_tune_log(os.path.join(folder, "tune-log.jsonl")),
+                        "folder": folder}
+        rounds.append(runs)
+    return rounds
+
+
+def read_probes(out, study, law):
+    """{(parameter, side): [(value, J)]} from OUT/probes-<study>-<law>.txt ("FOLDER PARAMETER
+    SIDE VALUE" per probe, each folder a one-evaluation tune in OUT/probes/); no file: no
+    probes."""
+    path = os.path.join(out, f"probes-{study}-{law}.txt")
+    probes = {}
+    if not os.path.exists(path):
+        return probes
+    with open(path, encoding="utf-8") as f:
+        for line in f:
+            if not line.strip():
+                continue
+            folder, name, side, value = line.split()
+            folder = os.path.join(out, "probes", os.path.basename(folder))
+            j = read_json(os.path.join(folder, "tune.json"))["start"]["objective_s"]
+            probes.setdefault((name, side), []).append((float(value), j))
+    return probes
 
 
 def read_tune_log(path):
@@ -700,34 +808,55 @@ def convergence_rows(conv, laws):
     for s in STUDIES:
         for law in laws:
             c = conv[(s, law)]
-            t = c["tune"]
+            first = c["first"]
+            t = first["tune"]
             population = t["search"]["global"].get("population") or "NLopt default"
-            per_seed = ", ".join(f"{seed}: {c['bests'][seed]:.4f}" for seed in c["seeds"])
-            so_far = " / ".join(f"{c['so_far'][f]:.4f}" for f in FRACTIONS)
-            verdict = "converged" if c["converged"] else "**not converged**: " + "; ".join(
-                c["reasons"])
-            if c["global_best"] is None:
+            per_seed = ", ".join(f"{seed}: {first['bests'][seed]:.4f}" for seed in first["seeds"])
+            so_far = " / ".join(f"{first['so_far'][f]:.4f}" for f in FRACTIONS)
+            if first["global_best"] is None:
                 global_text = "–"
             else:
-                global_text = f"{c['global_best']:.4f}" + (
-                    "" if c["global_beat_start"] else " (not below the start)")
+                global_text = f"{first['global_best']:.4f}" + (
+                    "" if first["global_beat_start"] else " (not below the start)")
+            rounds = " → ".join(f"{j:.4f}" for j in c["incumbents"])
+            gain = "–" if c["round_gain"] is None else f"{100 * c['round_gain']:.2f} %"
+            verdict = "converged" if c["converged"] else "**not converged**: " + "; ".join(
+                c["reasons"])
             rows.append([s, f"`{law}`", len(t["parameters"]),
                          f"{t['search']['global']['evaluations']} / {population}", global_text,
-                         f"{c['evaluations']} / {c['budget']} ({c['stopped_by']})", per_seed,
-                         f"{100 * c['spread']:.2f} %", c["best_seed"],
-                         c["found_at"], so_far, f"{100 * c['last_half']:.2f} %", verdict])
+                         per_seed, f"{100 * first['spread']:.2f} %", so_far,
+                         f"{100 * first['last_half']:.2f} %", rounds, gain,
+                         str(c["total_evaluations"]),
+                         f"{c['best_round']} / {c['best_seed']} / {c['found_at']}", verdict])
     return rows
 
 
 def bound_text(c):
-    """The bound flags of a study's best point, each with whether the limit is physical."""
+    """The bound flags of a study's best point, each with whether the limit is physical or, by
+    the bound probes, immaterial."""
     if not c["hits"]:
         return "none"
+    best = c["tune"]["best"]["objective_s"]
     parts = []
     for name, side, value, u in c["hits"]:
         why = physical_reason(name, side, value)
-        parts.append(f"`{name}` at its {side} {number(value)} (u = {u:.3f}): " +
-                     (f"physical ({why})" if why else "**not physical: widen it**"))
+        head = f"`{name}` at its {side} {number(value)} (u = {u:.3f}): "
+        points = c["probes"].get((name, side))
+        if why:
+            parts.append(head + f"physical ({why})")
+        elif not points:
+            parts.append(head + "**not physical, not probed: widen it**")
+        else:
+            v, j = min(points, key=lambda p: (p[1], abs(p[0] - value)))
+            far = max(points, key=lambda p: abs(p[0] - value))[0]
+            change = f"{100 * (j - best) / best:+.2f} %"
+            if name in c["open_bounds"]:
+                parts.append(head + f"**binding**: past it J reaches {j:.4f} s ({change}) at "
+                             f"{number(v)}: widen it")
+            else:
+                parts.append(head + f"immaterial: on {len(points)} points past it, up to "
+                             f"{number(far)}, the lowest J is {j:.4f} s ({change} against the "
+                             f"result, at {number(v)})")
     return "; ".join(parts)
 
 
@@ -737,7 +866,8 @@ def tuned_rows(conv, laws):
         for law in laws:
             c = conv[(s, law)]
             t = c["tune"]
-            rows.append([s, f"`{law}`", f"{t['start']['objective_s']:.4f}",
+            start = c["first"]["tune"]["start"]  # round 1's: the study's start point
+            rows.append([s, f"`{law}`", f"{start['objective_s']:.4f}",
                          terms_text(t["best"], 4), gains_text(t["best"]["gains"]), bound_text(c)])
     return rows
 
@@ -889,22 +1019,10 @@ def make_report(args):
         raise ReportError("--laws and --seeds must name at least one each")
     templates = Templates("fair_comparison.md.in")
 
-    seed_runs = {}
-    for s in STUDIES:
-        for law in laws:
-            for seed in seeds:
-                folder = os.path.join(out, f"tune-{s}-{law}-seed{seed}")
-                t = read_json(os.path.join(folder, "tune.json"))
-                if not t["complete"]:
-                    raise ReportError(f"{folder}/tune.json: the tune did not finish "
-                                      f"(stopped by {t['stopped_by']})")
-                if str(t["search"]["seed"]) != seed:
-                    raise ReportError(f"{folder}/tune.json: seed {t['search']['seed']}, "
-                                      f"not {seed}")
-                seed_runs.setdefault((s, law), {})[seed] = {
-                    "tune": t, "log": read_tune_log(os.path.join(folder, "tune-log.jsonl")),
-                    "folder": folder}
-    conv = {key: convergence(v) for key, v in seed_runs.items()}
+    rounds = {(s, law): read_rounds(out, s, law, seeds) for s in STUDIES for law in laws}
+    seed_runs = {key: {f"{i + 1}/{seed}": run for i, r in enumerate(v) for seed, run in r.items()}
+                 for key, v in rounds.items()}  # every run of every round
+    conv = {key: convergence(v, read_probes(out, *key)) for key, v in rounds.items()}
     tunes = {key: c["tune"] for key, c in conv.items()}
     objectives = {json.dumps(t["tune"]["objective"], sort_keys=True)
                   for v in seed_runs.values() for t in v.values()}
@@ -920,8 +1038,7 @@ def make_report(args):
                   for s in STUDIES for law in laws}
     for (s, law), path in gain_files.items():
         c = conv[(s, law)]
-        best = read_json(os.path.join(seed_runs[(s, law)][c["best_seed"]]["folder"],
-                                      "best-gains.json"))
+        best = read_json(os.path.join(c["folder"], "best-gains.json"))
         copied = read_json(path)
         if {k: v for k, v in copied.items() if k != "description"} != \
                 {k: v for k, v in best.items() if k != "description"}:
@@ -1026,11 +1143,13 @@ def make_report(args):
             rank_rows.append([f"({s})", what, text])
         not_converged = [f"`{law}`" for law in laws if not conv[(s, law)]["converged"]]
         on_bound = [f"`{law}` ({bound_text(conv[(s, law)])})" for law in laws
-                    if any(physical_reason(*h[:3]) is None for h in conv[(s, law)]["hits"])]
+                    if conv[(s, law)]["open_bounds"]]
         conclusions.append(templates.fill(
             "conclusion", study=s, ties=ties_text(templates, train, conv, s, laws),
-            search=(templates.fill("search_not_converged", laws=", ".join(not_converged))
-                    if not_converged else templates.fill("search_converged")),
+            search=(templates.fill("search_not_converged", laws=", ".join(not_converged),
+                                   round_gain=f"{100 * CONVERGED_ROUND:g}")
+                    if not_converged else
+                    templates.fill("search_converged", round_gain=f"{100 * CONVERGED_ROUND:g}")),
             bounds=templates.fill("bounds_none") if not on_bound else
             templates.fill("bounds_flagged", laws="; ".join(on_bound)),
             windows="\n".join("- " + window_claim(templates, s, w, mcs, stats, dstats, laws)
@@ -1049,6 +1168,7 @@ def make_report(args):
         "document",
         smoke=templates.fill("smoke") if args.smoke else "",
         tunes=str(len(STUDIES) * len(laws)), seeds=", ".join(seeds), n_seeds=str(len(seeds)),
+        searches=str(sum(len(v) for v in seed_runs.values())),
         laws=", ".join(f"`{law}`" for law in sorted(laws, key=controller_order)),
         n_laws=str(len(laws)),
         budget_a=str(budgets["a"][0]), budget_b=str(budgets["b"][0]),
@@ -1058,6 +1178,7 @@ def make_report(args):
         chattering_limit=f"{objective.c_lim:g}", tracking_limit=f"{1000 * objective.e_lim:g}",
         w_c=f"{objective.w_c:g}", w_e=f"{objective.w_e:g}", w_f=f"{objective.w_f:g}",
         last_half=f"{100 * CONVERGED_LAST_HALF:g}", seed_spread=f"{100 * CONVERGED_SEED_SPREAD:g}",
+        round_gain=f"{100 * CONVERGED_ROUND:g}", max_rounds=str(args.max_rounds),
         bound_u=f"{100 * BOUND_U:g}",
         draws=str(len(mcs["untuned"].axis_values)), axes=", ".join(
             f"`{k}`" for k in json.loads(first)),
@@ -1065,12 +1186,14 @@ def make_report(args):
                              for w in mcs["untuned"].lengths),
         resamples=str(args.resamples), seed=str(args.seed),
         convergence_table=markdown_table(
-            ["study", "law", "n", "global evals / population", "global stage's best J [s]",
-             "evaluations / budget (stop)",
-             "J best per seed [s]", "seed spread", "best seed", "found at",
-             "best so far at 25/50/75/100 % [s]", "last-half gain", "verdict"],
+            ["study", "law", "n", "global evals / population",
+             "round 1: global stage's best J [s]", "round 1: J best per seed [s]",
+             "round 1: seed spread", "round 1: best so far at 25/50/75/100 % [s]",
+             "round 1: last-half gain", "best after each round [s]", "last round's gain",
+             "evaluations (every round and seed)", "result: round / seed / evaluation",
+             "verdict"],
             convergence_rows(conv, laws),
-            ["l", "l", "r", "r", "r", "r", "l", "r", "r", "r", "l", "r", "l"]),
+            ["l", "l", "r", "r", "r", "l", "r", "l", "r", "l", "r", "r", "l", "l"]),
         tuned_table=markdown_table(
             ["study", "law", "J start [s]", "J best (swing + chattering + tracking + failures) [s]",
              "tuned gains", "on a bound"], tuned_rows(conv, laws),
@@ -1113,7 +1236,10 @@ def main():
     p.add_argument("--cranebench", required=True, help="the binary (resolves the gain sets)")
     p.add_argument("--out", required=True, help="the Markdown file to write")
     p.add_argument("--laws", default=",".join(LAWS), help="the laws compared, comma-separated")
-    p.add_argument("--seeds", default="1,2,3", help="the seeds of every tune, comma-separated")
+    p.add_argument("--seeds", default="1,2,3",
+                   help="the seeds of round 1 of every tune, comma-separated")
+    p.add_argument("--max-rounds", type=int, default=4,
+                   help="the script's FAIR_ROUNDS, the most rounds a search may take (for the text)")
     p.add_argument("--gains-dir", default=os.path.join("results", "fair"),
                    help="where the script copied each study's best gain set")
     p.add_argument("--smoke", action="store_true", help="label the report a smoke run")

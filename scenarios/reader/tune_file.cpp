@@ -719,6 +719,11 @@ TuneDefinition LoadTune(const fs::path& path, std::string_view integrator_preset
 
   // Keys, in key order (nlohmann's objects are sorted).
   JsonReader keys = root.Object("keys");
+  // A null may delete a key the file extends (tune all but it); a null for a name that is no
+  // tunable key of the law stays an unknown key.
+  for (const TunableGain& g : TunableGainsOf(t.law)) {
+    if (UsedBy(g, t.law)) (void)keys.Has(std::string(g.key));
+  }
   const std::vector<std::string> names = keys.Keys();
   if (names.empty()) root.Fail("keys", "must name at least one gain-set key to tune");
   std::vector<KeyEntry> entries;

@@ -467,6 +467,24 @@ TEST_F(Tuning, AParentsRelativePathsResolveFromTheParentsFolder) {
   EXPECT_EQ(own.parameters[0].start, 70.0);
 }
 
+// A null deletes a key the extended file tunes (tune all of the parent's keys but one); a null
+// for a name that is no tunable key of the law is still an unknown key, named where it is written.
+TEST_F(Tuning, ANullDeletesAnExtendedKeyAndATypoIsStillAnUnknownKey) {
+  Write("s.json", R"({"extends": "c3-initial-swing", "simulation": {"duration_s": 2}})");
+  Write("parent.json", R"({"law": "ngo-hong-smc", "gains": "retuned", "training": ["s.json"],
+    "keys": {"k_smc_N": {"min": 1, "max": 400}, "boundary_layer": {"min": 0.01, "max": 5}}})");
+  const TuneDefinition t =
+      Load("child.json", R"({"extends": "parent.json", "keys": {"k_smc_N": null}})");
+  ASSERT_EQ(t.parameters.size(), 2u);
+  EXPECT_EQ(t.parameters[0].name, "boundary_layer/0");
+  EXPECT_EQ(t.parameters[1].name, "boundary_layer/1");
+  const std::string typo = Write("typo.json", R"({"extends": "parent.json",
+    "keys": {"k_smc": null}})");
+  const std::string error = ErrorOf([&] { (void)LoadTune(typo); });
+  EXPECT_NE(error.find("typo.json:/keys/k_smc: unknown key 'k_smc'"), std::string::npos) << error;
+  EXPECT_NE(error.find("did you mean 'k_smc_N'"), std::string::npos) << error;
+}
+
 // The shipped fair-comparison study (b) extended from another folder: its "gains" is still the
 // study (a) result beside the repository's results/, named from the shipped file's folder.
 TEST_F(Tuning, AShippedTuneFileExtendedFromElsewhereKeepsItsOwnPaths) {

@@ -243,20 +243,20 @@ def seed_run(bests, budget, best_at, u=("0x1.0p-1",), stopped="budget"):
 
 
 flat = [5.0, 2.0, 1.004, 1.003, 1.002, 1.001, 1.0, 1.0]
-c = fc.convergence({"1": seed_run(flat, 8, 7), "2": seed_run(flat[:-1] + [1.015], 8, 8)})
+c = fc.search_stats({"1": seed_run(flat, 8, 7), "2": seed_run(flat[:-1] + [1.015], 8, 8)})
 check(c["best_seed"] == "1" and c["so_far"] == {0.25: 2.0, 0.5: 1.003, 0.75: 1.001, 1.0: 1.0},
       f"best so far at 25/50/75/100 % {c['so_far']}")
 check(close(c["last_half"], 0.003) and close(c["spread"], 0.015) and c["converged"],
       f"converged: 0.3 % over the last half, seeds 1.5 % apart {c['reasons']}")
-c = fc.convergence({"1": seed_run([5.0, 4.0, 3.0, 2.0, 1.5, 1.2, 1.01, 1.0], 8, 8),
+c = fc.search_stats({"1": seed_run([5.0, 4.0, 3.0, 2.0, 1.5, 1.2, 1.01, 1.0], 8, 8),
                     "2": seed_run(flat, 8, 7)})
 check(not c["converged"] and len(c["reasons"]) == 1 and "100.00 %" in c["reasons"][0],
       f"not converged: the best halved over the last half {c['reasons']}")
-c = fc.convergence({"1": seed_run(flat, 8, 7), "2": seed_run(flat[:-1] + [1.03], 8, 8)})
+c = fc.search_stats({"1": seed_run(flat, 8, 7), "2": seed_run(flat[:-1] + [1.03], 8, 8)})
 check(not c["converged"] and "3.00 %" in c["reasons"][0], f"seeds 3 % apart {c['reasons']}")
-c = fc.convergence({"1": seed_run(flat[:-1] + [1.0], 8, 7), "2": seed_run(flat, 8, 7)})
+c = fc.search_stats({"1": seed_run(flat[:-1] + [1.0], 8, 7), "2": seed_run(flat, 8, 7)})
 check(c["best_seed"] == "1", "a tie goes to the first seed")
-c = fc.convergence({"7": seed_run(flat[:5], 8, 5, stopped="converged")})
+c = fc.search_stats({"7": seed_run(flat[:5], 8, 5, stopped="converged")})
 check(c["so_far"][0.75] == 1.002 and c["so_far"][1.0] == 1.002 and not c["converged"]
       and "one seed" in c["reasons"][0], f"an early stop keeps its last best; one seed {c}")
 # The global stage's best against the start point.
@@ -265,15 +265,48 @@ r1["tune"]["start"] = {"objective_s": 5.0}
 for i, line in enumerate(r1["log"]):
     line["stage"] = "start" if i == 0 else ("global" if i < 5 else "local")
     line["objective_s"] = [5.0, 6.0, 1.004, 7.0, 8.0, 1.0, 1.0, 1.0][i]
-c = fc.convergence({"1": r1})
+c = fc.search_stats({"1": r1})
 check(c["global_best"] == 1.004 and c["global_beat_start"], f"the global stage explored {c}")
 for line in r1["log"][1:5]:
     line["objective_s"] = 9.0
-c = fc.convergence({"1": r1})
+c = fc.search_stats({"1": r1})
 check(c["global_best"] == 9.0 and not c["global_beat_start"], "a global stage that never beat "
       "its start")
-c = fc.convergence({"1": seed_run(flat, 8, 7, u=("0x1.fep-1",))})
+c = fc.search_stats({"1": seed_run(flat, 8, 7, u=("0x1.fep-1",))})
 check(c["hits"] and c["hits"][0][:2] == ("alpha", "max"), f"the best point's bound {c['hits']}")
+
+# The rounds: round 1 from the start point, each later one the whole search again from the best
+# so far; converged when the last round moved the best by less than 0.5 % and its seeds agree.
+r_1 = {"1": seed_run([3.0, 2.0, 1.5, 1.2], 4, 4), "2": seed_run([3.0, 2.5, 2.0, 1.6], 4, 4)}
+r_2 = {"1001": seed_run([1.2, 1.1, 1.0, 1.0], 4, 3), "1002": seed_run([1.2, 1.2, 1.2, 1.2], 4, 1)}
+r_3 = {"2001": seed_run([1.0, 1.0, 0.998, 0.998], 4, 3),
+       "2002": seed_run([1.0, 1.0, 1.0, 1.0], 4, 1)}
+c = fc.convergence([r_1])
+check(not c["converged"] and "one round" in c["reasons"][0], f"one round is not enough {c}")
+c = fc.convergence([r_1, r_2])
+check(not c["converged"] and "20.00 %" in c["reasons"][0] and c["best_round"] == 2
+      and c["best_seed"] == "1001" and c["incumbents"] == [1.2, 1.0],
+      f"a round that still moved the best by 20 % {c['reasons']}")
+check(any("spread by 20.00 %" in r for r in c["reasons"]), f"its seeds 20 % apart {c['reasons']}")
+c = fc.convergence([r_1, r_2, r_3])
+check(c["converged"] and c["best_round"] == 3 and close(c["round_gain"], 0.002 / 0.998)
+      and c["total_evaluations"] == 24 and c["first"]["spread"] > 0.3,
+      f"converged: the last round moved the best by 0.2 % {c['reasons']}")
+r_same = {"2001": seed_run([1.0] * 4, 4, 1), "2002": seed_run([1.0] * 4, 4, 1)}
+c = fc.convergence([r_1, r_2, r_same])
+check(c["converged"] and c["best_round"] == 2, "a tie keeps the earlier round's result")
+# The bound probes: a bound is immaterial when no point past it beats the result by 0.5 %.
+on_max = {"1": seed_run([2.0, 1.0], 2, 2, u=("0x1.fep-1",)),
+          "2": seed_run([2.0, 1.0], 2, 2, u=("0x1.fep-1",))}
+on_max["1"]["tune"]["best"]["gains"] = {"alpha": 100.0}
+c = fc.convergence([on_max, on_max])
+check(c["open_bounds"] == ["alpha"] and "not probed" in fc.bound_text(c), "an unprobed bound")
+c = fc.convergence([on_max, on_max], {("alpha", "max"): [(200.0, 1.004), (1000.0, 1.2)]})
+check(c["open_bounds"] == [] and "immaterial" in fc.bound_text(c)
+      and "+0.40 %" in fc.bound_text(c), f"an immaterial bound: {fc.bound_text(c)}")
+c = fc.convergence([on_max, on_max], {("alpha", "max"): [(200.0, 0.994), (1000.0, 1.2)]})
+check(c["open_bounds"] == ["alpha"] and "**binding**" in fc.bound_text(c)
+      and "-0.60 %" in fc.bound_text(c), f"a binding bound: {fc.bound_text(c)}")
 
 # The generated claims: the fastest law of a window and its paired shares against the others.
 templates = Templates("fair_comparison.md.in")
@@ -319,6 +352,57 @@ check(fc.ranking({"x": 2.0, "y": 1.0, "z": 3.0}) == "`y` < `x` < `z`", "ranking"
 check(fc.ranking({"x": 1.0, "y": 1.0, "z": 0.5}) == "`z` < `x` = `y`", "a tie is =")
 check(fc.gains_text({"lqr": {"q_angle_per_rad2": [10.0, 2.5]}, "alpha": 3.0}) ==
       "`alpha` 3, `q_angle_per_rad2` (10, 2.5)", "a loaded law's gains flattened")
+
+# tools/fair_rounds.py: the rounds' seeds and folders, the incumbent, the stop rule, the probes.
+import json
+import os
+import tempfile
+
+import fair_rounds as fr
+
+check(fr.round_seed(1, "2") == 2 and fr.round_seed(3, "2") == 2002 and
+      fc.round_seed(3, "2") == "2002", "the seeds of round 3")
+with tempfile.TemporaryDirectory() as tmp:
+    def fake(rnd, seed, j, u="0x1.8p-1", value=3.0):
+        folder = fr.round_folder(tmp, "a", "x", rnd, seed)
+        os.makedirs(folder)
+        param = [{"name": "alpha", "min": 0.1, "max": 10.0, "scale": "log"},
+                 {"name": "beta/0", "min": 1.0, "max": 2.0, "scale": "linear"},
+                 {"name": "beta/1", "min": 1.0, "max": 2.0, "scale": "linear"}]
+        with open(os.path.join(folder, "tune.json"), "w") as f:
+            json.dump({"best": {"objective_s": j, "u": [u, "0x1p-1", "0x1p-1"],
+                                "gains": {"alpha": value, "beta": [1.5, 1.5]}},
+                       "parameters": param}, f)
+        with open(os.path.join(folder, "best-gains.json"), "w") as f:
+            json.dump({"description": f"{rnd}/{seed}", "alpha": value, "beta": [1.5, 1.5]}, f)
+    fake(1, "1", 2.0)
+    fake(1, "2", 1.5)
+    check(fr.pick(tmp, "a", "x", 1, ["1", "2"]) == "continue", "round 1 always continues")
+    fake(2, "1", 1.2)
+    fake(2, "2", 1.3)
+    check(fr.pick(tmp, "a", "x", 2, ["1", "2"]) == "continue" and
+          json.load(open(fr.incumbent_file(tmp, "a", "x", 2)))["description"] == "2/1",
+          "round 2 moved the best by 25 %: continue, its seed 1001 the incumbent")
+    fake(3, "1", 1.197, u="0x1.fep-1", value=10.0)
+    fake(3, "2", 1.25)
+    check(fr.pick(tmp, "a", "x", 3, ["1", "2"]) == "stop", "a round gaining 0.25 % stops them")
+    shipped = os.path.join(tmp, "shipped.json")
+    with open(shipped, "w") as f:
+        json.dump({"keys": {"alpha": {"min": 0.1, "max": 10.0, "scale": "log"},
+                            "beta": {"min": 1, "max": 2}}}, f)
+    lines = fr.probes(tmp, "a", "x", 3, shipped, ["1", "2"])
+    values = [float(line.split()[4]) for line in lines]
+    check(len(lines) == fr.PROBE_POINTS and close(values[0], 10.0 * 10 ** 0.125) and
+          close(values[-1], 100.0) and all(line.split()[2:4] == ["alpha", "max"] for line in lines),
+          f"8 probes up to a decade past the max {values}")
+    probe = json.load(open(lines[-1].split()[0]))
+    gains = json.load(open(os.path.join(os.path.dirname(lines[-1].split()[0]), probe["gains"])))
+    check(probe["keys"] == {"beta": None, "alpha": {"min": 0.1, "max": 100.0, "scale": "log"}}
+          and probe["budget"] == {"evaluations": 1} and close(gains["alpha"], 100.0)
+          and gains["beta"] == [1.5, 1.5], f"a probe: the start point alone, its bound widened {probe}")
+    check(fr.probe_values({"min": 0.0, "max": 200.0, "scale": "linear"}, "max")[-1] == 400.0 and
+          close(fr.probe_values({"min": 0.1, "max": 1.0, "scale": "log"}, "min")[-1], 0.01),
+          "probes on a linear max and a log min")
 
 if failures:
     print(f"{len(failures)} check(s) failed")
