@@ -138,8 +138,15 @@ for s in $studies; do
       [ -n "$pfile" ] || continue
       mkdir -p "$(dirname "$pdir")"
       restart_if_changed "$pdir" "$pfile" "${pfile%.json}-gains.json"
-      "$bin" tune "$pfile" --jobs 2 --out "$pdir" --quiet > /dev/null
-      echo "$pdir $pname $pside $pvalue" >> "$out/probes-$s-$law.txt"
+      # A point the gain set refuses (exit 2: beyond a limit of the law) is listed as refused.
+      if "$bin" tune "$pfile" --jobs 2 --out "$pdir" --quiet > /dev/null 2> "$pdir.err"; then
+        echo "$pdir $pname $pside $pvalue" >> "$out/probes-$s-$law.txt"
+      elif [ $? -eq 2 ]; then
+        echo "$pdir $pname $pside $pvalue refused" >> "$out/probes-$s-$law.txt"
+      else
+        cat "$pdir.err" >&2
+        exit 1
+      fi
     done
     echo "$r" > "$out/rounds-$s-$law.txt"
   done

@@ -389,6 +389,13 @@ def search_stats(seed_runs):
                 if line.get("stage") == "global" and line.get("objective_s") is not None]
     global_best = min(global_j) if global_j else None
     start_j = t.get("start", {}).get("objective_s")
+    # The seeds whose global stage found a point below their start point.
+    beat = 0
+    for r in seed_runs.values():
+        j = [line["objective_s"] for line in r["log"]
+             if line.get("stage") == "global" and line.get("objective_s") is not None]
+        start = r["tune"].get("start", {}).get("objective_s")
+        beat += bool(j and start is not None and min(j) < start)
     return {"global_best": global_best,
             "global_beat_start": (global_best is not None and start_j is not None
                                   and global_best < start_j),
@@ -396,7 +403,7 @@ def search_stats(seed_runs):
             "evaluations": t["evaluations"], "found_at": t["best"]["evaluation"],
             "stopped_by": t["stopped_by"], "so_far": so_far, "last_half": last_half,
             "spread": spread, "converged": not reasons, "reasons": reasons, "hits": hits,
-            "tune": t, "folder": seed_runs[best_seed].get("folder"),
+            "tune": t, "folder": seed_runs[best_seed].get("folder"), "global_beats": beat,
             "total_evaluations": sum(r["tune"]["evaluations"] for r in seed_runs.values())}
 
 
@@ -436,8 +443,11 @@ def convergence(rounds, probes=None):
     for name, side, value, _ in result["hits"]:
         if physical_reason(name, side, value):
             continue
-        points = probes.get((name, side))
-        if not points or min(j for _, j in points) < best[0] * (1.0 - CONVERGED_ROUND):
+        if (name, side) not in probes:
+            flags.append(name)  # not probed
+            continue
+        points = probes[(name, side)]  # empty: the gain set refused every point past the end
+        if points and min(j for _, j in points) < best[0] * (1.0 - CONVERGED_ROUND):
             flags.append(name)
     return {**result, "rounds": per_round, "incumbents": incumbents, "best_round": best[1] + 1,
             "round_gain": gain, "converged": not reasons, "reasons": reasons, "probes": probes,
@@ -480,8 +490,8 @@ def read_rounds(out, study, law, seeds):
 
 def read_probes(out, study, law):
     """{(parameter, side): [(value, J)]} from OUT/probes-<study>-<law>.txt ("FOLDER PARAMETER
-    SIDE VALUE" per probe, each folder a one-evaluation tune in OUT/probes/); no file: no
-    probes."""
+    SIDE VALUE" per probe, each folder a one-evaluation tune in OUT/probes/, "... refused" for a
+    point the gain set refuses, which has no J); no file: no probes."""
     path = os.path.join(out, f"probes-{study}-{law}.txt")
     probes = {}
     if not os.path.exists(path):
@@ -490,7 +500,10 @@ def read_probes(out, study, law):
         for line in f:
             if not line.strip():
                 continue
-            folder, name, side, value = line.split()
+            folder, name, side, value, *refused = line.split()
+            if refused:  # the gain set refuses the point: a limit of the law, no J
+                probes.setdefault((name, side), [])
+                continue
             folder = os.path.join(out, "probes", os.path.basename(folder))
             j = read_json(os.path.join(folder, "tune.json"))["start"]["objective_s"]
             probes.setdefault((name, side), []).append((float(value), j))
@@ -819,13 +832,15 @@ def convergence_rows(conv, laws):
                 global_text = f"{first['global_best']:.4f}" + (
                     "" if first["global_beat_start"] else " (not below the start)")
             rounds = " → ".join(f"{j:.4f}" for j in c["incumbents"])
+            beats = ", ".join(f"{st['global_beats']}/{len(st['seeds'])}"
+                              for st in c["rounds"][1:]) or "–"
             gain = "–" if c["round_gain"] is None else f"{100 * c['round_gain']:.2f} %"
             verdict = "converged" if c["converged"] else "**not converged**: " + "; ".join(
                 c["reasons"])
             rows.append([s, f"`{law}`", len(t["parameters"]),
                          f"{t['search']['global']['evaluations']} / {population}", global_text,
                          per_seed, f"{100 * first['spread']:.2f} %", so_far,
-                         f"{100 * first['last_half']:.2f} %", rounds, gain,
+                         f"{100 * first['last_half']:.2f} %", rounds, beats, gain,
                          str(c["total_evaluations"]),
                          f"{c['best_round']} / {c['best_seed']} / {c['found_at']}", verdict])
     return rows
@@ -844,8 +859,10 @@ def bound_text(c):
         points = c["probes"].get((name, side))
         if why:
             parts.append(head + f"physical ({why})")
-        elif not points:
+        elif points is None:
             parts.append(head + "**not physical, not probed: widen it**")
+        elif not points:
+            parts.append(head + "a limit of the law: the gain set refuses every probe past it")
         else:
             v, j = min(points, key=lambda p: (p[1], abs(p[0] - value)))
             far = max(points, key=lambda p: abs(p[0] - value))[0]
@@ -1189,11 +1206,13 @@ def make_report(args):
             ["study", "law", "n", "global evals / population",
              "round 1: global stage's best J [s]", "round 1: J best per seed [s]",
              "round 1: seed spread", "round 1: best so far at 25/50/75/100 % [s]",
-             "round 1: last-half gain", "best after each round [s]", "last round's gain",
+             "round 1: last-half gain", "best after each round [s]",
+             "rounds 2, 3, ...: seeds whose global stage beat the best so far",
+             "last round's gain",
              "evaluations (every round and seed)", "result: round / seed / evaluation",
              "verdict"],
             convergence_rows(conv, laws),
-            ["l", "l", "r", "r", "r", "l", "r", "l", "r", "l", "r", "r", "l", "l"]),
+            ["l", "l", "r", "r", "r", "l", "r", "l", "r", "l", "l", "r", "r", "l", "l"]),
         tuned_table=markdown_table(
             ["study", "law", "J start [s]", "J best (swing + chattering + tracking + failures) [s]",
              "tuned gains", "on a bound"], tuned_rows(conv, laws),

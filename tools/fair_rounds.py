@@ -141,10 +141,7 @@ def probes(out, study, law, rnd, shipped, seeds):
     u = [u_value(x) for x in t["best"]["u"]]
     lines = []
     for name, side, bound, _ in bounds_hit(t["parameters"], u):
-        value = t["best"]["gains"][name.split("/")[0]]
-        if "/" in name:
-            value = value[int(name.split("/")[1])]
-        if physical_reason(name, side, value):
+        if physical_reason(name, side, bound):  # the end itself is the physical limit
             continue
         p = next(q for q in t["parameters"] if q["name"] == name)
         key, _, element = name.partition("/")

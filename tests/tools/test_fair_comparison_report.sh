@@ -18,7 +18,10 @@ if ! "$py" -c 'import numpy, h5py' >/dev/null 2>&1; then
 fi
 
 PYTHONPATH="$src/tools" "$py" - <<'PY'
+import json
+import os
 import sys
+import tempfile
 
 import numpy as np
 
@@ -266,12 +269,13 @@ for i, line in enumerate(r1["log"]):
     line["stage"] = "start" if i == 0 else ("global" if i < 5 else "local")
     line["objective_s"] = [5.0, 6.0, 1.004, 7.0, 8.0, 1.0, 1.0, 1.0][i]
 c = fc.search_stats({"1": r1})
-check(c["global_best"] == 1.004 and c["global_beat_start"], f"the global stage explored {c}")
+check(c["global_best"] == 1.004 and c["global_beat_start"] and c["global_beats"] == 1,
+      f"the global stage explored {c}")
 for line in r1["log"][1:5]:
     line["objective_s"] = 9.0
 c = fc.search_stats({"1": r1})
-check(c["global_best"] == 9.0 and not c["global_beat_start"], "a global stage that never beat "
-      "its start")
+check(c["global_best"] == 9.0 and not c["global_beat_start"] and c["global_beats"] == 0,
+      "a global stage that never beat its start")
 c = fc.search_stats({"1": seed_run(flat, 8, 7, u=("0x1.fep-1",))})
 check(c["hits"] and c["hits"][0][:2] == ("alpha", "max"), f"the best point's bound {c['hits']}")
 
@@ -304,6 +308,10 @@ check(c["open_bounds"] == ["alpha"] and "not probed" in fc.bound_text(c), "an un
 c = fc.convergence([on_max, on_max], {("alpha", "max"): [(200.0, 1.004), (1000.0, 1.2)]})
 check(c["open_bounds"] == [] and "immaterial" in fc.bound_text(c)
       and "+0.40 %" in fc.bound_text(c), f"an immaterial bound: {fc.bound_text(c)}")
+c = fc.convergence([on_max, on_max], {("alpha", "max"): [(200.0, 0.994), (1000.0, 1.2)]})
+c = fc.convergence([on_max, on_max], {("alpha", "max"): []})
+check(c["open_bounds"] == [] and "the gain set refuses every probe" in fc.bound_text(c),
+      f"every probe refused: a limit of the law {fc.bound_text(c)}")
 c = fc.convergence([on_max, on_max], {("alpha", "max"): [(200.0, 0.994), (1000.0, 1.2)]})
 check(c["open_bounds"] == ["alpha"] and "**binding**" in fc.bound_text(c)
       and "-0.60 %" in fc.bound_text(c), f"a binding bound: {fc.bound_text(c)}")
@@ -353,11 +361,18 @@ check(fc.ranking({"x": 1.0, "y": 1.0, "z": 0.5}) == "`z` < `x` = `y`", "a tie is
 check(fc.gains_text({"lqr": {"q_angle_per_rad2": [10.0, 2.5]}, "alpha": 3.0}) ==
       "`alpha` 3, `q_angle_per_rad2` (10, 2.5)", "a loaded law's gains flattened")
 
-# tools/fair_rounds.py: the rounds' seeds and folders, the incumbent, the stop rule, the probes.
-import json
-import os
-import tempfile
+with tempfile.TemporaryDirectory() as tmp:
+    os.makedirs(os.path.join(tmp, "probes", "p1"))
+    with open(os.path.join(tmp, "probes", "p1", "tune.json"), "w") as f:
+        json.dump({"start": {"objective_s": 1.25}}, f)
+    with open(os.path.join(tmp, "probes-a-x.txt"), "w") as f:
+        f.write("out/elsewhere/probes/p1 alpha max 200.0\n"
+                "out/elsewhere/probes/p2 beta/1 min -1.0 refused\n")
+    check(fc.read_probes(tmp, "a", "x") == {("alpha", "max"): [(200.0, 1.25)],
+                                            ("beta/1", "min"): []} and
+          fc.read_probes(tmp, "b", "x") == {}, "the probes read back, a refused one without J")
 
+# tools/fair_rounds.py: the rounds' seeds and folders, the incumbent, the stop rule, the probes.
 import fair_rounds as fr
 
 check(fr.round_seed(1, "2") == 2 and fr.round_seed(3, "2") == 2002 and
@@ -400,6 +415,19 @@ with tempfile.TemporaryDirectory() as tmp:
     check(probe["keys"] == {"beta": None, "alpha": {"min": 0.1, "max": 100.0, "scale": "log"}}
           and probe["budget"] == {"evaluations": 1} and close(gains["alpha"], 100.0)
           and gains["beta"] == [1.5, 1.5], f"a probe: the start point alone, its bound widened {probe}")
+    # A best point near a physical end (K*(0) >= its floor 0) is not probed past it.
+    for rnd, seed in ((4, "1"), (4, "2")):
+        folder = fr.round_folder(tmp, "a", "x", rnd, seed)
+        os.makedirs(folder)
+        with open(os.path.join(folder, "tune.json"), "w") as f:
+            json.dump({"best": {"objective_s": 1.0, "u": ["0x1p-8"],
+                                "gains": {"k_star_initial_N": 0.08}},
+                       "parameters": [{"name": "k_star_initial_N", "min": 0.0, "max": 20.0,
+                                       "scale": "linear"}]}, f)
+        with open(os.path.join(folder, "best-gains.json"), "w") as f:
+            json.dump({"k_star_initial_N": 0.08}, f)
+    check(fr.probes(tmp, "a", "x", 4, shipped, ["1", "2"]) == [],
+          "no probe past a physical end, though the best point is not exactly on it")
     check(fr.probe_values({"min": 0.0, "max": 200.0, "scale": "linear"}, "max")[-1] == 400.0 and
           close(fr.probe_values({"min": 0.1, "max": 1.0, "scale": "log"}, "min")[-1], 0.01),
           "probes on a linear max and a log min")
