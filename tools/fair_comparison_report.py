@@ -456,8 +456,15 @@ def convergence(rounds, probes=None):
 
 
 def round_seed(rnd, seed):
-    """The seed of round rnd (1, 2, ...) for a round-1 seed (tools/fair_rounds.py)."""
+    """The seed of round rnd (1, 2, ...) for a round-1 seed, as scripts/fair_comparison.sh runs
+    it: the seed itself in round 1, 1000 (rnd - 1) + seed after."""
     return str((1000 * (rnd - 1) if rnd > 1 else 0) + int(seed))
+
+
+def round_folder(out, study, law, rnd, seed):
+    """OUT/tune-<study>-<law>[-r<rnd>]-seed<round seed>: one seed's tune of a round."""
+    tag = "" if rnd == 1 else f"-r{rnd}"
+    return os.path.join(out, f"tune-{study}-{law}{tag}-seed{round_seed(rnd, seed)}")
 
 
 def read_rounds(out, study, law, seeds):
@@ -474,8 +481,7 @@ def read_rounds(out, study, law, seeds):
         runs = {}
         for seed in seeds:
             rs = round_seed(rnd, seed)
-            tag = "" if rnd == 1 else f"-r{rnd}"
-            folder = os.path.join(out, f"tune-{study}-{law}{tag}-seed{rs}")
+            folder = round_folder(out, study, law, rnd, seed)
             t = read_json(os.path.join(folder, "tune.json"))
             if not t["complete"]:
                 raise ReportError(f"{folder}/tune.json: the tune did not finish "

@@ -12,7 +12,7 @@
     fair_rounds.py result OUT STUDY LAW ROUND TARGET SMOKE SEED...
         Write TARGET (RESULTS/fair/<STUDY>-<LAW>.json): the incumbent after ROUND, its seeds and
         the command prepended to its description.
-    fair_rounds.py probes OUT STUDY LAW ROUND SHIPPED
+    fair_rounds.py probes OUT STUDY LAW ROUND SHIPPED SEED...
         Write the probe tune files of the incumbent's parameters on a bound that is not a physical
         limit (tools/fair_comparison_report.py's rule): for each, PROBE_POINTS points past the
         bound (up to a decade on a log scale, up to the interval's width on a linear one), the
@@ -25,24 +25,14 @@ improves the incumbent by less than GAIN: then a whole further search, from the 
 and with new seeds, no longer moves it, which is the convergence the report checks.
 """
 import json
-import math
 import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from fair_comparison_report import (CONVERGED_ROUND as GAIN, bounds_hit,  # noqa: E402
-                                    physical_reason, u_value)
+                                    physical_reason, round_folder, round_seed, u_value)
 
 PROBE_POINTS = 8
-
-
-def round_seed(rnd, seed):
-    return (1000 * (rnd - 1) if rnd > 1 else 0) + int(seed)
-
-
-def round_folder(out, study, law, rnd, seed):
-    tag = "" if rnd == 1 else f"-r{rnd}"
-    return os.path.join(out, f"tune-{study}-{law}{tag}-seed{round_seed(rnd, seed)}")
 
 
 def incumbent_file(out, study, law, rnd):

@@ -375,8 +375,10 @@ with tempfile.TemporaryDirectory() as tmp:
 # tools/fair_rounds.py: the rounds' seeds and folders, the incumbent, the stop rule, the probes.
 import fair_rounds as fr
 
-check(fr.round_seed(1, "2") == 2 and fr.round_seed(3, "2") == 2002 and
-      fc.round_seed(3, "2") == "2002", "the seeds of round 3")
+check(fc.round_seed(1, "2") == "2" and fc.round_seed(3, "2") == "2002" and
+      fc.round_folder("o", "a", "x", 3, "2") == os.path.join("o", "tune-a-x-r3-seed2002") and
+      fc.round_folder("o", "a", "x", 1, "2") == os.path.join("o", "tune-a-x-seed2"),
+      "the seeds and folders of rounds 1 and 3")
 with tempfile.TemporaryDirectory() as tmp:
     def fake(rnd, seed, j, u="0x1.8p-1", value=3.0):
         folder = fr.round_folder(tmp, "a", "x", rnd, seed)
