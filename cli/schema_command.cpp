@@ -753,7 +753,10 @@ std::string TuneKeyTables() {
   }
   std::string out = SchemaKeyTable("tune /", s, s["else"]["required"]);
   out += "\n" + TuneKeysTable();
-  out += "\n" + SchemaKeyTable("tune" + places, *pair);
+  // min and max: required of a file without parents (the top level's "else").
+  out += "\n" + SchemaKeyTable(
+                    "tune" + places, *pair,
+                    s["else"]["properties"]["keys"]["additionalProperties"]["then"]["required"]);
   out += "\n" + SectionKeyTable("tune /objective", TuneObjective{}, true);
   out += "\n" + SectionKeyTable("tune /search", TuneSearchSection{}, true);
   out += "\n" + SectionKeyTable("tune /search/global", TuneGlobalSection{}, true);

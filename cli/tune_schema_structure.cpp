@@ -25,7 +25,15 @@ const char* TuneSchemaStructure() {
     }
   },
   "else": {
-    "required": ["law", "training", "keys"]
+    "required": ["law", "training", "keys"],
+    "properties": {
+      "keys": {
+        "additionalProperties": {
+          "if": {"type": "object"},
+          "then": {"required": ["min", "max"]}
+        }
+      }
+    }
   },
   "properties": {
     "extends": {
@@ -115,15 +123,16 @@ const char* TuneSchemaStructure() {
 })json";
 }
 
-// One member of "keys": its bounds and how they are searched. The generator writes its
-// description, the gain's range into min and max, the pair form ([x, y]) of min, max and start
-// for a per-axis gain, and drops axes for a scalar one.
+// One member of "keys": its bounds and how they are searched (min and max required in a file
+// without parents, the top level's "else": a file that extends another may patch one bound of an
+// inherited key, RFC 7386, and the loader checks that the resolved key has both). The generator
+// writes its description, the gain's range into min and max, the pair form ([x, y]) of min, max and
+// start for a per-axis gain, and drops axes for a scalar one.
 const char* TuneKeySchemaStructure() {
   return R"json({
   "description": "",
   "type": ["object", "null"],
   "additionalProperties": false,
-  "required": ["min", "max"],
   "properties": {
     "min": {
       "description": "Lower bound [the key's unit]; must be a value the gain set accepts.",
