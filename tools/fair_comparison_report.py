@@ -340,6 +340,37 @@ def ties_text(templates, train, conv, study, laws):
     return text
 
 
+def within_spread_text(templates, train, conv, study, laws):
+    """The laws whose training J lie closer together than one search of theirs from other seeds:
+    a pair is close when its J differ (relative to the lower) by less than the larger of the two
+    laws' round-1 seed spreads, and the groups are the connected sets of close pairs, in order of
+    J. Round 1's spread measures how far one search lands from seed to seed; the rounds narrow
+    it but do not remove it (each later round starts from the best of the round before), so the
+    order inside a group could change with another search path, and the held-out orders between
+    its laws are as reproducible as the searches, not more."""
+    by_j = sorted(laws, key=lambda law: (train[law], controller_order(law)))
+    spread = {law: conv[(study, law)]["first"]["spread"] for law in laws}
+
+    def close(a, b):
+        low = min(train[a], train[b])
+        return low and abs(train[a] - train[b]) / abs(low) < max(spread[a], spread[b])
+
+    groups = []
+    for law in by_j:
+        joined = [g for g in groups if any(close(law, other) for other in g)]
+        merged = [law] + [other for g in joined for other in g]
+        groups = [g for g in groups if g not in joined] + [merged]
+    text = ""
+    for g in sorted((sorted(g, key=by_j.index) for g in groups if len(g) > 1),
+                    key=lambda g: by_j.index(g[0])):
+        widest = max(g, key=lambda law: (spread[law], -by_j.index(law)))
+        text += templates.fill(
+            "within_spread",
+            laws=", ".join(f"`{law}` {train[law]:.4f}" for law in g),
+            spread=f"{100 * spread[widest]:.2f}", widest=f"`{widest}`")
+    return text
+
+
 def bounds_hit(parameters, u):
     """[(parameter name, "min" | "max", bound value, u)] of the coordinates within BOUND_U of a
     bound of the unit cube."""
@@ -1169,6 +1200,7 @@ def make_report(args):
                     if conv[(s, law)]["open_bounds"]]
         conclusions.append(templates.fill(
             "conclusion", study=s, ties=ties_text(templates, train, conv, s, laws),
+            within_spread=within_spread_text(templates, train, conv, s, laws),
             search=(templates.fill("search_not_converged", laws=", ".join(not_converged),
                                    round_gain=f"{100 * CONVERGED_ROUND:g}")
                     if not_converged else

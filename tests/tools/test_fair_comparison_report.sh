@@ -349,6 +349,27 @@ check("`x`, `y` tie" in tie and "millisecond" not in tie, f"a tie, other t_red: 
 check(fc.ties_text(templates, {"x": 1.5112, "y": 1.52, "z": 0.61}, tie_conv, "a",
                    ["x", "y", "z"]) == "", "0.6 % apart is no tie")
 
+# Training J closer together than a law's round-1 seed spread: a group the conclusion names (a
+# pair is close when its J differ by less than the larger spread of the two; groups chain).
+def spread_of(spread):
+    return {"first": {"spread": spread}}
+
+
+sp_conv = {("b", "p"): spread_of(0.15), ("b", "q"): spread_of(0.0), ("b", "r"): spread_of(0.01),
+           ("b", "s"): spread_of(0.0)}
+train_b = {"p": 0.6038, "q": 0.5908, "r": 0.6080, "s": 2.6}
+text = fc.within_spread_text(templates, train_b, sp_conv, "b", ["p", "q", "r", "s"])
+check("`q` 0.5908, `p` 0.6038, `r` 0.6080 s lie closer together" in text
+      and "up to 15.00 % for `p`" in text and "`s`" not in text, f"a group by spread: {text!r}")
+sp_conv[("b", "p")] = spread_of(0.02)  # 2.2 % apart from q: no longer close; r is 0.7 % from p
+text = fc.within_spread_text(templates, train_b, sp_conv, "b", ["p", "q", "r", "s"])
+check("`p` 0.6038, `r` 0.6080 s lie" in text and "`q`" not in text
+      and "up to 2.00 % for `p`" in text, f"the spread bounds the group: {text!r}")
+sp_conv[("b", "p")] = spread_of(0.0)
+sp_conv[("b", "r")] = spread_of(0.005)  # p and r are 0.7 % apart: more than either spread
+check(fc.within_spread_text(templates, train_b, sp_conv, "b", ["p", "q", "r", "s"]) == "",
+      "J further apart than every spread: no group")
+
 check(fc.ci_text((-0.002, -0.004, -0.001)) == "-0.002 [-0.004, -0.001]" and
       fc.ci_text((0.0, -0.004, 0.001)) == "0.00 [-0.00, 0.00]" and
       fc.ci_text((-1.07, -1.08, -1.06)) == "-1.07 [-1.08, -1.06]",
