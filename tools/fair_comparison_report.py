@@ -940,10 +940,22 @@ def tied(first, values):
     return f"`{first}`" + (f" (tied with {', '.join(ties)})" if ties else "")
 
 
+def decimals(values, least=2):
+    """The decimals that print every two different values of `values` differently (at least
+    `least`, at most 6): 0.436 and 0.444 are not both "0.44"."""
+    values = [v for v in values if v is not None]
+    for n in range(least, 7):
+        printed = {}
+        if all(printed.setdefault(f"{v:.{n}f}", v) == v for v in values):
+            return n
+    return 6
+
+
 def window_claim(templates, s, w, mcs, stats, dstats, laws):
     """The fastest law of a window by median t_red, with its paired differences against every
     other law: median [interval], and the draws where it is faster and slower."""
     med = {law: stats[(s, law)][w][0] for law in laws}
+    places = decimals(med.values())
     first = order(med)[0]
     against = []
     for other in order(med)[1:]:
@@ -957,11 +969,11 @@ def window_claim(templates, s, w, mcs, stats, dstats, laws):
             d = (-d[0], -d[2], -d[1])
             faster, slower = slower, faster
         against.append(templates.fill(
-            "against", other=f"`{other}`", other_s=f"{med[other]:.2f}", diff=ci_text(d),
+            "against", other=f"`{other}`", other_s=f"{med[other]:.{places}f}", diff=ci_text(d),
             significance=significance(templates, d), faster=str(faster), slower=str(slower),
             draws=str(n)))
     return templates.fill("window_claim", window=WINDOW_TEXT[w], best=tied(first, med),
-                          best_s=f"{med[first]:.2f}", against="; ".join(against),
+                          best_s=f"{med[first]:.{places}f}", against="; ".join(against),
                           ranking=ranking(med))
 
 

@@ -349,6 +349,11 @@ check("`x`, `y` tie" in tie and "millisecond" not in tie, f"a tie, other t_red: 
 check(fc.ties_text(templates, {"x": 1.5112, "y": 1.52, "z": 0.61}, tie_conv, "a",
                    ["x", "y", "z"]) == "", "0.6 % apart is no tie")
 
+# Medians that print alike at 2 decimals but differ get the decimals that tell them apart.
+check(fc.decimals([0.436, 0.444, 3.3]) == 3 and fc.decimals([0.44, 0.44, 0.47]) == 2
+      and fc.decimals([0.4449, 0.4441]) == 3 and fc.decimals([1.5, 1.54, None]) == 2,
+      "decimals")
+
 # Training J closer together than a law's round-1 seed spread: a group the conclusion names (a
 # pair is close when its J differ by less than the larger spread of the two; groups chain).
 def spread_of(spread):
