@@ -415,21 +415,18 @@ def search_stats(seed_runs):
     u = [u_value(x) for x in t["best"]["u"]]
     hits = bounds_hit(t["parameters"], u)
     # Did the global stage explore: its best against the start point (the issue of a stage whose
-    # population never left its random initial points).
-    global_j = [line["objective_s"] for line in seed_runs[best_seed]["log"]
-                if line.get("stage") == "global" and line.get("objective_s") is not None]
-    global_best = min(global_j) if global_j else None
-    start_j = t.get("start", {}).get("objective_s")
-    # The seeds whose global stage found a point below their start point.
-    beat = 0
-    for r in seed_runs.values():
-        j = [line["objective_s"] for line in r["log"]
+    # population never left its random initial points), for the best seed and counted over all.
+    def global_stage(run):
+        j = [line["objective_s"] for line in run["log"]
              if line.get("stage") == "global" and line.get("objective_s") is not None]
-        start = r["tune"].get("start", {}).get("objective_s")
-        beat += bool(j and start is not None and min(j) < start)
+        best_j = min(j) if j else None
+        start = run["tune"].get("start", {}).get("objective_s")
+        return best_j, best_j is not None and start is not None and best_j < start
+
+    global_best, global_beat_start = global_stage(seed_runs[best_seed])
+    beat = sum(global_stage(r)[1] for r in seed_runs.values())
     return {"global_best": global_best,
-            "global_beat_start": (global_best is not None and start_j is not None
-                                  and global_best < start_j),
+            "global_beat_start": global_beat_start,
             "seeds": seeds, "bests": bests, "best_seed": best_seed, "budget": budget,
             "evaluations": t["evaluations"], "found_at": t["best"]["evaluation"],
             "stopped_by": t["stopped_by"], "so_far": so_far, "last_half": last_half,
